@@ -1,0 +1,374 @@
+"""The planning problem's environment: obstacles normalised and indexed once, queried many times."""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Iterable, Sequence
+from typing import Any
+
+import numpy as np
+
+from .errors import InvalidInputError
+from .geometry.coercion import as_point
+from .geometry.inflation import DEFAULT_ARC_SEGMENTS
+from .obstacles import ObstacleSet, convex_covers, inflate_all, merge_touching
+from .options import ObstacleModel, Safety, parse_option
+from .planning.base import (
+    Deadline,
+    Planner,
+    PlannerOutput,
+    PlanningFailure,
+    PlanningTimeout,
+    PlanResult,
+    PlanStatus,
+)
+from .planning.registry import planner_class
+from .planning.validation import check_path
+
+__all__ = ["Environment", "plan"]
+
+
+def _as_clearance(value: Any) -> float:
+    try:
+        clearance = float(value)
+    except (TypeError, ValueError):
+        raise InvalidInputError(f"clearance: expected a number, got {value!r}") from None
+    if not math.isfinite(clearance) or clearance < 0:
+        raise InvalidInputError(f"clearance: must be finite and >= 0, got {value!r}")
+    return clearance
+
+
+def _as_bounds(value: Any) -> tuple[float, float, float, float] | None:
+    if value is None:
+        return None
+    try:
+        arr = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise InvalidInputError(f"bounds: expected [xmin, ymin, xmax, ymax], got {value!r}") from None
+    if arr.shape != (4,) or not np.all(np.isfinite(arr)):
+        raise InvalidInputError(f"bounds: expected 4 finite numbers [xmin, ymin, xmax, ymax], got {value!r}")
+    xmin, ymin, xmax, ymax = (float(v) for v in arr)
+    if not (xmin < xmax and ymin < ymax):
+        raise InvalidInputError(f"bounds: need xmin < xmax and ymin < ymax, got {arr.tolist()}")
+    return xmin, ymin, xmax, ymax
+
+
+def _local_origin(vertices: Sequence[np.ndarray]) -> np.ndarray:
+    """A whole-number origin at the centre of the obstacles, so planning runs on small numbers.
+
+    Subtracting a nearby whole number is exact for coordinates near it (Sterbenz), so
+    UTM-sized inputs keep their full precision in the local frame and come back unchanged.
+    """
+    if not vertices:
+        return np.zeros(2)
+    stacked = np.concatenate(vertices)
+    centre = (stacked.min(axis=0) + stacked.max(axis=0)) / 2
+    return np.round(centre)
+
+
+class Environment:
+    """Obstacles prepared for planning: convex covers, merged, grown, indexed.
+
+    Parameters
+    ----------
+    obstacles : iterable
+        Point sequences, (N, 2) arrays, or Shapely (Multi)Polygons, in any winding; concave
+        or self-intersecting ones are replaced by their convex cover (the paper's model).
+    clearance : float
+        The safety threshold α (the paper uses 0.5), in the obstacles' units.
+    safety : {"inflate", "paper"}
+        ``inflate`` grows every obstacle by α so every path keeps at least α from every
+        obstacle; ``paper`` applies the paper's shift of detour points and reports the
+        clearance achieved.
+    bounds : sequence of 4 floats, optional
+        ``[xmin, ymin, xmax, ymax]`` of the flight area: start and goal must lie inside, and
+        grid planners search it.
+    arc_segments : int
+        Segments per quarter circle in an inflated obstacle's rounded corners.
+
+    Examples
+    --------
+    >>> import igpath
+    >>> env = igpath.Environment([[(2, -1), (4, -1), (4, 1), (2, 1)]], clearance=0.0)
+    >>> res = env.plan((0, 0), (6, 0))
+    >>> res.status.name, round(res.length, 4)
+    ('SUCCESS', 6.4721)
+    """
+
+    def __init__(
+        self,
+        obstacles: Iterable[Any] = (),
+        *,
+        clearance: float = 0.5,
+        safety: str | Safety = Safety.INFLATE,
+        bounds: Sequence[float] | None = None,
+        arc_segments: int = DEFAULT_ARC_SEGMENTS,
+    ) -> None:
+        self.clearance = _as_clearance(clearance)
+        self.safety = parse_option("safety", safety, Safety)
+        self.bounds = _as_bounds(bounds)
+        if not isinstance(arc_segments, int) or arc_segments < 1:
+            raise InvalidInputError(f"arc_segments: must be a whole number >= 1, got {arc_segments!r}")
+        self._raw_obstacles = list(obstacles) if not isinstance(obstacles, str | bytes) else obstacles
+        world_hulls, sources = convex_covers(self._raw_obstacles)
+        self.origin = _local_origin(world_hulls)
+        local = [h - self.origin for h in world_hulls]
+        hulls, hull_sources = merge_touching(local, sources)
+        self._hulls = ObstacleSet.from_convex(hulls, hull_sources)
+        if self.safety is Safety.INFLATE and self.clearance > 0:
+            grown = inflate_all(hulls, self.clearance, arc_segments)
+            covers, cover_sources = merge_touching(grown, hull_sources)
+            self._covers = ObstacleSet.from_convex(covers, cover_sources)
+        else:
+            self._covers = self._hulls
+        self.input_count = len({s for src in sources for s in src})
+        self._planners: dict[tuple, Planner] = {}
+
+    # -- the obstacle model, in world coordinates -------------------------------------------
+    @property
+    def obstacles(self) -> list[np.ndarray]:
+        """Convex covers of the inputs (merged where they touch), counter-clockwise."""
+        assert self._hulls.vertices is not None
+        return [v + self.origin for v in self._hulls.vertices]
+
+    @property
+    def covers(self) -> list[np.ndarray]:
+        """What the planners avoid: the obstacles, grown by the clearance in ``inflate`` mode."""
+        assert self._covers.vertices is not None
+        return [v + self.origin for v in self._covers.vertices]
+
+    @property
+    def merged(self) -> list[tuple[int, ...]]:
+        """Groups of input obstacle indices that were merged into one cover."""
+        return [src for src in self._covers.sources if len(src) > 1]
+
+    def planning_obstacles(self, model: ObstacleModel = ObstacleModel.HULL) -> ObstacleSet:
+        """The obstacles the planners avoid, in the local frame (see :attr:`origin`)."""
+        if model is ObstacleModel.HULL:
+            return self._covers
+        raise InvalidInputError("obstacles: 'polygon' is not supported by this environment")
+
+    def reference_obstacles(self, model: ObstacleModel = ObstacleModel.HULL) -> ObstacleSet:
+        """The obstacles clearance is measured to (before growing), in the local frame."""
+        if model is ObstacleModel.HULL:
+            return self._hulls
+        raise InvalidInputError("obstacles: 'polygon' is not supported by this environment")
+
+    def to_local(self, point: np.ndarray) -> np.ndarray:
+        """World coordinates → the local planning frame."""
+        return point - self.origin
+
+    def to_world(self, points: np.ndarray) -> np.ndarray:
+        """The local planning frame → world coordinates."""
+        return points + self.origin
+
+    # -- queries -------------------------------------------------------------------------------
+    def check_endpoint(self, point: Any, what: str,
+                       model: ObstacleModel = ObstacleModel.HULL) -> np.ndarray:
+        """Return ``point`` as an array, or raise if it is not a valid start or goal.
+
+        Parameters
+        ----------
+        point : array_like
+            The point, world coordinates.
+        what : str
+            ``"start"`` or ``"goal"``, for the message.
+        model : ObstacleModel
+            The obstacle model it must lie outside of.
+
+        Returns
+        -------
+        numpy.ndarray
+            The point, shape (2,).
+
+        Raises
+        ------
+        InvalidInputError
+            If it is not a finite 2-D point, lies outside the bounds, or lies inside an
+            obstacle or its clearance zone (on the boundary is allowed).
+        """
+        p = as_point(point, what)
+        if self.bounds is not None:
+            xmin, ymin, xmax, ymax = self.bounds
+            if not (xmin <= p[0] <= xmax and ymin <= p[1] <= ymax):
+                raise InvalidInputError(f"{what}: {p.tolist()} lies outside the bounds {list(self.bounds)}")
+        local = self.to_local(p)
+        inside = self.reference_obstacles(model).containing(local)
+        if len(inside):
+            name = self.reference_obstacles(model).name(int(inside[0]))
+            raise InvalidInputError(f"{what}: {p.tolist()} lies inside {name}")
+        covers = self.planning_obstacles(model)
+        inside = covers.containing(local)
+        if len(inside):
+            raise InvalidInputError(
+                f"{what}: {p.tolist()} lies within the clearance {self.clearance:g} of "
+                f"{covers.name(int(inside[0]))}"
+            )
+        return p
+
+    def planner(self, method: str = "igp", *, obstacles: str | ObstacleModel = ObstacleModel.HULL,
+                **options: Any) -> Planner:
+        """Return the prepared planner for ``method`` and options (built once, then reused).
+
+        Parameters
+        ----------
+        method : str
+            A registered method name (see :func:`igpath.available_methods`).
+        obstacles : {"hull", "polygon"}
+            The obstacle model.
+        **options
+            The planner's options.
+
+        Returns
+        -------
+        Planner
+        """
+        cls = planner_class(method)
+        model = parse_option("obstacles", obstacles, ObstacleModel)
+        if model not in cls.obstacle_models:
+            supported = ", ".join(repr(m.value) for m in cls.obstacle_models)
+            raise InvalidInputError(
+                f"obstacles: method {method!r} supports only {supported}, not {model.value!r}"
+            )
+        cls.check_options(options)
+        key = (method, model, tuple(sorted(options.items())))
+        if key not in self._planners:
+            self._planners[key] = cls(self, model, **options)
+        return self._planners[key]
+
+    def plan(
+        self,
+        start: Any,
+        goal: Any,
+        method: str = "igp",
+        *,
+        obstacles: str | ObstacleModel = ObstacleModel.HULL,
+        time_limit: float | None = None,
+        **options: Any,
+    ) -> PlanResult:
+        """Plan a checked path from ``start`` to ``goal``.
+
+        Parameters
+        ----------
+        start, goal : array_like
+            (x, y) points outside every obstacle and its clearance zone.
+        method : str
+            ``"igp"`` (the paper's planner), ``"traditional"``, or another registered method.
+        obstacles : {"hull", "polygon"}
+            The obstacle model (``polygon`` only for methods that support it).
+        time_limit : float, optional
+            Seconds allowed; past it the result is TIMEOUT.
+        **options
+            The method's options, e.g. ``shortcut=False`` for ``igp``.
+
+        Returns
+        -------
+        PlanResult
+            Every SUCCESS path has been checked: it starts at ``start``, ends at ``goal``,
+            enters no obstacle and keeps the clearance promised.
+
+        Raises
+        ------
+        InvalidInputError
+            On a bad start, goal, method, option or time limit.
+        """
+        model = parse_option("obstacles", obstacles, ObstacleModel)
+        planner = self.planner(method, obstacles=model, **options)
+        if time_limit is not None:
+            time_limit = float(time_limit)
+            if not (time_limit > 0):
+                raise InvalidInputError(f"time_limit: must be > 0 seconds, got {time_limit!r}")
+        s = self.check_endpoint(start, "start", model)
+        g = self.check_endpoint(goal, "goal", model)
+        t0 = time.perf_counter()
+        if np.array_equal(s, g):
+            out = PlannerOutput(PlanStatus.SUCCESS, np.vstack([s, g]) - self.origin)
+        else:
+            try:
+                out = planner.query(self.to_local(s), self.to_local(g), Deadline(time_limit))
+            except PlanningTimeout as exc:
+                out = PlannerOutput(PlanStatus.TIMEOUT, None, str(exc))
+            except PlanningFailure as exc:
+                out = PlannerOutput(PlanStatus.FAILED, None, str(exc))
+        return self._finish(out, s, g, method, model, time.perf_counter() - t0)
+
+    def _finish(self, out: PlannerOutput, start: np.ndarray, goal: np.ndarray, method: str,
+                model: ObstacleModel, seconds: float) -> PlanResult:
+        """Check a planner's output and turn it into a PlanResult (world coordinates)."""
+        stats = dict(out.stats)
+        stats["seconds"] = seconds
+        if out.status is not PlanStatus.SUCCESS or out.path is None:
+            status = PlanStatus.FAILED if out.status is PlanStatus.SUCCESS else out.status
+            return _empty_result(status, method, out.message or "planner returned no path", stats)
+        local = np.array(out.path, dtype=np.float64)
+        local_start, local_goal = self.to_local(start), self.to_local(goal)
+        local[0], local[-1] = local_start, local_goal
+        keep = np.ones(len(local), dtype=bool)
+        keep[1:] = np.any(local[1:] != local[:-1], axis=1)
+        keep[-1] = True
+        local = local[keep] if len(local[keep]) >= 2 else np.vstack([local_start, local_goal])
+        promised = self.clearance if self.safety is Safety.INFLATE else 0.0
+        verdict = check_path(
+            local, local_start, local_goal, self.planning_obstacles(model),
+            self.reference_obstacles(model), promised,
+        )
+        if not verdict.ok:
+            return _empty_result(
+                PlanStatus.FAILED, method, f"invalid path rejected: {verdict.reason}", stats
+            )
+        world = self.to_world(local)
+        world[0], world[-1] = start, goal
+        legs = np.diff(local, axis=0)
+        length = float(np.hypot(legs[:, 0], legs[:, 1]).sum())
+        return PlanResult(PlanStatus.SUCCESS, world, length, verdict.min_clearance, method,
+                          out.message, stats)
+
+
+def _empty_result(status: PlanStatus, method: str, message: str, stats: dict) -> PlanResult:
+    return PlanResult(status, np.empty((0, 2)), math.inf, math.nan, method, message, stats)
+
+
+def plan(
+    start: Any,
+    goal: Any,
+    obstacles: Iterable[Any] = (),
+    method: str = "igp",
+    *,
+    clearance: float = 0.5,
+    safety: str | Safety = Safety.INFLATE,
+    bounds: Sequence[float] | None = None,
+    **options: Any,
+) -> PlanResult:
+    """Plan one query without keeping the environment (see :class:`Environment`).
+
+    Parameters
+    ----------
+    start, goal : array_like
+        (x, y) points.
+    obstacles : iterable
+        The obstacles, as :class:`Environment` takes them.
+    method : str
+        The planner.
+    clearance : float
+        The safety threshold α.
+    safety : {"inflate", "paper"}
+        How α is applied.
+    bounds : sequence of 4 floats, optional
+        The flight area.
+    **options
+        Passed to :meth:`Environment.plan`.
+
+    Returns
+    -------
+    PlanResult
+
+    Examples
+    --------
+    >>> import igpath
+    >>> res = igpath.plan((0, 0), (10, 0), [[(4, -1), (6, -1), (6, 1), (4, 1)]], clearance=0)
+    >>> res.path.tolist()
+    [[0.0, 0.0], [4.0, -1.0], [6.0, -1.0], [10.0, 0.0]]
+    """
+    env = Environment(obstacles, clearance=clearance, safety=safety, bounds=bounds)
+    return env.plan(start, goal, method, **options)

@@ -1,0 +1,92 @@
+"""Turn user coordinates into float64 arrays once, at the boundary, with errors that name them."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from ..errors import InvalidInputError
+
+__all__ = ["as_point", "as_vertices"]
+
+
+def _as_float_array(value: Any, what: str) -> np.ndarray:
+    if isinstance(value, str | bytes):
+        raise InvalidInputError(f"{what}: expected numbers, got a string {value!r}")
+    try:
+        arr = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise InvalidInputError(f"{what}: coordinates are not numeric ({exc})") from None
+    return arr
+
+
+def as_point(value: Any, what: str) -> np.ndarray:
+    """Return ``value`` as a finite float64 array of shape (2,).
+
+    Parameters
+    ----------
+    value : array_like
+        An (x, y) pair.
+    what : str
+        How to name the input in an error message, e.g. ``"start"``.
+
+    Returns
+    -------
+    numpy.ndarray
+        The point, shape (2,).
+
+    Raises
+    ------
+    InvalidInputError
+        If the value is not two finite numbers.
+
+    Examples
+    --------
+    >>> as_point((1, 2), "start")
+    array([1., 2.])
+    """
+    if hasattr(value, "geom_type") and getattr(value, "geom_type", None) == "Point":
+        value = (value.x, value.y)
+    arr = _as_float_array(value, what)
+    if arr.shape != (2,):
+        raise InvalidInputError(f"{what}: expected a 2-D point (x, y), got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise InvalidInputError(f"{what}: coordinates must be finite, got {arr.tolist()}")
+    return arr
+
+
+def as_vertices(value: Any, what: str) -> np.ndarray:
+    """Return a ring of vertices as a finite float64 array of shape (N, 2).
+
+    A repeated closing vertex is kept here; hull computation removes it.
+
+    Parameters
+    ----------
+    value : array_like
+        A sequence of (x, y) points.
+    what : str
+        How to name the input in an error message, e.g. ``"obstacle 3"``.
+
+    Returns
+    -------
+    numpy.ndarray
+        The vertices, shape (N, 2).
+
+    Raises
+    ------
+    InvalidInputError
+        On a wrong shape or non-finite, non-numeric coordinates.
+    """
+    if isinstance(value, Sequence) and not isinstance(value, str | bytes) and len(value) == 0:
+        raise InvalidInputError(f"{what}: no vertices")
+    arr = _as_float_array(value, what)
+    if arr.ndim != 2 or arr.shape[1] != 2:
+        raise InvalidInputError(
+            f"{what}: expected a sequence of (x, y) points (shape (N, 2)), got shape {arr.shape}"
+        )
+    if not np.all(np.isfinite(arr)):
+        bad = int(np.flatnonzero(~np.all(np.isfinite(arr), axis=1))[0])
+        raise InvalidInputError(f"{what}: vertex {bad} is not finite: {arr[bad].tolist()}")
+    return arr

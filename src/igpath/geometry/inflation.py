@@ -1,0 +1,68 @@
+"""Grow a convex polygon by a clearance, so that the result contains the whole disc offset."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+__all__ = ["inflate_convex", "DEFAULT_ARC_SEGMENTS"]
+
+#: Segments per quarter circle in the rounded corners of an inflated obstacle.
+DEFAULT_ARC_SEGMENTS = 2
+
+# Relative margin on the clearance, so rounding never eats into α.
+_MARGIN = 1e-9
+
+
+def inflate_convex(
+    vertices: np.ndarray, clearance: float, arc_segments: int = DEFAULT_ARC_SEGMENTS
+) -> np.ndarray:
+    """Return a convex polygon containing every point within ``clearance`` of ``vertices``.
+
+    The true offset (Minkowski sum with a disc) has round corners; a buffer that puts its
+    arc vertices *on* the circle cuts inside it. Here each corner's arc is replaced by lines
+    *tangent* to the circle, so every edge of the result lies at exactly ``clearance`` from
+    the polygon: any path outside the result keeps at least ``clearance`` from it.
+
+    Parameters
+    ----------
+    vertices : numpy.ndarray
+        A convex polygon, shape (N, 2), counter-clockwise, no collinear vertices.
+    clearance : float
+        The safety threshold α, >= 0.
+    arc_segments : int
+        Tangent segments per quarter circle; more hug the disc offset closer.
+
+    Returns
+    -------
+    numpy.ndarray
+        The inflated polygon, counter-clockwise, shape (M, 2).
+
+    Examples
+    --------
+    >>> import shapely
+    >>> square = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], float)
+    >>> grown = inflate_convex(square, 0.5)
+    >>> bool(shapely.Polygon(grown).contains(shapely.Polygon(square).buffer(0.5)))
+    True
+    >>> round(shapely.Polygon(grown).exterior.distance(shapely.Polygon(square)), 6)
+    0.5
+    """
+    if clearance <= 0.0:
+        return vertices
+    alpha = clearance * (1.0 + _MARGIN)
+    edges = np.roll(vertices, -1, axis=0) - vertices
+    # Outward normal angle of edge i (from vertex i to i + 1) of a counter-clockwise ring.
+    normal = np.arctan2(-edges[:, 0], edges[:, 1])
+    incoming = np.roll(normal, 1)  # edge arriving at vertex i
+    turn = np.mod(normal - incoming, 2 * math.pi)  # exterior angle at vertex i, in (0, π)
+    max_step = math.pi / (2 * arc_segments)
+    out = []
+    for v, start_angle, phi in zip(vertices, incoming, turn, strict=True):
+        k = max(1, math.ceil(phi / max_step - 1e-12))
+        step = phi / k
+        angles = start_angle + (np.arange(k) + 0.5) * step
+        radius = alpha / math.cos(step / 2)
+        out.append(v + radius * np.column_stack([np.cos(angles), np.sin(angles)]))
+    return np.concatenate(out)

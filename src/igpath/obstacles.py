@@ -1,0 +1,311 @@
+"""The obstacle model (paper §II): convex covers, merged when they touch, behind a spatial index.
+
+Raw obstacles — point sequences, (N, 2) arrays, Shapely Polygons or MultiPolygons, in any
+winding, concave, self-intersecting or with duplicate vertices — are normalised once into
+counter-clockwise convex polygons (Algorithm 1). Obstacles whose covers overlap or touch are
+replaced by the hull of their union, repeatedly, because no path passes between touching
+obstacles. The result is an :class:`ObstacleSet`: the polygons, which inputs each came from,
+and an STRtree that answers the segment queries the planners ask.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import shapely
+from shapely import STRtree
+
+from .errors import InvalidInputError
+from .geometry.coercion import as_vertices
+from .geometry.hull import convex_hull
+from .geometry.inflation import DEFAULT_ARC_SEGMENTS, inflate_convex
+from .geometry.predicates import INTERIORS_MEET, segment_geometry
+
+__all__ = [
+    "ObstacleSet",
+    "convex_covers",
+    "merge_touching",
+    "inflate_all",
+    "split_raw_obstacles",
+]
+
+
+def split_raw_obstacles(raw: Iterable[Any]) -> list[tuple[int, np.ndarray]]:
+    """Split raw obstacles into vertex arrays, each tagged with its input index.
+
+    A MultiPolygon gives one array per part (its parts are separate obstacles that share the
+    input index); a Polygon gives its exterior ring (holes cannot be flown into in the convex
+    model).
+
+    Parameters
+    ----------
+    raw : iterable
+        Obstacles as point sequences, (N, 2) arrays, or Shapely (Multi)Polygons.
+
+    Returns
+    -------
+    list of (int, numpy.ndarray)
+        ``(input index, vertices)`` pairs.
+
+    Raises
+    ------
+    InvalidInputError
+        If an obstacle is not a polygon-like input; the message names it by index.
+    """
+    if isinstance(raw, str | bytes) or not isinstance(raw, Iterable):
+        raise InvalidInputError("obstacles: expected a sequence of polygons")
+    out: list[tuple[int, np.ndarray]] = []
+    for index, item in enumerate(raw):
+        what = f"obstacle {index}"
+        geom_type = getattr(item, "geom_type", None)
+        if geom_type == "Polygon":
+            if item.is_empty:
+                raise InvalidInputError(f"{what}: empty polygon")
+            out.append((index, as_vertices(np.asarray(item.exterior.coords), what)))
+        elif geom_type == "MultiPolygon":
+            if item.is_empty:
+                raise InvalidInputError(f"{what}: empty multipolygon")
+            for part_no, part in enumerate(item.geoms):
+                part_what = f"{what} (part {part_no})"
+                out.append((index, as_vertices(np.asarray(part.exterior.coords), part_what)))
+        elif geom_type is not None:
+            raise InvalidInputError(f"{what}: a {geom_type} is not a polygon")
+        else:
+            out.append((index, as_vertices(item, what)))
+    return out
+
+
+def convex_covers(raw: Iterable[Any]) -> tuple[list[np.ndarray], list[tuple[int, ...]]]:
+    """Apply Algorithm 1 to every raw obstacle: its smallest convex cover, counter-clockwise.
+
+    Parameters
+    ----------
+    raw : iterable
+        Obstacles, as accepted by :func:`split_raw_obstacles`.
+
+    Returns
+    -------
+    hulls : list of numpy.ndarray
+        One convex polygon per obstacle (per part of a MultiPolygon).
+    sources : list of tuple of int
+        The input index each hull came from.
+
+    Raises
+    ------
+    InvalidInputError
+        On degenerate obstacles (fewer than 3 distinct vertices, zero area, bad coordinates).
+    """
+    hulls, sources = [], []
+    for index, vertices in split_raw_obstacles(raw):
+        hulls.append(convex_hull(vertices, f"obstacle {index}"))
+        sources.append((index,))
+    return hulls, sources
+
+
+def merge_touching(
+    hulls: Sequence[np.ndarray], sources: Sequence[tuple[int, ...]]
+) -> tuple[list[np.ndarray], list[tuple[int, ...]]]:
+    """Replace every group of touching or overlapping convex polygons by the hull of its union.
+
+    Repeats until no two polygons touch (a merged hull may reach a third polygon).
+
+    Parameters
+    ----------
+    hulls : sequence of numpy.ndarray
+        Convex polygons, counter-clockwise.
+    sources : sequence of tuple of int
+        Input indices behind each polygon.
+
+    Returns
+    -------
+    hulls, sources : list, list
+        Pairwise disjoint convex polygons and the sorted input indices behind each.
+    """
+    hulls, sources = list(hulls), [tuple(s) for s in sources]
+    while len(hulls) > 1:
+        geoms = _polygon_array(hulls)
+        tree = STRtree(geoms)
+        left, right = tree.query(geoms, predicate="intersects")
+        pairs = left < right
+        if not pairs.any():
+            break
+        groups = _connected_groups(len(hulls), left[pairs], right[pairs])
+        new_hulls, new_sources = [], []
+        for members in groups:
+            if len(members) == 1:
+                new_hulls.append(hulls[members[0]])
+                new_sources.append(sources[members[0]])
+                continue
+            points = np.concatenate([hulls[m] for m in members])
+            new_hulls.append(convex_hull(points, "merged obstacle"))
+            new_sources.append(tuple(sorted({i for m in members for i in sources[m]})))
+        hulls, sources = new_hulls, new_sources
+    return hulls, sources
+
+
+def _polygon_array(rings: Sequence[np.ndarray]) -> np.ndarray:
+    """A 1-D object array of Shapely polygons (rings may differ in length)."""
+    geoms = np.empty(len(rings), dtype=object)
+    geoms[:] = [shapely.Polygon(r) for r in rings]
+    return geoms
+
+
+def _connected_groups(n: int, left: np.ndarray, right: np.ndarray) -> list[list[int]]:
+    """Connected components of the graph on ``range(n)`` with edges ``left[k]–right[k]``."""
+    parent = list(range(n))
+
+    def find(i: int) -> int:
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+
+    for a, b in zip(left.tolist(), right.tolist(), strict=True):
+        ra, rb = find(a), find(b)
+        if ra != rb:
+            parent[max(ra, rb)] = min(ra, rb)
+    groups: dict[int, list[int]] = {}
+    for i in range(n):
+        groups.setdefault(find(i), []).append(i)
+    return list(groups.values())
+
+
+def inflate_all(
+    hulls: Sequence[np.ndarray], clearance: float, arc_segments: int = DEFAULT_ARC_SEGMENTS
+) -> list[np.ndarray]:
+    """Grow every convex polygon by ``clearance`` (see :func:`~igpath.geometry.inflate_convex`).
+
+    Parameters
+    ----------
+    hulls : sequence of numpy.ndarray
+        Convex polygons, counter-clockwise.
+    clearance : float
+        The safety threshold α.
+    arc_segments : int
+        Segments per quarter circle of a rounded corner.
+
+    Returns
+    -------
+    list of numpy.ndarray
+        The inflated convex polygons.
+    """
+    return [inflate_convex(h, clearance, arc_segments) for h in hulls]
+
+
+@dataclass(eq=False)
+class ObstacleSet:
+    """Pairwise disjoint polygon obstacles with a spatial index.
+
+    Parameters
+    ----------
+    geoms : numpy.ndarray of shapely.Polygon
+        The obstacles.
+    sources : list of tuple of int
+        The input indices behind each obstacle (several when obstacles were merged).
+    vertices : list of numpy.ndarray, optional
+        Counter-clockwise vertex arrays when every obstacle is convex (the planners of the
+        paper need them); ``None`` for general polygons.
+    """
+
+    geoms: np.ndarray
+    sources: list[tuple[int, ...]]
+    vertices: list[np.ndarray] | None = None
+    tree: STRtree = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        self.tree = STRtree(self.geoms)
+        shapely.prepare(self.geoms)
+
+    @classmethod
+    def from_convex(
+        cls, vertices: Sequence[np.ndarray], sources: Sequence[tuple[int, ...]]
+    ) -> ObstacleSet:
+        """Build a set of convex obstacles from counter-clockwise vertex arrays.
+
+        Parameters
+        ----------
+        vertices : sequence of numpy.ndarray
+            Convex polygons, counter-clockwise.
+        sources : sequence of tuple of int
+            Input indices behind each polygon.
+
+        Returns
+        -------
+        ObstacleSet
+        """
+        return cls(_polygon_array(vertices), list(sources), list(vertices))
+
+    def __len__(self) -> int:
+        return len(self.geoms)
+
+    def name(self, index: int) -> str:
+        """Describe obstacle ``index`` by the input obstacles behind it, for messages."""
+        src = self.sources[index]
+        if len(src) == 1:
+            return f"obstacle {src[0]}"
+        return "obstacles " + "+".join(str(s) for s in src) + " (merged)"
+
+    def blocking(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """Return the indices of the obstacles whose interior the segment a–b meets.
+
+        Parameters
+        ----------
+        a, b : numpy.ndarray
+            End points, shape (2,).
+
+        Returns
+        -------
+        numpy.ndarray of int
+        """
+        if len(self.geoms) == 0:
+            return np.empty(0, dtype=np.intp)
+        seg = segment_geometry(a, b)
+        # The tree's bounding-box query is the paper's Formula 1; the exact test follows.
+        hits = self.tree.query(seg, predicate="intersects")
+        if len(hits) == 0:
+            return hits
+        return hits[shapely.relate_pattern(seg, self.geoms[hits], INTERIORS_MEET)]
+
+    def is_free(self, a: np.ndarray, b: np.ndarray) -> bool:
+        """Return True if the segment a–b meets no obstacle's interior."""
+        return len(self.blocking(a, b)) == 0
+
+    def first_blocking(self, a: np.ndarray, b: np.ndarray) -> int | None:
+        """Return the obstacle that blocks a–b nearest to ``a``, or None if a–b is free.
+
+        Parameters
+        ----------
+        a, b : numpy.ndarray
+            End points, shape (2,).
+
+        Returns
+        -------
+        int or None
+            Index of the blocking obstacle whose crossing with a–b starts nearest to ``a``.
+        """
+        hits = self.blocking(a, b)
+        if len(hits) == 0:
+            return None
+        if len(hits) == 1:
+            return int(hits[0])
+        seg = segment_geometry(a, b)
+        crossings = shapely.intersection(seg, self.geoms[hits])
+        entry = shapely.distance(shapely.points(a), crossings)
+        return int(hits[int(np.argmin(entry))])
+
+    def containing(self, point: np.ndarray) -> np.ndarray:
+        """Return the indices of obstacles that have ``point`` in their interior."""
+        if len(self.geoms) == 0:
+            return np.empty(0, dtype=np.intp)
+        return self.tree.query(shapely.points(point), predicate="within")
+
+    def distance(self, geometry: shapely.Geometry) -> float:
+        """Return the smallest distance from ``geometry`` to any obstacle (inf if none)."""
+        if len(self.geoms) == 0:
+            return float("inf")
+        _, dist = self.tree.query_nearest(geometry, return_distance=True, all_matches=False)
+        return float(dist.min()) if len(dist) else float("inf")
+

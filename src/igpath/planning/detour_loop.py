@@ -1,0 +1,137 @@
+"""The obstacle-by-obstacle loop shared by the paper's planner and the traditional one.
+
+From the current point C, take the obstacle that blocks C–T nearest to C (candidates come
+from the spatial index's box query: the paper's Formula 1, in any direction), detour around
+it, and continue from the detour's last point, until C–T is free (Algorithm 3, lines 1–12).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+from ..obstacles import ObstacleSet
+from .base import Deadline, PlanningFailure
+from .single_obstacle import Detour, Side, side_detours
+
+__all__ = ["SideChooser", "WorkBudget", "initial_segments", "shift_detour"]
+
+#: Picks one of the (right, left) detours given S and T; None when neither is feasible.
+SideChooser = Callable[[np.ndarray, np.ndarray, Detour | None, Detour | None], Detour | None]
+
+
+class WorkBudget:
+    """Counts obstacle detours across one query and stops a query that would not end.
+
+    Parameters
+    ----------
+    limit : int
+        Detours allowed in the whole query.
+    """
+
+    __slots__ = ("limit", "used")
+
+    def __init__(self, limit: int) -> None:
+        self.limit = limit
+        self.used = 0
+
+    def spend(self) -> None:
+        """Count one detour; raise :class:`PlanningFailure` past the limit."""
+        self.used += 1
+        if self.used > self.limit:
+            raise PlanningFailure(f"work bound reached ({self.limit} obstacle detours)")
+
+
+def shift_detour(points: np.ndarray, side: Side, s: np.ndarray, t: np.ndarray, alpha: float
+                 ) -> np.ndarray:
+    """Move a detour's points by α away from the obstacle, perpendicular to S–T (paper rule).
+
+    With S–T along +x this is the paper's "ordinate minus α" for a detour on the right and
+    "plus α" on the left.
+
+    Parameters
+    ----------
+    points : numpy.ndarray
+        The detour's waypoints, shape (K, 2).
+    side : Side
+        Side of the directed S–T line the detour is on.
+    s, t : numpy.ndarray
+        The current S and T.
+    alpha : float
+        The safety threshold.
+
+    Returns
+    -------
+    numpy.ndarray
+        The shifted waypoints.
+    """
+    d = t - s
+    norm = float(np.hypot(d[0], d[1]))
+    left_normal = np.array([-d[1], d[0]]) / norm
+    return points + (int(side) * alpha) * left_normal
+
+
+def initial_segments(
+    s: np.ndarray,
+    t: np.ndarray,
+    obstacles: ObstacleSet,
+    choose: SideChooser,
+    deadline: Deadline,
+    budget: WorkBudget,
+    shift: float = 0.0,
+) -> list[np.ndarray]:
+    """Run the detour loop from ``s`` to ``t``; return the detours' waypoint arrays in order.
+
+    Parameters
+    ----------
+    s, t : numpy.ndarray
+        Start and target, shape (2,).
+    obstacles : ObstacleSet
+        Convex obstacles (``vertices`` set).
+    choose : SideChooser
+        How a side is chosen at each obstacle.
+    deadline : Deadline
+        Checked once per detour.
+    budget : WorkBudget
+        Shared by every loop of one query.
+    shift : float
+        With ``shift > 0`` each detour is moved by that much away from its obstacle (the
+        paper's safety rule); 0 plans on the obstacles as given.
+
+    Returns
+    -------
+    list of numpy.ndarray
+        One (K, 2) array per obstacle passed; empty when s–t is free.
+
+    Raises
+    ------
+    PlanningFailure
+        When no side of an obstacle is feasible, or the loop revisits a state.
+    """
+    assert obstacles.vertices is not None
+    segments: list[np.ndarray] = []
+    current = s
+    seen: set[tuple[int, float, float]] = set()
+    while True:
+        deadline.check()
+        index = obstacles.first_blocking(current, t)
+        if index is None:
+            return segments
+        state = (index, float(current[0]), float(current[1]))
+        if state in seen:
+            raise PlanningFailure(f"detour loop cycles at {obstacles.name(index)}")
+        seen.add(state)
+        budget.spend()
+        right, left = side_detours(current, t, obstacles.vertices[index], obstacles.geoms[index])
+        detour = choose(current, t, right, left)
+        if detour is None:
+            raise PlanningFailure(
+                f"no side of {obstacles.name(index)} can be passed from "
+                f"({current[0]:.6g}, {current[1]:.6g})"
+            )
+        points = detour.points
+        if shift > 0.0:
+            points = shift_detour(points, detour.side, current, t, shift)
+        segments.append(points)
+        current = points[-1]

@@ -1,0 +1,82 @@
+"""The path checker every planner's output passes before it reaches a user."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import shapely
+
+from ..obstacles import ObstacleSet
+
+__all__ = ["PathCheck", "check_path", "CLEARANCE_TOLERANCE"]
+
+#: Relative slack on the promised clearance, for the rounding of distances.
+CLEARANCE_TOLERANCE = 1e-7
+
+
+@dataclass(frozen=True)
+class PathCheck:
+    """The verdict on one path: ``ok``, the reason if not, and the clearance measured."""
+
+    ok: bool
+    reason: str
+    min_clearance: float
+
+
+def check_path(
+    path: np.ndarray,
+    start: np.ndarray,
+    goal: np.ndarray,
+    obstacles: ObstacleSet,
+    reference: ObstacleSet,
+    required_clearance: float,
+) -> PathCheck:
+    """Check a path: its end points, every leg against the obstacles, and its clearance.
+
+    Parameters
+    ----------
+    path : numpy.ndarray
+        Waypoints, shape (N, 2).
+    start, goal : numpy.ndarray
+        Where the path must start and end.
+    obstacles : ObstacleSet
+        What no leg may enter (the planning obstacles: grown by the clearance when inflating).
+    reference : ObstacleSet
+        What the clearance is measured to (the obstacles before growing).
+    required_clearance : float
+        The clearance promised; 0 promises only that no leg enters an obstacle.
+
+    Returns
+    -------
+    PathCheck
+    """
+    path = np.asarray(path, dtype=np.float64)
+    if path.ndim != 2 or path.shape[1] != 2 or len(path) < 2:
+        return PathCheck(False, f"path has shape {path.shape}, expected (N >= 2, 2)", math.nan)
+    if not np.all(np.isfinite(path)):
+        return PathCheck(False, "path has non-finite waypoints", math.nan)
+    if not np.array_equal(path[0], start):
+        return PathCheck(False, "path does not begin at the start", math.nan)
+    if not np.array_equal(path[-1], goal):
+        return PathCheck(False, "path does not end at the goal", math.nan)
+    for leg in range(len(path) - 1):
+        blockers = obstacles.blocking(path[leg], path[leg + 1])
+        if len(blockers):
+            a, b = path[leg], path[leg + 1]
+            return PathCheck(
+                False,
+                f"leg {leg} ({a[0]:.6g}, {a[1]:.6g}) -> ({b[0]:.6g}, {b[1]:.6g}) "
+                f"enters {obstacles.name(int(blockers[0]))}",
+                math.nan,
+            )
+    line = shapely.linestrings(path) if len(np.unique(path, axis=0)) > 1 else shapely.points(start)
+    clearance = reference.distance(line)
+    if required_clearance > 0 and clearance < required_clearance * (1 - CLEARANCE_TOLERANCE):
+        return PathCheck(
+            False,
+            f"clearance {clearance:.6g} is below the promised {required_clearance:.6g}",
+            clearance,
+        )
+    return PathCheck(True, "", clearance)
