@@ -1,0 +1,179 @@
+"""Checks of planner answers that do not use igpath's own checker.
+
+``check_path`` re-derives every promise of a SUCCESS path with plain Shapely on the *raw*
+obstacles (their convex hulls for the hull model): the path starts at the start, ends at the
+goal, no leg enters an obstacle's interior and every leg keeps the clearance. A small
+tolerance scaled to the coordinates absorbs the rounding of the local→world frame shift.
+
+``shortest_free_length`` is a brute-force visibility-graph oracle (all vertex pairs,
+Dijkstra): the length of the shortest path around a set of disjoint polygons, or ``inf``
+when none exists. It tells whether a path exists, so a planner's FAILED can be counted
+against queries that were solvable.
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+from collections.abc import Sequence
+
+import numpy as np
+import shapely
+
+__all__ = ["tolerance", "Reference", "check_path", "shortest_free_length",
+           "rejection_is_justified"]
+
+_EPS = float(np.finfo(np.float64).eps)
+
+
+def tolerance(*arrays: np.ndarray | Sequence[np.ndarray]) -> float:
+    """A distance slack of ~1000 ulp of the largest coordinate involved (at least of 1.0)."""
+    biggest = 1.0
+    for a in arrays:
+        if isinstance(a, np.ndarray):
+            parts = [a]
+        else:
+            parts = [np.asarray(p) for p in a]
+        for p in parts:
+            if p.size:
+                biggest = max(biggest, float(np.abs(p).max()))
+    return 1e3 * _EPS * biggest
+
+
+class Reference:
+    """The shapes a path must avoid, prepared once per scene.
+
+    Parameters
+    ----------
+    obstacles : sequence of numpy.ndarray
+        The raw obstacle rings, world coordinates.
+    model : {"hull", "polygon"}
+        ``hull``: each obstacle's convex hull (computed here with Shapely, not by igpath);
+        ``polygon``: the polygon itself (made valid).
+    """
+
+    def __init__(self, obstacles: Sequence[np.ndarray], model: str = "hull") -> None:
+        self.rings = [np.asarray(o, dtype=np.float64) for o in obstacles]
+        self.model = model
+        polys = []
+        for ring in self.rings:
+            poly = shapely.Polygon(ring)
+            polys.append(shapely.convex_hull(poly) if model == "hull" else shapely.make_valid(poly))
+        self.polys = np.array(polys, dtype=object)
+        self.tol = tolerance(self.rings)
+        self.cores = np.array([p.buffer(-self.tol) for p in polys], dtype=object)
+        shapely.prepare(self.polys)
+        shapely.prepare(self.cores)
+
+
+def check_path(path: np.ndarray, start: np.ndarray, goal: np.ndarray, reference: Reference,
+               clearance: float) -> str | None:
+    """Return None if ``path`` keeps every promise, else a description of the first breach.
+
+    Parameters
+    ----------
+    path : numpy.ndarray
+        Waypoints in world coordinates, shape (N, 2).
+    start, goal : numpy.ndarray
+        The query.
+    reference : Reference
+        What the path must avoid.
+    clearance : float
+        The clearance promised (0 for none).
+    """
+    path = np.asarray(path, dtype=np.float64)
+    if path.ndim != 2 or path.shape[1] != 2 or len(path) < 2:
+        return f"path has shape {path.shape}"
+    if not np.all(np.isfinite(path)):
+        return "path has non-finite waypoints"
+    if not np.array_equal(path[0], start):
+        return f"path begins at {path[0].tolist()}, not at the start {start.tolist()}"
+    if not np.array_equal(path[-1], goal):
+        return f"path ends at {path[-1].tolist()}, not at the goal {goal.tolist()}"
+    if len(reference.polys) == 0:
+        return None
+    tol = max(reference.tol, tolerance(path, start, goal))
+    legs = np.array([shapely.LineString([a, b]) if not np.array_equal(a, b) else shapely.Point(a)
+                     for a, b in zip(path[:-1], path[1:], strict=True)], dtype=object)
+    dist = shapely.distance(legs[:, None], reference.polys[None, :])
+    for leg, k in zip(*np.nonzero(dist < max(clearance - tol - 1e-9 * clearance, 0.0)),
+                      strict=True):
+        a, b = path[leg], path[leg + 1]
+        return (f"leg {leg} {a.tolist()} -> {b.tolist()} is {dist[leg, k]!r} from obstacle "
+                f"{k}, below the clearance {clearance!r}")
+    for leg, k in zip(*np.nonzero(dist == 0.0), strict=True):
+        core = reference.cores[k]
+        if not core.is_empty and shapely.intersects(legs[leg], core):
+            a, b = path[leg], path[leg + 1]
+            depth = shapely.intersection(legs[leg], reference.polys[k]).length
+            return (f"leg {leg} {a.tolist()} -> {b.tolist()} enters obstacle {k} "
+                    f"(length {depth!r} inside)")
+    return None
+
+
+def rejection_is_justified(point: np.ndarray, reference: Reference, clearance: float,
+                           merged_covers: Sequence[np.ndarray]) -> bool:
+    """True if a start/goal rejection is fair: the point is inside an obstacle or its zone.
+
+    The clearance zone is allowed to reach 1.09 α from an obstacle (a polygon tangent to the
+    disc offset bulges at the corners by at most 1/cos(π/8) with two segments per quarter
+    circle) and to fill a merged cover.
+    """
+    p = shapely.Point(point)
+    tol = max(reference.tol, tolerance(point))
+    for poly in reference.polys:
+        if poly.contains(p):
+            return True
+        if clearance > 0 and poly.distance(p) < 1.09 * clearance + tol:
+            return True
+    return any(shapely.Polygon(c).buffer(tol).contains(p) for c in merged_covers)
+
+
+def shortest_free_length(start: np.ndarray, goal: np.ndarray,
+                         polygons: Sequence[np.ndarray]) -> float:
+    """Length of the shortest start→goal path that enters no polygon's interior (inf if none).
+
+    Brute force: every pair of points among start, goal and all polygon vertices is tested
+    with Shapely's exact DE-9IM predicate, then Dijkstra runs on the visible pairs.
+
+    Parameters
+    ----------
+    start, goal : numpy.ndarray
+        Shape (2,), outside every polygon's interior.
+    polygons : sequence of numpy.ndarray
+        Pairwise disjoint polygons.
+    """
+    if np.array_equal(start, goal):
+        return 0.0
+    nodes = np.vstack([start, goal, *polygons]) if len(polygons) else np.vstack([start, goal])
+    geoms = np.array([shapely.Polygon(p) for p in polygons], dtype=object)
+    n = len(nodes)
+    ii, jj = np.triu_indices(n, k=1)
+    lines = shapely.linestrings(np.stack([nodes[ii], nodes[jj]], axis=1))
+    free = np.ones(len(lines), dtype=bool)
+    if len(geoms):
+        tree = shapely.STRtree(geoms)
+        seg_idx, poly_idx = tree.query(lines, predicate="intersects")
+        if len(seg_idx):
+            blocked = shapely.relate_pattern(lines[seg_idx], geoms[poly_idx], "T********")
+            free[np.unique(seg_idx[blocked])] = False
+    adjacency: list[list[tuple[int, float]]] = [[] for _ in range(n)]
+    lengths = np.hypot(*(nodes[jj] - nodes[ii]).T)
+    for a, b, w in zip(ii[free].tolist(), jj[free].tolist(), lengths[free].tolist(),
+                       strict=True):
+        adjacency[a].append((b, w))
+        adjacency[b].append((a, w))
+    dist = [math.inf] * n
+    dist[0] = 0.0
+    heap = [(0.0, 0)]
+    while heap:
+        d, u = heapq.heappop(heap)
+        if u == 1:
+            return d
+        if d > dist[u]:
+            continue
+        for v, w in adjacency[u]:
+            if d + w < dist[v]:
+                dist[v] = d + w
+                heapq.heappush(heap, (d + w, v))
+    return math.inf

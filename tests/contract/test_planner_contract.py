@@ -1,0 +1,198 @@
+"""The contract every registered planner keeps, on the same generated scenes (as in OMPL).
+
+For every method in :func:`igpath.available_methods` and every obstacle model it supports:
+
+* a SUCCESS path starts at the start, ends at the goal, enters no obstacle interior and
+  keeps the clearance promised — checked by :mod:`.oracle` with plain Shapely on the raw
+  obstacles, not by igpath's checker;
+* any other status carries no path and says why;
+* a start or goal is rejected (InvalidInputError) only when it really lies in an obstacle
+  or its clearance zone, and no other exception escapes;
+* when ``visgraph`` is registered and answers NO_PATH, no method answers SUCCESS;
+* igp's FAILED rate on solvable queries is measured and printed in the session summary.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, example, given, settings
+
+import igpath
+from igpath import Environment, InvalidInputError, PlanStatus
+from igpath.generate import random_scenario
+from igpath.planning.registry import planner_class
+
+from .oracle import Reference, check_path, rejection_is_justified, shortest_free_length
+from .strategies import Scene, scenes
+
+#: Seconds allowed per query in these tests (TIMEOUT is an acceptable answer).
+TIME_LIMIT = 5.0
+
+METHOD_MODELS = [
+    (method, model.value)
+    for method in igpath.available_methods()
+    for model in planner_class(method).obstacle_models
+]
+
+#: Measured rates, printed by ``conftest.pytest_terminal_summary``.
+MEASURED: dict[str, str] = {}
+
+
+def _env(scene: Scene, safety: str = "inflate") -> Environment:
+    return Environment(scene.obstacles, clearance=scene.clearance, safety=safety,
+                       bounds=scene.bounds)
+
+
+def _merged_covers(env: Environment) -> list[np.ndarray]:
+    covers = env.covers
+    return [covers[i] for i, src in enumerate(env._covers.sources) if len(src) > 1]
+
+
+def _plan_and_check(env: Environment, scene: Scene, method: str, model: str,
+                    reference: Reference) -> igpath.PlanResult | None:
+    """Plan one query and check the answer independently; None when an endpoint is rejected."""
+    try:
+        res = env.plan(scene.start, scene.goal, method, obstacles=model, time_limit=TIME_LIMIT)
+    except InvalidInputError as exc:
+        msg = str(exc)
+        assert msg.startswith(("start:", "goal:")), f"unexpected rejection: {msg}"
+        point = scene.start if msg.startswith("start:") else scene.goal
+        assert rejection_is_justified(point, reference, scene.clearance, _merged_covers(env)), (
+            f"{method}: rejected a valid endpoint: {msg}")
+        return None
+    assert isinstance(res.status, PlanStatus)
+    assert res.method == method
+    if res.status is PlanStatus.SUCCESS:
+        breach = check_path(res.path, scene.start, scene.goal, reference, scene.clearance)
+        assert breach is None, f"{method}/{model}: invalid SUCCESS path: {breach}"
+        legs = np.diff(res.path, axis=0)
+        assert res.length == pytest.approx(float(np.hypot(*legs.T).sum()), rel=1e-9, abs=1e-9)
+    else:
+        assert res.path.shape == (0, 2)
+        assert math.isinf(res.length)
+        assert res.message, f"{method}: status {res.status} without a message"
+    return res
+
+
+# Shrunk failures found while writing this suite are kept as examples (see test_regressions).
+_UTM = np.array([5.0e5, 4.0e6])
+_EXAMPLES = [
+    # A goal pushed onto the clearance zone's edge at UTM coordinates.
+    Scene([_UTM + [[2, -1], [4, -1], [4, 1], [2, 1]]], _UTM + [0.0, 0.0],
+          _UTM + [3.0, 1.0 + 0.5 * (1 + 1e-6)], 0.5, tuple(np.r_[_UTM - 3, _UTM + 9]), 1.0,
+          _UTM, ["example:utm-goal-on-zone-edge"]),
+    # Two boxes 1e-9 apart, planned between at a clearance of 0.
+    Scene([np.array([[2, 2], [4, 2], [4, 4], [2, 4.0]]),
+           np.array([[4 + 1e-9, 2], [6, 2], [6, 4], [4 + 1e-9, 4]])],
+          np.array([4.0, 0.0]), np.array([4.0, 6.0]), 0.0, (-2, -2, 22, 22), 1.0,
+          np.zeros(2), ["example:needle-gap"]),
+]
+
+
+@pytest.mark.parametrize(("method", "model"), METHOD_MODELS)
+@given(scene=scenes())
+@example(scene=_EXAMPLES[0])
+@example(scene=_EXAMPLES[1])
+@settings(suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+def test_success_paths_keep_every_promise(method: str, model: str, scene: Scene) -> None:
+    env = _env(scene)
+    _plan_and_check(env, scene, method, model, Reference(scene.obstacles, model))
+
+
+@pytest.mark.parametrize(("method", "model"), METHOD_MODELS)
+@given(scene=scenes(clearances=(0.0,)))
+def test_reversed_query_keeps_every_promise(method: str, model: str, scene: Scene) -> None:
+    env = _env(scene)
+    reference = Reference(scene.obstacles, model)
+    flipped = Scene(scene.obstacles, scene.goal, scene.start, scene.clearance, scene.bounds,
+                    scene.scale, scene.offset, scene.kinds)
+    _plan_and_check(env, scene, method, model, reference)
+    _plan_and_check(env, flipped, method, model, reference)
+
+
+@pytest.mark.parametrize("method", [m for m, model in METHOD_MODELS if model == "hull"])
+@given(scene=scenes(clearances=(0.1, 0.5)))
+def test_paper_safety_paths_enter_no_obstacle(method: str, scene: Scene) -> None:
+    # safety="paper" promises only that no leg enters an obstacle (clearance is reported).
+    env = _env(scene, safety="paper")
+    reference = Reference(scene.obstacles, "hull")
+    no_clearance = Scene(scene.obstacles, scene.start, scene.goal, 0.0, scene.bounds,
+                         scene.scale, scene.offset, scene.kinds)
+    res = _plan_and_check(env, no_clearance, method, "hull", reference)
+    if res is not None and res.success:
+        assert res.min_clearance >= 0.0
+
+
+@pytest.mark.skipif("visgraph" not in igpath.available_methods(),
+                    reason="visgraph is not registered")
+@given(scene=scenes(max_groups=4))
+def test_no_method_succeeds_where_visgraph_finds_no_path(scene: Scene) -> None:
+    env = _env(scene)
+    answers = {}
+    for method, model in METHOD_MODELS:
+        try:
+            answers[method, model] = env.plan(scene.start, scene.goal, method, obstacles=model,
+                                              time_limit=TIME_LIMIT).status
+        except InvalidInputError:
+            return  # an endpoint inside an obstacle: nothing to compare
+    for model in [m for (meth, m) in answers if meth == "visgraph"]:
+        if answers["visgraph", model] is not PlanStatus.NO_PATH:
+            continue
+        # Hull obstacles cover polygon ones: no path among polygons means none among hulls.
+        covered = {"polygon": {"polygon", "hull"}, "hull": {"hull"}}[model]
+        wrong = [k for k, s in answers.items() if k[1] in covered and s is PlanStatus.SUCCESS]
+        assert not wrong, f"visgraph ({model}) says NO_PATH but {wrong} say SUCCESS"
+
+
+@given(scene=scenes(max_groups=4, clearances=(0.0, 0.5)))
+def test_no_method_succeeds_where_the_brute_force_oracle_finds_no_path(scene: Scene) -> None:
+    # The brute-force visibility graph on igpath's own covers says whether a path exists.
+    env = _env(scene)
+    try:
+        s = env.check_endpoint(scene.start, "start")
+        g = env.check_endpoint(scene.goal, "goal")
+    except InvalidInputError:
+        return
+    exists = math.isfinite(shortest_free_length(s, g, env.covers))
+    for method, model in METHOD_MODELS:
+        if model != "hull":
+            continue
+        res = env.plan(s, g, method, time_limit=TIME_LIMIT)
+        if not exists:
+            assert res.status is not PlanStatus.SUCCESS, f"{method} succeeded without a path"
+
+
+def test_igp_failed_rate_on_solvable_queries_is_measured() -> None:
+    """igp's FAILED answers on queries the oracle (and visgraph, if registered) can solve."""
+    solvable = failed = disagree = 0
+    use_visgraph = "visgraph" in igpath.available_methods()
+    for seed in range(6):
+        sc = random_scenario(40.0, 25, seed, goals=6)
+        env = Environment(sc.obstacles, clearance=0.5, bounds=sc.bounds)
+        for goal in sc.goals:
+            try:
+                s = env.check_endpoint(sc.start, "start")
+                g = env.check_endpoint(goal, "goal")
+            except InvalidInputError:
+                continue
+            exists = math.isfinite(shortest_free_length(s, g, env.covers))
+            if use_visgraph:
+                vis = env.plan(s, g, "visgraph", time_limit=TIME_LIMIT).status
+                disagree += (vis is PlanStatus.SUCCESS) != exists
+                exists = vis is PlanStatus.SUCCESS
+            if not exists:
+                continue
+            solvable += 1
+            res = env.plan(s, g, "igp", time_limit=TIME_LIMIT)
+            failed += res.status is PlanStatus.FAILED
+    assert solvable > 0
+    oracle = "visgraph" if use_visgraph else "brute-force visibility graph"
+    MEASURED["igp FAILED rate"] = (
+        f"{failed}/{solvable} solvable queries ({100 * failed / solvable:.1f} %), "
+        f"solvable per {oracle}" + (f"; visgraph/brute-force disagreements: {disagree}"
+                                    if use_visgraph else ""))
+    # Measured and reported, not hidden; the bar is that igp solves most solvable queries.
+    assert failed <= solvable // 2
