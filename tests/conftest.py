@@ -2,7 +2,8 @@
 
 ``ci`` (selected when the environment variable ``CI`` is ``true``) runs fewer examples,
 derandomised and without deadlines, so the suite is reproducible and fits the CI budget;
-``dev`` (the default) explores more. ``HYPOTHESIS_PROFILE`` overrides the choice.
+``dev`` (the default) explores more; ``stress`` is for hunting bugs by hand.
+``HYPOTHESIS_PROFILE`` overrides the choice.
 """
 
 import os
@@ -20,6 +21,14 @@ settings.register_profile(
 settings.register_profile(
     "dev",
     max_examples=60,
+    deadline=None,
+    print_blob=True,
+    suppress_health_check=[HealthCheck.too_slow],
+)
+
+settings.register_profile(
+    "stress",
+    max_examples=600,
     deadline=None,
     print_blob=True,
     suppress_health_check=[HealthCheck.too_slow],

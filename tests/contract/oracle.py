@@ -21,7 +21,7 @@ import numpy as np
 import shapely
 
 __all__ = ["tolerance", "Reference", "check_path", "shortest_free_length",
-           "rejection_is_justified"]
+           "rejection_is_justified", "VisibilityOracle"]
 
 _EPS = float(np.finfo(np.float64).eps)
 
@@ -129,12 +129,93 @@ def rejection_is_justified(point: np.ndarray, reference: Reference, clearance: f
     return any(shapely.Polygon(c).buffer(tol).contains(p) for c in merged_covers)
 
 
+class VisibilityOracle:
+    """Brute-force visibility graph around disjoint polygons, built once, queried many times.
+
+    Every pair of polygon vertices is tested with Shapely's exact DE-9IM predicate; a query
+    adds the start and the goal and runs Dijkstra.
+
+    Parameters
+    ----------
+    polygons : sequence of numpy.ndarray
+        Pairwise disjoint polygons.
+    """
+
+    def __init__(self, polygons: Sequence[np.ndarray]) -> None:
+        self.nodes = np.vstack(polygons) if len(polygons) else np.empty((0, 2))
+        self._ends: tuple[np.ndarray, np.ndarray] = (np.zeros(2), np.zeros(2))
+        self.geoms = np.array([shapely.Polygon(p) for p in polygons], dtype=object)
+        self.tree = shapely.STRtree(self.geoms) if len(self.geoms) else None
+        if len(self.geoms):
+            shapely.prepare(self.geoms)
+        n = len(self.nodes)
+        ii, jj = np.triu_indices(n, k=1)
+        free = self._free(self.nodes[ii], self.nodes[jj])
+        self.adjacency: list[list[tuple[int, float]]] = [[] for _ in range(n + 2)]
+        self._add(ii[free] + 2, jj[free] + 2)
+
+    def _free(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        free = np.ones(len(a), dtype=bool)
+        if self.tree is None or len(a) == 0:
+            return free
+        same = np.all(a == b, axis=1)
+        lines = np.empty(len(a), dtype=object)
+        lines[~same] = shapely.linestrings(np.stack([a[~same], b[~same]], axis=1))
+        lines[same] = shapely.points(a[same]) if same.any() else lines[same]
+        seg_idx, poly_idx = self.tree.query(lines, predicate="intersects")
+        if len(seg_idx):
+            blocked = shapely.relate_pattern(lines[seg_idx], self.geoms[poly_idx], "T********")
+            free[np.unique(seg_idx[blocked])] = False
+        return free
+
+    def _add(self, ii: np.ndarray, jj: np.ndarray, adjacency: list | None = None) -> None:
+        adjacency = self.adjacency if adjacency is None else adjacency
+        for a, b in zip(ii.tolist(), jj.tolist(), strict=True):
+            pa, pb = self._point(a), self._point(b)
+            w = math.hypot(pb[0] - pa[0], pb[1] - pa[1])
+            adjacency[a].append((b, w))
+            adjacency[b].append((a, w))
+
+    def _point(self, index: int) -> np.ndarray:
+        return self._ends[index] if index < 2 else self.nodes[index - 2]
+
+    def shortest(self, start: np.ndarray, goal: np.ndarray) -> float:
+        """Length of the shortest start→goal path entering no polygon (inf if none)."""
+        if np.array_equal(start, goal):
+            return 0.0
+        self._ends = (np.asarray(start, float), np.asarray(goal, float))
+        adjacency = [list(edges) for edges in self.adjacency]
+        n = len(self.nodes)
+        ends = np.array(self._ends)
+        for k in (0, 1):
+            others = np.vstack([ends[1 - k : 2 - k], self.nodes]) if k == 0 else self.nodes
+            free = self._free(np.repeat(ends[k : k + 1], len(others), axis=0), others)
+            if k == 0:
+                targets = np.r_[1, np.arange(n) + 2]
+            else:
+                targets = np.arange(n) + 2
+            self._add(np.full(int(free.sum()), k), targets[free], adjacency)
+        dist = [math.inf] * (n + 2)
+        dist[0] = 0.0
+        heap = [(0.0, 0)]
+        while heap:
+            d, u = heapq.heappop(heap)
+            if u == 1:
+                return d
+            if d > dist[u]:
+                continue
+            for v, w in adjacency[u]:
+                if d + w < dist[v]:
+                    dist[v] = d + w
+                    heapq.heappush(heap, (d + w, v))
+        return math.inf
+
+
 def shortest_free_length(start: np.ndarray, goal: np.ndarray,
                          polygons: Sequence[np.ndarray]) -> float:
     """Length of the shortest start→goal path that enters no polygon's interior (inf if none).
 
-    Brute force: every pair of points among start, goal and all polygon vertices is tested
-    with Shapely's exact DE-9IM predicate, then Dijkstra runs on the visible pairs.
+    A one-off :class:`VisibilityOracle` query.
 
     Parameters
     ----------
@@ -143,37 +224,4 @@ def shortest_free_length(start: np.ndarray, goal: np.ndarray,
     polygons : sequence of numpy.ndarray
         Pairwise disjoint polygons.
     """
-    if np.array_equal(start, goal):
-        return 0.0
-    nodes = np.vstack([start, goal, *polygons]) if len(polygons) else np.vstack([start, goal])
-    geoms = np.array([shapely.Polygon(p) for p in polygons], dtype=object)
-    n = len(nodes)
-    ii, jj = np.triu_indices(n, k=1)
-    lines = shapely.linestrings(np.stack([nodes[ii], nodes[jj]], axis=1))
-    free = np.ones(len(lines), dtype=bool)
-    if len(geoms):
-        tree = shapely.STRtree(geoms)
-        seg_idx, poly_idx = tree.query(lines, predicate="intersects")
-        if len(seg_idx):
-            blocked = shapely.relate_pattern(lines[seg_idx], geoms[poly_idx], "T********")
-            free[np.unique(seg_idx[blocked])] = False
-    adjacency: list[list[tuple[int, float]]] = [[] for _ in range(n)]
-    lengths = np.hypot(*(nodes[jj] - nodes[ii]).T)
-    for a, b, w in zip(ii[free].tolist(), jj[free].tolist(), lengths[free].tolist(),
-                       strict=True):
-        adjacency[a].append((b, w))
-        adjacency[b].append((a, w))
-    dist = [math.inf] * n
-    dist[0] = 0.0
-    heap = [(0.0, 0)]
-    while heap:
-        d, u = heapq.heappop(heap)
-        if u == 1:
-            return d
-        if d > dist[u]:
-            continue
-        for v, w in adjacency[u]:
-            if d + w < dist[v]:
-                dist[v] = d + w
-                heapq.heappush(heap, (d + w, v))
-    return math.inf
+    return VisibilityOracle(polygons).shortest(start, goal)

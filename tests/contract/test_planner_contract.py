@@ -25,7 +25,13 @@ from igpath import Environment, InvalidInputError, PlanStatus
 from igpath.generate import random_scenario
 from igpath.planning.registry import planner_class
 
-from .oracle import Reference, check_path, rejection_is_justified, shortest_free_length
+from .oracle import (
+    Reference,
+    VisibilityOracle,
+    check_path,
+    rejection_is_justified,
+    shortest_free_length,
+)
 from .strategies import Scene, scenes
 
 #: Seconds allowed per query in these tests (TIMEOUT is an acceptable answer).
@@ -49,6 +55,17 @@ def _env(scene: Scene, safety: str = "inflate") -> Environment:
 def _merged_covers(env: Environment) -> list[np.ndarray]:
     covers = env.covers
     return [covers[i] for i, src in enumerate(env._covers.sources) if len(src) > 1]
+
+
+def _path_exists(env: Environment, start: np.ndarray, goal: np.ndarray) -> bool:
+    """Brute-force oracle on the covers igpath plans around, in its local frame.
+
+    The local frame matters: a start on a cover's vertex stays exactly on it there, while
+    the world copy of the cover is rounded by the frame shift.
+    """
+    covers = env.planning_obstacles().vertices
+    assert covers is not None
+    return math.isfinite(shortest_free_length(env.to_local(start), env.to_local(goal), covers))
 
 
 def _plan_and_check(env: Environment, scene: Scene, method: str, model: str,
@@ -156,7 +173,7 @@ def test_no_method_succeeds_where_the_brute_force_oracle_finds_no_path(scene: Sc
         g = env.check_endpoint(scene.goal, "goal")
     except InvalidInputError:
         return
-    exists = math.isfinite(shortest_free_length(s, g, env.covers))
+    exists = _path_exists(env, s, g)
     for method, model in METHOD_MODELS:
         if model != "hull":
             continue
@@ -166,33 +183,38 @@ def test_no_method_succeeds_where_the_brute_force_oracle_finds_no_path(scene: Sc
 
 
 def test_igp_failed_rate_on_solvable_queries_is_measured() -> None:
-    """igp's FAILED answers on queries the oracle (and visgraph, if registered) can solve."""
-    solvable = failed = disagree = 0
-    use_visgraph = "visgraph" in igpath.available_methods()
-    for seed in range(6):
-        sc = random_scenario(40.0, 25, seed, goals=6)
-        env = Environment(sc.obstacles, clearance=0.5, bounds=sc.bounds)
-        for goal in sc.goals:
-            try:
-                s = env.check_endpoint(sc.start, "start")
-                g = env.check_endpoint(goal, "goal")
-            except InvalidInputError:
-                continue
-            exists = math.isfinite(shortest_free_length(s, g, env.covers))
-            if use_visgraph:
-                vis = env.plan(s, g, "visgraph", time_limit=TIME_LIMIT).status
-                disagree += (vis is PlanStatus.SUCCESS) != exists
-                exists = vis is PlanStatus.SUCCESS
-            if not exists:
-                continue
-            solvable += 1
-            res = env.plan(s, g, "igp", time_limit=TIME_LIMIT)
-            failed += res.status is PlanStatus.FAILED
+    """FAILED answers on queries the oracle (visgraph when registered) can solve, per method."""
+    methods = [m for m, model in METHOD_MODELS if model == "hull"]
+    use_visgraph = "visgraph" in methods
+    solvable = disagree = 0
+    failed = dict.fromkeys(methods, 0)
+    for area, count, gap in ((40.0, 25, 1.2), (20.0, 40, 0.1)):
+        for seed in range(3):
+            sc = random_scenario(area, count, seed, goals=6, gap=gap)
+            env = Environment(sc.obstacles, clearance=0.5, bounds=sc.bounds)
+            oracle = VisibilityOracle(env.planning_obstacles().vertices)
+            for goal in sc.goals:
+                try:
+                    s = env.check_endpoint(sc.start, "start")
+                    g = env.check_endpoint(goal, "goal")
+                except InvalidInputError:
+                    continue
+                exists = math.isfinite(oracle.shortest(env.to_local(s), env.to_local(g)))
+                answers = {m: env.plan(s, g, m, time_limit=TIME_LIMIT).status for m in methods}
+                if use_visgraph:
+                    disagree += (answers["visgraph"] is PlanStatus.SUCCESS) != exists
+                    exists = answers["visgraph"] is PlanStatus.SUCCESS
+                if not exists:
+                    continue
+                solvable += 1
+                for m, status in answers.items():
+                    failed[m] += status is PlanStatus.FAILED
     assert solvable > 0
-    oracle = "visgraph" if use_visgraph else "brute-force visibility graph"
-    MEASURED["igp FAILED rate"] = (
-        f"{failed}/{solvable} solvable queries ({100 * failed / solvable:.1f} %), "
-        f"solvable per {oracle}" + (f"; visgraph/brute-force disagreements: {disagree}"
-                                    if use_visgraph else ""))
-    # Measured and reported, not hidden; the bar is that igp solves most solvable queries.
-    assert failed <= solvable // 2
+    judge = "visgraph" if use_visgraph else "the brute-force visibility graph"
+    for m in methods:
+        MEASURED[f"{m} FAILED rate"] = (
+            f"{failed[m]}/{solvable} solvable queries ({100 * failed[m] / solvable:.1f} %)")
+    MEASURED["solvable per"] = judge + (
+        f" (visgraph vs brute force disagreements: {disagree})" if use_visgraph else "")
+    # Measured and reported, not hidden; the bar: igp solves most solvable queries.
+    assert failed["igp"] <= solvable // 10
