@@ -12,6 +12,7 @@ import math
 
 import numpy as np
 import pytest
+import shapely
 
 import igpath
 from igpath import Environment, InvalidInputError, PlanStatus
@@ -187,13 +188,13 @@ def test_no_obstacles(method: str) -> None:
 def test_fence_grazing_keeps_the_clearance(method: str) -> None:
     # A 40 m fence, 10 cm thick; the straight line passes 2 cm from its end post.
     fence = UTM + np.array([[0.0, 0.0], [40.0, 0.0], [40.0, 0.1], [0.0, 0.1]])
-    start, goal = UTM + [20.0, -30.0], UTM + [60.0 - 0.02 * 50 / 30, 20.0]
+    start, goal = UTM + [20.0, -30.0], UTM + [20.0 + 20.02 * 50 / 30, 20.0]
+    straight = shapely.LineString([start, goal]).distance(shapely.Polygon(fence))
+    assert 0.0 < straight < 0.02
     clearance = 2.0
     env = Environment([fence], clearance=clearance)
     res = _checked(env, [fence], start, goal, method, clearance)
     if res.success:
-        import shapely
-
         measured = shapely.LineString(res.path).distance(shapely.Polygon(fence))
         assert measured >= clearance * (1 - 1e-9)
         assert res.min_clearance == pytest.approx(measured, rel=1e-6)
