@@ -54,6 +54,17 @@ def _as_bounds(value: Any) -> tuple[float, float, float, float] | None:
     return xmin, ymin, xmax, ymax
 
 
+def _as_time_limit(value: Any) -> float | None:
+    if value is None:
+        return None
+    if isinstance(value, bool) or not isinstance(value, int | float | np.integer | np.floating):
+        raise InvalidInputError(f"time_limit: expected a number of seconds, got {value!r}")
+    seconds = float(value)
+    if not (seconds > 0):  # also refuses NaN
+        raise InvalidInputError(f"time_limit: must be > 0 seconds, got {value!r}")
+    return seconds
+
+
 def _local_origin(vertices: Sequence[np.ndarray]) -> np.ndarray:
     """A whole-number origin at the centre of the obstacles, so planning runs on small numbers.
 
@@ -275,10 +286,7 @@ class Environment:
         """
         model = parse_option("obstacles", obstacles, ObstacleModel)
         planner = self.planner(method, obstacles=model, **options)
-        if time_limit is not None:
-            time_limit = float(time_limit)
-            if not (time_limit > 0):
-                raise InvalidInputError(f"time_limit: must be > 0 seconds, got {time_limit!r}")
+        time_limit = _as_time_limit(time_limit)
         s = self.check_endpoint(start, "start", model)
         g = self.check_endpoint(goal, "goal", model)
         t0 = time.perf_counter()
@@ -288,7 +296,8 @@ class Environment:
             try:
                 out = planner.query(self.to_local(s), self.to_local(g), Deadline(time_limit))
             except PlanningTimeout as exc:
-                out = PlannerOutput(PlanStatus.TIMEOUT, None, str(exc))
+                # What was done before the deadline, if the planner recorded it.
+                out = PlannerOutput(PlanStatus.TIMEOUT, None, str(exc), dict(exc.stats))
             except PlanningFailure as exc:
                 out = PlannerOutput(PlanStatus.FAILED, None, str(exc))
         return self._finish(out, s, g, method, model, time.perf_counter() - t0)

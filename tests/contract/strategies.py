@@ -32,6 +32,7 @@ __all__ = [
     "shared_vertex_pairs",
     "obstacle_groups",
     "scenes",
+    "grid_obstacles",
 ]
 
 #: The world scales a unit scene is mapped to.
@@ -246,3 +247,31 @@ def scenes(draw: st.DrawFn, max_groups: int = 5, clearances: tuple[float, ...] =
         offset=offset,
         kinds=kinds + [f"start:{k_s}", f"goal:{k_g}"],
     )
+
+
+def grid_obstacles(count: int, seed: int, cell: float = 10.0, fill: float = 0.35
+                   ) -> list[np.ndarray]:
+    """``count`` seeded random convex obstacles, one per cell of a square grid (fast at any n).
+
+    Parameters
+    ----------
+    count : int
+        Obstacles wanted.
+    seed : int
+        Random seed.
+    cell : float
+        Side of a grid cell; the grid starts at (0, 0).
+    fill : float
+        Obstacle radius as a fraction of the cell (below 0.5 leaves free corridors).
+    """
+    rng = np.random.default_rng(seed)
+    side = math.ceil(math.sqrt(count))
+    out = []
+    for k in range(count):
+        row, col = divmod(k, side)
+        centre = (np.array([col, row]) + 0.5 + rng.uniform(-0.1, 0.1, 2)) * cell
+        slots = np.sort(rng.choice(_SLOTS, size=int(rng.integers(4, 9)), replace=False))
+        angles = slots * (2 * math.pi / _SLOTS)
+        r = fill * cell * rng.uniform(0.7, 1.0, len(slots))
+        out.append(centre + np.column_stack([r * np.cos(angles), r * np.sin(angles)]))
+    return out

@@ -112,7 +112,15 @@ class PlannerOutput:
 
 
 class PlanningTimeout(IgpathError):
-    """Raised inside a planner when its deadline passes; becomes status TIMEOUT."""
+    """Raised inside a planner when its deadline passes; becomes status TIMEOUT.
+
+    A planner may fill ``stats`` (its counters so far) before the error leaves ``query``;
+    they become the TIMEOUT result's stats.
+    """
+
+    def __init__(self, *args: object) -> None:
+        super().__init__(*args)
+        self.stats: dict[str, Any] = {}
 
 
 class PlanningFailure(IgpathError):

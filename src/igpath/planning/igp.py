@@ -20,7 +20,14 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..options import ObstacleModel, Safety
-from .base import Deadline, Planner, PlannerOutput, PlanningFailure, PlanStatus
+from .base import (
+    Deadline,
+    Planner,
+    PlannerOutput,
+    PlanningFailure,
+    PlanningTimeout,
+    PlanStatus,
+)
 from .detour_loop import WorkBudget, initial_segments
 from .registry import register
 from .simplify import shortcut as shortcut_path
@@ -106,13 +113,17 @@ class IGPPlanner(Planner):
             path = np.vstack([start, *inner, goal]) if inner else np.vstack([start, goal])
             if self.replan:
                 path = self._repair_legs(path, budget, deadline, stats)
+            stats["iterations"] = budget.used
+            stats["waypoints_before_shortcut"] = len(path)
+            if self.shortcut:
+                path = shortcut_path(path, obstacles, deadline)
         except PlanningFailure as exc:
             stats["iterations"] = budget.used
             return PlannerOutput(PlanStatus.FAILED, None, str(exc), stats)
-        stats["iterations"] = budget.used
-        stats["waypoints_before_shortcut"] = len(path)
-        if self.shortcut:
-            path = shortcut_path(path, obstacles, deadline)
+        except PlanningTimeout as exc:
+            stats["iterations"] = budget.used
+            exc.stats.update(stats)
+            raise
         return PlannerOutput(PlanStatus.SUCCESS, path, "", stats)
 
     def _connect(self, a: np.ndarray, b: np.ndarray, depth: int, budget: WorkBudget,

@@ -13,7 +13,14 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..options import ObstacleModel, Safety
-from .base import Deadline, Planner, PlannerOutput, PlanningFailure, PlanStatus
+from .base import (
+    Deadline,
+    Planner,
+    PlannerOutput,
+    PlanningFailure,
+    PlanningTimeout,
+    PlanStatus,
+)
 from .detour_loop import WorkBudget, initial_segments
 from .igp import default_work_limit
 from .registry import register
@@ -74,5 +81,8 @@ class TraditionalPlanner(Planner):
             )
         except PlanningFailure as exc:
             return PlannerOutput(PlanStatus.FAILED, None, str(exc), {"iterations": budget.used})
+        except PlanningTimeout as exc:
+            exc.stats["iterations"] = budget.used
+            raise
         path = np.vstack([start, *segments, goal])
         return PlannerOutput(PlanStatus.SUCCESS, path, "", {"iterations": budget.used})
