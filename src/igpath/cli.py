@@ -16,7 +16,7 @@ from . import __version__
 from .environment import Environment
 from .errors import InvalidInputError
 from .generate import random_scenario
-from .io.results import PlanOutput, write_output
+from .io.results import PlanOutput, check_output_path, write_output
 from .io.scenario_json import read_scenario, write_scenario
 from .options import Safety
 from .planning.registry import available_methods
@@ -29,6 +29,8 @@ def _fmt_point(p: np.ndarray) -> str:
 
 
 def _cmd_plan(args: argparse.Namespace) -> int:
+    for path in args.out or []:  # all checked before anything is written
+        check_output_path(path)
     scenario = read_scenario(args.scenario)
     clearance = args.clearance if args.clearance is not None else (
         scenario.clearance if scenario.clearance is not None else 0.5)

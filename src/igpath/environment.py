@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 
 from .errors import InvalidInputError
-from .geometry.coercion import as_point
+from .geometry.coercion import MAX_COORDINATE, as_point
 from .geometry.inflation import DEFAULT_ARC_SEGMENTS
 from .obstacles import ObstacleSet, convex_covers, inflate_all, merge_touching
 from .options import ObstacleModel, Safety, parse_option
@@ -32,10 +32,12 @@ __all__ = ["Environment", "plan"]
 def _as_clearance(value: Any) -> float:
     try:
         clearance = float(value)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise InvalidInputError(f"clearance: expected a number, got {value!r}") from None
     if not math.isfinite(clearance) or clearance < 0:
         raise InvalidInputError(f"clearance: must be finite and >= 0, got {value!r}")
+    if clearance > MAX_COORDINATE:
+        raise InvalidInputError(f"clearance: must be at most {MAX_COORDINATE:g}, got {value!r}")
     return clearance
 
 

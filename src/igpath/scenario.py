@@ -94,9 +94,12 @@ class Scenario:
         if clearance is not None:
             if isinstance(clearance, bool) or not isinstance(clearance, int | float):
                 raise InvalidInputError(f"clearance: expected a number, got {clearance!r}")
+            try:
+                clearance = float(clearance)
+            except OverflowError:
+                raise InvalidInputError("clearance: too large for a float") from None
             if not np.isfinite(clearance) or clearance < 0:
                 raise InvalidInputError(f"clearance: must be finite and >= 0, got {clearance!r}")
-            clearance = float(clearance)
         name = data.get("name", "")
         if not isinstance(name, str):
             raise InvalidInputError("name: expected a string")

@@ -9,7 +9,11 @@ import numpy as np
 
 from ..errors import InvalidInputError
 
-__all__ = ["as_point", "as_vertices"]
+__all__ = ["as_point", "as_vertices", "MAX_COORDINATE"]
+
+#: Largest coordinate magnitude accepted. Beyond it the products in the geometry overflow
+#: or lose all precision; no map needs more (the Earth's circumference is 4e7 m).
+MAX_COORDINATE = 1e12
 
 
 def _as_float_array(value: Any, what: str) -> np.ndarray:
@@ -19,7 +23,16 @@ def _as_float_array(value: Any, what: str) -> np.ndarray:
         arr = np.asarray(value, dtype=np.float64)
     except (TypeError, ValueError) as exc:
         raise InvalidInputError(f"{what}: coordinates are not numeric ({exc})") from None
+    except OverflowError:
+        raise InvalidInputError(f"{what}: a coordinate is too large for a float") from None
     return arr
+
+
+def _check_magnitude(arr: np.ndarray, what: str) -> None:
+    if arr.size and float(np.abs(arr).max()) > MAX_COORDINATE:
+        raise InvalidInputError(
+            f"{what}: coordinates must be within ±{MAX_COORDINATE:g}, got {float(np.abs(arr).max()):g}"
+        )
 
 
 def as_point(value: Any, what: str) -> np.ndarray:
@@ -40,7 +53,7 @@ def as_point(value: Any, what: str) -> np.ndarray:
     Raises
     ------
     InvalidInputError
-        If the value is not two finite numbers.
+        If the value is not two finite numbers within ±:data:`MAX_COORDINATE`.
 
     Examples
     --------
@@ -54,6 +67,7 @@ def as_point(value: Any, what: str) -> np.ndarray:
         raise InvalidInputError(f"{what}: expected a 2-D point (x, y), got shape {arr.shape}")
     if not np.all(np.isfinite(arr)):
         raise InvalidInputError(f"{what}: coordinates must be finite, got {arr.tolist()}")
+    _check_magnitude(arr, what)
     return arr
 
 
@@ -77,7 +91,7 @@ def as_vertices(value: Any, what: str) -> np.ndarray:
     Raises
     ------
     InvalidInputError
-        On a wrong shape or non-finite, non-numeric coordinates.
+        On a wrong shape or non-finite, non-numeric or too large coordinates.
     """
     if isinstance(value, Sequence) and not isinstance(value, str | bytes) and len(value) == 0:
         raise InvalidInputError(f"{what}: no vertices")
@@ -89,4 +103,5 @@ def as_vertices(value: Any, what: str) -> np.ndarray:
     if not np.all(np.isfinite(arr)):
         bad = int(np.flatnonzero(~np.all(np.isfinite(arr), axis=1))[0])
         raise InvalidInputError(f"{what}: vertex {bad} is not finite: {arr[bad].tolist()}")
+    _check_magnitude(arr, what)
     return arr

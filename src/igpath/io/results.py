@@ -16,7 +16,14 @@ from ..errors import InvalidInputError
 from ..planning.base import PlanResult
 from .atomic import write_atomic
 
-__all__ = ["PlanOutput", "WRITERS", "register_writer", "write_output", "result_to_dict"]
+__all__ = [
+    "PlanOutput",
+    "WRITERS",
+    "register_writer",
+    "check_output_path",
+    "write_output",
+    "result_to_dict",
+]
 
 
 @dataclass
@@ -46,6 +53,26 @@ def register_writer(suffix: str) -> Callable[[Writer], Writer]:
     return deco
 
 
+def check_output_path(path: str | os.PathLike[str]) -> None:
+    """Raise InvalidInputError unless ``path`` has a known suffix and an existing directory.
+
+    Called for every output before any is written, so a bad last output never leaves the
+    earlier ones written.
+
+    Parameters
+    ----------
+    path : path-like
+        Destination.
+    """
+    suffix = Path(path).suffix.lower()
+    if suffix not in WRITERS:
+        listed = ", ".join(sorted(WRITERS))
+        raise InvalidInputError(f"{path}: unknown output suffix {suffix!r}; choose one of {listed}")
+    parent = Path(path).parent
+    if not parent.is_dir():
+        raise InvalidInputError(f"{path}: directory {str(parent)!r} does not exist")
+
+
 def write_output(path: str | os.PathLike[str], output: PlanOutput) -> None:
     """Write ``output`` in the format its suffix names.
 
@@ -61,11 +88,8 @@ def write_output(path: str | os.PathLike[str], output: PlanOutput) -> None:
     InvalidInputError
         If no writer is registered for the suffix.
     """
-    suffix = Path(path).suffix.lower()
-    if suffix not in WRITERS:
-        listed = ", ".join(sorted(WRITERS))
-        raise InvalidInputError(f"{path}: unknown output suffix {suffix!r}; choose one of {listed}")
-    WRITERS[suffix](path, output)
+    check_output_path(path)
+    WRITERS[Path(path).suffix.lower()](path, output)
 
 
 def _finite_or_none(x: float) -> float | None:
