@@ -15,7 +15,7 @@ import pytest
 import shapely
 
 import igpath
-from igpath import Environment, InvalidInputError, PlanStatus
+from igpath import Environment, InvalidInputError
 from igpath.geometry.hull import convex_hull, signed_area
 
 from .oracle import Reference, VisibilityOracle, check_path

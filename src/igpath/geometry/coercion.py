@@ -20,7 +20,14 @@ def _as_float_array(value: Any, what: str) -> np.ndarray:
     if isinstance(value, str | bytes):
         raise InvalidInputError(f"{what}: expected numbers, got a string {value!r}")
     try:
-        arr = np.asarray(value, dtype=np.float64)
+        raw = np.asarray(value)
+        # Strings ("0", "NaN") and booleans are not coordinates, even where NumPy casts them.
+        if raw.dtype.kind in "USb":
+            kind = "booleans" if raw.dtype.kind == "b" else "strings"
+            raise InvalidInputError(f"{what}: expected numbers, got {kind}")
+        arr = raw.astype(np.float64) if raw.dtype != np.float64 else raw
+    except InvalidInputError:
+        raise
     except (TypeError, ValueError) as exc:
         raise InvalidInputError(f"{what}: coordinates are not numeric ({exc})") from None
     except OverflowError:
@@ -29,9 +36,10 @@ def _as_float_array(value: Any, what: str) -> np.ndarray:
 
 
 def _check_magnitude(arr: np.ndarray, what: str) -> None:
-    if arr.size and float(np.abs(arr).max()) > MAX_COORDINATE:
+    biggest = float(np.abs(arr).max()) if arr.size else 0.0
+    if biggest > MAX_COORDINATE:
         raise InvalidInputError(
-            f"{what}: coordinates must be within ±{MAX_COORDINATE:g}, got {float(np.abs(arr).max()):g}"
+            f"{what}: coordinates must be within ±{MAX_COORDINATE:g}, got {biggest:g}"
         )
 
 
