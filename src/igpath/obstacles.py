@@ -148,9 +148,12 @@ def merge_touching(
 
 def _polygon_array(rings: Sequence[np.ndarray]) -> np.ndarray:
     """A 1-D object array of Shapely polygons (rings may differ in length)."""
-    geoms = np.empty(len(rings), dtype=object)
-    geoms[:] = [shapely.Polygon(r) for r in rings]
-    return geoms
+    if len(rings) == 0:
+        return np.empty(0, dtype=object)
+    # One vectorised construction (linearrings closes each ring) instead of one per ring.
+    sizes = [len(r) for r in rings]
+    ring_index = np.repeat(np.arange(len(rings)), sizes)
+    return shapely.polygons(shapely.linearrings(np.concatenate(rings), indices=ring_index))
 
 
 def _connected_groups(n: int, left: np.ndarray, right: np.ndarray) -> list[list[int]]:

@@ -30,8 +30,9 @@ def signed_area(vertices: np.ndarray) -> float:
     """
     # Relative to the first vertex: the shoelace sum of raw UTM-sized coordinates (products
     # near 1e12) cancels catastrophically and gets the area, even its sign, wrong.
+    # (The closing term x[-1]·y[0] − x[0]·y[-1] vanishes: vertex 0 is the origin here.)
     x, y = vertices[:, 0] - vertices[0, 0], vertices[:, 1] - vertices[0, 1]
-    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
+    return 0.5 * float(x[:-1] @ y[1:] - x[1:] @ y[:-1])
 
 
 def convex_hull(points: np.ndarray, what: str = "polygon") -> np.ndarray:
@@ -65,20 +66,20 @@ def convex_hull(points: np.ndarray, what: str = "polygon") -> np.ndarray:
            [2., 2.],
            [0., 2.]])
     """
-    distinct = np.unique(points, axis=0)
-    if len(distinct) < 3:
-        raise InvalidInputError(f"{what}: fewer than 3 distinct vertices ({len(distinct)})")
-    hull = shapely.convex_hull(shapely.multipoints(distinct))
+    hull = shapely.convex_hull(shapely.multipoints(points))
     if hull.geom_type != "Polygon" or hull.area <= 0.0:
+        distinct = len(np.unique(points, axis=0))  # only on this error path: it is slow
+        if distinct < 3:
+            raise InvalidInputError(f"{what}: fewer than 3 distinct vertices ({distinct})")
         raise InvalidInputError(f"{what}: zero area (all vertices are collinear)")
     ring = np.asarray(hull.exterior.coords, dtype=np.float64)[:-1]
     if signed_area(ring) < 0:
         ring = ring[::-1]
     # Start at the lowest-then-leftmost vertex so the representation is canonical.
     first = int(np.lexsort((ring[:, 0], ring[:, 1]))[0])
-    ring = np.roll(ring, -first, axis=0)
+    ring = np.concatenate([ring[first:], ring[:first]])
     # Tiny relative area means numerically collinear: treat like exact collinearity.
-    extent = float(np.ptp(distinct, axis=0).max())
+    extent = float(np.ptp(points, axis=0).max())
     if abs(signed_area(ring)) <= 1e-12 * extent * extent:
         raise InvalidInputError(f"{what}: zero area (all vertices are collinear)")
     return np.ascontiguousarray(ring)

@@ -52,17 +52,17 @@ def inflate_convex(
     if clearance <= 0.0:
         return vertices
     alpha = clearance * (1.0 + _MARGIN)
-    edges = np.roll(vertices, -1, axis=0) - vertices
+    edges = np.concatenate([vertices[1:], vertices[:1]]) - vertices
     # Outward normal angle of edge i (from vertex i to i + 1) of a counter-clockwise ring.
     normal = np.arctan2(-edges[:, 0], edges[:, 1])
-    incoming = np.roll(normal, 1)  # edge arriving at vertex i
+    incoming = np.concatenate([normal[-1:], normal[:-1]])  # edge arriving at vertex i
     turn = np.mod(normal - incoming, 2 * math.pi)  # exterior angle at vertex i, in (0, π)
     max_step = math.pi / (2 * arc_segments)
-    out = []
-    for v, start_angle, phi in zip(vertices, incoming, turn, strict=True):
-        k = max(1, math.ceil(phi / max_step - 1e-12))
-        step = phi / k
-        angles = start_angle + (np.arange(k) + 0.5) * step
-        radius = alpha / math.cos(step / 2)
-        out.append(v + radius * np.column_stack([np.cos(angles), np.sin(angles)]))
-    return np.concatenate(out)
+    # Vertex i gets k[i] tangent points, at the middles of k[i] equal steps of its turn.
+    k = np.maximum(1, np.ceil(turn / max_step - 1e-12)).astype(np.intp)
+    step = turn / k
+    owner = np.repeat(np.arange(len(vertices)), k)
+    j = np.arange(int(k.sum())) - np.repeat(np.cumsum(k) - k, k)
+    angles = incoming[owner] + (j + 0.5) * step[owner]
+    radius = alpha / np.cos(step / 2)
+    return vertices[owner] + radius[owner, None] * np.column_stack([np.cos(angles), np.sin(angles)])
