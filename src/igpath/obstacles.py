@@ -10,6 +10,7 @@ and an STRtree that answers the segment queries the planners ask.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -217,10 +218,41 @@ class ObstacleSet:
     sources: list[tuple[int, ...]]
     vertices: list[np.ndarray] | None = None
     tree: STRtree = field(init=False, repr=False)
+    #: Segments longer than this are looked up in the tree piece by piece (see _candidates).
+    piece_length: float = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         self.tree = STRtree(self.geoms)
         shapely.prepare(self.geoms)
+        if len(self.geoms):
+            box = shapely.bounds(self.geoms)
+            diagonal = np.hypot(box[:, 2] - box[:, 0], box[:, 3] - box[:, 1])
+            self.piece_length = 2.0 * float(np.median(diagonal))
+        else:
+            self.piece_length = np.inf
+
+    def _candidates(self, a: np.ndarray, b: np.ndarray) -> np.ndarray | None:
+        """Obstacles whose bounding boxes meet a long segment a–b; None for a short one.
+
+        A long segment's own bounding box covers a large part of the map, so the tree
+        would offer most obstacles. Boxes around pieces about two obstacles long cover the
+        segment with an area proportional to its length instead. They are grown by a few
+        ulps, so the rounding of the piece ends never uncovers the segment; the exact test
+        then runs on the whole segment, so the answer is unchanged.
+        """
+        d = b - a
+        pieces = math.ceil(math.hypot(d[0], d[1]) / self.piece_length)
+        if not pieces > 4:  # also for a NaN length
+            return None
+        pieces = min(pieces, 4096)
+        t = np.linspace(0.0, 1.0, pieces + 1)[:, None]
+        pts = a + t * d
+        pts[0], pts[-1] = a, b
+        pad = 16 * np.finfo(np.float64).eps * float(np.abs(pts).max())
+        lo = np.minimum(pts[:-1], pts[1:]) - pad
+        hi = np.maximum(pts[:-1], pts[1:]) + pad
+        boxes = shapely.box(lo[:, 0], lo[:, 1], hi[:, 0], hi[:, 1])
+        return np.unique(self.tree.query(boxes)[1])
 
     @classmethod
     def from_convex(
@@ -267,7 +299,9 @@ class ObstacleSet:
             return np.empty(0, dtype=np.intp)
         seg = segment_geometry(a, b)
         # The tree's bounding-box query is the paper's Formula 1; the exact test follows.
-        hits = self.tree.query(seg, predicate="intersects")
+        hits = self._candidates(a, b)
+        if hits is None:
+            hits = self.tree.query(seg, predicate="intersects")
         if len(hits) == 0:
             return hits
         return hits[shapely.relate_pattern(seg, self.geoms[hits], INTERIORS_MEET)]
@@ -309,6 +343,14 @@ class ObstacleSet:
         """Return the smallest distance from ``geometry`` to any obstacle (inf if none)."""
         if len(self.geoms) == 0:
             return float("inf")
+        xmin, ymin, xmax, ymax = shapely.bounds(geometry)
+        if math.hypot(xmax - xmin, ymax - ymin) > 4 * self.piece_length:
+            # A long path: the obstacle nearest to the whole path is nearest to one of its
+            # pieces, so the nearest obstacle of every piece is a complete candidate set.
+            coords = shapely.get_coordinates(shapely.segmentize(geometry, self.piece_length))
+            pieces = shapely.linestrings(np.stack([coords[:-1], coords[1:]], axis=1))
+            nearest = np.unique(self.tree.query_nearest(pieces, all_matches=False)[1])
+            return float(shapely.distance(geometry, self.geoms[nearest]).min())
         _, dist = self.tree.query_nearest(geometry, return_distance=True, all_matches=False)
         return float(dist.min()) if len(dist) else float("inf")
 

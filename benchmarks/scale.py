@@ -1,0 +1,143 @@
+"""Scale benchmark: Environment preparation and query times from 10 to 10,000 obstacles.
+
+Obstacles are seeded random convex polygons, one per cell of a square grid of 10 × 10 cells
+(so the map grows with the count and stays navigable). For each size the script prepares an
+Environment (clearance 0.5), then runs seeded random queries between free points with igp
+(and every other registered method, on fewer queries), and prints a table. Bars: preparation
+≤ 2 s and igp median ≤ 20 ms at 10,000 obstacles. ``visgraph`` preparation is timed, with
+its peak memory, when that method is registered.
+
+Usage: ``python benchmarks/scale.py [--sizes 10 100 1000 10000] [--queries 50] [--seed 0]
+[--json out.json]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import platform
+import statistics
+import sys
+import time
+import tracemalloc
+
+import numpy as np
+
+import igpath
+from igpath import Environment, InvalidInputError
+
+CELL = 10.0
+PREPARE_BAR_S = 2.0
+IGP_MEDIAN_BAR_MS = 20.0
+
+
+def grid_obstacles(count: int, seed: int, cell: float = CELL, fill: float = 0.35
+                   ) -> list[np.ndarray]:
+    """``count`` seeded random convex obstacles, one per cell of a square grid."""
+    rng = np.random.default_rng(seed)
+    side = math.ceil(math.sqrt(count))
+    out = []
+    for k in range(count):
+        row, col = divmod(k, side)
+        centre = (np.array([col, row]) + 0.5 + rng.uniform(-0.1, 0.1, 2)) * cell
+        slots = np.sort(rng.choice(48, size=int(rng.integers(4, 9)), replace=False))
+        angles = slots * (2 * math.pi / 48)
+        r = fill * cell * rng.uniform(0.7, 1.0, len(slots))
+        out.append(centre + np.column_stack([r * np.cos(angles), r * np.sin(angles)]))
+    return out
+
+
+def free_points(env: Environment, count: int, side: float, rng: np.random.Generator
+                ) -> list[np.ndarray]:
+    """Seeded random points outside every obstacle's clearance zone."""
+    out: list[np.ndarray] = []
+    while len(out) < count:
+        p = rng.uniform(0.0, side, 2)
+        try:
+            out.append(env.check_endpoint(p, "point"))
+        except InvalidInputError:
+            continue
+    return out
+
+
+def time_queries(env: Environment, method: str, pairs: list[tuple[np.ndarray, np.ndarray]],
+                 time_limit: float) -> tuple[list[float], dict[str, int]]:
+    env.planner(method)  # prepared before timing
+    seconds, statuses = [], {}
+    for s, g in pairs:
+        t0 = time.perf_counter()
+        res = env.plan(s, g, method, time_limit=time_limit)
+        seconds.append(time.perf_counter() - t0)
+        statuses[res.status.value] = statuses.get(res.status.value, 0) + 1
+    return seconds, statuses
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--sizes", type=int, nargs="+", default=[10, 100, 1000, 10000])
+    parser.add_argument("--queries", type=int, default=50, help="igp queries per size")
+    parser.add_argument("--other-queries", type=int, default=10,
+                        help="queries per size for the other methods")
+    parser.add_argument("--time-limit", type=float, default=10.0)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--json", help="also write the raw results here")
+    args = parser.parse_args(argv)
+
+    methods = igpath.available_methods()
+    print(f"igpath {igpath.__version__}, Python {platform.python_version()}, "
+          f"{platform.machine()}, seed {args.seed}, methods {methods}")
+    rows = []
+    header = (f"{'obstacles':>9} {'covers':>7} {'prepare s':>9} {'igp med ms':>10} "
+              f"{'igp p90 ms':>10} {'igp max ms':>10}  statuses / other methods (median ms)")
+    print(header)
+    print("-" * len(header))
+    for n in args.sizes:
+        obstacles = grid_obstacles(n, args.seed)
+        side = math.ceil(math.sqrt(n)) * CELL
+        t0 = time.perf_counter()
+        env = Environment(obstacles, clearance=0.5, bounds=(0.0, 0.0, side, side))
+        prepare = time.perf_counter() - t0
+        rng = np.random.default_rng([args.seed, n])
+        pts = free_points(env, 2 * args.queries, side, rng)
+        pairs = list(zip(pts[::2], pts[1::2], strict=True))
+        igp_s, igp_status = time_queries(env, "igp", pairs, args.time_limit)
+        row = {"obstacles": n, "covers": len(env.covers), "prepare_s": prepare,
+               "igp_median_ms": 1e3 * statistics.median(igp_s),
+               "igp_p90_ms": 1e3 * float(np.quantile(igp_s, 0.9)),
+               "igp_max_ms": 1e3 * max(igp_s), "igp_statuses": igp_status, "other": {}}
+        notes = [",".join(f"{k} {v}" for k, v in sorted(igp_status.items()))]
+        for method in methods:
+            if method == "igp":
+                continue
+            tracemalloc.start()
+            t0 = time.perf_counter()
+            env.planner(method)
+            prep = time.perf_counter() - t0
+            peak = tracemalloc.get_traced_memory()[1]
+            tracemalloc.stop()
+            secs, stat = time_queries(env, method, pairs[: args.other_queries], args.time_limit)
+            row["other"][method] = {"prepare_s": prep, "prepare_peak_mb": peak / 2**20,
+                                    "median_ms": 1e3 * statistics.median(secs),
+                                    "statuses": stat}
+            extra = f" prep {prep:.2f}s/{peak / 2**20:.0f}MB" if prep > 0.01 else ""
+            notes.append(f"{method} {1e3 * statistics.median(secs):.1f}{extra}")
+        rows.append(row)
+        print(f"{n:>9} {row['covers']:>7} {prepare:>9.3f} {row['igp_median_ms']:>10.2f} "
+              f"{row['igp_p90_ms']:>10.2f} {row['igp_max_ms']:>10.2f}  " + "; ".join(notes))
+    biggest = max(rows, key=lambda r: r["obstacles"])
+    ok_prep = biggest["prepare_s"] <= PREPARE_BAR_S
+    ok_igp = biggest["igp_median_ms"] <= IGP_MEDIAN_BAR_MS
+    print(f"bars at {biggest['obstacles']} obstacles: prepare {biggest['prepare_s']:.3f} s "
+          f"(<= {PREPARE_BAR_S} s: {'ok' if ok_prep else 'MISSED'}), igp median "
+          f"{biggest['igp_median_ms']:.2f} ms (<= {IGP_MEDIAN_BAR_MS} ms: "
+          f"{'ok' if ok_igp else 'MISSED'})")
+    if args.json:
+        with open(args.json, "w", encoding="utf-8") as fh:
+            json.dump({"igpath": igpath.__version__, "python": sys.version, "seed": args.seed,
+                       "host": platform.node(), "rows": rows}, fh, indent=1)
+    return 0 if ok_prep and ok_igp else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
