@@ -130,29 +130,55 @@ def rejection_is_justified(point: np.ndarray, reference: Reference, clearance: f
 
 
 class VisibilityOracle:
-    """Brute-force visibility graph around disjoint polygons, built once, queried many times.
+    """Brute-force visibility graph around disjoint convex polygons, built once, queried often.
 
-    Every pair of polygon vertices is tested with Shapely's exact DE-9IM predicate; a query
-    adds the start and the goal and runs Dijkstra.
+    Candidate edges are all vertex pairs that are tangent to their polygons at both ends
+    (a shortest path only ever leaves a convex polygon along a tangent); a near-degenerate
+    tangent test keeps the pair, so the filter can only add candidates, never lose one.
+    Every candidate is then tested with Shapely's exact DE-9IM predicate, and a query adds
+    the start and the goal and runs Dijkstra.
 
     Parameters
     ----------
     polygons : sequence of numpy.ndarray
-        Pairwise disjoint polygons.
+        Pairwise disjoint convex polygons, counter-clockwise.
     """
 
     def __init__(self, polygons: Sequence[np.ndarray]) -> None:
-        self.nodes = np.vstack(polygons) if len(polygons) else np.empty((0, 2))
-        self._ends: tuple[np.ndarray, np.ndarray] = (np.zeros(2), np.zeros(2))
+        polygons = [np.asarray(p, dtype=np.float64) for p in polygons]
+        self.nodes = np.vstack(polygons) if polygons else np.empty((0, 2))
+        sizes = np.array([len(p) for p in polygons], dtype=np.intp)
+        first = np.repeat(np.cumsum(sizes) - sizes, sizes)
+        local = np.arange(len(self.nodes)) - first
+        size = np.repeat(sizes, sizes)
+        self._prev = first + (local - 1) % np.maximum(size, 1)
+        self._next = first + (local + 1) % np.maximum(size, 1)
         self.geoms = np.array([shapely.Polygon(p) for p in polygons], dtype=object)
         self.tree = shapely.STRtree(self.geoms) if len(self.geoms) else None
         if len(self.geoms):
             shapely.prepare(self.geoms)
         n = len(self.nodes)
         ii, jj = np.triu_indices(n, k=1)
+        keep = self._tangent(ii, self.nodes[jj]) & self._tangent(jj, self.nodes[ii])
+        ii, jj = ii[keep], jj[keep]
         free = self._free(self.nodes[ii], self.nodes[jj])
-        self.adjacency: list[list[tuple[int, float]]] = [[] for _ in range(n + 2)]
-        self._add(ii[free] + 2, jj[free] + 2)
+        ii, jj = ii[free], jj[free]
+        w = np.hypot(*(self.nodes[jj] - self.nodes[ii]).T)
+        self.adjacency: list[list[tuple[int, float]]] = [[] for _ in range(n)]
+        for a, b, d in zip(ii.tolist(), jj.tolist(), w.tolist(), strict=True):
+            self.adjacency[a].append((b, d))
+            self.adjacency[b].append((a, d))
+
+    def _tangent(self, at: np.ndarray, other: np.ndarray) -> np.ndarray:
+        """Whether the line from vertex ``at`` to ``other`` has both neighbours on one side."""
+        u = self.nodes[at]
+        w = other - u
+        p, q = self.nodes[self._prev[at]] - u, self.nodes[self._next[at]] - u
+        s1 = w[:, 0] * p[:, 1] - w[:, 1] * p[:, 0]
+        s2 = w[:, 0] * q[:, 1] - w[:, 1] * q[:, 0]
+        scale = np.hypot(*w.T) * np.maximum(np.hypot(*p.T), np.hypot(*q.T))
+        slack = 1e-9 * scale * scale
+        return s1 * s2 >= -slack
 
     def _free(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         free = np.ones(len(a), dtype=bool)
@@ -160,55 +186,53 @@ class VisibilityOracle:
             return free
         same = np.all(a == b, axis=1)
         lines = np.empty(len(a), dtype=object)
-        lines[~same] = shapely.linestrings(np.stack([a[~same], b[~same]], axis=1))
-        lines[same] = shapely.points(a[same]) if same.any() else lines[same]
+        if (~same).any():
+            lines[~same] = shapely.linestrings(np.stack([a[~same], b[~same]], axis=1))
+        if same.any():
+            lines[same] = shapely.points(a[same])
         seg_idx, poly_idx = self.tree.query(lines, predicate="intersects")
         if len(seg_idx):
             blocked = shapely.relate_pattern(lines[seg_idx], self.geoms[poly_idx], "T********")
             free[np.unique(seg_idx[blocked])] = False
         return free
 
-    def _add(self, ii: np.ndarray, jj: np.ndarray, adjacency: list | None = None) -> None:
-        adjacency = self.adjacency if adjacency is None else adjacency
-        for a, b in zip(ii.tolist(), jj.tolist(), strict=True):
-            pa, pb = self._point(a), self._point(b)
-            w = math.hypot(pb[0] - pa[0], pb[1] - pa[1])
-            adjacency[a].append((b, w))
-            adjacency[b].append((a, w))
-
-    def _point(self, index: int) -> np.ndarray:
-        return self._ends[index] if index < 2 else self.nodes[index - 2]
+    def _visible_from(self, point: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Vertices visible from ``point`` along a tangent, and their distances."""
+        n = len(self.nodes)
+        if n == 0:
+            return np.empty(0, dtype=np.intp), np.empty(0)
+        idx = np.arange(n)
+        idx = idx[self._tangent(idx, np.broadcast_to(point, (n, 2)))]
+        idx = idx[self._free(np.broadcast_to(point, (len(idx), 2)), self.nodes[idx])]
+        return idx, np.hypot(*(self.nodes[idx] - point).T)
 
     def shortest(self, start: np.ndarray, goal: np.ndarray) -> float:
         """Length of the shortest start→goal path entering no polygon (inf if none)."""
+        start, goal = np.asarray(start, float), np.asarray(goal, float)
         if np.array_equal(start, goal):
             return 0.0
-        self._ends = (np.asarray(start, float), np.asarray(goal, float))
-        adjacency = [list(edges) for edges in self.adjacency]
-        n = len(self.nodes)
-        ends = np.array(self._ends)
-        for k in (0, 1):
-            others = np.vstack([ends[1 - k : 2 - k], self.nodes]) if k == 0 else self.nodes
-            free = self._free(np.repeat(ends[k : k + 1], len(others), axis=0), others)
-            if k == 0:
-                targets = np.r_[1, np.arange(n) + 2]
-            else:
-                targets = np.arange(n) + 2
-            self._add(np.full(int(free.sum()), k), targets[free], adjacency)
-        dist = [math.inf] * (n + 2)
-        dist[0] = 0.0
-        heap = [(0.0, 0)]
+        if self._free(start[None, :], goal[None, :])[0]:
+            return float(math.hypot(*(goal - start)))
+        s_idx, s_dist = self._visible_from(start)
+        g_idx, g_dist = self._visible_from(goal)
+        to_goal = dict(zip(g_idx.tolist(), g_dist.tolist(), strict=True))
+        dist: dict[int, float] = {}
+        heap = [(d, v) for v, d in zip(s_idx.tolist(), s_dist.tolist(), strict=True)]
+        heapq.heapify(heap)
+        best = math.inf
         while heap:
             d, u = heapq.heappop(heap)
-            if u == 1:
-                return d
-            if d > dist[u]:
+            if d >= best:
+                break
+            if u in dist:
                 continue
-            for v, w in adjacency[u]:
-                if d + w < dist[v]:
-                    dist[v] = d + w
+            dist[u] = d
+            if u in to_goal:
+                best = min(best, d + to_goal[u])
+            for v, w in self.adjacency[u]:
+                if v not in dist:
                     heapq.heappush(heap, (d + w, v))
-        return math.inf
+        return best
 
 
 def shortest_free_length(start: np.ndarray, goal: np.ndarray,
