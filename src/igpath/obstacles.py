@@ -231,14 +231,14 @@ class ObstacleSet:
         else:
             self.piece_length = np.inf
 
-    def _candidates(self, a: np.ndarray, b: np.ndarray) -> np.ndarray | None:
-        """Obstacles whose bounding boxes meet a long segment a–b; None for a short one.
+    def _piece_boxes(self, a: np.ndarray, b: np.ndarray) -> np.ndarray | None:
+        """Boxes around pieces of a long segment a–b, in order from a; None for a short one.
 
         A long segment's own bounding box covers a large part of the map, so the tree
         would offer most obstacles. Boxes around pieces about two obstacles long cover the
         segment with an area proportional to its length instead. They are grown by a few
-        ulps, so the rounding of the piece ends never uncovers the segment; the exact test
-        then runs on the whole segment, so the answer is unchanged.
+        ulps, so the rounding of the piece ends never uncovers the segment; exact tests then
+        run on the whole segment, so answers are unchanged.
         """
         d = b - a
         pieces = math.ceil(math.hypot(d[0], d[1]) / self.piece_length)
@@ -251,8 +251,12 @@ class ObstacleSet:
         pad = 16 * np.finfo(np.float64).eps * float(np.abs(pts).max())
         lo = np.minimum(pts[:-1], pts[1:]) - pad
         hi = np.maximum(pts[:-1], pts[1:]) + pad
-        boxes = shapely.box(lo[:, 0], lo[:, 1], hi[:, 0], hi[:, 1])
-        return np.unique(self.tree.query(boxes)[1])
+        return shapely.box(lo[:, 0], lo[:, 1], hi[:, 0], hi[:, 1])
+
+    def _candidates(self, a: np.ndarray, b: np.ndarray) -> np.ndarray | None:
+        """Obstacles whose bounding boxes meet a long segment a–b; None for a short one."""
+        boxes = self._piece_boxes(a, b)
+        return None if boxes is None else np.unique(self.tree.query(boxes)[1])
 
     @classmethod
     def from_convex(
@@ -323,15 +327,47 @@ class ObstacleSet:
         int or None
             Index of the blocking obstacle whose crossing with a–b starts nearest to ``a``.
         """
-        hits = self.blocking(a, b)
-        if len(hits) == 0:
-            return None
-        if len(hits) == 1:
-            return int(hits[0])
+        boxes = self._piece_boxes(a, b) if len(self.geoms) else None
+        if boxes is None:
+            hits = self.blocking(a, b)
+            if len(hits) == 0:
+                return None
+            if len(hits) == 1:
+                return int(hits[0])
+            return int(hits[int(np.argmin(self._entries(a, b, hits)))])
+        # A long segment: test obstacles piece by piece from a, and stop once every piece up
+        # to the best entry found so far has been tested — an obstacle entered earlier meets
+        # one of those pieces' boxes, so it cannot have been missed.
         seg = segment_geometry(a, b)
-        crossings = shapely.intersection(seg, self.geoms[hits])
-        entry = shapely.distance(shapely.points(a), crossings)
-        return int(hits[int(np.argmin(entry))])
+        piece_of, geom_of = self.tree.query(boxes)
+        order = np.argsort(piece_of, kind="stable")
+        piece_of, geom_of = piece_of[order], geom_of[order]
+        n = len(boxes)
+        length = math.hypot(b[0] - a[0], b[1] - a[1])
+        tested = np.zeros(len(self.geoms), dtype=bool)
+        best, best_entry = None, math.inf
+        done, limit = 0, n
+        while done < limit:
+            upto = min(limit, done + 4)
+            lo, hi = np.searchsorted(piece_of, [done, upto])
+            cand = np.unique(geom_of[lo:hi])
+            cand = cand[~tested[cand]]
+            tested[cand] = True
+            if len(cand):
+                hits = cand[shapely.relate_pattern(seg, self.geoms[cand], INTERIORS_MEET)]
+                if len(hits):
+                    entry = self._entries(a, b, hits)
+                    k = int(np.argmin(entry))
+                    if entry[k] < best_entry:
+                        best, best_entry = int(hits[k]), float(entry[k])
+                        limit = min(limit, int(best_entry / length * n) + 2)
+            done = upto
+        return best
+
+    def _entries(self, a: np.ndarray, b: np.ndarray, hits: np.ndarray) -> np.ndarray:
+        """Distance from ``a`` to where a–b enters each of the obstacles ``hits``."""
+        crossings = shapely.intersection(segment_geometry(a, b), self.geoms[hits])
+        return shapely.distance(shapely.points(a), crossings)
 
     def containing(self, point: np.ndarray) -> np.ndarray:
         """Return the indices of obstacles that have ``point`` in their interior."""

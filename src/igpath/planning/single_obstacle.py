@@ -16,7 +16,7 @@ from enum import IntEnum
 import numpy as np
 import shapely
 
-from ..geometry.predicates import segment_enters_interior
+from ..geometry.predicates import INTERIORS_MEET
 
 __all__ = ["Side", "Detour", "side_detours", "shortest_detour"]
 
@@ -56,8 +56,20 @@ def _chain(sides: np.ndarray, side: Side) -> np.ndarray:
     return (starts[0] + step * np.arange(count)) % n
 
 
-def _visible(a: np.ndarray, b: np.ndarray, polygon: shapely.Polygon) -> bool:
-    return not bool(segment_enters_interior(a, b, polygon))
+def _visible_all(a: np.ndarray, points: np.ndarray, polygon: shapely.Polygon,
+                 reverse: bool = False) -> np.ndarray:
+    """For each point p, whether segment a–p (p–a if ``reverse``) misses the interior.
+
+    One vectorised exact DE-9IM test for the whole chain instead of one call per vertex.
+    """
+    visible = np.ones(len(points), dtype=bool)
+    other = np.any(points != a, axis=1)  # a point equal to a is a Point: it enters nothing
+    if other.any():
+        ends = np.broadcast_to(a, points[other].shape)
+        pairs = np.stack([points[other], ends] if reverse else [ends, points[other]], axis=1)
+        lines = shapely.linestrings(pairs)
+        visible[other] = ~shapely.relate_pattern(lines, polygon, INTERIORS_MEET)
+    return visible
 
 
 def _side_detour(
@@ -65,20 +77,18 @@ def _side_detour(
     chain: np.ndarray, side: Side,
 ) -> Detour | None:
     pts = vertices[chain]
-    first = -1
-    for k in range(len(pts)):
-        if not _visible(s, pts[k], polygon):
-            break
-        first = k
+    if len(pts) == 0:
+        return None
+    # The last vertex of the chain's leading run that S sees ...
+    from_s = _visible_all(s, pts, polygon)
+    first = int(np.argmin(from_s)) - 1 if not from_s.all() else len(pts) - 1
     if first < 0:
         return None  # S sees no vertex of this chain: S is inside the obstacle
-    last = -1
-    for k in range(first, len(pts)):
-        if _visible(pts[k], t, polygon):
-            last = k
-            break
-    if last < 0:
+    # ... then the first vertex from there that sees T.
+    to_t = _visible_all(t, pts[first:], polygon, reverse=True)
+    if not to_t.any():
         return None
+    last = first + int(np.argmax(to_t))
     detour = pts[first : last + 1]
     legs = np.diff(np.vstack([s, detour, t]), axis=0)
     return Detour(side, detour, float(np.hypot(legs[:, 0], legs[:, 1]).sum()))
