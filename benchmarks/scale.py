@@ -4,7 +4,9 @@ Obstacles are seeded random convex polygons, one per cell of a square grid of 10
 (so the map grows with the count and stays navigable). For each size the script prepares an
 Environment (clearance 0.5), then runs seeded random queries between free points with igp
 (and every other registered method, on fewer queries), and prints a table. Bars: preparation
-≤ 2 s and igp median ≤ 20 ms at 10,000 obstacles. ``visgraph`` preparation is timed, with
+≤ 2 s and igp median ≤ 20 ms at 10,000 obstacles, judged on queries between random free
+points anywhere on the map (they cross up to ~140 obstacles at 10,000); the median of
+"local" queries (goal within ten cells of the start) is printed beside it. ``visgraph`` preparation is timed, with
 its peak memory, when that method is registered.
 
 Usage: ``python benchmarks/scale.py [--sizes 10 100 1000 10000] [--queries 50] [--seed 0]
@@ -20,7 +22,7 @@ import platform
 import statistics
 import sys
 import time
-import tracemalloc
+import resource
 
 import numpy as np
 
@@ -61,6 +63,22 @@ def free_points(env: Environment, count: int, side: float, rng: np.random.Genera
     return out
 
 
+def local_pairs(env: Environment, starts: list[np.ndarray], side: float,
+                rng: np.random.Generator, reach: float = 10 * CELL
+                ) -> list[tuple[np.ndarray, np.ndarray]]:
+    """For each start, a free goal at most ``reach`` away (about ten obstacles)."""
+    out = []
+    for s in starts:
+        for _ in range(1000):
+            g = np.clip(s + rng.uniform(-reach, reach, 2), 0.0, side)
+            try:
+                out.append((s, env.check_endpoint(g, "goal")))
+                break
+            except InvalidInputError:
+                continue
+    return out
+
+
 def time_queries(env: Environment, method: str, pairs: list[tuple[np.ndarray, np.ndarray]],
                  time_limit: float) -> tuple[list[float], dict[str, int]]:
     env.planner(method)  # prepared before timing
@@ -89,7 +107,8 @@ def main(argv: list[str] | None = None) -> int:
           f"{platform.machine()}, seed {args.seed}, methods {methods}")
     rows = []
     header = (f"{'obstacles':>9} {'covers':>7} {'prepare s':>9} {'igp med ms':>10} "
-              f"{'igp p90 ms':>10} {'igp max ms':>10}  statuses / other methods (median ms)")
+              f"{'igp p90 ms':>10} {'igp max ms':>10} {'local med':>10}  "
+              "igp statuses; other methods: median ms, prepare s / peak-RSS growth")
     print(header)
     print("-" * len(header))
     for n in args.sizes:
@@ -102,20 +121,24 @@ def main(argv: list[str] | None = None) -> int:
         pts = free_points(env, 2 * args.queries, side, rng)
         pairs = list(zip(pts[::2], pts[1::2], strict=True))
         igp_s, igp_status = time_queries(env, "igp", pairs, args.time_limit)
+        local = local_pairs(env, pts[::2], side, rng)
+        local_s, _ = time_queries(env, "igp", local, args.time_limit)
         row = {"obstacles": n, "covers": len(env.covers), "prepare_s": prepare,
                "igp_median_ms": 1e3 * statistics.median(igp_s),
                "igp_p90_ms": 1e3 * float(np.quantile(igp_s, 0.9)),
-               "igp_max_ms": 1e3 * max(igp_s), "igp_statuses": igp_status, "other": {}}
+               "igp_max_ms": 1e3 * max(igp_s), "igp_statuses": igp_status,
+               "igp_local_median_ms": 1e3 * statistics.median(local_s), "other": {}}
         notes = [",".join(f"{k} {v}" for k, v in sorted(igp_status.items()))]
         for method in methods:
             if method == "igp":
                 continue
-            tracemalloc.start()
+            rss0 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
             t0 = time.perf_counter()
             env.planner(method)
             prep = time.perf_counter() - t0
-            peak = tracemalloc.get_traced_memory()[1]
-            tracemalloc.stop()
+            # Growth of the process's peak resident memory (KiB on Linux): an upper bound
+            # of what preparing this method kept or used at once, without tracing slowdowns.
+            peak = 1024 * (resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - rss0)
             secs, stat = time_queries(env, method, pairs[: args.other_queries], args.time_limit)
             row["other"][method] = {"prepare_s": prep, "prepare_peak_mb": peak / 2**20,
                                     "median_ms": 1e3 * statistics.median(secs),
@@ -124,7 +147,8 @@ def main(argv: list[str] | None = None) -> int:
             notes.append(f"{method} {1e3 * statistics.median(secs):.1f}{extra}")
         rows.append(row)
         print(f"{n:>9} {row['covers']:>7} {prepare:>9.3f} {row['igp_median_ms']:>10.2f} "
-              f"{row['igp_p90_ms']:>10.2f} {row['igp_max_ms']:>10.2f}  " + "; ".join(notes))
+              f"{row['igp_p90_ms']:>10.2f} {row['igp_max_ms']:>10.2f} "
+              f"{row['igp_local_median_ms']:>10.2f}  " + "; ".join(notes))
     biggest = max(rows, key=lambda r: r["obstacles"])
     ok_prep = biggest["prepare_s"] <= PREPARE_BAR_S
     ok_igp = biggest["igp_median_ms"] <= IGP_MEDIAN_BAR_MS
