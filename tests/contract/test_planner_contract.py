@@ -53,8 +53,8 @@ def _env(scene: Scene, safety: str = "inflate") -> Environment:
 
 
 def _merged_covers(env: Environment) -> list[np.ndarray]:
-    covers = env.covers
-    return [covers[i] for i, src in enumerate(env._covers.sources) if len(src) > 1]
+    covers, sources = env.covers, env.planning_obstacles().sources
+    return [covers[i] for i, src in enumerate(sources) if len(src) > 1]
 
 
 def _path_exists(env: Environment, start: np.ndarray, goal: np.ndarray) -> bool:
@@ -106,6 +106,12 @@ _EXAMPLES = [
            np.array([[4 + 1e-9, 2], [6, 2], [6, 4], [4 + 1e-9, 4]])],
           np.array([4.0, 0.0]), np.array([4.0, 6.0]), 0.0, (-2, -2, 22, 22), 1.0,
           np.zeros(2), ["example:needle-gap"]),
+    # Shrunk by hypothesis: a 3 mm star at UTM coordinates was refused as "zero area" (the
+    # shoelace sum cancelled; fixed in geometry/hull.py, see test_regressions).
+    Scene([_UTM + 1e-3 * np.array([[3.0, 2.0], [2.25, 2.43301], [1.5, 2.86603], [1.5, 2.0],
+                                   [1.5, 1.13397], [2.25, 1.56699]])],
+          _UTM.copy(), _UTM.copy(), 0.0, tuple(np.r_[_UTM - 0.002, _UTM + 0.022]), 1e-3,
+          _UTM, ["example:utm-star"]),
 ]
 
 
@@ -113,6 +119,7 @@ _EXAMPLES = [
 @given(scene=scenes())
 @example(scene=_EXAMPLES[0])
 @example(scene=_EXAMPLES[1])
+@example(scene=_EXAMPLES[2])
 @settings(suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 def test_success_paths_keep_every_promise(method: str, model: str, scene: Scene) -> None:
     env = _env(scene)
