@@ -206,7 +206,7 @@ def _endpoint(draw: st.DrawFn, obstacles: list[np.ndarray], push: float) -> tupl
 
 
 @st.composite
-def scenes(draw: st.DrawFn, max_groups: int = 5, clearances: tuple[float, ...] = (0.0, 0.1, 0.5),
+def scenes(draw: st.DrawFn, max_groups: int = 6, clearances: tuple[float, ...] = (0.0, 0.1, 0.5),
            scales: tuple[float, ...] = SCALES,
            offsets: tuple[tuple[float, float], ...] = OFFSETS) -> Scene:
     """A whole scene: obstacle groups, a clearance, start and goal, mapped to the world.
@@ -220,7 +220,9 @@ def scenes(draw: st.DrawFn, max_groups: int = 5, clearances: tuple[float, ...] =
     scales, offsets : tuple
         World mappings to choose from.
     """
-    groups = draw(st.lists(obstacle_groups(), min_size=0, max_size=max_groups))
+    # Hypothesis favours boundary values, so the rare branches test a value in the middle.
+    empty = draw(st.integers(0, 9)) == 5  # about one scene in ten has no obstacles
+    groups = [] if empty else draw(st.lists(obstacle_groups(), min_size=1, max_size=max_groups))
     kinds = [k for k, _ in groups]
     unit_obstacles = [p for _, ps in groups for p in ps]
     clearance = draw(st.sampled_from(clearances))
@@ -228,7 +230,12 @@ def scenes(draw: st.DrawFn, max_groups: int = 5, clearances: tuple[float, ...] =
     push = clearance * (1 + 1e-6)
     k_s, start = draw(_endpoint(unit_obstacles, push))
     k_g, goal = draw(_endpoint(unit_obstacles, push))
-    if draw(st.integers(0, 19)) == 0:
+    if unit_obstacles and draw(st.integers(0, 3)) != 2:
+        # Put the goal behind an obstacle, seen from the start, so the query needs detours.
+        centre = unit_obstacles[draw(st.integers(0, len(unit_obstacles) - 1))].mean(axis=0)
+        stretch = draw(st.sampled_from([1.0, 1.5, 3.0]))
+        goal, k_g = centre + stretch * (centre - start), f"behind-obstacle-x{stretch:g}"
+    if draw(st.integers(0, 19)) == 7:
         goal, k_g = start.copy(), "same-as-start"
     scale = draw(st.sampled_from(scales))
     offset = np.array(draw(st.sampled_from(offsets)))
@@ -236,7 +243,9 @@ def scenes(draw: st.DrawFn, max_groups: int = 5, clearances: tuple[float, ...] =
     def world(p: np.ndarray) -> np.ndarray:
         return offset + scale * p
 
-    lo, hi = world(np.array([-2.0, -2.0])), world(np.array([22.0, 22.0]))
+    everything = np.vstack([start, goal, *unit_obstacles])
+    lo = world(np.minimum(everything.min(axis=0), 0.0) - 2.0)
+    hi = world(np.maximum(everything.max(axis=0), 20.0) + 2.0)
     return Scene(
         obstacles=[world(p) for p in unit_obstacles],
         start=world(start),
