@@ -1,13 +1,14 @@
 """Scale benchmark: Environment preparation and query times from 10 to 10,000 obstacles.
 
-Obstacles are seeded random convex polygons, one per cell of a square grid of 10 × 10 cells
-(so the map grows with the count and stays navigable). For each size the script prepares an
+Obstacles are seeded random convex polygons, one per 10 × 10 cell of a square grid (so the
+map grows with the count and stays navigable). For each size the script prepares an
 Environment (clearance 0.5), then runs seeded random queries between free points with igp
 (and every other registered method, on fewer queries), and prints a table. Bars: preparation
 ≤ 2 s and igp median ≤ 20 ms at 10,000 obstacles, judged on queries between random free
 points anywhere on the map (they cross up to ~140 obstacles at 10,000); the median of
-"local" queries (goal within ten cells of the start) is printed beside it. ``visgraph`` preparation is timed, with
-its peak memory, when that method is registered.
+"local" queries (goal within ten cells of the start) is printed beside it. Every other
+registered method (``visgraph`` among them) has its preparation timed, with the growth of
+the process's peak memory.
 
 Usage: ``python benchmarks/scale.py [--sizes 10 100 1000 10000] [--queries 50] [--seed 0]
 [--json out.json]``.
@@ -19,10 +20,10 @@ import argparse
 import json
 import math
 import platform
+import resource
 import statistics
 import sys
 import time
-import resource
 
 import numpy as np
 

@@ -66,6 +66,16 @@ class Reference:
         shapely.prepare(self.cores)
 
 
+    def clearance_of(self, path: np.ndarray) -> float:
+        """Smallest distance from the polyline ``path`` to any obstacle (inf if none)."""
+        if len(self.polys) == 0:
+            return math.inf
+        path = np.asarray(path, dtype=np.float64)
+        line = (shapely.LineString(path) if len(np.unique(path, axis=0)) > 1
+                else shapely.Point(path[0]))
+        return float(shapely.distance(line, self.polys).min())
+
+
 def check_path(path: np.ndarray, start: np.ndarray, goal: np.ndarray, reference: Reference,
                clearance: float) -> str | None:
     """Return None if ``path`` keeps every promise, else a description of the first breach.

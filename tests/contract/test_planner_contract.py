@@ -87,6 +87,11 @@ def _plan_and_check(env: Environment, scene: Scene, method: str, model: str,
         assert breach is None, f"{method}/{model}: invalid SUCCESS path: {breach}"
         legs = np.diff(res.path, axis=0)
         assert res.length == pytest.approx(float(np.hypot(*legs.T).sum()), rel=1e-9, abs=1e-9)
+        # The reported clearance is never more than the distance measured to the raw hulls
+        # (merged covers are larger than the hulls they merge, so it may be less).
+        measured = reference.clearance_of(res.path)
+        assert res.min_clearance <= measured * (1 + 1e-9) + reference.tol, (
+            f"{method}: reports clearance {res.min_clearance!r}, measured {measured!r}")
     else:
         assert res.path.shape == (0, 2)
         assert math.isinf(res.length)
