@@ -70,14 +70,22 @@ def _as_time_limit(value: Any) -> float | None:
 def _local_origin(vertices: Sequence[np.ndarray]) -> np.ndarray:
     """A whole-number origin at the centre of the obstacles, so planning runs on small numbers.
 
-    Subtracting a nearby whole number is exact for coordinates near it (Sterbenz), so
-    UTM-sized inputs keep their full precision in the local frame and come back unchanged.
+    Subtracting ``o`` from ``x`` is exact when ``o/2 <= x <= 2o`` (Sterbenz), so an axis is
+    shifted only when every obstacle coordinate on it is that close to the origin: then
+    UTM-sized inputs keep their full precision in the local frame and obstacles come back
+    unchanged. Elsewhere (a map around 0) the axis is not shifted, which is exact too; a
+    shift there would round vertices by an ulp and could move a point given exactly on an
+    edge to just inside the obstacle.
     """
     if not vertices:
         return np.zeros(2)
     stacked = np.concatenate(vertices)
-    centre = (stacked.min(axis=0) + stacked.max(axis=0)) / 2
-    return np.round(centre)
+    lo, hi = stacked.min(axis=0), stacked.max(axis=0)
+    centre = np.round((lo + hi) / 2)
+    near, far = np.minimum(np.abs(lo), np.abs(hi)), np.maximum(np.abs(lo), np.abs(hi))
+    same_sign = (np.sign(lo) == np.sign(centre)) & (np.sign(hi) == np.sign(centre))
+    exact = same_sign & (centre != 0) & (near >= np.abs(centre) / 2) & (far <= 2 * np.abs(centre))
+    return np.where(exact, centre, 0.0)
 
 
 class Environment:

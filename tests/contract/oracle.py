@@ -132,8 +132,8 @@ def rejection_is_justified(point: np.ndarray, reference: Reference, clearance: f
     p = shapely.Point(point)
     tol = max(reference.tol, tolerance(point))
     for poly in reference.polys:
-        if poly.contains(p):
-            return True
+        if poly.contains(p) or shapely.distance(poly.boundary, p) <= tol:
+            return True  # inside, or on the boundary to within rounding: either verdict fair
         if clearance > 0 and poly.distance(p) < 1.09 * clearance + tol:
             return True
     return any(shapely.Polygon(c).buffer(tol).contains(p) for c in merged_covers)

@@ -212,3 +212,30 @@ def test_hull_of_a_small_obstacle_at_utm_coordinates() -> None:
     env = Environment([star + UTM], clearance=0.0)
     res = env.plan(UTM, UTM + [0.004, 0.002])
     assert res.success
+
+
+def test_points_on_an_edge_are_judged_as_in_world_coordinates() -> None:
+    # Found by the contract suite (start "on" the edge of obstacle 6, clearance 0): the local
+    # frame shifted an axis that straddles small numbers, rounding the obstacle by an ulp, so
+    # a point Shapely puts on the boundary was refused as "inside". The origin now shifts an
+    # axis only where subtracting it is exact.
+    tri = np.array([[6.734621322598249, 5.234621322598249],
+                    [3.5737170047214804, 1.641231811701081],
+                    [6.734621322598249, 1.7653786774017501]])
+    others = [np.array([[1.0, 2.0], [3.0, 2.0], [3.0, 3.0], [1.0, 3.0]]),
+              np.array([[3.0, 5.0], [1.5, 5.866025403784438], [1.5, 4.133974596215562]])]
+    env = Environment([*others, tri], clearance=0.0)
+    poly = shapely.Polygon(tri)
+    a, b = tri[1], tri[2]
+    for t in [0.2508963, 0.25, 0.5, 1 / 3, 0.7, 0.9]:
+        p = a + t * (b - a)
+        inside = poly.contains(shapely.Point(p))
+        try:
+            env.check_endpoint(p, "start")
+            refused = False
+        except InvalidInputError:
+            refused = True
+        assert refused == inside, (t, p.tolist())
+    res = env.plan((4.363943084190673, 1.6722685281262482), (0.6190198289538609, 2.45714099),
+                   "igp")
+    assert res.success
