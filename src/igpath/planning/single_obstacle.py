@@ -56,19 +56,46 @@ def _chain(sides: np.ndarray, side: Side) -> np.ndarray:
     return (starts[0] + step * np.arange(count)) % n
 
 
-def _visible_all(a: np.ndarray, points: np.ndarray, polygon: shapely.Polygon,
-                 reverse: bool = False) -> np.ndarray:
-    """For each point p, whether segment a–p (p–a if ``reverse``) misses the interior.
+#: Shewchuk's error bound for the sign of a 2×2 orientation determinant in float64.
+_ORIENT_BOUND = (3.0 + 16.0 * np.finfo(np.float64).eps) * np.finfo(np.float64).eps
 
-    One vectorised exact DE-9IM test for the whole chain instead of one call per vertex.
+
+def _certain_cross(u: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Row-wise u × v, and whether its sign is certain despite rounding."""
+    left, right = u[:, 0] * v[:, 1], u[:, 1] * v[:, 0]
+    det = left - right
+    return det, np.abs(det) > _ORIENT_BOUND * (np.abs(left) + np.abs(right))
+
+
+def _visible_all(a: np.ndarray, vertices: np.ndarray, indices: np.ndarray,
+                 polygon: shapely.Polygon, reverse: bool = False) -> np.ndarray:
+    """For each vertex p = vertices[i], whether the segment a–p misses the interior.
+
+    For a convex polygon and a vertex p on it, a–p enters the interior iff it does so right
+    at p, i.e. iff a − p points strictly into the polygon's angle at p (if p + εd is not
+    interior, no later point of the ray is: the open segment from p to an interior point is
+    interior). That is two orientation tests per vertex, decided in floating point where the
+    sign is certain (Shewchuk's bound); the rest — nearly collinear cases, or a vertex that
+    is not certainly convex — go to the exact DE-9IM test, so the answer is always exact.
+    ``reverse`` tests p–a instead (the same set of points).
     """
-    visible = np.ones(len(points), dtype=bool)
-    other = np.any(points != a, axis=1)  # a point equal to a is a Point: it enters nothing
-    if other.any():
-        ends = np.broadcast_to(a, points[other].shape)
-        pairs = np.stack([points[other], ends] if reverse else [ends, points[other]], axis=1)
-        lines = shapely.linestrings(pairs)
-        visible[other] = ~shapely.relate_pattern(lines, polygon, INTERIORS_MEET)
+    del reverse  # a segment's interior does not depend on its direction
+    n = len(vertices)
+    p = vertices[indices]
+    d = a - p
+    e_next = vertices[(indices + 1) % n] - p
+    e_prev = vertices[(indices - 1) % n] - p
+    c1, ok1 = _certain_cross(e_next, d)
+    c2, ok2 = _certain_cross(d, e_prev)
+    convex, ok3 = _certain_cross(e_next, e_prev)
+    same = np.all(d == 0, axis=1)  # a is this vertex: a Point enters nothing
+    decided = same | ok3 & (convex > 0) & ((ok1 & (c1 <= 0)) | (ok2 & (c2 <= 0)) | (ok1 & ok2))
+    visible = same | ~((c1 > 0) & (c2 > 0))
+    unsure = ~decided
+    if unsure.any():
+        ends = np.broadcast_to(a, p[unsure].shape)
+        lines = shapely.linestrings(np.stack([ends, p[unsure]], axis=1))
+        visible[unsure] = ~shapely.relate_pattern(lines, polygon, INTERIORS_MEET)
     return visible
 
 
@@ -80,12 +107,12 @@ def _side_detour(
     if len(pts) == 0:
         return None
     # The last vertex of the chain's leading run that S sees ...
-    from_s = _visible_all(s, pts, polygon)
+    from_s = _visible_all(s, vertices, chain, polygon)
     first = int(np.argmin(from_s)) - 1 if not from_s.all() else len(pts) - 1
     if first < 0:
         return None  # S sees no vertex of this chain: S is inside the obstacle
     # ... then the first vertex from there that sees T.
-    to_t = _visible_all(t, pts[first:], polygon, reverse=True)
+    to_t = _visible_all(t, vertices, chain[first:], polygon, reverse=True)
     if not to_t.any():
         return None
     last = first + int(np.argmax(to_t))
