@@ -100,10 +100,12 @@ def main(argv: list[str] | None = None) -> int:
                         help="queries per size for the other methods")
     parser.add_argument("--time-limit", type=float, default=10.0)
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--methods", nargs="*", default=None,
+                        help="other methods to time beside igp (default: all registered)")
     parser.add_argument("--json", help="also write the raw results here")
     args = parser.parse_args(argv)
 
-    methods = igpath.available_methods()
+    methods = igpath.available_methods() if args.methods is None else ["igp", *args.methods]
     print(f"igpath {igpath.__version__}, Python {platform.python_version()}, "
           f"{platform.machine()}, seed {args.seed}, methods {methods}")
     rows = []

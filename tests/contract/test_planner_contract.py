@@ -35,7 +35,7 @@ from .oracle import (
 from .strategies import Scene, scenes
 
 #: Seconds allowed per query in these tests (TIMEOUT is an acceptable answer).
-TIME_LIMIT = 5.0
+TIME_LIMIT = 2.0
 
 METHOD_MODELS = [
     (method, model.value)

@@ -24,15 +24,17 @@ SLACK = 1.0
 
 @pytest.fixture(scope="module")
 def big_map() -> Environment:
-    obstacles = grid_obstacles(1024, seed=3)
-    return Environment(obstacles, clearance=0.5, bounds=(-10, -10, 330, 330))
+    # 400 obstacles: big for the paper's planners (a diagonal query passes ~40 of them) yet
+    # small enough that preparing a visibility graph stays quick.
+    obstacles = grid_obstacles(400, seed=3)
+    return Environment(obstacles, clearance=0.5, bounds=(-10, -10, 210, 210))
 
 
 @pytest.mark.parametrize("method", METHODS)
 def test_a_tiny_time_limit_on_a_big_map_times_out(big_map: Environment, method: str) -> None:
     big_map.planner(method)  # preparation is not part of the query's budget
     t0 = time.perf_counter()
-    res = big_map.plan((-5.0, -5.0), (325.0, 325.0), method, time_limit=1e-9)
+    res = big_map.plan((-5.0, -5.0), (205.0, 205.0), method, time_limit=1e-9)
     elapsed = time.perf_counter() - t0
     assert res.status is PlanStatus.TIMEOUT
     assert "time limit of 1e-09 s reached" in res.message
@@ -47,7 +49,7 @@ def test_small_time_limits_bound_the_query(big_map: Environment, method: str,
                                            limit: float) -> None:
     big_map.planner(method)
     t0 = time.perf_counter()
-    res = big_map.plan((-5.0, -5.0), (325.0, 325.0), method, time_limit=limit)
+    res = big_map.plan((-5.0, -5.0), (205.0, 205.0), method, time_limit=limit)
     elapsed = time.perf_counter() - t0
     assert elapsed < limit + SLACK
     if res.status is PlanStatus.TIMEOUT:
@@ -58,9 +60,9 @@ def test_small_time_limits_bound_the_query(big_map: Environment, method: str,
 
 @pytest.mark.parametrize("method", [m for m in METHODS if m in ("igp", "traditional")])
 def test_a_timeout_reports_the_work_done(big_map: Environment, method: str) -> None:
-    full = big_map.plan((-5.0, -5.0), (325.0, 325.0), method)
+    full = big_map.plan((-5.0, -5.0), (205.0, 205.0), method)
     assert full.stats["iterations"] > 1
-    cut = big_map.plan((-5.0, -5.0), (325.0, 325.0), method,
+    cut = big_map.plan((-5.0, -5.0), (205.0, 205.0), method,
                        time_limit=full.stats["seconds"] / 4)
     if cut.status is PlanStatus.TIMEOUT:  # on a very fast machine it may still finish
         assert 0 <= cut.stats["iterations"] <= full.stats["iterations"]
