@@ -73,7 +73,8 @@ class Reference:
         path = np.asarray(path, dtype=np.float64)
         line = (shapely.LineString(path) if len(np.unique(path, axis=0)) > 1
                 else shapely.Point(path[0]))
-        return float(shapely.distance(line, self.polys).min())
+        with np.errstate(divide="ignore", invalid="ignore"):  # see check_path
+            return float(shapely.distance(line, self.polys).min())
 
 
 def check_path(path: np.ndarray, start: np.ndarray, goal: np.ndarray, reference: Reference,
@@ -105,7 +106,10 @@ def check_path(path: np.ndarray, start: np.ndarray, goal: np.ndarray, reference:
     tol = max(reference.tol, tolerance(path, start, goal))
     legs = np.array([shapely.LineString([a, b]) if not np.array_equal(a, b) else shapely.Point(a)
                      for a, b in zip(path[:-1], path[1:], strict=True)], dtype=object)
-    dist = shapely.distance(legs[:, None], reference.polys[None, :])
+    # A leg of length ~1e-167 makes GEOS divide by an underflowed zero; the distance is
+    # still right, so the floating-point flag is not an error here.
+    with np.errstate(divide="ignore", invalid="ignore"):
+        dist = shapely.distance(legs[:, None], reference.polys[None, :])
     for leg, k in zip(*np.nonzero(dist < max(clearance - tol - 1e-9 * clearance, 0.0)),
                       strict=True):
         a, b = path[leg], path[leg + 1]

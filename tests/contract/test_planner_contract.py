@@ -117,6 +117,12 @@ _EXAMPLES = [
                                    [1.5, 1.13397], [2.25, 1.56699]])],
           _UTM.copy(), _UTM.copy(), 0.0, tuple(np.r_[_UTM - 0.002, _UTM + 0.022]), 1e-3,
           _UTM, ["example:utm-star"]),
+    # Shrunk by hypothesis: a query 4.7e-167 long (GEOS warns of a division by zero while
+    # measuring its distance; the answer is still checked).
+    Scene([1e-3 * np.array([[3.0, 2.0], [2.99144486, 2.13052619], [2.96592583, 2.25881905],
+                            [1.00855514, 1.86947381]])],
+          np.zeros(2), np.array([0.0, 4.7473119e-167]), 0.0, (-0.002, -0.002, 0.022, 0.022),
+          1e-3, np.zeros(2), ["example:subnormal-query"]),
 ]
 
 
@@ -125,6 +131,7 @@ _EXAMPLES = [
 @example(scene=_EXAMPLES[0])
 @example(scene=_EXAMPLES[1])
 @example(scene=_EXAMPLES[2])
+@example(scene=_EXAMPLES[3])
 @settings(suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 def test_success_paths_keep_every_promise(method: str, model: str, scene: Scene) -> None:
     env = _env(scene)
