@@ -231,9 +231,13 @@ class Environment:
             raise InvalidInputError(
                 f"obstacles: method {method!r} supports only {supported}, not {model.value!r}"
             )
-        cls.check_options(options)
         key = (method, model, tuple(sorted(options.items())))
-        if key not in self._planners:
+        try:
+            cached = key in self._planners
+        except TypeError:
+            raise InvalidInputError(f"method {method!r}: option values must be scalars") from None
+        if not cached:
+            cls.check_options(options)
             self._planners[key] = cls(self, model, **options)
         return self._planners[key]
 

@@ -72,4 +72,4 @@ def segment_geometry(a: np.ndarray, b: np.ndarray) -> shapely.Geometry:
     """Return the segment a–b as a LineString (a Point when a == b)."""
     if a[0] == b[0] and a[1] == b[1]:
         return shapely.points(a)
-    return shapely.linestrings(np.stack([a, b]))
+    return shapely.linestrings(np.array([a, b]))

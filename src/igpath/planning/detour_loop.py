@@ -43,8 +43,9 @@ class WorkBudget:
             raise PlanningFailure(f"work bound reached ({self.limit} obstacle detours)")
 
 
-def shift_detour(points: np.ndarray, side: Side, s: np.ndarray, t: np.ndarray, alpha: float
-                 ) -> np.ndarray:
+def shift_detour(
+    points: np.ndarray, side: Side, s: np.ndarray, t: np.ndarray, alpha: float
+) -> np.ndarray:
     """Move a detour's points by α away from the obstacle, perpendicular to S–T (paper rule).
 
     With S–T along +x this is the paper's "ordinate minus α" for a detour on the right and
@@ -123,7 +124,7 @@ def initial_segments(
             raise PlanningFailure(f"detour loop cycles at {obstacles.name(index)}")
         seen.add(state)
         budget.spend()
-        right, left = side_detours(current, t, obstacles.vertices[index], obstacles.geoms[index])
+        right, left = side_detours(current, t, obstacles.vertices[index])
         detour = choose(current, t, right, left)
         if detour is None:
             raise PlanningFailure(

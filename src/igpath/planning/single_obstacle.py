@@ -9,16 +9,12 @@ around that obstacle.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from enum import IntEnum
 
 import numpy as np
-import shapely
 
-from ..geometry.predicates import segment_enters_interior
-
-__all__ = ["Side", "Detour", "side_detours", "shortest_detour"]
+__all__ = ["Side", "Detour", "side_detours", "shortest_detour", "sees_vertices"]
 
 
 class Side(IntEnum):
@@ -56,36 +52,59 @@ def _chain(sides: np.ndarray, side: Side) -> np.ndarray:
     return (starts[0] + step * np.arange(count)) % n
 
 
-def _visible(a: np.ndarray, b: np.ndarray, polygon: shapely.Polygon) -> bool:
-    return not bool(segment_enters_interior(a, b, polygon))
+def sees_vertices(p: np.ndarray, vertices: np.ndarray) -> np.ndarray:
+    """For each vertex of a convex polygon, whether the segment from ``p`` to it stays outside.
+
+    The polygon lies inside the cone its two edges span at a vertex, so the segment from a
+    vertex towards ``p`` enters the interior exactly when it starts strictly inside that
+    cone. This replaces one exact predicate call per vertex by a few vectorised cross
+    products; the environment's exact checker still judges the final path.
+
+    Parameters
+    ----------
+    p : numpy.ndarray
+        The point, shape (2,).
+    vertices : numpy.ndarray
+        Convex polygon, counter-clockwise, shape (N, 2).
+
+    Returns
+    -------
+    numpy.ndarray of bool
+        Shape (N,).
+    """
+    d = p - vertices
+    ahead = np.roll(vertices, -1, axis=0) - vertices
+    behind = vertices - np.roll(vertices, 1, axis=0)
+    left_of_ahead = ahead[:, 0] * d[:, 1] - ahead[:, 1] * d[:, 0] > 0
+    left_of_behind = behind[:, 0] * d[:, 1] - behind[:, 1] * d[:, 0] > 0
+    return ~(left_of_ahead & left_of_behind)
 
 
 def _side_detour(
-    s: np.ndarray, t: np.ndarray, vertices: np.ndarray, polygon: shapely.Polygon,
-    chain: np.ndarray, side: Side,
+    s: np.ndarray,
+    t: np.ndarray,
+    vertices: np.ndarray,
+    chain: np.ndarray,
+    side: Side,
+    seen_from_s: np.ndarray,
+    sees_t: np.ndarray,
 ) -> Detour | None:
-    pts = vertices[chain]
-    first = -1
-    for k in range(len(pts)):
-        if not _visible(s, pts[k], polygon):
-            break
-        first = k
-    if first < 0:
+    if len(chain) == 0 or not seen_from_s[chain[0]]:
         return None  # S sees no vertex of this chain: S is inside the obstacle
-    last = -1
-    for k in range(first, len(pts)):
-        if _visible(pts[k], t, polygon):
-            last = k
-            break
-    if last < 0:
+    # Last vertex of the visible prefix seen from S, then the first from there that sees T.
+    blocked = np.flatnonzero(~seen_from_s[chain])
+    first = (int(blocked[0]) if len(blocked) else len(chain)) - 1
+    later = np.flatnonzero(sees_t[chain[first:]])
+    if len(later) == 0:
         return None
-    detour = pts[first : last + 1]
+    last = first + int(later[0])
+    detour = vertices[chain[first : last + 1]]
     legs = np.diff(np.vstack([s, detour, t]), axis=0)
     return Detour(side, detour, float(np.hypot(legs[:, 0], legs[:, 1]).sum()))
 
 
 def side_detours(
-    s: np.ndarray, t: np.ndarray, vertices: np.ndarray, polygon: shapely.Polygon
+    s: np.ndarray, t: np.ndarray, vertices: np.ndarray
 ) -> tuple[Detour | None, Detour | None]:
     """Return the (right, left) detours of S–T around one convex obstacle.
 
@@ -95,8 +114,6 @@ def side_detours(
         Start and target, shape (2,); S–T is assumed to enter the obstacle's interior.
     vertices : numpy.ndarray
         The obstacle, convex and counter-clockwise, shape (N, 2).
-    polygon : shapely.Polygon
-        The same obstacle as a (prepared) Shapely polygon, for the visibility tests.
 
     Returns
     -------
@@ -107,15 +124,14 @@ def side_detours(
     d = t - s
     cr = d[0] * (vertices[:, 1] - s[1]) - d[1] * (vertices[:, 0] - s[0])
     sides = np.sign(cr).astype(np.int8)
+    seen_from_s, sees_t = sees_vertices(s, vertices), sees_vertices(t, vertices)
     return (
-        _side_detour(s, t, vertices, polygon, _chain(sides, Side.RIGHT), Side.RIGHT),
-        _side_detour(s, t, vertices, polygon, _chain(sides, Side.LEFT), Side.LEFT),
+        _side_detour(s, t, vertices, _chain(sides, Side.RIGHT), Side.RIGHT, seen_from_s, sees_t),
+        _side_detour(s, t, vertices, _chain(sides, Side.LEFT), Side.LEFT, seen_from_s, sees_t),
     )
 
 
-def shortest_detour(
-    s: np.ndarray, t: np.ndarray, vertices: np.ndarray, polygon: shapely.Polygon
-) -> Detour | None:
+def shortest_detour(s: np.ndarray, t: np.ndarray, vertices: np.ndarray) -> Detour | None:
     """Return the shorter of the two detours around a convex obstacle (Algorithm 2).
 
     Parameters
@@ -124,8 +140,6 @@ def shortest_detour(
         Start and target, shape (2,).
     vertices : numpy.ndarray
         The obstacle, convex and counter-clockwise.
-    polygon : shapely.Polygon
-        The same obstacle as a Shapely polygon.
 
     Returns
     -------
@@ -135,18 +149,12 @@ def shortest_detour(
     Examples
     --------
     >>> square = np.array([[0, 0], [2, 0], [2, 2], [0, 2]], float)
-    >>> d = shortest_detour(np.array([-1., .5]), np.array([3., .5]), square,
-    ...                     shapely.Polygon(square))
+    >>> d = shortest_detour(np.array([-1., .5]), np.array([3., .5]), square)
     >>> d.side.name, d.points.tolist()
     ('RIGHT', [[0.0, 0.0], [2.0, 0.0]])
     """
-    right, left = side_detours(s, t, vertices, polygon)
+    right, left = side_detours(s, t, vertices)
     options = [d for d in (right, left) if d is not None]
     if not options:
         return None
     return min(options, key=lambda d: d.length)
-
-
-def detour_length(detour: Detour | None) -> float:
-    """Length of a detour, inf for None."""
-    return math.inf if detour is None else detour.length
