@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import sys
 from collections.abc import Sequence
+from pathlib import Path
 
 import numpy as np
 
@@ -16,19 +17,44 @@ from . import __version__
 from .environment import Environment
 from .errors import InvalidInputError
 from .generate import random_scenario
-from .io.results import PlanOutput, write_output
+from .io.results import WRITERS, PlanOutput, write_output
 from .io.scenario_json import read_scenario, write_scenario
 from .options import Safety
 from .planning.registry import available_methods
 
 __all__ = ["main", "build_parser"]
 
+_GEO_SUFFIXES = (".plan", ".waypoints", ".geojson", ".kml")
+
 
 def _fmt_point(p: np.ndarray) -> str:
     return f"({p[0]:.6g}, {p[1]:.6g})"
 
 
+def _check_outputs(paths: Sequence[str], geo: bool) -> None:
+    """Refuse unknown suffixes and missing folders before planning, so no file is half done."""
+    from .io import mission  # noqa: F401  (registers the mission writers)
+
+    for path in paths:
+        suffix = Path(path).suffix.lower()
+        if suffix not in WRITERS:
+            listed = ", ".join(sorted(WRITERS))
+            raise InvalidInputError(f"{path}: unknown output suffix {suffix!r}; choose one of "
+                                    f"{listed}")
+        if not geo and suffix in _GEO_SUFFIXES:
+            raise InvalidInputError(f"{path}: {suffix} output needs a geographic scenario "
+                                    "(a .geojson input)")
+        if not Path(path).resolve().parent.is_dir():
+            raise InvalidInputError(f"{path}: the folder does not exist")
+
+
 def _cmd_plan(args: argparse.Namespace) -> int:
+    if Path(args.scenario).suffix.lower() == ".geojson":
+        return _cmd_plan_geo(args)
+    for option in ("start", "goal", "altitude", "speed", "acceptance_radius"):
+        if getattr(args, option) is not None:
+            raise InvalidInputError(f"--{option.replace('_', '-')}: only for .geojson scenarios")
+    _check_outputs(args.out or [], geo=False)
     scenario = read_scenario(args.scenario)
     clearance = args.clearance if args.clearance is not None else (
         scenario.clearance if scenario.clearance is not None else 0.5)
@@ -59,6 +85,58 @@ def _cmd_plan(args: argparse.Namespace) -> int:
         save_figure(plot(env, results, start=scenario.start, goal=scenario.goals[0],
                          title=f"{args.method}, clearance {clearance:g}"), args.plot)
     return 0 if ok else 1
+
+
+def _cmd_plan_geo(args: argparse.Namespace) -> int:
+    from .io.geoenv import GeoEnvironment
+    from .io.geojson import parse_lonlat, read_geojson
+    from .io.mission import GeoMission
+
+    outputs = list(args.out or [])
+    _check_outputs(outputs, geo=True)
+    if args.plot and not Path(args.plot).resolve().parent.is_dir():
+        raise InvalidInputError(f"{args.plot}: the folder does not exist")
+    start = parse_lonlat(args.start, "--start") if args.start is not None else None
+    goal = parse_lonlat(args.goal, "--goal") if args.goal is not None else None
+    altitude = 60.0 if args.altitude is None else args.altitude
+    mission_options = {"altitude": altitude, "speed": args.speed,
+                       "acceptance_radius": args.acceptance_radius or 0.0}
+    GeoMission(np.zeros((2, 2)), **mission_options)  # check the options before planning
+    scenario = read_geojson(args.scenario)
+    clearance = 0.5 if args.clearance is None else args.clearance
+    genv = GeoEnvironment(scenario, clearance, start=start, goal=goal, safety=args.safety)
+    res = genv.plan(args.method)
+    if genv.env.merged:
+        groups = ", ".join("+".join(str(genv.zones[z].feature) for z in genv.zone_of(g))
+                           for g in genv.env.merged)
+        print(f"zones flown around as one (their clearances overlap): features {groups}")
+    seconds = res.result.stats.get("seconds", float("nan"))
+    if not res.success:
+        print(f"{res.result.status.value}: {res.result.message} ({seconds * 1e3:.3f} ms); "
+              "no files written")
+        return 1
+    print(f"{res.result.status.value}: {res.result.length:.1f} m, {len(res.lonlat)} waypoints, "
+          f"clearance >= {res.clearance_m:.2f} m (geodesic; asked {clearance:g} m), "
+          f"{seconds * 1e3:.3f} ms")
+    print("  waypoints (lon, lat): " + " ".join(f"({lon:.7f}, {lat:.7f})" for lon, lat in res.lonlat))
+    mission = GeoMission(res.lonlat, genv.zones, name=scenario.name or Path(args.scenario).stem,
+                         properties={"method": res.result.method,
+                                     "length_m": round(res.result.length, 3),
+                                     "clearance_m": clearance,
+                                     "min_clearance_m": round(res.clearance_m, 3)},
+                         **mission_options)
+    output = PlanOutput([res.result], [genv.goal_m], genv.start_m, genv.env.obstacles,
+                        extra={"projection": genv.projection.to_dict()}, geo=mission)
+    for path in outputs:
+        write_output(path, output)
+        print(f"wrote {path}")
+    if args.plot:
+        from .plotting import save_figure
+
+        save_figure(genv.plot(res, title=f"{Path(args.scenario).name}: {args.method}, clearance "
+                                         f"{clearance:g} m"), args.plot)
+        print(f"wrote {args.plot}")
+    return 0
 
 
 def _cmd_generate(args: argparse.Namespace) -> int:
@@ -99,14 +177,23 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True)
 
     p = sub.add_parser("plan", help="plan paths for a scenario file")
-    p.add_argument("scenario", help="scenario JSON file")
+    p.add_argument("scenario", help="scenario JSON file, or a .geojson of no-fly zones (lon/lat)")
     p.add_argument("--method", default="igp", choices=available_methods())
     p.add_argument("--clearance", type=float, default=None,
-                   help="safety threshold α (default: the scenario's, else 0.5)")
+                   help="safety threshold α (default: the scenario's, else 0.5); metres for "
+                        ".geojson")
     p.add_argument("--safety", default=Safety.INFLATE.value, choices=[s.value for s in Safety])
     p.add_argument("-o", "--out", action="append", metavar="PATH",
                    help="write results; the suffix picks the format (repeatable)")
     p.add_argument("--plot", metavar="PATH.png", help="draw the obstacles and paths")
+    geo = p.add_argument_group("geographic scenarios (.geojson)")
+    geo.add_argument("--start", metavar="LON,LAT", help="start (else the role 'start' Point)")
+    geo.add_argument("--goal", metavar="LON,LAT", help="goal (else the role 'goal' Point)")
+    geo.add_argument("--altitude", type=float, default=None,
+                     help="mission altitude, metres above home (default 60)")
+    geo.add_argument("--speed", type=float, default=None, help="mission speed, m/s")
+    geo.add_argument("--acceptance-radius", type=float, default=None,
+                     help="waypoint acceptance radius, metres (default: the autopilot's)")
     p.set_defaults(func=_cmd_plan)
 
     g = sub.add_parser("generate", help="write a seeded random scenario like the paper's")

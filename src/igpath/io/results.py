@@ -8,7 +8,7 @@ import os
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -16,18 +16,26 @@ from ..errors import InvalidInputError
 from ..planning.base import PlanResult
 from .atomic import write_atomic
 
+if TYPE_CHECKING:
+    from .mission import GeoMission
+
 __all__ = ["PlanOutput", "WRITERS", "register_writer", "write_output", "result_to_dict"]
 
 
 @dataclass
 class PlanOutput:
-    """Everything an output writer may need: the results and what they were planned on."""
+    """Everything an output writer may need: the results and what they were planned on.
+
+    ``geo`` is set for a geographic (GeoJSON) scenario: the route in lon/lat, the zones and
+    the mission settings the mission writers (``.plan``, ``.waypoints``, ...) need.
+    """
 
     results: Sequence[PlanResult]
     goals: Sequence[np.ndarray]
     start: np.ndarray
     obstacles: Sequence[np.ndarray]
     extra: dict[str, Any] = field(default_factory=dict)
+    geo: GeoMission | None = None
 
 
 Writer = Callable[[str | os.PathLike[str], PlanOutput], None]

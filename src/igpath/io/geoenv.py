@@ -1,0 +1,336 @@
+"""Plan among geographic no-fly zones: project, plan in metres, project back, with a guarantee.
+
+The promise: every point of the route, flown as geodesics between its waypoints, lies at
+least the zone's clearance (its ``clearance_m``, else the global one) *geodesically* from the
+zone. How it is kept:
+
+1. Zone edges are straight in lon/lat (RFC 7946); they are densified every ~50 m before
+   projecting, and each zone is replaced by the convex hull of its projected points.
+2. Map distances in the projection exceed true ones by at most ``k`` (the projection's
+   largest scale factor over the scenario, :meth:`LocalProjection.max_scale`), so the map
+   clearance of zone *i* is ``m_i = c_i·k + ε`` with ``ε = 1 cm`` for edge curvature and
+   rounding.
+3. :class:`~igpath.Environment` takes one clearance, so it is built with the smallest,
+   ``α = min m_i``, and every zone with a larger ``m_i`` is first grown by ``m_i − α`` (with
+   :func:`~igpath.geometry.inflate_convex`, which keeps at least that distance). A point
+   outside the doubly grown zone is then at least ``(m_i − α) + α = m_i`` from it. Growing
+   to the largest clearance everywhere would also be safe, but would close gaps between
+   zones that need only a small clearance.
+4. After planning, each leg whose geodesic strays more than ``ε/2`` from the planned straight
+   map segment is split at its midpoint (the new waypoints lie on the segment, which is free),
+   and the path is checked against every zone's own hull: map distance >= ``c_i·k + ε/2``,
+   hence geodesic distance >= ``c_i``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import shapely
+
+from ..environment import Environment
+from ..errors import InvalidInputError
+from ..geometry.hull import convex_hull
+from ..geometry.inflation import inflate_convex
+from ..options import Safety, parse_option
+from ..planning.base import PlanResult, PlanStatus
+from .geojson import GeoScenario, NoFlyZone, as_lonlat, check_extent
+from .projection import LocalProjection
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+
+__all__ = ["GeoEnvironment", "GeoPlanResult", "EDGE_ALLOWANCE_M", "DENSIFY_DEG"]
+
+#: Absolute allowance (metres) added to every map clearance: edge curvature and rounding.
+EDGE_ALLOWANCE_M = 0.01
+
+#: Zone edges are densified to steps of at most this many degrees (~50 m) before projecting.
+DENSIFY_DEG = 4.5e-4
+
+_MAX_SPLIT_DEPTH = 20
+
+# How far a lon/lat-straight zone edge of <= DENSIFY_DEG may bow off its projected chord
+# (about 0.1 mm; taken ten times larger).
+_EDGE_BULGE_M = 1e-3
+
+
+@dataclass(frozen=True)
+class GeoPlanResult:
+    """A checked plan in both frames.
+
+    Attributes
+    ----------
+    result : PlanResult
+        The plan in the local frame (metres); its path includes any split waypoints.
+    lonlat : numpy.ndarray
+        The waypoints, (lon, lat) degrees, shape (N, 2); empty unless SUCCESS. The first and
+        last are the start and goal exactly as given.
+    clearance_m : float
+        A lower bound on the geodesic clearance of the route to the nearest zone (metres).
+    zone_clearance_m : list of float
+        The same bound per zone (``inf`` with no path).
+    """
+
+    result: PlanResult
+    lonlat: np.ndarray
+    clearance_m: float
+    zone_clearance_m: list[float]
+
+    @property
+    def success(self) -> bool:
+        """True if a checked path was found."""
+        return self.result.status is PlanStatus.SUCCESS
+
+
+class GeoEnvironment:
+    """No-fly zones projected to metres and prepared for planning.
+
+    Parameters
+    ----------
+    scenario : GeoScenario
+        The zones (and the end points, unless given here).
+    clearance : float
+        The global clearance, metres; a zone's ``clearance_m`` overrides it.
+    start, goal : array_like, optional
+        (lon, lat) degrees, overriding the scenario's.
+
+    Raises
+    ------
+    InvalidInputError
+        On a missing end point, a scenario too large or across the antimeridian, a degenerate
+        zone, or an end point inside a zone or its clearance (naming the feature).
+
+    Examples
+    --------
+    >>> from igpath.io.geojson import parse_geojson
+    >>> square = [[[0, -0.002], [0.004, -0.002], [0.004, 0.002], [0, 0.002], [0, -0.002]]]
+    >>> sc = parse_geojson({"type": "FeatureCollection", "features": [{"type": "Feature",
+    ...     "properties": {}, "geometry": {"type": "Polygon", "coordinates": square}}]})
+    >>> genv = GeoEnvironment(sc, 30.0, start=(-0.003, 0.0), goal=(0.007, 0.0))
+    >>> res = genv.plan()
+    >>> res.success, res.clearance_m >= 30.0
+    (True, True)
+    """
+
+    def __init__(self, scenario: GeoScenario, clearance: float, *, start: Any = None,
+                 goal: Any = None, safety: str | Safety = Safety.INFLATE) -> None:
+        if parse_option("safety", safety, Safety) is not Safety.INFLATE:
+            raise InvalidInputError(
+                "safety: geographic scenarios use 'inflate' (the clearance is a guarantee)")
+        if isinstance(clearance, bool) or not isinstance(clearance, int | float) or \
+                not math.isfinite(clearance) or clearance < 0:
+            raise InvalidInputError(f"clearance: must be a finite number >= 0 metres, got "
+                                    f"{clearance!r}")
+        self.scenario = scenario
+        self.clearance = float(clearance)
+        self.start = self._endpoint(start, scenario.start, "start")
+        self.goal = self._endpoint(goal, scenario.goal, "goal")
+        extra = [(name, p) for name, p, given in (("--start", self.start, start),
+                                                  ("--goal", self.goal, goal)) if given is not None]
+        self.projection: LocalProjection = check_extent(scenario, extra)
+        self.zones: list[NoFlyZone] = list(scenario.zones)
+        self.zone_clearance = [z.clearance_m if z.clearance_m is not None else self.clearance
+                               for z in self.zones]
+        # The projection's scale over everywhere the route may go (the zones grown by their
+        # clearance, plus a kilometre).
+        reach = float(self.projection.distance_from_centre(scenario.all_points()).max()) \
+            if len(scenario.all_points()) else 0.0
+        reach = max(reach, float(self.projection.distance_from_centre(
+            np.vstack([self.start, self.goal])).max()))
+        self.reach_m = reach + max(self.zone_clearance, default=self.clearance) + 1000.0
+        self.scale = self.projection.max_scale(self.reach_m)
+        self.map_clearance = [c * self.scale + EDGE_ALLOWANCE_M for c in self.zone_clearance]
+        alpha = min(self.map_clearance, default=self.clearance * self.scale + EDGE_ALLOWANCE_M)
+        self.zone_hulls: list[list[np.ndarray]] = []  # per zone, per part, map metres
+        grown: list[np.ndarray] = []
+        self._part_zone: list[int] = []
+        for z, zone in enumerate(self.zones):
+            hulls = []
+            for k, ring in enumerate(zone.rings):
+                what = zone.label if len(zone.rings) == 1 else f"{zone.label} (polygon {k})"
+                dense = np.asarray(shapely.segmentize(shapely.LinearRing(ring), DENSIFY_DEG)
+                                   .coords)
+                hull = convex_hull(self.projection.forward(dense), what)
+                hulls.append(hull)
+                extra_m = self.map_clearance[z] - alpha
+                grown.append(inflate_convex(hull, extra_m) if extra_m > 0 else hull)
+                self._part_zone.append(z)
+            self.zone_hulls.append(hulls)
+        self.env = Environment(grown, clearance=alpha, safety=Safety.INFLATE)
+        self._zone_geoms = [shapely.MultiPolygon([shapely.Polygon(h) for h in hulls])
+                            for hulls in self.zone_hulls]
+        self.start_m = self.projection.forward(self.start)
+        self.goal_m = self.projection.forward(self.goal)
+        self._check_endpoint(self.start, self.start_m, "start")
+        self._check_endpoint(self.goal, self.goal_m, "goal")
+
+    @staticmethod
+    def _endpoint(given: Any, from_file: np.ndarray | None, role: str) -> np.ndarray:
+        if given is not None:
+            return as_lonlat(given, role)
+        if from_file is None:
+            raise InvalidInputError(
+                f"no {role}: give a Point feature with property role '{role}', or "
+                f"--{role} LON,LAT")
+        return from_file
+
+    def zone_of(self, obstacle_sources: Sequence[int]) -> list[int]:
+        """The zone indices behind a prepared obstacle's input indices (several if merged)."""
+        return sorted({self._part_zone[i] for i in obstacle_sources})
+
+    def _check_endpoint(self, lonlat: np.ndarray, xy: np.ndarray, role: str) -> None:
+        point = shapely.points(xy)
+        text = f"{role} ({lonlat[0]:.7g}, {lonlat[1]:.7g})"
+        for z, geom in enumerate(self._zone_geoms):
+            d = float(shapely.distance(point, geom))
+            if d == 0.0:
+                raise InvalidInputError(f"{text} lies inside no-fly zone {self.zones[z].label}")
+        covers = self.env.planning_obstacles()
+        inside = covers.containing(self.env.to_local(xy))
+        if len(inside):
+            zones = self.zone_of(covers.sources[int(inside[0])])
+            z = min(zones, key=lambda i: float(shapely.distance(point, self._zone_geoms[i])))
+            raise InvalidInputError(f"{text} lies within the {self.zone_clearance[z]:g} m "
+                                    f"clearance of no-fly zone {self.zones[z].label}")
+
+    # -- planning ------------------------------------------------------------------------------
+    def plan(self, method: str = "igp", *, time_limit: float | None = None,
+             **options: Any) -> GeoPlanResult:
+        """Plan from the start to the goal and return the route in both frames.
+
+        Parameters
+        ----------
+        method : str
+            A registered planner.
+        time_limit : float, optional
+            Seconds allowed.
+        **options
+            The planner's options.
+
+        Returns
+        -------
+        GeoPlanResult
+            SUCCESS only when the route keeps every zone's clearance (see the module
+            docstring for how that is checked).
+        """
+        res = self.env.plan(self.start_m, self.goal_m, method, time_limit=time_limit, **options)
+        if not res.success:
+            return GeoPlanResult(res, np.empty((0, 2)), math.nan, [math.inf] * len(self.zones))
+        path = self._split_legs(res.path)
+        lonlat = self.projection.inverse(path)
+        lonlat[0], lonlat[-1] = self.start, self.goal
+        line = shapely.linestrings(path) if len(np.unique(path, axis=0)) > 1 else \
+            shapely.points(path[0])
+        per_zone = [float(shapely.distance(line, g)) for g in self._zone_geoms]
+        for z, d in enumerate(per_zone):
+            need = self.zone_clearance[z] * self.scale + EDGE_ALLOWANCE_M / 2 + _EDGE_BULGE_M
+            if d < need:
+                failed = dataclasses.replace(
+                    res, status=PlanStatus.FAILED, path=np.empty((0, 2)), length=math.inf,
+                    min_clearance=math.nan,
+                    message=f"route passes {d:.3f} m (map) from {self.zones[z].label}, "
+                            f"below the {need:.3f} m needed")
+                return GeoPlanResult(failed, np.empty((0, 2)), math.nan, per_zone)
+        if float(np.hypot(path[:, 0], path[:, 1]).max()) > self.reach_m:
+            failed = dataclasses.replace(
+                res, status=PlanStatus.FAILED, path=np.empty((0, 2)), length=math.inf,
+                min_clearance=math.nan, message="route leaves the projected area")
+            return GeoPlanResult(failed, np.empty((0, 2)), math.nan, per_zone)
+        # Geodesics stay within ε/2 of the map segments, zone edges within _EDGE_BULGE_M of
+        # their hulls, and map distances overstate true ones by at most the scale k.
+        bound = [(d - EDGE_ALLOWANCE_M / 2 - _EDGE_BULGE_M) / self.scale for d in per_zone]
+        res = dataclasses.replace(res, path=path,
+                                  min_clearance=min(per_zone, default=math.inf))
+        return GeoPlanResult(res, lonlat, min(bound, default=math.inf), bound)
+
+    def _split_legs(self, path: np.ndarray) -> np.ndarray:
+        """Split legs until each one's geodesic stays within ε/2 of its map segment."""
+        out = [path[0]]
+        for a, b in zip(path[:-1], path[1:], strict=True):
+            out.extend(self._split(a, b, 0))
+        return np.array(out)
+
+    def _split(self, a: np.ndarray, b: np.ndarray, depth: int) -> list[np.ndarray]:
+        if depth >= _MAX_SPLIT_DEPTH or self._deviation(a, b) <= EDGE_ALLOWANCE_M / 2:
+            return [b]
+        mid = (a + b) / 2
+        return self._split(a, mid, depth + 1) + self._split(mid, b, depth + 1)
+
+    def _deviation(self, a: np.ndarray, b: np.ndarray) -> float:
+        """Largest map distance from the geodesic a–b (sampled) to the straight segment a–b."""
+        length = float(np.hypot(*(b - a)))
+        if length < 100.0:  # a geodesic bows ~L²/R² off a chord: nothing at this length
+            return 0.0
+        ends = self.projection.inverse(np.vstack([a, b]))
+        inner = self.projection.geodesic_points(ends[0], ends[1], 7)
+        pts = self.projection.forward(inner)
+        seg = shapely.linestrings(np.vstack([a, b]))
+        return float(shapely.distance(shapely.points(pts), seg).max())
+
+    # -- drawing -------------------------------------------------------------------------------
+    def plot(self, results: GeoPlanResult | Sequence[GeoPlanResult] = (), ax: Axes | None = None,
+             *, title: str | None = None) -> Axes:
+        """Draw the zones, their clearance boundaries and routes in metres, with a scale bar.
+
+        Parameters
+        ----------
+        results : GeoPlanResult or sequence of them
+            Routes to draw (failed ones are skipped).
+        ax : matplotlib.axes.Axes, optional
+            Where to draw; a new figure when None.
+        title : str, optional
+            The axes title.
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+        """
+        import matplotlib.pyplot as plt
+        from matplotlib.patches import Polygon as Patch
+        from mpl_toolkits.axes_grid1.anchored_artists import AnchoredSizeBar
+
+        if ax is None:
+            _, ax = plt.subplots(figsize=(7, 7))
+        for cover in self.env.covers:
+            ax.add_patch(Patch(cover, closed=True, facecolor="none", edgecolor="0.5",
+                               linestyle="--", linewidth=0.8))
+        for zone in self.zones:
+            for k, ring in enumerate(zone.rings):
+                xy = self.projection.forward(ring)
+                ax.add_patch(Patch(xy, closed=True, facecolor="tab:red", alpha=0.35,
+                                   edgecolor="darkred", linewidth=0.8))
+                if k == 0 and zone.name:
+                    cx, cy = xy.mean(axis=0)
+                    ax.annotate(zone.name, (cx, cy), fontsize=7, ha="center", va="center")
+        results = [results] if isinstance(results, GeoPlanResult) else list(results)
+        for res in results:
+            if not res.success:
+                continue
+            p = res.result.path
+            ax.plot(p[:, 0], p[:, 1], "-o", color="tab:blue", markersize=3, linewidth=1.5,
+                    label=f"{res.result.method}: {res.result.length / 1e3:.2f} km, "
+                          f"clearance ≥ {res.clearance_m:.1f} m")
+        for xy, marker, label in ((self.start_m, "ks", "S"), (self.goal_m, "k*", "T")):
+            ax.plot(*xy, marker, markersize=8)
+            ax.annotate(label, xy, textcoords="offset points", xytext=(5, 5))
+        ax.autoscale_view()
+        ax.set_aspect("equal")
+        ax.set_xlabel(f"east of {self.projection.lon0:.5f}° (m)")
+        ax.set_ylabel(f"north of {self.projection.lat0:.5f}° (m)")
+        span = float(np.diff(ax.get_xlim())[0])
+        bar = 10 ** math.floor(math.log10(max(span / 4, 1e-9)))
+        bar = next(b for b in (5 * bar, 2 * bar, bar) if b <= span / 4)
+        text = f"{bar / 1e3:g} km" if bar >= 1000 else f"{bar:g} m"
+        ax.add_artist(AnchoredSizeBar(ax.transData, bar, text, "lower right", pad=0.5,
+                                      frameon=True, size_vertical=span / 300))
+        if any(r.success for r in results):
+            ax.legend(loc="upper left", fontsize=8)
+        if title:
+            ax.set_title(title)
+        return ax
