@@ -133,8 +133,9 @@ def _cmd_plan_geo(args: argparse.Namespace) -> int:
     if args.plot:
         from .plotting import save_figure
 
-        save_figure(genv.plot(res, title=f"{Path(args.scenario).name}: {args.method}, clearance "
-                                         f"{clearance:g} m"), args.plot)
+        label = scenario.name or Path(args.scenario).name
+        save_figure(genv.plot(res, title=f"{label}: {args.method}, clearance {clearance:g} m"),
+                    args.plot)
         print(f"wrote {args.plot}")
     return 0
 

@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import textwrap
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
@@ -296,7 +297,9 @@ class GeoEnvironment:
         from mpl_toolkits.axes_grid1.anchored_artists import AnchoredSizeBar
 
         if ax is None:
-            _, ax = plt.subplots(figsize=(7, 7))
+            pts = np.concatenate(self.env.covers + [np.vstack([self.start_m, self.goal_m])])
+            dx, dy = np.ptp(pts, axis=0) + 1e-9
+            _, ax = plt.subplots(figsize=(9, float(np.clip(9 * dy / dx + 1.2, 3.5, 10))))
         for cover in self.env.covers:
             ax.add_patch(Patch(cover, closed=True, facecolor="none", edgecolor="0.5",
                                linestyle="--", linewidth=0.8))
@@ -305,9 +308,10 @@ class GeoEnvironment:
                 xy = self.projection.forward(ring)
                 ax.add_patch(Patch(xy, closed=True, facecolor="tab:red", alpha=0.35,
                                    edgecolor="darkred", linewidth=0.8))
-                if k == 0 and zone.name:
+                if zone.name:
                     cx, cy = xy.mean(axis=0)
-                    ax.annotate(zone.name, (cx, cy), fontsize=7, ha="center", va="center")
+                    ax.annotate(textwrap.fill(zone.name, 14), (cx, cy), fontsize=7,
+                                ha="center", va="center")
         results = [results] if isinstance(results, GeoPlanResult) else list(results)
         for res in results:
             if not res.success:
@@ -319,6 +323,7 @@ class GeoEnvironment:
         for xy, marker, label in ((self.start_m, "ks", "S"), (self.goal_m, "k*", "T")):
             ax.plot(*xy, marker, markersize=8)
             ax.annotate(label, xy, textcoords="offset points", xytext=(5, 5))
+        ax.margins(0.06)
         ax.autoscale_view()
         ax.set_aspect("equal")
         ax.set_xlabel(f"east of {self.projection.lon0:.5f}° (m)")
@@ -330,7 +335,7 @@ class GeoEnvironment:
         ax.add_artist(AnchoredSizeBar(ax.transData, bar, text, "lower right", pad=0.5,
                                       frameon=True, size_vertical=span / 300))
         if any(r.success for r in results):
-            ax.legend(loc="upper left", fontsize=8)
+            ax.legend(loc="best", fontsize=8)
         if title:
             ax.set_title(title)
         return ax
