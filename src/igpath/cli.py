@@ -115,15 +115,17 @@ def _cmd_plan_geo(args: argparse.Namespace) -> int:
         print(f"{res.result.status.value}: {res.result.message} ({seconds * 1e3:.3f} ms); "
               "no files written")
         return 1
+    kept = f"clearance >= {res.clearance_m:.2f} m" if np.isfinite(res.clearance_m) else "no zones"
     print(f"{res.result.status.value}: {res.result.length:.1f} m, {len(res.lonlat)} waypoints, "
-          f"clearance >= {res.clearance_m:.2f} m (geodesic; asked {clearance:g} m), "
-          f"{seconds * 1e3:.3f} ms")
-    print("  waypoints (lon, lat): " + " ".join(f"({lon:.7f}, {lat:.7f})" for lon, lat in res.lonlat))
+          f"{kept} (geodesic; asked {clearance:g} m), {seconds * 1e3:.3f} ms")
+    print("  waypoints (lon, lat): "
+          + " ".join(f"({lon:.7f}, {lat:.7f})" for lon, lat in res.lonlat))
     mission = GeoMission(res.lonlat, genv.zones, name=scenario.name or Path(args.scenario).stem,
                          properties={"method": res.result.method,
                                      "length_m": round(res.result.length, 3),
                                      "clearance_m": clearance,
-                                     "min_clearance_m": round(res.clearance_m, 3)},
+                                     "min_clearance_m": round(res.clearance_m, 3)
+                                     if np.isfinite(res.clearance_m) else None},
                          **mission_options)
     output = PlanOutput([res.result], [genv.goal_m], genv.start_m, genv.env.obstacles,
                         extra={"projection": genv.projection.to_dict()}, geo=mission)

@@ -200,6 +200,20 @@ def test_endpoint_errors_name_the_zone():
         GeoEnvironment(sc, 1.0, start=(0.0, 100.0))
 
 
+def test_no_zones_flies_straight():
+    sc = parse_geojson({"type": "FeatureCollection", "features": []})
+    res = GeoEnvironment(sc, 30.0, start=(10.0, 50.0), goal=(10.1, 50.1)).plan()
+    assert res.success and len(res.lonlat) == 2 and res.clearance_m == math.inf
+
+
+def test_endpoint_in_a_concave_zones_notch_is_explained():
+    notch = [[[0, 0], [0.01, 0], [0.01, 0.01], [0.008, 0.01], [0.008, 0.002], [0.002, 0.002],
+              [0.002, 0.01], [0, 0.01], [0, 0]]]
+    sc = _collection([(notch, {})], (-0.01, 0.0), (0.02, 0.0))
+    with pytest.raises(InvalidInputError, match="inside the convex cover of no-fly zone feature 0"):
+        GeoEnvironment(sc, 1.0, start=(0.005, 0.008))
+
+
 def test_degenerate_zone_is_named():
     sc = _collection([(_square(0.0, 0.0, 0.01), {})], (-0.02, 0.0), (0.02, 0.0))
     tiny = sc.zones[0].rings[0] * 1e-12  # a sub-micrometre zone is a point after projection

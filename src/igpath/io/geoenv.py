@@ -182,16 +182,21 @@ class GeoEnvironment:
         return from_file
 
     def zone_of(self, obstacle_sources: Sequence[int]) -> list[int]:
-        """The zone indices behind a prepared obstacle's input indices (several if merged)."""
+        """Return the zones (indices) behind a prepared obstacle's sources (several if merged)."""
         return sorted({self._part_zone[i] for i in obstacle_sources})
 
     def _check_endpoint(self, lonlat: np.ndarray, xy: np.ndarray, role: str) -> None:
         point = shapely.points(xy)
         text = f"{role} ({lonlat[0]:.7g}, {lonlat[1]:.7g})"
         for z, geom in enumerate(self._zone_geoms):
-            d = float(shapely.distance(point, geom))
-            if d == 0.0:
-                raise InvalidInputError(f"{text} lies inside no-fly zone {self.zones[z].label}")
+            if float(shapely.distance(point, geom)) > 0.0:
+                continue
+            zone = self.zones[z]
+            rings = shapely.MultiPolygon([shapely.Polygon(r) for r in zone.rings])
+            if shapely.intersects(rings, shapely.points(lonlat)):
+                raise InvalidInputError(f"{text} lies inside no-fly zone {zone.label}")
+            raise InvalidInputError(f"{text} lies inside the convex cover of no-fly zone "
+                                    f"{zone.label} (igpath flies around each zone's convex hull)")
         covers = self.env.planning_obstacles()
         inside = covers.containing(self.env.to_local(xy))
         if len(inside):
@@ -304,7 +309,7 @@ class GeoEnvironment:
             ax.add_patch(Patch(cover, closed=True, facecolor="none", edgecolor="0.5",
                                linestyle="--", linewidth=0.8))
         for zone in self.zones:
-            for k, ring in enumerate(zone.rings):
+            for ring in zone.rings:
                 xy = self.projection.forward(ring)
                 ax.add_patch(Patch(xy, closed=True, facecolor="tab:red", alpha=0.35,
                                    edgecolor="darkred", linewidth=0.8))

@@ -44,7 +44,7 @@ _ZONE_TYPES = ("Polygon", "MultiPolygon")
 _ROLES = ("start", "goal")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class NoFlyZone:
     """One no-fly zone as read: its feature index, name, clearance and lon/lat polygons.
 
@@ -204,7 +204,8 @@ def _read_feature(index: int, feature: Any, scenario: GeoScenario) -> None:
     if props is None:
         props = {}
     if not isinstance(props, Mapping):
-        raise InvalidInputError(f"{what}: 'properties' must be an object or null, got {_kind(props)}")
+        raise InvalidInputError(
+            f"{what}: 'properties' must be an object or null, got {_kind(props)}")
     label = props.get("name", "")
     if isinstance(label, str) and label:
         what = f"{what} ({label!r})"
@@ -251,7 +252,8 @@ def _read_zone(index: int, what: str, gtype: str, coords: Any,
         if isinstance(clearance, bool) or not isinstance(clearance, int | float):
             raise InvalidInputError(f"{what}: clearance_m must be a number, got {clearance!r}")
         if not math.isfinite(clearance) or clearance < 0:
-            raise InvalidInputError(f"{what}: clearance_m must be finite and >= 0, got {clearance!r}")
+            raise InvalidInputError(
+                f"{what}: clearance_m must be finite and >= 0, got {clearance!r}")
         clearance = float(clearance)
     if gtype == "Polygon":
         polygons = [_polygon(coords, f"{what}: coordinates")]
@@ -403,7 +405,7 @@ def check_extent(scenario: GeoScenario, extra: Sequence[tuple[str, np.ndarray]] 
         :data:`~igpath.io.projection.MAX_RADIUS_M` from its centre; the message names the
         feature (or point) farthest out.
     """
-    named: list[tuple[str, np.ndarray]] = [(z.label, np.concatenate(z.rings)) for z in scenario.zones]
+    named = [(z.label, np.concatenate(z.rings)) for z in scenario.zones]
     if scenario.start is not None:
         named.append((f"start (feature {scenario.start_feature})", scenario.start[None, :]))
     if scenario.goal is not None:

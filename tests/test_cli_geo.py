@@ -1,0 +1,134 @@
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from pymavlink import mavwp
+
+from igpath.cli import main
+
+EXAMPLE = Path(__file__).parents[1] / "examples" / "heathrow-illustrative.geojson"
+START, GOAL = "-0.5060,51.4720", "-0.4180,51.4715"
+
+
+def _plan(tmp_path, *extra, scenario=EXAMPLE):
+    return main(["plan", str(scenario), f"--start={START}", f"--goal={GOAL}", "--clearance", "30",
+                 *extra])
+
+
+def test_the_readme_command_writes_every_output(tmp_path, capsys):
+    outs = [tmp_path / n for n in ("mission.plan", "mission.waypoints", "route.geojson",
+                                   "route.kml")]
+    png = tmp_path / "route.png"
+    args = ["--altitude", "60", "--speed", "10", "--acceptance-radius", "5"]
+    for o in outs:
+        args += ["-o", str(o)]
+    assert _plan(tmp_path, *args, "--plot", str(png)) == 0
+    stdout = capsys.readouterr().out
+    assert "success" in stdout and "clearance >= " in stdout
+    assert all(o.stat().st_size > 0 for o in outs) and png.read_bytes()[:4] == b"\x89PNG"
+    plan = json.loads(outs[0].read_text())
+    assert plan["mission"]["items"][1]["params"][1] == 5.0
+    loader = mavwp.MAVWPLoader()
+    assert loader.load(str(outs[1])) == len(plan["mission"]["items"]) + 1
+    # the route file is itself a scenario
+    assert main(["plan", str(outs[2]), "--clearance", "30"]) == 0
+
+
+def test_start_and_goal_may_come_from_the_file(tmp_path):
+    assert main(["plan", str(EXAMPLE), "-o", str(tmp_path / "m.plan")]) == 0
+    assert (tmp_path / "m.plan").exists()
+
+
+def test_no_zones_writes_a_straight_mission(tmp_path):
+    empty = tmp_path / "empty.geojson"
+    empty.write_text(json.dumps({"type": "FeatureCollection", "features": []}))
+    out = tmp_path / "r.geojson"
+    assert main(["plan", str(empty), f"--start={START}", f"--goal={GOAL}", "-o", str(out)]) == 0
+    route = json.loads(out.read_text())["features"][0]
+    assert route["properties"]["min_clearance_m"] is None
+    assert len(route["geometry"]["coordinates"]) == 2
+
+
+def test_python_dash_m_entry_point(tmp_path):
+    out = tmp_path / "m.waypoints"
+    proc = subprocess.run([sys.executable, "-m", "igpath", "plan", str(EXAMPLE), "--clearance",
+                           "30", "-o", str(out)], capture_output=True, text=True, check=False)
+    assert proc.returncode == 0, proc.stderr
+    assert out.read_text().startswith("QGC WPL 110\n")
+
+
+def _bad(tmp_path, data):
+    path = tmp_path / "bad.geojson"
+    path.write_text(data if isinstance(data, str) else json.dumps(data))
+    return path
+
+
+def _zone(coords, **props):
+    return {"type": "Feature", "properties": props,
+            "geometry": {"type": "Polygon", "coordinates": coords}}
+
+
+SQ = [[[0, 0], [0.01, 0], [0.01, 0.01], [0, 0.01], [0, 0]]]
+BAD_INPUTS = [
+    ("{oops", "not valid JSON"),
+    ({"type": "FeatureCollection", "features": [3]}, "feature 0: expected a Feature object"),
+    ({"type": "FeatureCollection", "features": [_zone(SQ), _zone("x")]}, "feature 1: coordinates"),
+    ({"type": "FeatureCollection", "features": [{"type": "Feature", "properties": {},
+                                                 "geometry": {"type": "Polygon"}}]},
+     "feature 0: Polygon has no 'coordinates'"),
+    ({"type": "FeatureCollection", "features": [_zone([[[0, 0], [0, 91], [1, 1], [0, 0]]])]},
+     "feature 0: coordinates: ring 0: position 1: latitude 91"),
+    ({"type": "FeatureCollection", "features": [_zone(SQ, clearance_m=-3)]},
+     "feature 0: clearance_m must be finite"),
+    ({"type": "FeatureCollection", "features": [
+        _zone([[[179.9, 0], [-179.9, 0], [-179.9, 1], [179.9, 0]]])]},
+     "feature 0: crosses the antimeridian"),
+    ({"type": "FeatureCollection", "features": [_zone(SQ), _zone([[[5, 0], [5.01, 0],
+                                                                    [5.01, 0.01], [5, 0]]])]},
+     "km from the scenario centre"),
+]
+
+
+@pytest.mark.parametrize(("data", "reason"), BAD_INPUTS)
+def test_bad_geojson_exits_2_with_one_line(tmp_path, capsys, data, reason):
+    out = tmp_path / "m.plan"
+    code = main(["plan", str(_bad(tmp_path, data)), "--start=-0.01,0.005", "--goal=0.02,0.005",
+                 "-o", str(out)])
+    err = capsys.readouterr().err
+    assert code == 2
+    assert err.count("\n") == 1 and err.startswith("igpath: error: ") and reason in err, err
+    assert not out.exists()
+
+
+@pytest.mark.parametrize(("args", "reason"), [
+    ([], "no start: give a Point feature"),
+    (["--start=-0.01,0.005"], "no goal"),
+    (["--start=0.005,0.005", "--goal=0.02,0.005"], "start (0.005, 0.005) lies inside no-fly zone "
+                                                   "feature 0"),
+    (["--start=x,0", "--goal=0.02,0.005"], "--start: expected two numbers"),
+    (["--start=-0.01,0.005", "--goal=0.02,0.005", "--altitude", "-5"], "altitude: must be > 0"),
+    (["--start=-0.01,0.005", "--goal=0.02,0.005", "-o", "m.xyz"], "unknown output suffix"),
+    (["--start=-0.01,0.005", "--goal=0.02,0.005", "-o", "/nonexistent/dir/m.plan"],
+     "the folder does not exist"),
+    (["--start=-0.01,0.005", "--goal=0.02,0.005", "--safety", "paper"], "use 'inflate'"),
+])
+def test_bad_options_exit_2_and_write_nothing(tmp_path, capsys, monkeypatch, args, reason):
+    monkeypatch.chdir(tmp_path)
+    path = _bad(tmp_path, {"type": "FeatureCollection", "features": [_zone(SQ, name="A")]})
+    ok = tmp_path / "ok.plan"
+    code = main(["plan", str(path), "-o", str(ok), *args])
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1 and reason in err, err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.geojson"]
+
+
+def test_geo_options_are_refused_for_json_scenarios(tmp_path, capsys):
+    scenario = tmp_path / "s.json"
+    scenario.write_text(json.dumps({"start": [0, 0], "goal": [10, 0], "obstacles": []}))
+    assert main(["plan", str(scenario), "--altitude", "50"]) == 2
+    assert "--altitude: only for .geojson scenarios" in capsys.readouterr().err
+    assert main(["plan", str(scenario), "-o", str(tmp_path / "m.plan")]) == 2
+    assert "needs a geographic scenario" in capsys.readouterr().err
+    assert not (tmp_path / "m.plan").exists()
