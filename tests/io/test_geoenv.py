@@ -118,8 +118,8 @@ def _strip(west, east, lat, half_lat):
 def _wide_scenario():
     # A 17 km strip ~180 km west of the centre (a far zone east sets the centre) at 60° N:
     # the route wraps around it, and there the
-    # projection stretches north-south distances by ~1.4e-4, i.e. 4 cm of 300 m.
-    return _collection([(_strip(-3.45, -3.15, 60.1, 0.003), {"clearance_m": 300}),
+    # projection stretches north-south distances by ~1.4e-4, i.e. 8 cm of 600 m.
+    return _collection([(_strip(-3.45, -3.15, 60.1, 0.003), {"clearance_m": 600}),
                         (_square(3.3, 60.1, 0.02), {})], (-3.6, 60.1), (-3.0, 60.1))
 
 
@@ -128,7 +128,8 @@ def test_wide_scenario_where_the_projection_scale_matters():
     assert genv.scale > 1 + 1e-4
     res = genv.plan()
     _check_guarantee(genv, res)
-    assert geodesic_clearance(genv, res.lonlat, 0)[0] < 300.02  # the route is tight there
+    # the route is tight there: 1 cm allowance, ~1.5 cm for the edges' curvature
+    assert geodesic_clearance(genv, res.lonlat, 0)[0] < 600.05
 
 
 def test_the_geodesic_check_catches_a_missing_scale_factor(monkeypatch):
@@ -137,7 +138,7 @@ def test_the_geodesic_check_catches_a_missing_scale_factor(monkeypatch):
     genv = GeoEnvironment(_wide_scenario(), 150.0)
     res = genv.plan()
     measured, _ = geodesic_clearance(genv, res.lonlat, 0)
-    assert measured < 300.0 - 0.01
+    assert measured < 600.0 - 0.04
 
 
 def test_long_legs_are_split_onto_the_planned_segment():

@@ -4,12 +4,14 @@ The promise: every point of the route, flown as geodesics between its waypoints,
 least the zone's clearance (its ``clearance_m``, else the global one) *geodesically* from the
 zone. How it is kept:
 
-1. Zone edges are straight in lon/lat (RFC 7946); they are densified every ~50 m before
-   projecting, and each zone is replaced by the convex hull of its projected points.
+1. Zone edges are straight in lon/lat (RFC 7946) and so slightly curved in the projection;
+   each is split into pieces that bow about ``EDGE_PIECE_BOW_M`` (1 cm) off their chords, the
+   zone is replaced by the convex hull of the projected pieces, and the largest bow left,
+   ``b_i`` (measured, times 1.5), is added to that zone's clearance.
 2. Map distances in the projection exceed true ones by at most ``k`` (the projection's
    largest scale factor over the scenario, :meth:`LocalProjection.max_scale`), so the map
-   clearance of zone *i* is ``m_i = c_i·k + ε`` with ``ε = 1 cm`` for edge curvature and
-   rounding.
+   clearance of zone *i* is ``m_i = c_i·k + ε + b_i`` with ``ε = 1 cm``, half of it for the
+   legs (step 4) and half for rounding.
 3. :class:`~igpath.Environment` takes one clearance, so it is built with the smallest,
    ``α = min m_i``, and every zone with a larger ``m_i`` is first grown by ``m_i − α`` (with
    :func:`~igpath.geometry.inflate_convex`, which keeps at least that distance). A point
@@ -18,8 +20,8 @@ zone. How it is kept:
    zones that need only a small clearance.
 4. After planning, each leg whose geodesic strays more than ``ε/2`` from the planned straight
    map segment is split at its midpoint (the new waypoints lie on the segment, which is free),
-   and the path is checked against every zone's own hull: map distance >= ``c_i·k + ε/2``,
-   hence geodesic distance >= ``c_i``.
+   and the path is checked against every zone's own hull: map distance >= ``c_i·k + ε/2 +
+   b_i``, hence geodesic distance >= ``c_i``.
 """
 
 from __future__ import annotations
@@ -46,19 +48,17 @@ from .projection import LocalProjection
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
 
-__all__ = ["GeoEnvironment", "GeoPlanResult", "EDGE_ALLOWANCE_M", "DENSIFY_DEG"]
+__all__ = ["GeoEnvironment", "GeoPlanResult", "EDGE_ALLOWANCE_M", "EDGE_PIECE_BOW_M"]
 
 #: Absolute allowance (metres) added to every map clearance: edge curvature and rounding.
 EDGE_ALLOWANCE_M = 0.01
 
-#: Zone edges are densified to steps of at most this many degrees (~50 m) before projecting.
-DENSIFY_DEG = 4.5e-4
+#: Zone edges are split until each piece's curved image bows about this much (metres) off its
+#: chord; what is left (measured) is added to that zone's clearance.
+EDGE_PIECE_BOW_M = 0.01
 
 _MAX_SPLIT_DEPTH = 20
 
-# How far a lon/lat-straight zone edge of <= DENSIFY_DEG may bow off its projected chord
-# (about 0.1 mm; taken ten times larger).
-_EDGE_BULGE_M = 1e-3
 
 
 @dataclass(frozen=True)
@@ -146,23 +146,27 @@ class GeoEnvironment:
             np.vstack([self.start, self.goal])).max()))
         self.reach_m = reach + max(self.zone_clearance, default=self.clearance) + 1000.0
         self.scale = self.projection.max_scale(self.reach_m)
-        self.map_clearance = [c * self.scale + EDGE_ALLOWANCE_M for c in self.zone_clearance]
-        alpha = min(self.map_clearance, default=self.clearance * self.scale + EDGE_ALLOWANCE_M)
         self.zone_hulls: list[list[np.ndarray]] = []  # per zone, per part, map metres
-        grown: list[np.ndarray] = []
+        self.zone_bulge: list[float] = []  # how far the true edges may lie outside the hulls
         self._part_zone: list[int] = []
         for z, zone in enumerate(self.zones):
-            hulls = []
+            hulls, bulge = [], 0.0
             for k, ring in enumerate(zone.rings):
                 what = zone.label if len(zone.rings) == 1 else f"{zone.label} (polygon {k})"
-                dense = np.asarray(shapely.segmentize(shapely.LinearRing(ring), DENSIFY_DEG)
-                                   .coords)
-                hull = convex_hull(self.projection.forward(dense), what)
-                hulls.append(hull)
-                extra_m = self.map_clearance[z] - alpha
-                grown.append(inflate_convex(hull, extra_m) if extra_m > 0 else hull)
+                xy, part_bulge = self._densified(ring)
+                hulls.append(convex_hull(xy, what))
+                bulge = max(bulge, part_bulge)
                 self._part_zone.append(z)
             self.zone_hulls.append(hulls)
+            self.zone_bulge.append(bulge)
+        self.map_clearance = [c * self.scale + EDGE_ALLOWANCE_M + b
+                              for c, b in zip(self.zone_clearance, self.zone_bulge, strict=True)]
+        alpha = min(self.map_clearance, default=self.clearance * self.scale + EDGE_ALLOWANCE_M)
+        grown: list[np.ndarray] = []
+        for part, z in enumerate(self._part_zone):
+            hull = self.zone_hulls[z][part - self._part_zone.index(z)]
+            extra_m = self.map_clearance[z] - alpha
+            grown.append(inflate_convex(hull, extra_m) if extra_m > 0 else hull)
         self.env = Environment(grown, clearance=alpha, safety=Safety.INFLATE)
         self._zone_geoms = [shapely.MultiPolygon([shapely.Polygon(h) for h in hulls])
                             for hulls in self.zone_hulls]
@@ -170,6 +174,39 @@ class GeoEnvironment:
         self.goal_m = self.projection.forward(self.goal)
         self._check_endpoint(self.start, self.start_m, "start")
         self._check_endpoint(self.goal, self.goal_m, "goal")
+
+    def _densified(self, ring: np.ndarray) -> tuple[np.ndarray, float]:
+        """Project a lon/lat ring, splitting edges whose curved image bows off its chord.
+
+        A lon/lat-straight edge maps to a gently curved line (a 4 km east-west edge at 51° N
+        bows ~0.35 m); the bow grows as the square of the length, so an edge whose midpoint
+        bows ``b`` is cut into ``ceil(sqrt(b / EDGE_PIECE_BOW_M))`` equal pieces (in lon/lat).
+
+        Returns
+        -------
+        xy : numpy.ndarray
+            The piece end points, metres.
+        bulge : float
+            How far the true edges may lie outside the pieces' chords: 1.5 times the largest
+            midpoint bow of a piece (a short piece bows like a parabola, most at its middle).
+        """
+        closed = np.vstack([ring, ring[:1]])
+        p, q = closed[:-1], closed[1:]
+        bow = self._bow(p, q)
+        pieces = np.maximum(1, np.ceil(np.sqrt(bow / EDGE_PIECE_BOW_M))).astype(int)
+        if np.any(pieces > 1):
+            t = [np.arange(n)[:, None] / n for n in pieces.tolist()]
+            p = np.concatenate([p[i] + ti * (q[i] - p[i]) for i, ti in enumerate(t)])
+            q = np.vstack([p[1:], p[:1]])
+            bow = self._bow(p, q)
+        return self.projection.forward(p), 1.5 * float(bow.max())
+
+    def _bow(self, p: np.ndarray, q: np.ndarray) -> np.ndarray:
+        """Map distance from the projected midpoint of each lon/lat edge p–q to its chord."""
+        a, b, m = np.split(self.projection.forward(np.concatenate([p, q, (p + q) / 2])), 3)
+        chord = b - a
+        norm = np.maximum(np.hypot(chord[:, 0], chord[:, 1]), 1e-300)
+        return np.abs(chord[:, 0] * (m - a)[:, 1] - chord[:, 1] * (m - a)[:, 0]) / norm
 
     @staticmethod
     def _endpoint(given: Any, from_file: np.ndarray | None, role: str) -> np.ndarray:
@@ -235,7 +272,7 @@ class GeoEnvironment:
             shapely.points(path[0])
         per_zone = [float(shapely.distance(line, g)) for g in self._zone_geoms]
         for z, d in enumerate(per_zone):
-            need = self.zone_clearance[z] * self.scale + EDGE_ALLOWANCE_M / 2 + _EDGE_BULGE_M
+            need = self.zone_clearance[z] * self.scale + EDGE_ALLOWANCE_M / 2 + self.zone_bulge[z]
             if d < need:
                 failed = dataclasses.replace(
                     res, status=PlanStatus.FAILED, path=np.empty((0, 2)), length=math.inf,
@@ -248,9 +285,10 @@ class GeoEnvironment:
                 res, status=PlanStatus.FAILED, path=np.empty((0, 2)), length=math.inf,
                 min_clearance=math.nan, message="route leaves the projected area")
             return GeoPlanResult(failed, np.empty((0, 2)), math.nan, per_zone)
-        # Geodesics stay within ε/2 of the map segments, zone edges within _EDGE_BULGE_M of
+        # Geodesics stay within ε/2 of the map segments, zone edges within zone_bulge of
         # their hulls, and map distances overstate true ones by at most the scale k.
-        bound = [(d - EDGE_ALLOWANCE_M / 2 - _EDGE_BULGE_M) / self.scale for d in per_zone]
+        bound = [(d - EDGE_ALLOWANCE_M / 2 - b) / self.scale
+                 for d, b in zip(per_zone, self.zone_bulge, strict=True)]
         res = dataclasses.replace(res, path=path,
                                   min_clearance=min(per_zone, default=math.inf))
         return GeoPlanResult(res, lonlat, min(bound, default=math.inf), bound)
