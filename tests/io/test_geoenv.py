@@ -215,6 +215,15 @@ def test_endpoint_in_a_concave_zones_notch_is_explained():
         GeoEnvironment(sc, 1.0, start=(0.005, 0.008))
 
 
+def test_given_end_points_replace_the_files_in_the_extent_check():
+    sc = _collection([(_square(0.0, 0.0, 0.01), {})], (-9.0, 0.0), (0.02, 0.0))
+    with pytest.raises(InvalidInputError, match=r"start \(feature 1\): lies \d+ km"):
+        GeoEnvironment(sc, 1.0)
+    assert GeoEnvironment(sc, 1.0, start=(-0.02, 0.0)).plan().success
+    with pytest.raises(InvalidInputError, match=r"^(start|goal): lies \d+ km"):
+        GeoEnvironment(sc, 1.0, start=(-0.02, 0.0), goal=(5.0, 0.0))
+
+
 def test_degenerate_zone_is_named():
     sc = _collection([(_square(0.0, 0.0, 0.01), {})], (-0.02, 0.0), (0.02, 0.0))
     tiny = sc.zones[0].rings[0] * 1e-12  # a sub-micrometre zone is a point after projection

@@ -132,18 +132,19 @@ class GeoEnvironment:
         self.clearance = float(clearance)
         self.start = self._endpoint(start, scenario.start, "start")
         self.goal = self._endpoint(goal, scenario.goal, "goal")
-        extra = [(name, p) for name, p, given in (("--start", self.start, start),
-                                                  ("--goal", self.goal, goal)) if given is not None]
-        self.projection: LocalProjection = check_extent(scenario, extra)
+        ends = [(role if given is not None else f"{role} (feature {feature})", point)
+                for role, point, given, feature in (
+                    ("start", self.start, start, scenario.start_feature),
+                    ("goal", self.goal, goal, scenario.goal_feature))]
+        self.projection: LocalProjection = check_extent(scenario, ends, endpoints=False)
         self.zones: list[NoFlyZone] = list(scenario.zones)
         self.zone_clearance = [z.clearance_m if z.clearance_m is not None else self.clearance
                                for z in self.zones]
         # The projection's scale over everywhere the route may go (the zones grown by their
         # clearance, plus a kilometre).
-        reach = float(self.projection.distance_from_centre(scenario.all_points()).max()) \
-            if len(scenario.all_points()) else 0.0
-        reach = max(reach, float(self.projection.distance_from_centre(
-            np.vstack([self.start, self.goal])).max()))
+        everything = np.concatenate([r for z in self.zones for r in z.rings]
+                                    + [np.vstack([self.start, self.goal])])
+        reach = float(self.projection.distance_from_centre(everything).max())
         self.reach_m = reach + max(self.zone_clearance, default=self.clearance) + 1000.0
         self.scale = self.projection.max_scale(self.reach_m)
         self.zone_hulls: list[list[np.ndarray]] = []  # per zone, per part, map metres

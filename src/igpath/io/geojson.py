@@ -382,8 +382,8 @@ def as_lonlat(value: Any, what: str) -> np.ndarray:
     return _in_range(float(p[0]), float(p[1]), what)
 
 
-def check_extent(scenario: GeoScenario, extra: Sequence[tuple[str, np.ndarray]] = ()
-                 ) -> LocalProjection:
+def check_extent(scenario: GeoScenario, extra: Sequence[tuple[str, np.ndarray]] = (), *,
+                 endpoints: bool = True) -> LocalProjection:
     """Choose the local projection for a scenario, refusing one it cannot hold accurately.
 
     Parameters
@@ -392,6 +392,8 @@ def check_extent(scenario: GeoScenario, extra: Sequence[tuple[str, np.ndarray]] 
         Zones (and end points).
     extra : sequence of (str, numpy.ndarray)
         More named (lon, lat) points to include (end points given on the command line).
+    endpoints : bool
+        Include the scenario's own start and goal (False when ``extra`` replaces them).
 
     Returns
     -------
@@ -406,9 +408,9 @@ def check_extent(scenario: GeoScenario, extra: Sequence[tuple[str, np.ndarray]] 
         feature (or point) farthest out.
     """
     named = [(z.label, np.concatenate(z.rings)) for z in scenario.zones]
-    if scenario.start is not None:
+    if endpoints and scenario.start is not None:
         named.append((f"start (feature {scenario.start_feature})", scenario.start[None, :]))
-    if scenario.goal is not None:
+    if endpoints and scenario.goal is not None:
         named.append((f"goal (feature {scenario.goal_feature})", scenario.goal[None, :]))
     named += [(n, np.asarray(p, float).reshape(-1, 2)) for n, p in extra]
     if not named:
