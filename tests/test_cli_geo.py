@@ -132,3 +132,23 @@ def test_geo_options_are_refused_for_json_scenarios(tmp_path, capsys):
     assert main(["plan", str(scenario), "-o", str(tmp_path / "m.plan")]) == 2
     assert "needs a geographic scenario" in capsys.readouterr().err
     assert not (tmp_path / "m.plan").exists()
+
+
+def test_no_path_exits_1_and_writes_nothing(tmp_path, capsys, monkeypatch):
+    import math
+
+    import numpy as np
+
+    from igpath.io.geoenv import GeoEnvironment, GeoPlanResult
+    from igpath.planning.base import PlanResult, PlanStatus
+
+    def no_path(self, method="igp", **options):
+        res = PlanResult(PlanStatus.NO_PATH, np.empty((0, 2)), math.inf, math.nan, method,
+                         "goal enclosed", {"seconds": 0.0})
+        return GeoPlanResult(res, np.empty((0, 2)), math.nan, [])
+
+    monkeypatch.setattr(GeoEnvironment, "plan", no_path)
+    out = tmp_path / "m.plan"
+    assert _plan(tmp_path, "-o", str(out), "--plot", str(tmp_path / "r.png")) == 1
+    assert "no_path: goal enclosed" in capsys.readouterr().out
+    assert list(tmp_path.iterdir()) == []
