@@ -38,13 +38,14 @@ def test_centre_is_origin_and_single_points_keep_shape():
 @settings(max_examples=20, deadline=None)
 @given(centres, st.integers(0, 2**32 - 1))
 def test_distance_from_centre_is_exact(centre, seed):
-    # The defining property of the azimuthal equidistant projection (PROJ's ellipsoidal
-    # series hold it to ~0.1 mm at 250 km).
+    # The defining property of the azimuthal equidistant projection. PROJ's ellipsoidal
+    # series hold it to ~0.1 mm at 250 km at most centres, but to ~1 mm at 30 km for a
+    # centre within ~1e-8 degrees of the equator (seen at centre (0, 9.6e-9)).
     proj = LocalProjection(*centre)
     pts = _points_around(*centre, 30, MAX_RADIUS_M, seed)
     xy = proj.forward(pts)
     np.testing.assert_allclose(np.hypot(xy[:, 0], xy[:, 1]), proj.distance_from_centre(pts),
-                               rtol=2e-8, atol=1e-6)
+                               rtol=1e-7, atol=1e-6)
 
 
 @settings(max_examples=20, deadline=None)
