@@ -1,0 +1,432 @@
+"""Grid A*, the paper's baseline: 8-connected cells, octile heuristic, no corner cutting.
+
+The flight area is cut into square cells of side ``resolution``. A cell is *blocked* when
+its closed square meets a planning obstacle (the convex covers, grown by the clearance in
+``inflate`` mode); the blocked mask is rasterised once per planner with one vectorised
+STRtree query. A* then searches the free cells; a diagonal move needs both cells beside it
+free (no corner cutting), so every move between two cell centres stays inside the union of
+free closed cells.
+
+The path is start → cell centres → goal, where the first centre is that of a free cell
+whose closed square holds the start (and the last one a free cell holding the goal). A
+closed square is convex and meets no obstacle, so the first and last legs are free too:
+with these rules every path A* returns is collision-free, and it is checked like every
+other planner's output. When the start or goal lies only in blocked cells — closer than a
+cell to an obstacle — the query FAILS with that reason: the input is valid, the grid is the
+limitation (a finer ``resolution`` may succeed).
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+import shapely
+
+from ..errors import InvalidInputError
+from ..options import ObstacleModel
+from .base import Deadline, Planner, PlannerOutput, PlanStatus
+from .registry import register
+
+if TYPE_CHECKING:
+    from ..environment import Environment
+    from ..obstacles import ObstacleSet
+
+__all__ = ["AStarPlanner", "OccupancyGrid", "rasterize", "octile"]
+
+_SQRT2 = math.sqrt(2.0)
+# Relative slack when deciding which cells' closed squares hold a point on a cell boundary.
+_EDGE_EPS = 1e-9
+
+
+def octile(dx: float, dy: float) -> float:
+    """Octile distance: the shortest 8-connected grid distance for offsets ``dx``, ``dy``.
+
+    Parameters
+    ----------
+    dx, dy : float
+        Offsets in cells (any sign).
+
+    Returns
+    -------
+    float
+        ``max + (√2 − 1) · min`` of the absolute offsets.
+
+    Examples
+    --------
+    >>> round(octile(3, -1), 6)
+    3.414214
+    """
+    ax, ay = abs(dx), abs(dy)
+    return max(ax, ay) + (_SQRT2 - 1.0) * min(ax, ay)
+
+
+@dataclass(frozen=True)
+class OccupancyGrid:
+    """Square cells over a rectangle, each free or blocked.
+
+    Attributes
+    ----------
+    origin : numpy.ndarray
+        Lower-left corner of cell (0, 0), local frame, shape (2,).
+    resolution : float
+        Cell side.
+    blocked : numpy.ndarray of bool
+        Shape (rows, cols); ``blocked[r, c]`` is the cell ``[x0 + c·res, x0 + (c+1)·res] ×
+        [y0 + r·res, y0 + (r+1)·res]``.
+    """
+
+    origin: np.ndarray
+    resolution: float
+    blocked: np.ndarray
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        """``(rows, cols)``."""
+        return self.blocked.shape  # type: ignore[return-value]
+
+    @property
+    def extent(self) -> tuple[float, float, float, float]:
+        """``(xmin, ymin, xmax, ymax)`` of the whole grid."""
+        rows, cols = self.shape
+        x0, y0 = self.origin
+        return (float(x0), float(y0), float(x0 + cols * self.resolution),
+                float(y0 + rows * self.resolution))
+
+    def covers(self, point: np.ndarray) -> bool:
+        """Return True if ``point`` lies in the grid's closed rectangle."""
+        xmin, ymin, xmax, ymax = self.extent
+        return bool(xmin <= point[0] <= xmax and ymin <= point[1] <= ymax)
+
+    def centres(self, rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
+        """Centres of cells ``(rows[k], cols[k])``, shape (K, 2)."""
+        half = 0.5 * self.resolution
+        return np.column_stack([self.origin[0] + cols * self.resolution + half,
+                                self.origin[1] + rows * self.resolution + half])
+
+    def cells_holding(self, point: np.ndarray) -> list[tuple[int, int]]:
+        """The cells whose closed square holds ``point`` (up to four, on cell boundaries).
+
+        Parameters
+        ----------
+        point : numpy.ndarray
+            Shape (2,), inside :attr:`extent`.
+
+        Returns
+        -------
+        list of (row, col)
+        """
+        rows, cols = self.shape
+        u = (point - self.origin) / self.resolution
+        eps = _EDGE_EPS * max(1.0, float(np.max(np.abs(u))))
+        cs = sorted({min(max(int(math.floor(u[0] + s)), 0), cols - 1) for s in (-eps, eps)})
+        rs = sorted({min(max(int(math.floor(u[1] + s)), 0), rows - 1) for s in (-eps, eps)})
+        half = 0.5 * self.resolution
+        out = []
+        for r in rs:
+            for c in cs:
+                # Keep only cells whose closed square really holds the point.
+                centre = self.origin + self.resolution * np.array([c, r]) + half
+                if np.all(np.abs(point - centre) <= half * (1 + 1e-12)):
+                    out.append((r, c))
+        return out
+
+
+def rasterize(obstacles: ObstacleSet, origin: np.ndarray, resolution: float,
+              shape: tuple[int, int]) -> np.ndarray:
+    """Mark every cell whose closed square meets an obstacle.
+
+    Only cells inside some obstacle's bounding box are tested, all in one vectorised
+    ``STRtree.query(..., predicate="intersects")``.
+
+    Parameters
+    ----------
+    obstacles : ObstacleSet
+        The planning obstacles.
+    origin : numpy.ndarray
+        Lower-left corner of cell (0, 0).
+    resolution : float
+        Cell side.
+    shape : (int, int)
+        ``(rows, cols)``.
+
+    Returns
+    -------
+    numpy.ndarray of bool
+        Shape ``shape``; True where blocked.
+    """
+    rows, cols = shape
+    blocked = np.zeros(shape, dtype=bool)
+    if len(obstacles) == 0:
+        return blocked
+    bbox = shapely.bounds(obstacles.geoms)  # (n, 4): xmin, ymin, xmax, ymax
+    lo = np.floor((bbox[:, :2] - origin) / resolution).astype(np.int64) - 1
+    hi = np.floor((bbox[:, 2:] - origin) / resolution).astype(np.int64) + 1
+    lo = np.clip(lo, 0, [cols - 1, rows - 1])
+    hi = np.clip(hi, 0, [cols - 1, rows - 1])
+    candidates = np.zeros(shape, dtype=bool)
+    # One slice assignment per obstacle (not per cell): the union of the bounding boxes.
+    for (c0, r0), (c1, r1) in zip(lo.tolist(), hi.tolist(), strict=True):
+        candidates[r0:r1 + 1, c0:c1 + 1] = True
+    r_idx, c_idx = np.nonzero(candidates)
+    if len(r_idx) == 0:
+        return blocked
+    x0 = origin[0] + c_idx * resolution
+    y0 = origin[1] + r_idx * resolution
+    boxes = shapely.box(x0, y0, x0 + resolution, y0 + resolution)
+    hit_cells, _ = obstacles.tree.query(boxes, predicate="intersects")
+    hit_cells = np.unique(hit_cells)
+    blocked[r_idx[hit_cells], c_idx[hit_cells]] = True
+    return blocked
+
+
+@register
+class AStarPlanner(Planner):
+    """Grid A* (8-connected, octile heuristic, no corner cutting), the paper's baseline.
+
+    Parameters
+    ----------
+    env : Environment
+        The environment. The grid spans ``env.bounds`` when given, else the bounding box of
+        the obstacles, start and goal, padded by two cells.
+    obstacle_model : ObstacleModel
+        Only ``hull``.
+    resolution : float
+        Cell side in world units (the paper's unit grid: 1.0).
+
+    Notes
+    -----
+    The grid is built once per planner (and rebuilt larger only if a query without bounds
+    falls outside it). ``stats`` reports ``expanded`` (cells popped), ``cells`` and
+    ``blocked`` (grid size and blocked count).
+    """
+
+    name = "astar"
+
+    def __init__(self, env: Environment, obstacle_model: ObstacleModel, *,
+                 resolution: float = 1.0) -> None:
+        super().__init__(env, obstacle_model)
+        try:
+            res = float(resolution)
+        except (TypeError, ValueError):
+            raise InvalidInputError(
+                f"resolution: expected a number, got {resolution!r}") from None
+        if not (math.isfinite(res) and res > 0):
+            raise InvalidInputError(f"resolution: must be a finite number > 0, got {resolution!r}")
+        self.resolution = res
+        self._grid: OccupancyGrid | None = None
+        self._flat: bytearray | None = None
+        if env.bounds is not None:
+            xmin, ymin, xmax, ymax = env.bounds
+            lo = env.to_local(np.array([xmin, ymin], dtype=np.float64))
+            hi = env.to_local(np.array([xmax, ymax], dtype=np.float64))
+            self._build(lo, hi)
+        else:
+            boxes = shapely.bounds(self.obstacles.geoms) if len(self.obstacles) else None
+            if boxes is not None:
+                self._build(boxes[:, :2].min(axis=0), boxes[:, 2:].max(axis=0), pad=True)
+
+    # -- the grid -------------------------------------------------------------------------------
+    @property
+    def grid(self) -> OccupancyGrid | None:
+        """The occupancy grid (None until a grid has been needed)."""
+        return self._grid
+
+    def _build(self, lo: np.ndarray, hi: np.ndarray, pad: bool = False) -> None:
+        res = self.resolution
+        if pad:
+            # Snap to multiples of the resolution in world coordinates, two free cells around,
+            # so a rebuilt (larger) grid keeps the same cells.
+            world_lo = self.env.to_world(lo)
+            world_hi = self.env.to_world(hi)
+            world_lo = (np.floor(world_lo / res) - 2) * res
+            world_hi = (np.ceil(world_hi / res) + 2) * res
+            lo, hi = self.env.to_local(world_lo), self.env.to_local(world_hi)
+        cols = max(1, int(math.ceil((hi[0] - lo[0]) / res - 1e-9)))
+        rows = max(1, int(math.ceil((hi[1] - lo[1]) / res - 1e-9)))
+        origin = np.asarray(lo, dtype=np.float64)
+        blocked = rasterize(self.obstacles, origin, res, (rows, cols))
+        self._grid = OccupancyGrid(origin, res, blocked)
+        # The search runs on a bytearray with a blocked border one cell wide: no bounds checks.
+        padded = np.ones((rows + 2, cols + 2), dtype=np.uint8)
+        padded[1:-1, 1:-1] = blocked
+        self._flat = bytearray(padded.tobytes())
+
+    def _grid_for(self, *points: np.ndarray) -> OccupancyGrid:
+        grid = self._grid
+        if grid is not None and all(grid.covers(p) for p in points):
+            return grid
+        # No bounds: grow the grid to hold the query's points (cached for later queries).
+        pts = np.vstack(points)
+        lo, hi = pts.min(axis=0), pts.max(axis=0)
+        if grid is not None:
+            xmin, ymin, xmax, ymax = grid.extent
+            lo = np.minimum(lo, [xmin, ymin])
+            hi = np.maximum(hi, [xmax, ymax])
+        if len(self.obstacles):
+            boxes = shapely.bounds(self.obstacles.geoms)
+            lo = np.minimum(lo, boxes[:, :2].min(axis=0))
+            hi = np.maximum(hi, boxes[:, 2:].max(axis=0))
+        self._build(lo, hi, pad=True)
+        assert self._grid is not None
+        return self._grid
+
+    # -- the query ------------------------------------------------------------------------------
+    def query(self, start: np.ndarray, goal: np.ndarray, deadline: Deadline) -> PlannerOutput:
+        """Search the grid from the start's cell to the goal's cell."""
+        grid = self._grid_for(start, goal)
+        flat = self._flat
+        assert flat is not None
+        rows, cols = grid.shape
+        width = cols + 2
+        stats = {"cells": rows * cols, "blocked": int(grid.blocked.sum()), "expanded": 0}
+
+        def free_cells(point: np.ndarray, what: str) -> list[tuple[int, float]] | PlannerOutput:
+            held = grid.cells_holding(point)
+            out = []
+            for r, c in held:
+                if not grid.blocked[r, c]:
+                    centre = grid.centres(np.array([r]), np.array([c]))[0]
+                    out.append(((r + 1) * width + (c + 1), float(np.hypot(*(point - centre)))))
+            if out:
+                return out
+            world = self.env.to_world(point)
+            r, c = held[0]
+            x0, y0 = grid.origin + self.resolution * np.array([c, r])
+            cell = shapely.box(x0, y0, x0 + self.resolution, y0 + self.resolution)
+            hits = self.obstacles.tree.query(cell, predicate="intersects")
+            near = f" meets {self.obstacles.name(int(hits[0]))}" if len(hits) else ""
+            return PlannerOutput(
+                PlanStatus.FAILED, None,
+                f"{what} ({world[0]:.6g}, {world[1]:.6g}) lies in a blocked grid cell (the cell"
+                f"{near}); try a finer resolution than {self.resolution:g}", stats)
+
+        sources = free_cells(start, "start")
+        if isinstance(sources, PlannerOutput):
+            return sources
+        targets = free_cells(goal, "goal")
+        if isinstance(targets, PlannerOutput):
+            return targets
+        found = _search(flat, width, sources, dict(targets), self.resolution, deadline, stats)
+        if found is None:
+            free = rows * cols - stats["blocked"]
+            return PlannerOutput(
+                PlanStatus.NO_PATH, None,
+                f"no path on the {cols}x{rows} grid at resolution {self.resolution:g} "
+                f"({stats['expanded']} of {free} free cells reachable from the start)", stats)
+        cells = np.asarray(found, dtype=np.int64)
+        r_idx, c_idx = np.divmod(cells, width)
+        centres = grid.centres(r_idx - 1, c_idx - 1)
+        path = _drop_collinear(np.vstack([start, centres, goal]), keep_ends=True)
+        stats["grid_waypoints"] = len(cells)
+        return PlannerOutput(PlanStatus.SUCCESS, path, "", stats)
+
+
+def _search(flat: bytearray, width: int, sources: list[tuple[int, float]],
+            targets: dict[int, float], res: float, deadline: Deadline,
+            stats: dict) -> list[int] | None:
+    """A* over the padded flat grid; return the cell sequence from a source to a target.
+
+    Costs are in world units: ``res`` per straight move, ``res·√2`` per diagonal; a source
+    starts at its distance from the start point and a target adds its distance to the goal
+    point (a virtual goal node, so the cheapest of several candidate cells wins). The
+    heuristic is the octile distance to the nearest target cell, consistent, so the first
+    time the virtual goal is popped its cost is optimal.
+    """
+    diag = res * _SQRT2
+    goal_rc = [divmod(t, width) for t in targets]
+    k = (_SQRT2 - 2.0) * res  # octile: res·(dx + dy) + (√2 − 2)·res·min(dx, dy)
+    if len(goal_rc) == 1:
+        (gr, gc), = goal_rc
+
+        def h(i: int) -> float:
+            r, c = divmod(i, width)
+            dr = r - gr if r > gr else gr - r
+            dc = c - gc if c > gc else gc - c
+            return res * (dr + dc) + k * (dr if dr < dc else dc)
+    else:
+        def h(i: int) -> float:
+            r, c = divmod(i, width)
+            best = math.inf
+            for gr, gc in goal_rc:
+                dr, dc = abs(r - gr), abs(c - gc)
+                best = min(best, res * (dr + dc) + k * min(dr, dc))
+            return best
+
+    g: dict[int, float] = {}
+    parent: dict[int, int] = {}
+    # Entries (f, −g, cell): among equal f the deeper node first, the usual A* tie-break.
+    heap: list[tuple[float, float, int]] = []
+    for cell, cost in sources:
+        if cost < g.get(cell, math.inf):
+            g[cell] = cost
+            parent[cell] = -1
+            heapq.heappush(heap, (cost + h(cell), -cost, cell))
+    closed = bytearray(len(flat))
+    goal_cost, goal_parent = math.inf, -1
+    # Neighbour offsets: straight moves, then diagonals with the two cells they pass between.
+    straight = (1, -1, width, -width)
+    diagonals = ((width + 1, 1, width), (width - 1, -1, width),
+                 (-width + 1, 1, -width), (-width - 1, -1, -width))
+    push, pop = heapq.heappush, heapq.heappop
+    expanded = 0
+    while heap:
+        f, neg_g, i = pop(heap)
+        if i < 0:  # the virtual goal
+            break
+        if closed[i]:
+            continue
+        closed[i] = 1
+        gi = -neg_g
+        expanded += 1
+        if not expanded & 1023:
+            deadline.check()
+        extra = targets.get(i)
+        if extra is not None:
+            total = gi + extra
+            if total < goal_cost:
+                goal_cost, goal_parent = total, i
+                push(heap, (total, -total, -1))
+        for d in straight:
+            j = i + d
+            if flat[j] or closed[j]:
+                continue
+            gj = gi + res
+            if gj < g.get(j, math.inf):
+                g[j] = gj
+                parent[j] = i
+                push(heap, (gj + h(j), -gj, j))
+        for d, a, b in diagonals:
+            j = i + d
+            if flat[j] or closed[j] or flat[i + a] or flat[i + b]:
+                continue
+            gj = gi + diag
+            if gj < g.get(j, math.inf):
+                g[j] = gj
+                parent[j] = i
+                push(heap, (gj + h(j), -gj, j))
+    stats["expanded"] = expanded
+    if goal_parent < 0:
+        return None
+    cells = [goal_parent]
+    while parent[cells[-1]] >= 0:
+        cells.append(parent[cells[-1]])
+    cells.reverse()
+    return cells
+
+
+def _drop_collinear(path: np.ndarray, keep_ends: bool = True) -> np.ndarray:
+    """Drop interior waypoints where the path goes straight on (same direction both sides)."""
+    if len(path) < 3:
+        return path
+    legs = np.diff(path, axis=0)
+    cross = legs[:-1, 0] * legs[1:, 1] - legs[:-1, 1] * legs[1:, 0]
+    dot = np.einsum("ij,ij->i", legs[:-1], legs[1:])
+    scale = np.hypot(legs[:-1, 0], legs[:-1, 1]) * np.hypot(legs[1:, 0], legs[1:, 1])
+    straight = (np.abs(cross) <= 1e-12 * scale) & (dot > 0)
+    keep = np.ones(len(path), dtype=bool)
+    keep[1:-1] = ~straight
+    return path[keep]
