@@ -108,7 +108,7 @@ class OccupancyGrid:
                                 self.origin[1] + rows * self.resolution + half])
 
     def cells_holding(self, point: np.ndarray) -> list[tuple[int, int]]:
-        """The cells whose closed square holds ``point`` (up to four, on cell boundaries).
+        """Return the cells whose closed square holds ``point`` (up to four on boundaries).
 
         Parameters
         ----------
@@ -320,7 +320,7 @@ class AStarPlanner(Planner):
         cells = np.asarray(found, dtype=np.int64)
         r_idx, c_idx = np.divmod(cells, width)
         centres = grid.centres(r_idx - 1, c_idx - 1)
-        path = _drop_collinear(np.vstack([start, centres, goal]), keep_ends=True)
+        path = _drop_collinear(np.vstack([start, centres, goal]))
         stats["grid_waypoints"] = len(cells)
         return PlannerOutput(PlanStatus.SUCCESS, path, "", stats)
 
@@ -328,7 +328,7 @@ class AStarPlanner(Planner):
 def _search(flat: bytearray, width: int, sources: list[tuple[int, float]],
             targets: dict[int, float], res: float, deadline: Deadline,
             stats: dict) -> list[int] | None:
-    """A* over the padded flat grid; return the cell sequence from a source to a target.
+    """Run A* over the padded flat grid; return the cells from a source to a target.
 
     Costs are in world units: ``res`` per straight move, ``res·√2`` per diagonal; a source
     starts at its distance from the start point and a target adds its distance to the goal
@@ -418,8 +418,14 @@ def _search(flat: bytearray, width: int, sources: list[tuple[int, float]],
     return cells
 
 
-def _drop_collinear(path: np.ndarray, keep_ends: bool = True) -> np.ndarray:
-    """Drop interior waypoints where the path goes straight on (same direction both sides)."""
+def _drop_collinear(path: np.ndarray) -> np.ndarray:
+    """Drop repeated waypoints and interior ones where the path goes straight on."""
+    repeat = np.zeros(len(path), dtype=bool)
+    repeat[1:] = np.all(path[1:] == path[:-1], axis=1)
+    repeat[-1] = False  # keep the goal itself; drop the centre equal to it instead
+    if len(path) >= 2 and np.array_equal(path[-1], path[-2]):
+        repeat[-2] = True
+    path = path[~repeat]
     if len(path) < 3:
         return path
     legs = np.diff(path, axis=0)

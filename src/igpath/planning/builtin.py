@@ -1,4 +1,3 @@
 """Importing this module registers the built-in planners (one import line per planner)."""
 
-from . import igp, traditional  # noqa: F401
-from . import astar  # noqa: F401
+from . import astar, igp, traditional  # noqa: F401
