@@ -121,6 +121,9 @@ def build_parser() -> argparse.ArgumentParser:
     d = sub.add_parser("demo", help="plan a built-in 40x40 example and draw it")
     d.add_argument("-o", "--out", default="igpath-demo.png", metavar="PATH.png")
     d.set_defaults(func=_cmd_demo)
+
+    from .bench.cli import add_bench_parser
+    add_bench_parser(sub)
     return parser
 
 
