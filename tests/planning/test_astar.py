@@ -236,7 +236,7 @@ def test_no_path_on_the_grid_when_gaps_are_narrower_than_a_cell():
 
 
 def test_deadline_is_checked_in_the_search():
-    wall = [(10, 1), (11, 1), (11, 199), (10, 199)]
+    wall = [(10, 3), (11, 3), (11, 197), (10, 197)]
     env = igpath.Environment([wall], clearance=0.0, bounds=[0, 0, 200, 200])
     planner = env.planner("astar")
     start, goal = env.to_local(np.array([5.5, 100.5])), env.to_local(np.array([15.5, 100.5]))
@@ -244,6 +244,10 @@ def test_deadline_is_checked_in_the_search():
         planner.query(start, goal, Deadline(0.0))
     res = env.plan((5.5, 100.5), (15.5, 100.5), "astar", time_limit=1e-6)
     assert res.status is PlanStatus.TIMEOUT
+    # The interrupted searches leave no state behind: the next query is whole and optimal.
+    again = env.plan((5.5, 100.5), (15.5, 100.5), "astar")
+    assert again.success
+    assert again.length == pytest.approx(dijkstra_length(planner.grid, start, goal))
 
 
 @pytest.mark.parametrize("bad", [0, -1.0, math.inf, math.nan, "fine"])

@@ -101,9 +101,9 @@ def add_bench_parser(subparsers: argparse._SubParsersAction) -> argparse.Argumen
                    help="share of the area covered, e.g. 0.2 or 20 (repeatable; "
                         "default: 0.2 and 0.3)")
     p.add_argument("--repeats", type=_positive_int, default=None,
-                   help="repeats per query, median kept (default 5; 2 with --quick)")
+                   help="repeats per query, median kept (default 7; 2 with --quick)")
     p.add_argument("--targets", type=_positive_int, default=None,
-                   help="targets per environment (default 10; 3 with --quick)")
+                   help="targets per environment (default 12; 3 with --quick)")
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--no-plot", action="store_true", help="skip the figures")
     p.set_defaults(func=_cmd_paper)

@@ -173,7 +173,7 @@ def _obstacles_for_coverage(spec: EnvSpec, env_seed: int) -> list[np.ndarray]:
         cumulative = np.cumsum([shapely.Polygon(o).area for o in obstacles])
         if len(cumulative) and cumulative[-1] >= wanted:
             return obstacles[: int(np.searchsorted(cumulative, wanted)) + 1]
-        if len(obstacles) < count:  # the area is full: keep what fitted
+        if len(obstacles) < 0.75 * count:  # a quarter of the asks did not fit: the area is full
             return obstacles
         count = int(count * 1.4) + 1
 
@@ -232,11 +232,11 @@ def run_paper(out: str | Path, *, quick: bool = False,
     coverages : sequence of float
         Coverages of the two environments.
     repeats : int, optional
-        Repeats per query (default 5, or 2 when quick); the CSV keeps the median.
+        Repeats per query (default 7, or 2 when quick); the CSV keeps the median.
     seed : int
         The run's seed (the maps and targets follow from it).
     n_targets : int, optional
-        Targets per environment (default 10, or 3 when quick).
+        Targets per environment (default 12, or 3 when quick).
     stream : file, optional
         Where the progress bar goes (default stderr).
 
@@ -249,10 +249,10 @@ def run_paper(out: str | Path, *, quick: bool = False,
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    repeats = repeats if repeats is not None else (2 if quick else 5)
+    repeats = repeats if repeats is not None else (2 if quick else 7)
     if repeats < 1:
         raise InvalidInputError(f"repeats: must be >= 1, got {repeats!r}")
-    n_targets = n_targets if n_targets is not None else (3 if quick else 10)
+    n_targets = n_targets if n_targets is not None else (3 if quick else 12)
     methods, notes = benchmark_methods()
     specs = environment_specs(coverages)
     built = []

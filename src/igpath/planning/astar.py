@@ -219,6 +219,8 @@ class AStarPlanner(Planner):
         self.resolution = res
         self._grid: OccupancyGrid | None = None
         self._flat: bytearray | None = None
+        self._closed: bytearray | None = None
+        self._blocked_count = 0
         if env.bounds is not None:
             xmin, ymin, xmax, ymax = env.bounds
             lo = env.to_local(np.array([xmin, ymin], dtype=np.float64))
@@ -254,6 +256,10 @@ class AStarPlanner(Planner):
         padded = np.ones((rows + 2, cols + 2), dtype=np.uint8)
         padded[1:-1, 1:-1] = blocked
         self._flat = bytearray(padded.tobytes())
+        # Per-query "closed" marks, allocated once and cleared cell by cell after each
+        # query, so a query costs what it expands, not the grid's area.
+        self._closed = bytearray(len(self._flat))
+        self._blocked_count = int(blocked.sum())
 
     def _grid_for(self, *points: np.ndarray) -> OccupancyGrid:
         grid = self._grid
@@ -282,7 +288,7 @@ class AStarPlanner(Planner):
         assert flat is not None
         rows, cols = grid.shape
         width = cols + 2
-        stats = {"cells": rows * cols, "blocked": int(grid.blocked.sum()), "expanded": 0}
+        stats = {"cells": rows * cols, "blocked": self._blocked_count, "expanded": 0}
 
         def free_cells(point: np.ndarray, what: str) -> list[tuple[int, float]] | PlannerOutput:
             held = grid.cells_holding(point)
@@ -310,7 +316,9 @@ class AStarPlanner(Planner):
         targets = free_cells(goal, "goal")
         if isinstance(targets, PlannerOutput):
             return targets
-        found = _search(flat, width, sources, dict(targets), self.resolution, deadline, stats)
+        assert self._closed is not None
+        found = _search(flat, self._closed, width, sources, dict(targets), self.resolution,
+                        deadline, stats)
         if found is None:
             free = rows * cols - stats["blocked"]
             return PlannerOutput(
@@ -325,7 +333,7 @@ class AStarPlanner(Planner):
         return PlannerOutput(PlanStatus.SUCCESS, path, "", stats)
 
 
-def _search(flat: bytearray, width: int, sources: list[tuple[int, float]],
+def _search(flat: bytearray, closed: bytearray, width: int, sources: list[tuple[int, float]],
             targets: dict[int, float], res: float, deadline: Deadline,
             stats: dict) -> list[int] | None:
     """Run A* over the padded flat grid; return the cells from a source to a target.
@@ -334,7 +342,8 @@ def _search(flat: bytearray, width: int, sources: list[tuple[int, float]],
     starts at its distance from the start point and a target adds its distance to the goal
     point (a virtual goal node, so the cheapest of several candidate cells wins). The
     heuristic is the octile distance to the nearest target cell, consistent, so the first
-    time the virtual goal is popped its cost is optimal.
+    time the virtual goal is popped its cost is optimal. ``closed`` is all zeros on entry and
+    on return.
     """
     diag = res * _SQRT2
     goal_rc = [divmod(t, width) for t in targets]
@@ -365,7 +374,6 @@ def _search(flat: bytearray, width: int, sources: list[tuple[int, float]],
             g[cell] = cost
             parent[cell] = -1
             heapq.heappush(heap, (cost + h(cell), -cost, cell))
-    closed = bytearray(len(flat))
     goal_cost, goal_parent = math.inf, -1
     # Neighbour offsets: straight moves, then diagonals with the two cells they pass between.
     straight = (1, -1, width, -width)
@@ -373,41 +381,45 @@ def _search(flat: bytearray, width: int, sources: list[tuple[int, float]],
                  (-width + 1, 1, -width), (-width - 1, -1, -width))
     push, pop = heapq.heappush, heapq.heappop
     expanded = 0
-    while heap:
-        f, neg_g, i = pop(heap)
-        if i < 0:  # the virtual goal
-            break
-        if closed[i]:
-            continue
-        closed[i] = 1
-        gi = -neg_g
-        expanded += 1
-        if not expanded & 1023:
-            deadline.check()
-        extra = targets.get(i)
-        if extra is not None:
-            total = gi + extra
-            if total < goal_cost:
-                goal_cost, goal_parent = total, i
-                push(heap, (total, -total, -1))
-        for d in straight:
-            j = i + d
-            if flat[j] or closed[j]:
+    try:
+        while heap:
+            f, neg_g, i = pop(heap)
+            if i < 0:  # the virtual goal
+                break
+            if closed[i]:
                 continue
-            gj = gi + res
-            if gj < g.get(j, math.inf):
-                g[j] = gj
-                parent[j] = i
-                push(heap, (gj + h(j), -gj, j))
-        for d, a, b in diagonals:
-            j = i + d
-            if flat[j] or closed[j] or flat[i + a] or flat[i + b]:
-                continue
-            gj = gi + diag
-            if gj < g.get(j, math.inf):
-                g[j] = gj
-                parent[j] = i
-                push(heap, (gj + h(j), -gj, j))
+            closed[i] = 1
+            gi = -neg_g
+            expanded += 1
+            if not expanded & 1023:
+                deadline.check()
+            extra = targets.get(i)
+            if extra is not None:
+                total = gi + extra
+                if total < goal_cost:
+                    goal_cost, goal_parent = total, i
+                    push(heap, (total, -total, -1))
+            for d in straight:
+                j = i + d
+                if flat[j] or closed[j]:
+                    continue
+                gj = gi + res
+                if gj < g.get(j, math.inf):
+                    g[j] = gj
+                    parent[j] = i
+                    push(heap, (gj + h(j), -gj, j))
+            for d, a, b in diagonals:
+                j = i + d
+                if flat[j] or closed[j] or flat[i + a] or flat[i + b]:
+                    continue
+                gj = gi + diag
+                if gj < g.get(j, math.inf):
+                    g[j] = gj
+                    parent[j] = i
+                    push(heap, (gj + h(j), -gj, j))
+    finally:
+        for i in g:  # every closed cell has a g value
+            closed[i] = 0
     stats["expanded"] = expanded
     if goal_parent < 0:
         return None
