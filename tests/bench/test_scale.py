@@ -8,7 +8,7 @@ def test_quick_scale_run_covers_every_case_and_method(tmp_path):
     csv_path = run_scale(tmp_path, quick=True, stream=io.StringIO())
     header, rows = read_csv(csv_path)
     methods = header["methods"].split(",")
-    assert len(rows) == (len(QUICK_COUNTS) + len(QUICK_SIDES)) * len(methods)
+    assert len(rows) == (len(QUICK_COUNTS) + len(QUICK_SIDES)) * len(methods) * 3  # 3 goals
     counts = sorted({int(r["obstacles"]) for r in rows if r["sweep"] == "count"})
     assert len(counts) == len(QUICK_COUNTS) and counts[-1] > counts[0]
     area_rows = [r for r in rows if r["sweep"] == "area"]

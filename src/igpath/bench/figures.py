@@ -1,8 +1,8 @@
 """Figs 7, 8 and 9 of the paper, redrawn from ``paper.csv`` alone (no planning).
 
 - Fig. 7: each environment with the grown obstacles and the ``igp`` and ``astar`` paths to
-  one target (the farthest target both reached; obstacles from the scenario JSON the CSV
-  names, paths from the CSV).
+  one target (the farthest target igp and an A* reached; a failed A* is named in the
+  legend; obstacles from the scenario JSON the CSV names, paths from the CSV).
 - Fig. 8: median query time against target distance, every method, one panel per
   environment (log scale; failed queries drawn hollow).
 - Fig. 9: path length against target distance, one panel per environment, plus a panel of
@@ -24,7 +24,7 @@ from ..environment import Environment
 from ..io.scenario_json import read_scenario
 from .records import path_from_text, read_csv
 
-__all__ = ["plot_paper", "fig7", "fig8", "fig9", "METHOD_STYLE"]
+__all__ = ["plot_paper", "fig7", "fig8", "fig9", "METHOD_STYLE", "save_small_png"]
 
 #: Colour and marker per benchmark label.
 METHOD_STYLE = {
@@ -94,12 +94,23 @@ def _subplots(n: int, size: float = 4.2):
     return fig, axes.ravel()[:n]
 
 
-def _save(fig, path: Path) -> Path:
+def save_small_png(fig, path: Path, dpi: int = 80) -> Path:
+    """Save as a small PNG: drawn at ``dpi``, then reduced to a 256-colour palette."""
+    import io
+
     import matplotlib.pyplot as plt
+    from PIL import Image
+
+    from ..io.atomic import write_atomic
 
     fig.tight_layout()
-    fig.savefig(path, dpi=80)
+    buffer = io.BytesIO()
+    fig.savefig(buffer, dpi=dpi, format="png")
     plt.close(fig)
+    buffer.seek(0)
+    small = io.BytesIO()
+    Image.open(buffer).convert("RGB").quantize(256).save(small, format="png", optimize=True)
+    write_atomic(path, small.getvalue())
     return path
 
 
@@ -132,11 +143,11 @@ def fig7(folder: Path, rows: Sequence[dict]) -> Path:
                      f"{_num(env_rows[0]['coverage']):.0%} covered", fontsize=9)
     fig.suptitle("Fig. 7: paths found (grey: obstacles; dashed: grown by the clearance)",
                  fontsize=10)
-    return _save(fig, folder / "fig7.png")
+    return save_small_png(fig, folder / "fig7.png")
 
 
 def _fig7_target(env_rows: Sequence[dict], shown: Sequence[str]) -> str:
-    """Pick the farthest target igp and every A* reached (else igp and some A*, else any)."""
+    """Pick the farthest target igp and some A* reached (else the farthest any reached)."""
     by_target: dict[str, dict[str, dict]] = {}
     for r in env_rows:
         by_target.setdefault(r["target_index"], {})[r["label"]] = r
@@ -146,8 +157,7 @@ def _fig7_target(env_rows: Sequence[dict], shown: Sequence[str]) -> str:
         return by_target[t].get(label, {}).get("status") == "success"
 
     grids = [lab for lab in shown if lab != "igp"]
-    tests = [lambda t: all(solved(t, lab) for lab in shown),
-             lambda t: solved(t, "igp") and any(solved(t, lab) for lab in grids),
+    tests = [lambda t: solved(t, "igp") and any(solved(t, lab) for lab in grids),
              lambda t: any(solved(t, lab) for lab in shown)]
     for test in tests:
         for t in reversed(order):
@@ -185,7 +195,7 @@ def fig8(folder: Path, rows: Sequence[dict], header: dict | None = None) -> Path
     axes[0].legend(fontsize=7)
     fig.suptitle("Fig. 8: query time (hollow marker: the method failed that target)"
                  + _footer(header), fontsize=9)
-    return _save(fig, folder / "fig8.png")
+    return save_small_png(fig, folder / "fig8.png")
 
 
 def fig9(folder: Path, rows: Sequence[dict], header: dict | None = None) -> Path:
@@ -237,7 +247,7 @@ def fig9(folder: Path, rows: Sequence[dict], header: dict | None = None) -> Path
                 transform=ax.transAxes)
         ax.set_axis_off()
     fig.suptitle("Fig. 9: path length" + _footer(header), fontsize=9)
-    return _save(fig, folder / "fig9.png")
+    return save_small_png(fig, folder / "fig9.png")
 
 
 def _footer(header: dict | None) -> str:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import csv
 import io
 import math
+import os
 import platform
 import statistics
 import sys
@@ -33,6 +34,7 @@ __all__ = [
     "Timed",
     "path_to_text",
     "path_from_text",
+    "medians",
 ]
 
 
@@ -88,6 +90,9 @@ def provenance(**extra: Any) -> dict[str, str]:
         "host": platform.node(),
         "processor": platform.processor() or platform.machine(),
         "date_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+        "cpus": str(os.cpu_count()),
+        "load_average": " ".join(f"{v:.2f}" for v in os.getloadavg())
+        if hasattr(os, "getloadavg") else "n/a",
     }
     info.update({k: str(v) for k, v in extra.items()})
     return info

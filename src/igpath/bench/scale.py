@@ -1,19 +1,22 @@
 """Scaling: does IGP's time depend only on the obstacle count, and A*'s on the area (§IV-A).
 
-Two sweeps, one query each from near (1, 1) to near the far corner, every method:
+Two sweeps; in each case three queries from (1, 1) to goals along the diagonal (about 42 %,
+68 % and 95 % of the side), every method:
 
 - ``count``: 10 … 1,000 obstacles at a fixed density (the area grows with the count so the
   covered share stays about 20 %);
 - ``area``: a fixed count of 30 obstacles in squares of side 40 … 640 (density falls).
 
 Obstacles: :func:`igpath.generate.random_obstacles` with radius 1.5–3 (gap 1.05). Query times
-are medians over the repeats with prepared planners; ``prepare_s`` is recorded separately.
-``scale.csv`` (provenance header) and ``scale.png`` (log-log, one panel per sweep).
+are medians over the repeats with prepared planners (``prepare_s`` is recorded separately);
+the tables and the plot show, per case, the median over the three goals. ``scale.csv``
+(provenance header, one row per goal) and ``scale.png`` (log-log, one panel per sweep).
 """
 
 from __future__ import annotations
 
 import math
+import statistics
 import time
 from collections.abc import Sequence
 from pathlib import Path
@@ -35,7 +38,10 @@ from .records import (
     write_csv,
 )
 
-__all__ = ["run_scale", "plot_scale", "SCALE_COLUMNS", "FULL_COUNTS", "FULL_SIDES"]
+__all__ = [
+    "run_scale", "plot_scale", "aggregate", "scale_table", "SCALE_COLUMNS", "FULL_COUNTS",
+    "FULL_SIDES",
+]
 
 RADIUS = (1.5, 3.0)
 DENSITY = 0.2
@@ -48,7 +54,8 @@ QUICK_SIDES = (40, 80, 160)
 VISGRAPH_MAX_OBSTACLES = 300
 
 SCALE_COLUMNS = [
-    "sweep", "side", "area", "obstacles", "coverage", "label", "method", "status", "length",
+    "sweep", "side", "area", "obstacles", "coverage", "goal_index", "goal_x", "goal_y",
+    "label", "method", "status", "length",
     "median_query_s", "min_query_s", "repeats", "prepare_s", "expanded", "message",
 ]
 
@@ -101,11 +108,15 @@ def run_scale(out: str | Path, *, quick: bool = False, repeats: int | None = Non
         env = Environment(obstacles, clearance=CLEARANCE, bounds=(0, 0, side, side))
         spec = EnvSpec(sweep, side, RADIUS, coverage)
         start = np.array(spec.start, dtype=float)
-        goal = pick_targets(env, spec, 2)[-1]  # the far one, near 95 % of the side
+        # Three goals, from the middle of the area to near its far corner.
+        goals = pick_targets(env, spec, 4)[1:]
         for m in methods:
             progress.step(f"{sweep} side {side:g}, {len(obstacles)} obstacles, {m.label}")
-            rows.append(_measure(env, m, start, goal, repeats, sweep, side, len(obstacles),
-                                 coverage))
+            for index, goal in enumerate(goals):
+                row = _measure(env, m, start, goal, repeats, sweep, side, len(obstacles),
+                               coverage)
+                row.update(goal_index=index, goal_x=float(goal[0]), goal_y=float(goal[1]))
+                rows.append(row)
     header = provenance(benchmark="igpath bench scale", seed=seed, repeats=repeats,
                         quick=quick, density=f"{DENSITY:g} (count sweep)",
                         fixed_count=f"{FIXED_COUNT} (area sweep)", radius=list(RADIUS),
@@ -137,37 +148,80 @@ def _measure(env: Environment, m: MethodSpec, start: np.ndarray, goal: np.ndarra
     return row
 
 
+def _num(v) -> float:
+    try:
+        return float(v)
+    except (TypeError, ValueError):
+        return math.nan
+
+
+def aggregate(rows: Sequence[dict]) -> list[dict]:
+    """One record per (sweep, side, obstacles, label): median time over goals, solved count.
+
+    Parameters
+    ----------
+    rows : sequence of dict
+        Rows as written to (or read from) ``scale.csv``.
+
+    Returns
+    -------
+    list of dict
+        Keys ``sweep``, ``side``, ``area``, ``obstacles``, ``label``, ``median_ms`` (nan when
+        skipped), ``prepare_ms`` (building the planner), ``solved``, ``goals``, ``skipped``.
+    """
+    groups: dict[tuple, list[dict]] = {}
+    for r in rows:
+        key = (str(r["sweep"]), _num(r["side"]), int(_num(r["obstacles"])), str(r["label"]))
+        groups.setdefault(key, []).append(r)
+    out = []
+    for (sweep, side, count, label), rs in groups.items():
+        timed = [_num(r["median_query_s"]) * 1e3 for r in rs if r["status"] != "skipped"]
+        prep = [_num(r["prepare_s"]) * 1e3 for r in rs if r["status"] != "skipped"]
+        out.append({"sweep": sweep, "side": side, "area": side * side, "obstacles": count,
+                    "label": label, "goals": len(rs),
+                    "median_ms": statistics.median(timed) if timed else math.nan,
+                    "prepare_ms": max(prep) if prep else math.nan,
+                    "solved": sum(1 for r in rs if r["status"] == "success"),
+                    "skipped": not timed})
+    return out
+
+
 def scale_table(rows: Sequence[dict]) -> str:
     """Markdown tables: median query time (ms) per case and method, one table per sweep."""
-    def num(v) -> float:
-        try:
-            return float(v)
-        except (TypeError, ValueError):
-            return math.nan
+    num = _num
 
-    labels = list(dict.fromkeys(str(r["label"]) for r in rows))
+    agg = aggregate(rows)
+    labels = list(dict.fromkeys(a["label"] for a in agg))
     out = []
     for sweep, title in (("count", "obstacles (fixed density)"), ("area", "side (30 obstacles)")):
-        rs = [r for r in rows if r["sweep"] == sweep]
+        rs = [a for a in agg if a["sweep"] == sweep]
         if not rs:
             continue
-        cases = list(dict.fromkeys((num(r["side"]), int(num(r["obstacles"]))) for r in rs))
-        out.append(f"| {title} | area | " + " | ".join(f"{lab} ms" for lab in labels) + " |")
-        out.append("|---|---|" + "---|" * len(labels))
+        cases = list(dict.fromkeys((a["side"], a["obstacles"]) for a in rs))
+        prepared = [lab for lab in labels if lab not in ("traditional", "igp")]
+        out.append(f"| {title} | area | " + " | ".join(f"{lab} ms" for lab in labels)
+                   + " | " + " | ".join(f"{lab} prepare ms" for lab in prepared) + " |")
+        out.append("|---|---|" + "---|" * (len(labels) + len(prepared)))
         for side, count in cases:
             cells = []
             for lab in labels:
-                match = [r for r in rs if r["label"] == lab and num(r["side"]) == side
-                         and int(num(r["obstacles"])) == count]
-                if not match or match[0]["status"] == "skipped":
+                match = [a for a in rs if a["label"] == lab and a["side"] == side
+                         and a["obstacles"] == count]
+                if not match or match[0]["skipped"]:
                     cells.append("–")
                     continue
-                t = num(match[0]["median_query_s"]) * 1e3
-                mark = "" if match[0]["status"] == "success" else f" ({match[0]['status']})"
-                cells.append(f"{t:.3g}{mark}")
+                a = match[0]
+                mark = "" if a["solved"] == a["goals"] else f" ({a['solved']}/{a['goals']} solved)"
+                cells.append(f"{a['median_ms']:.3g}{mark}")
+            for lab in prepared:
+                match = [a for a in rs if a["label"] == lab and a["side"] == side
+                         and a["obstacles"] == count and not a["skipped"]]
+                cells.append(f"{match[0]['prepare_ms']:.3g}" if match else "–")
             key = count if sweep == "count" else f"{side:g}"
             out.append(f"| {key} | {side:g}² | " + " | ".join(cells) + " |")
         out.append("")
+    out.append(f"Query: median over the goals of each query's median time; prepare: building "
+               f"the planner once (A*: rasterising the grid); {num(len(rows)):.0f} queries.")
     return "\n".join(out).rstrip()
 
 
@@ -178,7 +232,7 @@ def plot_scale(folder: str | Path) -> Path:
     matplotlib.use("Agg", force=False)
     import matplotlib.pyplot as plt
 
-    from .figures import METHOD_STYLE
+    from .figures import METHOD_STYLE, save_small_png
 
     folder = Path(folder)
     header, rows = read_csv(folder / "scale.csv")
@@ -186,14 +240,12 @@ def plot_scale(folder: str | Path) -> Path:
     for ax, sweep, xcol, xlabel in ((axes[0], "count", "obstacles", "number of obstacles "
                                      "(fixed density)"),
                                     (axes[1], "area", "area", "area (30 obstacles)")):
-        for label in dict.fromkeys(r["label"] for r in rows):
-            rs = [r for r in rows if r["sweep"] == sweep and r["label"] == label
-                  and r["status"] != "skipped"]
-            if not rs:
-                continue
-            x = np.array([float(r[xcol]) for r in rs])
-            y = np.array([float(r["median_query_s"]) for r in rs]) * 1e3
-            ok = np.array([r["status"] == "success" for r in rs])
+        agg = [a for a in aggregate(rows) if a["sweep"] == sweep and not a["skipped"]]
+        for label in dict.fromkeys(a["label"] for a in agg):
+            rs = [a for a in agg if a["label"] == label]
+            x = np.array([float(a[xcol]) for a in rs])
+            y = np.array([a["median_ms"] for a in rs])
+            ok = np.array([a["solved"] == a["goals"] for a in rs])
             colour, marker = METHOD_STYLE.get(label, (None, "x"))
             ax.plot(x, y, "-", color=colour, label=label, linewidth=1.1)
             ax.plot(x[ok], y[ok], marker, color=colour, markersize=4)
@@ -204,10 +256,6 @@ def plot_scale(folder: str | Path) -> Path:
         ax.set_ylabel("median query time (ms)")
         ax.grid(True, which="both", alpha=0.3)
     axes[0].legend(fontsize=7)
-    fig.suptitle(f"query time vs obstacles and area (hollow: failed); igpath "
+    fig.suptitle(f"median query time over 3 goals (hollow: not all solved); igpath "
                  f"{header.get('igpath', '?')}, seed {header.get('seed', '?')}", fontsize=9)
-    fig.tight_layout()
-    path = folder / "scale.png"
-    fig.savefig(path, dpi=80)
-    plt.close(fig)
-    return path
+    return save_small_png(fig, folder / "scale.png")
