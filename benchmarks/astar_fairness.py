@@ -8,12 +8,13 @@ against pathfinding's ``find_path`` (its per-query ``grid.cleanup()`` is *not* t
 favour). The goal: igpath within 2x of pathfinding (lower ratio is better for igpath).
 
     pip install -e '.[bench]'      # brings in pathfinding
-    python benchmarks/astar_fairness.py [--repeats 5] [--seed 11]
+    python benchmarks/astar_fairness.py [--repeats 9] [--seed 11]
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import platform
 import statistics
 import sys
@@ -28,7 +29,7 @@ from igpath.planning.base import Deadline
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--repeats", type=int, default=9)
     parser.add_argument("--seed", type=int, default=11)
     args = parser.parse_args(argv)
     try:
@@ -39,14 +40,14 @@ def main(argv=None) -> int:
     except ImportError:
         print("pathfinding is not installed: pip install -e '.[bench]'", file=sys.stderr)
         return 1
-    import pathfinding
+    from importlib.metadata import version
 
-    print(f"# igpath {igpath.__version__}, pathfinding {getattr(pathfinding, '__version__', '?')},"
+    print(f"# igpath {igpath.__version__}, pathfinding {version('pathfinding')},"
           f" Python {platform.python_version()}, host {platform.node()}, seed {args.seed}, "
           f"repeats {args.repeats} (median)")
     print(f"{'environment':<14} {'resolution':>10} {'target':>14} {'igpath ms':>10} "
           f"{'pathfinding ms':>15} {'ratio':>6} {'len igpath':>11} {'len pf':>9}")
-    ratios = []
+    ratios, ours_total, pf_total = [], [], []
     for spec in environment_specs(coverages=(0.2, 0.3)):
         env, _scenario, targets = make_environment(spec, args.seed, n_targets=4)
         for resolution in (1.0, 0.5):
@@ -83,13 +84,17 @@ def main(argv=None) -> int:
                 pf_len = resolution * sum(float(np.hypot(p.x - q.x, p.y - q.y)) for p, q in legs)
                 t_ours, t_pf = statistics.median(ours), statistics.median(theirs)
                 ratios.append(t_ours / t_pf)
+                ours_total.append(t_ours)
+                pf_total.append(t_pf)
                 world = env.to_world(g)
                 print(f"{spec.name:<14} {resolution:>10g} {f'({world[0]:.1f},{world[1]:.1f})':>14} "
                       f"{t_ours * 1e3:>10.3f} {t_pf * 1e3:>15.3f} {t_ours / t_pf:>6.2f} "
                       f"{ours_len:>11.4f} {pf_len:>9.4f}")
     if ratios:
+        total = sum(ours_total) / sum(pf_total)
         print(f"# time ratio igpath/pathfinding: median {statistics.median(ratios):.3f}, "
-              f"max {max(ratios):.3f} over {len(ratios)} queries (goal: <= 2)")
+              f"max {max(ratios):.3f}, total-time ratio {total:.3f} over {len(ratios)} queries "
+              f"(goal: <= 2); load average {' '.join(f'{v:.2f}' for v in os.getloadavg())}")
     return 0
 
 

@@ -50,8 +50,8 @@ FULL_COUNTS = (10, 30, 100, 300, 1000)
 FULL_SIDES = (40, 80, 160, 320, 640)
 QUICK_COUNTS = (10, 30, 100)
 QUICK_SIDES = (40, 80, 160)
-#: Above this many obstacles the visibility graph is not built (its preparation is quadratic).
-VISGRAPH_MAX_OBSTACLES = 300
+#: Above this many obstacles the visibility graph is not built (its preparation grows fastest).
+VISGRAPH_MAX_OBSTACLES = 1000
 
 SCALE_COLUMNS = [
     "sweep", "side", "area", "obstacles", "coverage", "goal_index", "goal_x", "goal_y",
