@@ -276,3 +276,17 @@ def test_grid_is_prepared_once_per_planner():
     grid = planner.grid
     env.plan((1, 1), (18, 18), "astar", resolution=0.5)
     assert env.planner("astar", resolution=0.5) is planner and planner.grid is grid
+
+
+def test_without_bounds_or_obstacles_the_grid_is_built_for_the_query():
+    env = igpath.Environment([])
+    res = env.plan((0.5, 0.5), (3.5, 0.5), "astar")
+    assert res.success and res.length == pytest.approx(3.0)
+
+
+def test_a_grid_too_large_is_refused():
+    with pytest.raises(InvalidInputError, match="coarser resolution"):
+        igpath.Environment([], bounds=[0, 0, 1e4, 1e4]).planner("astar", resolution=0.1)
+    env = igpath.Environment([[(0, 0), (1, 0), (1, 1)]], clearance=0.0)
+    res = env.plan((-5e3, 0.5), (5e3, 0.5), "astar", resolution=0.01)
+    assert res.status is PlanStatus.FAILED and "coarser resolution" in res.message

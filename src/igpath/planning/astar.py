@@ -28,16 +28,18 @@ import shapely
 
 from ..errors import InvalidInputError
 from ..options import ObstacleModel
-from .base import Deadline, Planner, PlannerOutput, PlanStatus
+from .base import Deadline, Planner, PlannerOutput, PlanningFailure, PlanStatus
 from .registry import register
 
 if TYPE_CHECKING:
     from ..environment import Environment
     from ..obstacles import ObstacleSet
 
-__all__ = ["AStarPlanner", "OccupancyGrid", "rasterize", "octile"]
+__all__ = ["AStarPlanner", "OccupancyGrid", "rasterize", "octile", "MAX_CELLS"]
 
 _SQRT2 = math.sqrt(2.0)
+#: Largest grid built (cells); a finer resolution over a larger area is refused.
+MAX_CELLS = 40_000_000
 # Relative slack when deciding which cells' closed squares hold a point on a cell boundary.
 _EDGE_EPS = 1e-9
 
@@ -249,6 +251,10 @@ class AStarPlanner(Planner):
             lo, hi = self.env.to_local(world_lo), self.env.to_local(world_hi)
         cols = max(1, int(math.ceil((hi[0] - lo[0]) / res - 1e-9)))
         rows = max(1, int(math.ceil((hi[1] - lo[1]) / res - 1e-9)))
+        if rows * cols > MAX_CELLS:
+            raise InvalidInputError(
+                f"resolution: {res:g} gives a {cols}x{rows} grid, more than {MAX_CELLS:,} cells; "
+                "use a coarser resolution")
         origin = np.asarray(lo, dtype=np.float64)
         blocked = rasterize(self.obstacles, origin, res, (rows, cols))
         self._grid = OccupancyGrid(origin, res, blocked)
@@ -276,7 +282,10 @@ class AStarPlanner(Planner):
             boxes = shapely.bounds(self.obstacles.geoms)
             lo = np.minimum(lo, boxes[:, :2].min(axis=0))
             hi = np.maximum(hi, boxes[:, 2:].max(axis=0))
-        self._build(lo, hi, pad=True)
+        try:
+            self._build(lo, hi, pad=True)
+        except InvalidInputError as exc:  # the query's extent, not an option, is at fault
+            raise PlanningFailure(str(exc)) from None
         assert self._grid is not None
         return self._grid
 
