@@ -33,7 +33,7 @@ def test_bench_plot_of_an_empty_folder_exits_2(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("args", [["--coverage", "0.9"], ["--coverage", "x"],
-                                  ["--repeats", "0"], ["--targets", "-1"]])
+                                  ["--repeats", "0"], ["--targets", "-1"], ["--gap", "0"]])
 def test_bad_bench_arguments_exit_2(tmp_path, args, capsys):
     with pytest.raises(SystemExit) as exc:
         main(["bench", "paper", "--quick", "--out", str(tmp_path), *args])
@@ -46,3 +46,12 @@ def test_python_dash_m_reaches_bench():
                           capture_output=True, text=True, check=False)
     assert proc.returncode == 0
     assert "paper" in proc.stdout and "scale" in proc.stdout
+
+
+def test_bench_paper_gap_is_recorded(tmp_path, capsys):
+    out = tmp_path / "gap"
+    assert main(["bench", "paper", "--quick", "--out", str(out), "--no-plot", "--coverage",
+                 "0.15", "--repeats", "1", "--targets", "1", "--gap", "2.5"]) == 0
+    header, rows = read_csv(out / "paper.csv")
+    assert header["gap"] == "2.5"
+    assert {r["coverage_target"] for r in rows} == {"0.15"}

@@ -23,6 +23,16 @@ def _coverage(text: str) -> float:
     return value
 
 
+def _positive_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not (value > 0 and value < float("inf")):
+        raise argparse.ArgumentTypeError(f"must be a positive number, got {text!r}")
+    return value
+
+
 def _positive_int(text: str) -> int:
     try:
         value = int(text)
@@ -39,7 +49,7 @@ def _cmd_paper(args: argparse.Namespace) -> int:
 
     coverages = tuple(args.coverage) if args.coverage else DEFAULT_COVERAGES
     csv_path = run_paper(args.out, quick=args.quick, coverages=coverages, repeats=args.repeats,
-                         seed=args.seed, n_targets=args.targets)
+                         seed=args.seed, n_targets=args.targets, gap=args.gap)
     print(f"wrote {csv_path} and the scenario JSONs beside it")
     print((Path(args.out) / "summary.md").read_text(encoding="utf-8").rstrip())
     if not args.no_plot:
@@ -105,6 +115,9 @@ def add_bench_parser(subparsers: argparse._SubParsersAction) -> argparse.Argumen
     p.add_argument("--targets", type=_positive_int, default=None,
                    help="targets per environment (default 12; 3 with --quick)")
     p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--gap", type=_positive_float, default=1.05,
+                   help="smallest distance between obstacles (default 1.05, just above twice "
+                        "the clearance 0.5)")
     p.add_argument("--no-plot", action="store_true", help="skip the figures")
     p.set_defaults(func=_cmd_paper)
 

@@ -9,8 +9,10 @@ each at every requested coverage (share of the area inside an obstacle, before t
 is added; default 20 % — our reading of the paper's figures — and a denser 30 %). Obstacles
 come from :func:`igpath.generate.random_obstacles` with radius ranges chosen per area; the
 count is the smallest prefix of the seeded sequence that reaches the coverage (the generator
-packs at most about 25 % into 40×40 with a 1.05 gap, so the dense 40×40 variant reports the
-coverage it reached).
+packs at most about 25 % into 40×40 with the default 1.05 gap, so the dense 40×40 variant
+reports the coverage it reached). ``gap`` (default 1.05, just above 2α) is the smallest
+distance between two obstacles: grown by α they never touch, but may leave channels far
+narrower than a grid cell.
 
 Start (1, 1); targets along the diagonal at increasing distance, each moved to the nearest
 point at least 1.5 from every grown obstacle (so no method is failed by its endpoint alone).
@@ -84,6 +86,7 @@ class EnvSpec:
     radius: tuple[float, float]
     coverage: float
     start: tuple[float, float] = PAPER_START
+    gap: float = GAP
 
     @property
     def name(self) -> str:
@@ -91,13 +94,17 @@ class EnvSpec:
         return f"{self.area:g}x{self.area:g}-c{round(self.coverage * 100):d}"
 
 
-def environment_specs(coverages: Sequence[float] = DEFAULT_COVERAGES) -> list[EnvSpec]:
+def environment_specs(coverages: Sequence[float] = DEFAULT_COVERAGES,
+                      gap: float = GAP) -> list[EnvSpec]:
     """Return the paper's two environments at each coverage.
 
     Parameters
     ----------
     coverages : sequence of float
         Shares of the area to cover, each in (0, 0.6].
+    gap : float
+        Smallest distance between two obstacles (default :data:`GAP`: just above 2α, so
+        grown obstacles never touch but can leave channels far narrower than a grid cell).
 
     Returns
     -------
@@ -105,12 +112,14 @@ def environment_specs(coverages: Sequence[float] = DEFAULT_COVERAGES) -> list[En
     """
     from ..errors import InvalidInputError
 
+    if not (math.isfinite(gap) and gap > 0):
+        raise InvalidInputError(f"gap: must be a positive number, got {gap!r}")
     specs = []
     for c in coverages:
         if not (0 < c <= 0.6):
             raise InvalidInputError(f"coverage: must be in (0, 0.6], got {c!r}")
-        specs.append(EnvSpec("dense", 40.0, (1.5, 6.0), float(c)))
-        specs.append(EnvSpec("sparse", 100.0, (5.0, 18.0), float(c)))
+        specs.append(EnvSpec("dense", 40.0, (1.5, 6.0), float(c), gap=float(gap)))
+        specs.append(EnvSpec("sparse", 100.0, (5.0, 18.0), float(c), gap=float(gap)))
     return specs
 
 
@@ -152,7 +161,8 @@ def make_environment(
     scenario = Scenario(
         obstacles, np.asarray(spec.start, dtype=float), targets, bounds, clearance, spec.name,
         {"seed": env_seed, "coverage": coverage, "coverage_target": spec.coverage,
-         "generator": f"igpath.generate.random_obstacles(radius={list(spec.radius)}, gap={GAP})"},
+         "generator": f"igpath.generate.random_obstacles(radius={list(spec.radius)}, "
+                      f"gap={spec.gap:g})"},
     )
     return env, scenario, targets
 
@@ -168,7 +178,7 @@ def _obstacles_for_coverage(spec: EnvSpec, env_seed: int) -> list[np.ndarray]:
     wanted = spec.coverage * spec.area ** 2
     count = max(4, int(math.ceil(1.2 * wanted / mean_area)))
     while True:
-        obstacles = random_obstacles(spec.area, count, env_seed, radius=spec.radius, gap=GAP,
+        obstacles = random_obstacles(spec.area, count, env_seed, radius=spec.radius, gap=spec.gap,
                                      free_radius=2.0, max_tries=150)
         cumulative = np.cumsum([shapely.Polygon(o).area for o in obstacles])
         if len(cumulative) and cumulative[-1] >= wanted:
@@ -220,7 +230,8 @@ def pick_targets(env: Environment, spec: EnvSpec, n_targets: int) -> list[np.nda
 
 def run_paper(out: str | Path, *, quick: bool = False,
               coverages: Sequence[float] = DEFAULT_COVERAGES, repeats: int | None = None,
-              seed: int = 1, n_targets: int | None = None, stream: TextIO | None = None) -> Path:
+              seed: int = 1, n_targets: int | None = None, gap: float = GAP,
+              stream: TextIO | None = None) -> Path:
     """Run the sweep and write scenario JSONs, ``paper.csv`` and ``summary.md`` to ``out``.
 
     Parameters
@@ -237,6 +248,8 @@ def run_paper(out: str | Path, *, quick: bool = False,
         The run's seed (the maps and targets follow from it).
     n_targets : int, optional
         Targets per environment (default 12, or 3 when quick).
+    gap : float
+        Smallest distance between generated obstacles (see :func:`environment_specs`).
     stream : file, optional
         Where the progress bar goes (default stderr).
 
@@ -254,7 +267,7 @@ def run_paper(out: str | Path, *, quick: bool = False,
         raise InvalidInputError(f"repeats: must be >= 1, got {repeats!r}")
     n_targets = n_targets if n_targets is not None else (3 if quick else 12)
     methods, notes = benchmark_methods()
-    specs = environment_specs(coverages)
+    specs = environment_specs(coverages, gap)
     built = []
     for spec in specs:
         env, scenario, targets = make_environment(spec, seed, n_targets)
@@ -278,6 +291,7 @@ def run_paper(out: str | Path, *, quick: bool = False,
                                  prepare[m.label], optimum, repeats))
     header = provenance(benchmark="igpath bench paper", seed=seed, repeats=repeats,
                         quick=quick, coverages=",".join(f"{c:g}" for c in coverages),
+                        gap=f"{gap:g}",
                         clearance=f"{CLEARANCE:g} (inflate)", targets=n_targets,
                         methods=",".join(m.label for m in methods),
                         timing="query only (planner prepared once per environment, "
