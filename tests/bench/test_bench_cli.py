@@ -24,7 +24,7 @@ def test_bench_paper_quick_then_plot(tmp_path, capsys):
 def test_bench_scale_quick(tmp_path, capsys):
     assert main(["bench", "scale", "--quick", "--out", str(tmp_path)]) == 0
     assert (tmp_path / "scale.png").exists() and (tmp_path / "scale.csv").exists()
-    assert "side (30 obstacles)" in capsys.readouterr().out
+    assert "side (30 obstacles, scaled map)" in capsys.readouterr().out
 
 
 def test_bench_plot_of_an_empty_folder_exits_2(tmp_path, capsys):

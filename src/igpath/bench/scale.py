@@ -1,13 +1,16 @@
 """Scaling: does IGP's time depend only on the obstacle count, and A*'s on the area (§IV-A).
 
 Two sweeps; in each case three queries from (1, 1) to goals along the diagonal (about 42 %,
-68 % and 95 % of the side), every method:
+68 % and 95 % of the side, each clear of the obstacles), every method:
 
 - ``count``: 10 … 1,000 obstacles at a fixed density (the area grows with the count so the
-  covered share stays about 20 %);
-- ``area``: a fixed count of 30 obstacles in squares of side 40 … 640 (density falls).
+  covered share stays about 9 %);
+- ``area``: one map of 30 obstacles in 40×40 and its three queries, scaled up to sides
+  80 … 640 together with the clearance — the same count, covered share and geometry, only
+  the area (in grid cells: the resolution stays) growing.
 
-Obstacles: :func:`igpath.generate.random_obstacles` with radius 1.5–3 (gap 1.05). Query times
+Obstacles: :func:`igpath.generate.random_obstacles` with radius 1.5–3 and gap 2.6 (wider than
+the paper sweep's, so the unit grid stays connected). Query times
 are medians over the repeats with prepared planners (``prepare_s`` is recorded separately);
 the tables and the plot show, per case, the median over the three goals. ``scale.csv``
 (provenance header, one row per goal) and ``scale.png`` (log-log, one panel per sweep).
@@ -27,7 +30,7 @@ import shapely
 
 from ..environment import Environment
 from ..generate import random_obstacles
-from .paper import CLEARANCE, GAP, EnvSpec, pick_targets
+from .paper import CLEARANCE, EnvSpec, pick_targets
 from .records import (
     MethodSpec,
     Progress,
@@ -44,7 +47,11 @@ __all__ = [
 ]
 
 RADIUS = (1.5, 3.0)
-DENSITY = 0.2
+#: Nominal covered share in the count sweep (the generator reaches about 9 %).
+DENSITY = 0.1
+#: Obstacle spacing: grown by α = 0.5 they stay 1.6 apart, so the unit grid keeps its channels
+#: and A* at resolution 1 measures a search, not a quick NO_PATH.
+SCALE_GAP = 2.6
 FIXED_COUNT = 30
 FULL_COUNTS = (10, 30, 100, 300, 1000)
 FULL_SIDES = (40, 80, 160, 320, 640)
@@ -54,7 +61,8 @@ QUICK_SIDES = (40, 80, 160)
 VISGRAPH_MAX_OBSTACLES = 1000
 
 SCALE_COLUMNS = [
-    "sweep", "side", "area", "obstacles", "coverage", "goal_index", "goal_x", "goal_y",
+    "sweep", "side", "area", "obstacles", "coverage", "start_x", "start_y", "goal_index",
+    "goal_x", "goal_y",
     "label", "method", "status", "length",
     "median_query_s", "min_query_s", "repeats", "prepare_s", "expanded", "message",
 ]
@@ -101,24 +109,40 @@ def run_scale(out: str | Path, *, quick: bool = False, repeats: int | None = Non
     cases += [("area", float(s), FIXED_COUNT) for s in sides]
     progress = Progress(len(cases) * len(methods), stream)
     rows = []
+    base_side = float(sides[0])
+    base = random_obstacles(base_side, FIXED_COUNT, seed, radius=RADIUS, gap=SCALE_GAP,
+                            free_radius=2.0, max_tries=100)
+    base_env = Environment(base, clearance=CLEARANCE, bounds=(0, 0, base_side, base_side))
+    base_spec = EnvSpec("area", base_side, RADIUS, 0.0)
+    # Three goals, from the middle of the area to near its far corner.
+    base_goals = pick_targets(base_env, base_spec, 4)[1:]
     for sweep, side, count in cases:
-        obstacles = random_obstacles(side, count, seed, radius=RADIUS, gap=GAP, free_radius=2.0,
-                                     max_tries=100)
+        if sweep == "count":
+            obstacles = random_obstacles(side, count, seed, radius=RADIUS, gap=SCALE_GAP,
+                                         free_radius=2.0, max_tries=100)
+            env = Environment(obstacles, clearance=CLEARANCE, bounds=(0, 0, side, side))
+            start = np.array(base_spec.start, dtype=float)
+            goals = pick_targets(env, EnvSpec(sweep, side, RADIUS, 0.0), 4)[1:]
+        else:
+            # The same map, clearance and queries scaled up: the count, the covered share and
+            # the geometry stay, only the area (in grid cells) grows.
+            k = side / base_side
+            obstacles = [o * k for o in base]
+            env = Environment(obstacles, clearance=CLEARANCE * k, bounds=(0, 0, side, side))
+            start = np.array(base_spec.start, dtype=float) * k
+            goals = [g * k for g in base_goals]
         coverage = sum(shapely.Polygon(o).area for o in obstacles) / side ** 2
-        env = Environment(obstacles, clearance=CLEARANCE, bounds=(0, 0, side, side))
-        spec = EnvSpec(sweep, side, RADIUS, coverage)
-        start = np.array(spec.start, dtype=float)
-        # Three goals, from the middle of the area to near its far corner.
-        goals = pick_targets(env, spec, 4)[1:]
         for m in methods:
             progress.step(f"{sweep} side {side:g}, {len(obstacles)} obstacles, {m.label}")
             for index, goal in enumerate(goals):
                 row = _measure(env, m, start, goal, repeats, sweep, side, len(obstacles),
                                coverage)
-                row.update(goal_index=index, goal_x=float(goal[0]), goal_y=float(goal[1]))
+                row.update(goal_index=index, goal_x=float(goal[0]), goal_y=float(goal[1]),
+                           start_x=float(start[0]), start_y=float(start[1]))
                 rows.append(row)
     header = provenance(benchmark="igpath bench scale", seed=seed, repeats=repeats,
-                        quick=quick, density=f"{DENSITY:g} (count sweep)",
+                        quick=quick, density=f"{DENSITY:g} nominal (count sweep)",
+                        gap=f"{SCALE_GAP:g}",
                         fixed_count=f"{FIXED_COUNT} (area sweep)", radius=list(RADIUS),
                         clearance=f"{CLEARANCE:g} (inflate)",
                         methods=",".join(m.label for m in methods),
@@ -178,6 +202,7 @@ def aggregate(rows: Sequence[dict]) -> list[dict]:
         timed = [_num(r["median_query_s"]) * 1e3 for r in rs if r["status"] != "skipped"]
         prep = [_num(r["prepare_s"]) * 1e3 for r in rs if r["status"] != "skipped"]
         out.append({"sweep": sweep, "side": side, "area": side * side, "obstacles": count,
+                    "coverage": _num(rs[0]["coverage"]),
                     "label": label, "goals": len(rs),
                     "median_ms": statistics.median(timed) if timed else math.nan,
                     "prepare_ms": max(prep) if prep else math.nan,
@@ -193,15 +218,16 @@ def scale_table(rows: Sequence[dict]) -> str:
     agg = aggregate(rows)
     labels = list(dict.fromkeys(a["label"] for a in agg))
     out = []
-    for sweep, title in (("count", "obstacles (fixed density)"), ("area", "side (30 obstacles)")):
+    for sweep, title in (("count", "obstacles (fixed density)"),
+                         ("area", "side (30 obstacles, scaled map)")):
         rs = [a for a in agg if a["sweep"] == sweep]
         if not rs:
             continue
         cases = list(dict.fromkeys((a["side"], a["obstacles"]) for a in rs))
         prepared = [lab for lab in labels if lab not in ("traditional", "igp")]
-        out.append(f"| {title} | area | " + " | ".join(f"{lab} ms" for lab in labels)
+        out.append(f"| {title} | area | covered | " + " | ".join(f"{lab} ms" for lab in labels)
                    + " | " + " | ".join(f"{lab} prepare ms" for lab in prepared) + " |")
-        out.append("|---|---|" + "---|" * (len(labels) + len(prepared)))
+        out.append("|---|---|---|" + "---|" * (len(labels) + len(prepared)))
         for side, count in cases:
             cells = []
             for lab in labels:
@@ -218,7 +244,8 @@ def scale_table(rows: Sequence[dict]) -> str:
                          and a["obstacles"] == count and not a["skipped"]]
                 cells.append(f"{match[0]['prepare_ms']:.3g}" if match else "–")
             key = count if sweep == "count" else f"{side:g}"
-            out.append(f"| {key} | {side:g}² | " + " | ".join(cells) + " |")
+            cov = next(a["coverage"] for a in rs if a["side"] == side and a["obstacles"] == count)
+            out.append(f"| {key} | {side:g}² | {cov:.1%} | " + " | ".join(cells) + " |")
         out.append("")
     out.append(f"Query: median over the goals of each query's median time; prepare: building "
                f"the planner once (A*: rasterising the grid); {num(len(rows)):.0f} queries.")
@@ -239,7 +266,8 @@ def plot_scale(folder: str | Path) -> Path:
     fig, axes = plt.subplots(1, 2, figsize=(10, 4.2))
     for ax, sweep, xcol, xlabel in ((axes[0], "count", "obstacles", "number of obstacles "
                                      "(fixed density)"),
-                                    (axes[1], "area", "area", "area (30 obstacles)")):
+                                    (axes[1], "area", "area",
+                                     "area (the same 30 obstacles, scaled)")):
         agg = [a for a in aggregate(rows) if a["sweep"] == sweep and not a["skipped"]]
         for label in dict.fromkeys(a["label"] for a in agg):
             rs = [a for a in agg if a["label"] == label]
