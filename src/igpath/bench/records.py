@@ -91,11 +91,26 @@ def provenance(**extra: Any) -> dict[str, str]:
         "processor": platform.processor() or platform.machine(),
         "date_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
         "cpus": str(os.cpu_count()),
+        "revision": _revision(),
+        "command": " ".join(["igpath" if i == 0 else a for i, a in enumerate(sys.argv)]),
         "load_average": " ".join(f"{v:.2f}" for v in os.getloadavg())
         if hasattr(os, "getloadavg") else "n/a",
     }
     info.update({k: str(v) for k, v in extra.items()})
     return info
+
+
+def _revision() -> str:
+    """Return the git revision of the igpath source when it runs from a checkout."""
+    import subprocess
+
+    here = Path(__file__).resolve().parent
+    try:
+        out = subprocess.run(["git", "-C", str(here), "describe", "--always", "--dirty"],
+                             capture_output=True, text=True, timeout=5, check=False)
+    except (OSError, subprocess.SubprocessError):
+        return "n/a"
+    return out.stdout.strip() or "n/a"
 
 
 def write_csv(path: str | Path, header: dict[str, str], rows: Sequence[dict[str, Any]],
