@@ -290,3 +290,12 @@ def test_a_grid_too_large_is_refused():
     env = igpath.Environment([[(0, 0), (1, 0), (1, 1)]], clearance=0.0)
     res = env.plan((-5e3, 0.5), (5e3, 0.5), "astar", resolution=0.01)
     assert res.status is PlanStatus.FAILED and "coarser resolution" in res.message
+
+
+@pytest.mark.parametrize("side, res", [(10.0, 0.3), (3.3, 0.1), (7.0, 0.7)])
+def test_goal_on_the_far_corner_of_the_bounds_is_held_by_the_grid(side, res):
+    env = igpath.Environment([], bounds=[0, 0, side, side])
+    result = env.plan((0, 0), (side, side), "astar", resolution=res)
+    assert result.success, result.message
+    xmin, ymin, xmax, ymax = env.planner("astar", resolution=res).grid.extent
+    assert xmax >= side - env.origin[0] and ymax >= side - env.origin[1]

@@ -10,7 +10,7 @@ import platform
 import statistics
 import sys
 import time
-from collections.abc import Iterable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, TextIO
@@ -34,7 +34,6 @@ __all__ = [
     "Timed",
     "path_to_text",
     "path_from_text",
-    "medians",
 ]
 
 
@@ -267,9 +266,3 @@ def path_from_text(text: str) -> np.ndarray:
     if not text:
         return np.empty((0, 2))
     return np.array([[float(v) for v in pair.split()] for pair in text.split(";")])
-
-
-def medians(values: Iterable[float]) -> float:
-    """Median of the finite values, nan when there are none."""
-    finite = [v for v in values if math.isfinite(v)]
-    return statistics.median(finite) if finite else math.nan

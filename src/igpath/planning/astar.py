@@ -251,6 +251,9 @@ class AStarPlanner(Planner):
             lo, hi = self.env.to_local(world_lo), self.env.to_local(world_hi)
         cols = max(1, int(math.ceil((hi[0] - lo[0]) / res - 1e-9)))
         rows = max(1, int(math.ceil((hi[1] - lo[1]) / res - 1e-9)))
+        # The grid must hold the whole rectangle, whatever the rounding above.
+        cols += int(lo[0] + cols * res < hi[0])
+        rows += int(lo[1] + rows * res < hi[1])
         if rows * cols > MAX_CELLS:
             raise InvalidInputError(
                 f"resolution: {res:g} gives a {cols}x{rows} grid, more than {MAX_CELLS:,} cells; "
@@ -301,6 +304,9 @@ class AStarPlanner(Planner):
 
         def free_cells(point: np.ndarray, what: str) -> list[tuple[int, float]] | PlannerOutput:
             held = grid.cells_holding(point)
+            if not held:  # cannot happen for a point inside the grid; kept as a typed failure
+                return PlannerOutput(PlanStatus.FAILED, None, f"{what} lies outside the grid",
+                                     stats)
             out = []
             for r, c in held:
                 if not grid.blocked[r, c]:
