@@ -315,7 +315,7 @@ class Environment:
         promised = self.clearance if self.safety is Safety.INFLATE else 0.0
         verdict = check_path(
             local, local_start, local_goal, self.planning_obstacles(model),
-            self.reference_obstacles(model), promised,
+            self.reference_obstacles(model), promised, self.origin,
         )
         if not verdict.ok:
             return _empty_result(

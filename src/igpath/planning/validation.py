@@ -32,6 +32,7 @@ def check_path(
     obstacles: ObstacleSet,
     reference: ObstacleSet,
     required_clearance: float,
+    origin: np.ndarray | None = None,
 ) -> PathCheck:
     """Check a path: its end points, every leg against the obstacles, and its clearance.
 
@@ -47,6 +48,9 @@ def check_path(
         What the clearance is measured to (the obstacles before growing).
     required_clearance : float
         The clearance promised; 0 promises only that no leg enters an obstacle.
+    origin : numpy.ndarray, optional
+        Added to coordinates in messages, so they are named in world coordinates when the
+        path is in a local frame.
 
     Returns
     -------
@@ -65,6 +69,8 @@ def check_path(
         blockers = obstacles.blocking(path[leg], path[leg + 1])
         if len(blockers):
             a, b = path[leg], path[leg + 1]
+            if origin is not None:
+                a, b = a + origin, b + origin
             return PathCheck(
                 False,
                 f"leg {leg} ({a[0]:.6g}, {a[1]:.6g}) -> ({b[0]:.6g}, {b[1]:.6g}) "
