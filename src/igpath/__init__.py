@@ -5,6 +5,7 @@ Environment" (convex obstacle model, Algorithms 1–3, safety threshold α) with
 it is measured against.
 """
 
+from .compare import compare
 from .environment import Environment, plan
 from .errors import IgpathError, InvalidInputError
 from .options import ObstacleModel, Safety
@@ -15,6 +16,7 @@ __version__ = "0.1.0"
 __all__ = [
     "Environment",
     "plan",
+    "compare",
     "IgpathError",
     "InvalidInputError",
     "ObstacleModel",

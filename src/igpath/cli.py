@@ -18,7 +18,8 @@ from .errors import InvalidInputError
 from .generate import random_scenario
 from .io.results import PlanOutput, write_output
 from .io.scenario_json import read_scenario, write_scenario
-from .options import Safety
+from .options import ObstacleModel, Safety
+from .planning.base import PlanResult
 from .planning.registry import available_methods
 
 __all__ = ["main", "build_parser"]
@@ -28,13 +29,21 @@ def _fmt_point(p: np.ndarray) -> str:
     return f"({p[0]:.6g}, {p[1]:.6g})"
 
 
+def _ratio_text(res: PlanResult) -> str:
+    ratio = res.ratio_to_optimal
+    if ratio is None or res.optimal_length is None:
+        return "ratio to optimum: n/a (the exact planner did not finish)"
+    return f"ratio to optimum: {ratio:.6f} (optimal length {res.optimal_length:.6g})"
+
+
 def _cmd_plan(args: argparse.Namespace) -> int:
     scenario = read_scenario(args.scenario)
     clearance = args.clearance if args.clearance is not None else (
         scenario.clearance if scenario.clearance is not None else 0.5)
     env = Environment(scenario.obstacles, clearance=clearance, safety=args.safety,
                       bounds=scenario.bounds)
-    results = [env.plan(scenario.start, goal, args.method) for goal in scenario.goals]
+    results = [env.plan(scenario.start, goal, args.method, obstacles=args.obstacles,
+                        compare=args.compare) for goal in scenario.goals]
     if env.merged:
         groups = ", ".join("+".join(map(str, g)) for g in env.merged)
         print(f"merged touching obstacles: {groups}")
@@ -45,6 +54,8 @@ def _cmd_plan(args: argparse.Namespace) -> int:
             print(f"goal {_fmt_point(goal)}: {res.status.value}, length {res.length:.6g}, "
                   f"clearance {res.min_clearance:.4g}, {len(res.path)} waypoints, "
                   f"{seconds * 1e3:.3f} ms")
+            if args.compare:
+                print("  " + _ratio_text(res))
             print("  waypoints: " + " ".join(_fmt_point(p) for p in res.path))
         else:
             ok = False
@@ -104,6 +115,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--clearance", type=float, default=None,
                    help="safety threshold α (default: the scenario's, else 0.5)")
     p.add_argument("--safety", default=Safety.INFLATE.value, choices=[s.value for s in Safety])
+    p.add_argument("--obstacles", default=ObstacleModel.HULL.value,
+                   choices=[m.value for m in ObstacleModel],
+                   help="obstacle model: convex covers (hull) or the polygons themselves "
+                        "(polygon; visgraph only)")
+    p.add_argument("--compare", action="store_true",
+                   help="also print each path's length ratio to the exact optimum (visgraph)")
     p.add_argument("-o", "--out", action="append", metavar="PATH",
                    help="write results; the suffix picks the format (repeatable)")
     p.add_argument("--plot", metavar="PATH.png", help="draw the obstacles and paths")

@@ -2,17 +2,19 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from collections.abc import Iterable, Sequence
 from typing import Any
 
 import numpy as np
+import shapely
 
 from .errors import InvalidInputError
 from .geometry.coercion import as_point
 from .geometry.inflation import DEFAULT_ARC_SEGMENTS
-from .obstacles import ObstacleSet, convex_covers, inflate_all, merge_touching
+from .obstacles import ObstacleSet, convex_covers, inflate_all, merge_touching, split_raw_obstacles
 from .options import ObstacleModel, Safety, parse_option
 from .planning.base import (
     Deadline,
@@ -26,7 +28,7 @@ from .planning.base import (
 from .planning.registry import planner_class
 from .planning.validation import check_path
 
-__all__ = ["Environment", "plan"]
+__all__ = ["Environment", "plan", "polygon_model"]
 
 
 def _as_clearance(value: Any) -> float:
@@ -123,6 +125,8 @@ class Environment:
         else:
             self._covers = self._hulls
         self.input_count = len({s for src in sources for s in src})
+        self._arc_segments = arc_segments
+        self._polygon_model: tuple[ObstacleSet, ObstacleSet] | None = None
         self._planners: dict[tuple, Planner] = {}
 
     # -- the obstacle model, in world coordinates -------------------------------------------
@@ -144,16 +148,30 @@ class Environment:
         return [src for src in self._covers.sources if len(src) > 1]
 
     def planning_obstacles(self, model: ObstacleModel = ObstacleModel.HULL) -> ObstacleSet:
-        """The obstacles the planners avoid, in the local frame (see :attr:`origin`)."""
+        """The obstacles the planners avoid, in the local frame (see :attr:`origin`).
+
+        ``hull``: the convex covers (grown by the clearance in ``inflate`` mode). ``polygon``:
+        the union of the original polygons, holes kept as free space, grown by the clearance
+        in ``inflate`` mode (see :func:`polygon_model`).
+        """
         if model is ObstacleModel.HULL:
             return self._covers
-        raise InvalidInputError("obstacles: 'polygon' is not supported by this environment")
+        return self._polygons()[1]
 
     def reference_obstacles(self, model: ObstacleModel = ObstacleModel.HULL) -> ObstacleSet:
         """The obstacles clearance is measured to (before growing), in the local frame."""
         if model is ObstacleModel.HULL:
             return self._hulls
-        raise InvalidInputError("obstacles: 'polygon' is not supported by this environment")
+        return self._polygons()[0]
+
+    def _polygons(self) -> tuple[ObstacleSet, ObstacleSet]:
+        """The polygon model (reference, planning), built on first use."""
+        if self._polygon_model is None:
+            grow = self.clearance if self.safety is Safety.INFLATE else 0.0
+            self._polygon_model = polygon_model(
+                self._raw_obstacles, self.origin, grow, 2 * self._arc_segments
+            )
+        return self._polygon_model
 
     def to_local(self, point: np.ndarray) -> np.ndarray:
         """World coordinates → the local planning frame."""
@@ -245,6 +263,7 @@ class Environment:
         *,
         obstacles: str | ObstacleModel = ObstacleModel.HULL,
         time_limit: float | None = None,
+        compare: bool = False,
         **options: Any,
     ) -> PlanResult:
         """Plan a checked path from ``start`` to ``goal``.
@@ -259,6 +278,9 @@ class Environment:
             The obstacle model (``polygon`` only for methods that support it).
         time_limit : float, optional
             Seconds allowed; past it the result is TIMEOUT.
+        compare : bool
+            Also compute the exact shortest length on the same obstacles (``visgraph``)
+            and report it as ``optimal_length`` (see ``PlanResult.ratio_to_optimal``).
         **options
             The method's options, e.g. ``shortcut=False`` for ``igp``.
 
@@ -291,7 +313,17 @@ class Environment:
                 out = PlannerOutput(PlanStatus.TIMEOUT, None, str(exc))
             except PlanningFailure as exc:
                 out = PlannerOutput(PlanStatus.FAILED, None, str(exc))
-        return self._finish(out, s, g, method, model, time.perf_counter() - t0)
+        result = self._finish(out, s, g, method, model, time.perf_counter() - t0)
+        if not compare:
+            return result
+        exact = result if method == "visgraph" else self.plan(s, g, "visgraph", obstacles=model)
+        if exact.success:
+            optimal = exact.length
+        elif exact.status is PlanStatus.NO_PATH:
+            optimal = math.inf
+        else:  # the reference timed out or failed: no optimum to compare with
+            optimal = None
+        return dataclasses.replace(result, optimal_length=optimal)
 
     def _finish(self, out: PlannerOutput, start: np.ndarray, goal: np.ndarray, method: str,
                 model: ObstacleModel, seconds: float) -> PlanResult:
@@ -323,6 +355,87 @@ class Environment:
         length = float(np.hypot(legs[:, 0], legs[:, 1]).sum())
         return PlanResult(PlanStatus.SUCCESS, world, length, verdict.min_clearance, method,
                           out.message, stats)
+
+
+def polygon_model(
+    raw: Iterable[Any], origin: np.ndarray, clearance: float, quad_segs: int = 4
+) -> tuple[ObstacleSet, ObstacleSet]:
+    """The original polygons as obstacles: their union, holes kept, grown by ``clearance``.
+
+    Parameters
+    ----------
+    raw : iterable
+        The raw obstacles, as :class:`Environment` takes them (already validated).
+    origin : numpy.ndarray
+        The local frame's origin, subtracted from every coordinate.
+    clearance : float
+        Growth (0 for none).
+    quad_segs : int
+        Segments per quarter circle of the grown corners.
+
+    Returns
+    -------
+    reference, planning : ObstacleSet
+        The union of the polygons (what clearance is measured to) and the union grown by
+        ``clearance`` (what a path may not enter); each part (a polygon with its holes) is
+        one obstacle, ``vertices`` is None.
+
+    Notes
+    -----
+    GEOS buffers round corners with chords *inside* the circle of the buffer radius, and an
+    arc of angle φ gets round(φ / q) chords (q = π / (2 quad_segs)), so a chord spans at most
+    1.5 q. A buffer of radius α / cos(0.75 q) keeps every chord at least α from the polygon;
+    the result is checked, and grown further in the (unexpected) case it falls short.
+    """
+    parts: list[shapely.Geometry] = []
+    owners: list[int] = []
+    for index, item in enumerate(raw):
+        geom_type = getattr(item, "geom_type", None)
+        if geom_type in ("Polygon", "MultiPolygon"):
+            geom = item
+        else:
+            (_, vertices), = split_raw_obstacles([item])
+            geom = shapely.Polygon(vertices)
+        geom = shapely.transform(geom, lambda xy: xy - origin)
+        if not geom.is_valid:
+            geom = shapely.make_valid(geom)
+        polys = shapely.get_parts(geom)
+        polys = polys[shapely.get_type_id(polys) == 3]
+        if len(polys) == 0 or shapely.area(shapely.union_all(polys)) <= 0:
+            raise InvalidInputError(f"obstacle {index}: zero area")
+        parts.extend(polys)
+        owners.extend([index] * len(polys))
+    union = shapely.union_all(parts) if parts else shapely.Polygon()
+    reference = _polygon_set(union, parts, owners)
+    if clearance <= 0 or union.is_empty:
+        return reference, reference
+    step = math.pi / (2 * quad_segs)
+    radius = clearance / math.cos(0.75 * step) * (1 + 1e-9)
+    for _ in range(8):
+        grown = shapely.buffer(union, radius, quad_segs=quad_segs)
+        if shapely.distance(grown.boundary, union) >= clearance:
+            break
+        radius *= 1.01
+    else:  # pragma: no cover - GEOS would have to change its buffer
+        raise InvalidInputError("clearance: could not grow the polygons by it")
+    return reference, _polygon_set(grown, parts, owners)
+
+
+def _polygon_set(union: shapely.Geometry, inputs: Sequence[shapely.Geometry],
+                 owners: Sequence[int]) -> ObstacleSet:
+    """An ObstacleSet of the polygons of ``union``, each tagged with the inputs inside it."""
+    polys = shapely.get_parts(union)
+    polys = polys[shapely.get_type_id(polys) == 3]
+    geoms = np.empty(len(polys), dtype=object)
+    geoms[:] = list(polys)
+    if len(geoms) == 0:
+        return ObstacleSet(geoms, [])
+    tree = shapely.STRtree(geoms)
+    member, part = tree.query(np.asarray(inputs, dtype=object), predicate="intersects")
+    sources: list[set[int]] = [set() for _ in range(len(geoms))]
+    for m, p in zip(member.tolist(), part.tolist(), strict=True):
+        sources[p].add(owners[m])
+    return ObstacleSet(geoms, [tuple(sorted(s)) for s in sources])
 
 
 def _empty_result(status: PlanStatus, method: str, message: str, stats: dict) -> PlanResult:

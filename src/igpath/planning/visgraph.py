@@ -169,7 +169,7 @@ class VisibilityGraphPlanner(Planner):
     >>> env = igpath.Environment([[(4, -1), (6, -1), (6, 1), (4, 1)]], clearance=0)
     >>> res = env.plan((0, 0), (10, 0), "visgraph")
     >>> res.path.tolist(), round(res.length, 6)
-    ([[0.0, 0.0], [4.0, -1.0], [6.0, -1.0], [10.0, 0.0]], 10.246951)
+    ([[0.0, 0.0], [4.0, -1.0], [6.0, -1.0], [10.0, 0.0]], 10.246211)
     """
 
     name = "visgraph"
