@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import heapq
 import math
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -40,7 +41,14 @@ if TYPE_CHECKING:
     from ..environment import Environment
     from ..obstacles import ObstacleSet
 
-__all__ = ["VisibilityGraphPlanner", "ring_vertices", "tangent_mask"]
+__all__ = [
+    "VisibilityGraphPlanner",
+    "VisibilityGraph",
+    "convex_graph",
+    "general_graph",
+    "ring_vertices",
+    "tangent_mask",
+]
 
 # Relative tolerance of the NumPy filters (cross products of unit vectors). Generous on
 # purpose: a filter that keeps too much only costs an exact check.
@@ -49,6 +57,10 @@ _TANGENT_TOL = 1e-9
 _CHUNK_PAIRS = 1 << 21
 # Segments checked per batch against the obstacles.
 _CHECK_BATCH = 1 << 16
+# Relative error margin of the NumPy orientation tests (far above float64 rounding).
+_MARGIN = 1e-12
+# Most cells of the "deep inside an obstacle" grid.
+_GRID_CELLS = 1 << 22
 # A* iterations between deadline checks.
 _DEADLINE_EVERY = 256
 
@@ -141,6 +153,282 @@ def _blocked(obstacles: ObstacleSet, a: np.ndarray, b: np.ndarray) -> np.ndarray
     return blocked
 
 
+@dataclass
+class VisibilityGraph:
+    """A reduced visibility graph: nodes (with their ring neighbours) and free edges."""
+
+    nodes: np.ndarray
+    to_prev: np.ndarray
+    to_next: np.ndarray
+    left: np.ndarray
+    right: np.ndarray
+    stats: dict[str, int] = field(default_factory=dict)
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    return v / np.hypot(v[:, 0], v[:, 1])[:, None]
+
+
+def general_graph(obstacles: ObstacleSet) -> VisibilityGraph:
+    """Build the graph among arbitrary polygons (concave, with holes): every check is GEOS.
+
+    Parameters
+    ----------
+    obstacles : ObstacleSet
+        The obstacles.
+
+    Returns
+    -------
+    VisibilityGraph
+    """
+    nodes, to_prev, to_next = ring_vertices(obstacles.geoms)
+    n = len(nodes)
+    rows = max(1, _CHUNK_PAIRS // max(n, 1))
+    lefts, rights = [np.empty(0, dtype=np.intp)], [np.empty(0, dtype=np.intp)]
+    for lo in range(0, n, rows):
+        hi = min(lo + rows, n)
+        dx = nodes[None, :, 0] - nodes[lo:hi, None, 0]
+        dy = nodes[None, :, 1] - nodes[lo:hi, None, 1]
+        ok = tangent_mask(dx, dy, to_prev[lo:hi, None, :], to_next[lo:hi, None, :])
+        ok &= tangent_mask(dx, dy, to_prev[None, :, :], to_next[None, :, :])
+        ok &= np.arange(n)[None, :] > np.arange(lo, hi)[:, None]  # each pair once
+        i, j = np.nonzero(ok)
+        lefts.append(i + lo)
+        rights.append(j)
+    left, right = np.concatenate(lefts), np.concatenate(rights)
+    free = ~_blocked(obstacles, nodes[left], nodes[right])
+    stats = {"nodes": n, "candidates": len(left), "geos_checked": len(left)}
+    return VisibilityGraph(nodes, to_prev, to_next, left[free], right[free], stats)
+
+
+def convex_graph(obstacles: ObstacleSet) -> VisibilityGraph:
+    """Build the graph among pairwise disjoint convex polygons, with NumPy filters first.
+
+    1. Tangency of every vertex pair from the signs of one orientation per (vertex, edge),
+       in row blocks: from point p, vertex v is a tangent point of its polygon when p lies
+       on different sides of v's two edges.
+    2. Bitangent candidates between different polygons; a polygon's own edges are free
+       (the polygons are disjoint). A strictly convex polygon is never entered by a
+       segment tangent to it at one end, so only the *other* polygons are checked.
+    3. Sampled points in grid cells that lie deep inside an obstacle prove a candidate
+       blocked; the rest are tested against the polygons near them (bounding-box query),
+       by inscribed/circumscribed discs, then by separating axes.
+    4. Every decision that a floating-point margin cannot make goes to GEOS's exact test.
+
+    Parameters
+    ----------
+    obstacles : ObstacleSet
+        Convex obstacles (``vertices`` counter-clockwise), pairwise disjoint.
+
+    Returns
+    -------
+    VisibilityGraph
+    """
+    verts = obstacles.vertices
+    assert verts is not None
+    sizes = np.array([len(v) for v in verts], dtype=np.intp)
+    if len(verts) == 0:
+        empty, none = np.empty((0, 2)), np.empty(0, dtype=np.intp)
+        return VisibilityGraph(empty, empty, empty, none, none, {"nodes": 0})
+    nodes = np.concatenate(verts).astype(np.float64)
+    n = len(nodes)
+    owner = np.repeat(np.arange(len(verts)), sizes)
+    first = np.repeat(np.cumsum(sizes) - sizes, sizes)
+    local = np.arange(n) - first
+    nxt = first + (local + 1) % np.repeat(sizes, sizes)
+    prv = first + (local - 1) % np.repeat(sizes, sizes)
+    to_prev, to_next = _unit(nodes[prv] - nodes), _unit(nodes[nxt] - nodes)
+    scale = float(np.abs(nodes).max()) + 1.0
+    delta = _MARGIN * scale * scale  # error bound on orientation values, with room to spare
+    # A polygon is strictly convex when every vertex turns left by more than the margin.
+    ex, ey = nodes[nxt, 0] - nodes[:, 0], nodes[nxt, 1] - nodes[:, 1]
+    turn = ex[prv] * ey - ey[prv] * ex
+    strict = np.ones(len(verts), dtype=bool)
+    strict[owner[turn <= delta]] = False
+
+    # 1. Tangency matrix. e[p, k] = orient(v_k, v_k+1, p) = ex_k (p_y - y_k) - ey_k (p_x - x_k).
+    const = ey * nodes[:, 0] - ex * nodes[:, 1]
+    tangent = np.empty((n, n), dtype=bool)
+    unsure = np.empty((n, n), dtype=bool)
+    rows = max(1, _CHUNK_PAIRS // n)
+    for lo in range(0, n, rows):
+        hi = min(lo + rows, n)
+        e = ex[None, :] * nodes[lo:hi, 1, None]
+        e -= ey[None, :] * nodes[lo:hi, 0, None]
+        e += const[None, :]
+        pos, neg = e >= delta, e <= -delta
+        pos_p, neg_p = pos[:, prv], neg[:, prv]
+        tangent[lo:hi] = ~((pos & pos_p) | (neg & neg_p))
+        unsure[lo:hi] = ~(pos | neg) | ~(pos_p | neg_p)
+    both = tangent & tangent.T
+    i, j = np.nonzero(np.triu(both, 1))
+    other = owner[i] != owner[j]
+    i, j = i[other], j[other]
+    doubt = unsure[i, j] | unsure[j, i] | ~strict[owner[i]] | ~strict[owner[j]]
+    del tangent, unsure, both
+    stats = {"nodes": n, "candidates": len(i)}
+
+    # 3. Cheap proofs of blocking, then the local tests.
+    ci, cj = i[~doubt], j[~doubt]
+    grid = _InsideGrid(verts, nodes)
+    deep = grid.blocked(nodes[ci], nodes[cj])
+    ci, cj = ci[~deep], cj[~deep]
+    state = _convex_state(obstacles, verts, nodes[ci], nodes[cj], owner[ci], owner[cj], delta)
+    free_i, free_j = ci[state == _FREE], cj[state == _FREE]
+    # 4. GEOS decides the rest.
+    gi = np.concatenate([i[doubt], ci[state == _UNSURE]])
+    gj = np.concatenate([j[doubt], cj[state == _UNSURE]])
+    geos_free = ~_blocked(obstacles, nodes[gi], nodes[gj])
+    stats.update(grid_blocked=int(deep.sum()), local_tested=len(ci), geos_checked=len(gi))
+    # 2. Polygon edges are free.
+    edge_i, edge_j = np.minimum(np.arange(n), nxt), np.maximum(np.arange(n), nxt)
+    left = np.concatenate([free_i, gi[geos_free], edge_i])
+    right = np.concatenate([free_j, gj[geos_free], edge_j])
+    return VisibilityGraph(nodes, to_prev, to_next, left, right, stats)
+
+
+_FREE, _BLOCKED, _UNSURE = 0, 1, 2
+
+
+class _InsideGrid:
+    """Grid cells that lie entirely, with a margin, inside some convex obstacle."""
+
+    def __init__(self, verts: list[np.ndarray], nodes: np.ndarray) -> None:
+        lo, hi = nodes.min(axis=0), nodes.max(axis=0)
+        extent = float((hi - lo).max()) + 1e-9
+        # Cells a few times finer than a typical obstacle, at most _GRID_CELLS of them.
+        typical = float(np.median([np.ptp(v, axis=0).min() for v in verts]))
+        cell = max(typical / 6.0, extent / math.sqrt(_GRID_CELLS))
+        self.cell, self.lo = cell, lo
+        shape = np.ceil((hi - lo) / cell).astype(int) + 1
+        self.inside = np.zeros(shape, dtype=bool)
+        margin = cell * math.sqrt(0.5) * (1 + 1e-6) + _MARGIN * extent
+        for poly in verts:
+            a = np.floor((poly.min(axis=0) - lo) / cell).astype(int)
+            b = np.ceil((poly.max(axis=0) - lo) / cell).astype(int)
+            if np.any(b - a < 2):
+                continue
+            cx = lo[0] + (np.arange(a[0], b[0]) + 0.5) * cell
+            cy = lo[1] + (np.arange(a[1], b[1]) + 0.5) * cell
+            edges = np.roll(poly, -1, axis=0) - poly
+            length = np.hypot(edges[:, 0], edges[:, 1])
+            # Signed distance of each cell centre to each edge line (inside positive).
+            dx = cx[:, None, None] - poly[None, None, :, 0]
+            dy = cy[None, :, None] - poly[None, None, :, 1]
+            dist = (edges[:, 0] * dy - edges[:, 1] * dx) / length
+            self.inside[a[0]:b[0], a[1]:b[1]] |= dist.min(axis=2) > margin
+
+    def blocked(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """Segments a[k]–b[k] with a sample point in an inside cell (so certainly blocked)."""
+        out = np.zeros(len(a), dtype=bool)
+        alive = np.arange(len(a))
+        d = b - a
+        length = np.hypot(d[:, 0], d[:, 1])
+        m = 1
+        while len(alive):
+            # New samples at the odd multiples of 1 / 2m: no point is sampled twice.
+            t = (2 * np.arange(m) + 1) / (2 * m)
+            step = max(1, _CHUNK_PAIRS // m)
+            hit = np.zeros(len(alive), dtype=bool)
+            for s in range(0, len(alive), step):
+                idx = alive[s:s + step]
+                px = a[idx, 0, None] + t[None, :] * d[idx, 0, None]
+                py = a[idx, 1, None] + t[None, :] * d[idx, 1, None]
+                ix = ((px - self.lo[0]) / self.cell).astype(np.intp)
+                iy = ((py - self.lo[1]) / self.cell).astype(np.intp)
+                hit[s:s + step] = self.inside[ix, iy].any(axis=1)
+            out[alive[hit]] = True
+            alive = alive[~hit]
+            alive = alive[length[alive] / (2 * m) > self.cell / 2]
+            m *= 2
+        return out
+
+
+def _convex_state(obstacles: ObstacleSet, verts: list[np.ndarray], a: np.ndarray,
+                  b: np.ndarray, own_a: np.ndarray, own_b: np.ndarray, delta: float
+                  ) -> np.ndarray:
+    """_FREE, _BLOCKED or _UNSURE per segment, against every convex obstacle but its own two."""
+    state = np.full(len(a), _FREE, dtype=np.int8)
+    if len(a) == 0:
+        return state
+    segs = shapely.linestrings(np.stack([a, b], axis=1))
+    si, ki = obstacles.tree.query(segs)
+    keep = (ki != own_a[si]) & (ki != own_b[si])
+    si, ki = si[keep], ki[keep]
+    # Inscribed and circumscribed discs around each polygon's vertex mean.
+    centre = np.array([v.mean(axis=0) for v in verts])
+    outer = np.array([np.hypot(*(v - c).T).max() for v, c in zip(verts, centre, strict=True)])
+    inner = np.array([_inradius(v, c) for v, c in zip(verts, centre, strict=True)])
+    p, d = a[si], b[si] - a[si]
+    w = centre[ki] - p
+    t = np.clip((w[:, 0] * d[:, 0] + w[:, 1] * d[:, 1]) / (d[:, 0] ** 2 + d[:, 1] ** 2), 0, 1)
+    dist = np.hypot(w[:, 0] - t * d[:, 0], w[:, 1] - t * d[:, 1])
+    tol = _MARGIN * math.sqrt(delta / _MARGIN)
+    blocked = np.zeros(len(a), dtype=bool)
+    blocked[si[dist < inner[ki] - tol]] = True
+    near = (dist <= outer[ki] + tol) & (dist >= inner[ki] - tol) & ~blocked[si]
+    si, ki = si[near], ki[near]
+    unsure = np.zeros(len(a), dtype=bool)
+    padded, valid_edge = _padded(verts)
+    step = max(1, _CHUNK_PAIRS // padded.shape[1])
+    for lo in range(0, len(si), step):
+        s, k = si[lo:lo + step], ki[lo:lo + step]
+        res = _separating_axes(a[s], b[s], padded[k], valid_edge[k], delta)
+        blocked[s[res == _BLOCKED]] = True
+        unsure[s[res == _UNSURE]] = True
+    state[unsure] = _UNSURE
+    state[blocked] = _BLOCKED
+    return state
+
+
+def _inradius(v: np.ndarray, c: np.ndarray) -> float:
+    edges = np.roll(v, -1, axis=0) - v
+    rel = c - v
+    return float(((edges[:, 0] * rel[:, 1] - edges[:, 1] * rel[:, 0])
+                  / np.hypot(edges[:, 0], edges[:, 1])).min())
+
+
+def _padded(verts: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    """Vertex arrays padded to one length by repeating the last vertex; which edges are real."""
+    width = max(len(v) for v in verts)
+    padded = np.empty((len(verts), width, 2))
+    valid = np.zeros((len(verts), width), dtype=bool)
+    for k, v in enumerate(verts):
+        padded[k, :len(v)] = v
+        padded[k, len(v):] = v[-1]
+        valid[k, :len(v) - 1] = True
+        valid[k, -1] = True  # the closing edge, from the last (repeated) vertex to the first
+    return padded, valid
+
+
+def _separating_axes(a: np.ndarray, b: np.ndarray, poly: np.ndarray, valid: np.ndarray,
+                     delta: float) -> np.ndarray:
+    """Separating-axis test of segments against convex polygons, pair by pair, with a margin.
+
+    _FREE: some axis separates them by more than ``delta`` (interiors disjoint).
+    _BLOCKED: every axis overlaps by more than ``delta`` (the segment enters the interior).
+    _UNSURE: too close to call in floating point.
+    """
+    d = b - a
+    # The segment's own line: the polygon entirely on one side.
+    o = d[:, 0, None] * (poly[..., 1] - a[:, 1, None]) - d[:, 1, None] * (poly[..., 0] - a[:, 0, None])
+    pos, neg = o >= delta, o <= -delta
+    seg_sep = pos.all(axis=1) | neg.all(axis=1)
+    seg_cross = pos.any(axis=1) & neg.any(axis=1)
+    # Each polygon edge's line: both end points outside it.
+    edge = np.roll(poly, -1, axis=1) - poly
+    ea = edge[..., 0] * (a[:, 1, None] - poly[..., 1]) - edge[..., 1] * (a[:, 0, None] - poly[..., 0])
+    eb = edge[..., 0] * (b[:, 1, None] - poly[..., 1]) - edge[..., 1] * (b[:, 0, None] - poly[..., 0])
+    edge_sep = valid & (ea <= -delta) & (eb <= -delta)
+    edge_cross = ~valid | (ea >= delta) | (eb >= delta)
+    free = seg_sep | edge_sep.any(axis=1)
+    blocked = ~free & seg_cross & edge_cross.all(axis=1)
+    out = np.full(len(a), _UNSURE, dtype=np.int8)
+    out[free] = _FREE
+    out[blocked] = _BLOCKED
+    return out
+
+
 @register
 class VisibilityGraphPlanner(Planner):
     """The exact shortest path among the obstacles (reduced visibility graph + A*).
@@ -162,6 +450,8 @@ class VisibilityGraphPlanner(Planner):
         The graph's vertices (local frame), shape (N, 2).
     edge_count : int
         Undirected edges of the graph.
+    prepare_stats : dict
+        Candidate counts of the prepare step (for benchmarks).
 
     Examples
     --------
@@ -178,35 +468,16 @@ class VisibilityGraphPlanner(Planner):
     def __init__(self, env: Environment, obstacle_model: ObstacleModel) -> None:
         super().__init__(env, obstacle_model)
         obstacles = self.obstacles
-        self.nodes, self._to_prev, self._to_next = ring_vertices(obstacles.geoms)
-        left, right = self._bitangent_candidates()
-        free = ~_blocked(obstacles, self.nodes[left], self.nodes[right])
-        left, right = left[free], right[free]
-        self.edge_count = len(left)
-        self._adjacency = self._build_adjacency(left, right)
+        if obstacles.vertices is not None:
+            graph = convex_graph(obstacles)
+        else:
+            graph = general_graph(obstacles)
+        self.nodes, self._to_prev, self._to_next = graph.nodes, graph.to_prev, graph.to_next
+        self.edge_count = len(graph.left)
+        self.prepare_stats = graph.stats
+        self._adjacency = self._build_adjacency(graph.left, graph.right)
 
     # -- prepare -------------------------------------------------------------------------------
-    def _bitangent_candidates(self) -> tuple[np.ndarray, np.ndarray]:
-        """All node pairs (i < j) whose segment is tangent at both ends."""
-        xy, to_prev, to_next = self.nodes, self._to_prev, self._to_next
-        n = len(xy)
-        rows = max(1, _CHUNK_PAIRS // max(n, 1))
-        lefts, rights = [], []
-        for lo in range(0, n, rows):
-            hi = min(lo + rows, n)
-            dx = xy[None, :, 0] - xy[lo:hi, None, 0]
-            dy = xy[None, :, 1] - xy[lo:hi, None, 1]
-            ok = tangent_mask(dx, dy, to_prev[lo:hi, None, :], to_next[lo:hi, None, :])
-            ok &= tangent_mask(dx, dy, to_prev[None, :, :], to_next[None, :, :])
-            # Upper triangle only: each pair once, no self pairs.
-            ok &= np.arange(n)[None, :] > np.arange(lo, hi)[:, None]
-            i, j = np.nonzero(ok)
-            lefts.append(i + lo)
-            rights.append(j)
-        if not lefts:
-            return np.empty(0, dtype=np.intp), np.empty(0, dtype=np.intp)
-        return np.concatenate(lefts), np.concatenate(rights)
-
     def _build_adjacency(self, left: np.ndarray, right: np.ndarray) -> list[list[tuple]]:
         """Neighbour lists ``[(node, length), ...]`` of the undirected graph."""
         n = len(self.nodes)
