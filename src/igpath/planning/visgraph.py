@@ -538,11 +538,11 @@ class VisibilityGraphPlanner(Planner):
             if node == goal_node:
                 return PlannerOutput(PlanStatus.SUCCESS, self._path(start, goal, parent, via),
                                      "", {"expanded": expanded, "checks": checks})
+            if expanded % _DEADLINE_EVERY == 0:
+                deadline.check()
             closed[node] = 1
             parent[node] = via
             expanded += 1
-            if expanded % _DEADLINE_EVERY == 0:
-                deadline.check()
             if to_goal_list[node]:
                 total = g + h_list[node]
                 heapq.heappush(heap, (total, total, goal_node, node, True))
