@@ -215,7 +215,7 @@ def agreement(ours: list[float], theirs: list[float | None]) -> dict[str, Any]:
 
 
 def speed_table(quick: bool = False, repeats: int = 5, per_side: int = 6,
-                competitors_max: int = 500, pyvisgraph_max: int = 100) -> list[dict[str, Any]]:
+                competitors_max: int = 100, pyvisgraph_max: int = 50) -> list[dict[str, Any]]:
     """Run the speed benchmark and print its table; return the raw rows."""
     rows = []
     have_epf = _installed("extremitypathfinder")
@@ -291,32 +291,44 @@ def ratio_table(seeds: range = range(1, 11), per_side: int = 8,
     print(f"length / optimum (visgraph on the same obstacles), clearance {clearance:g} inflate, "
           f"start (1, 1), {per_side}x{per_side} target sweep, seeds "
           f"{seeds.start}..{seeds.stop - 1}")
-    print(f"{'maps':>24} {'method':>25} {'n':>5} {'median':>8} {'p95':>8} {'max':>8} "
-          f"{'not ok':>6} {'ms':>7}")
+    print("'all': every query the optimum reaches; 'detour': only those whose optimum is not "
+          "the straight line; 'not ok': the method's result was not SUCCESS")
+    print(f"{'maps':>24} {'method':>25} {'queries':>10} {'median':>9} {'p95':>9} {'max':>9} "
+          f"{'not ok':>6} {'ms':>6}")
     for label, area, count in kinds:
-        ratios: dict[str, list[float]] = {m: [] for m, _ in METHODS}
-        failed = dict.fromkeys(ratios, 0)
-        times: dict[str, list[float]] = {m: [] for m in ratios}
+        names = [m for m, _ in METHODS]
+        ratios: dict[str, list[float]] = {m: [] for m in names}
+        detour: dict[str, list[float]] = {m: [] for m in names}
+        failed = dict.fromkeys(names, 0)
+        times: dict[str, list[float]] = {m: [] for m in names}
         for seed in seeds:
             env = igpath.Environment(random_obstacles(area, count, seed), clearance=clearance)
             for goal in target_sweep(env, area, per_side):
                 best = env.plan(PAPER_START, goal, "visgraph")
                 if not best.success:
                     continue
+                straight = len(best.path) == 2
                 for name, options in METHODS:
                     res = env.plan(PAPER_START, goal, name.split()[0], **options)
                     times[name].append(res.stats.get("seconds", math.nan))
-                    if res.success:
-                        ratios[name].append(res.length / best.length if best.length else 1.0)
-                    else:
+                    if not res.success:
                         failed[name] += 1
+                        continue
+                    ratio = res.length / best.length if best.length else 1.0
+                    ratios[name].append(ratio)
+                    if not straight:
+                        detour[name].append(ratio)
         out[label] = {}
-        for name, _ in METHODS:
-            summary = ratio_summary(ratios[name])
+        for name in names:
             ms = 1e3 * statistics.median(times[name]) if times[name] else math.nan
-            out[label][name] = {**summary, "failed": failed[name], "query_ms": ms}
-            print(f"{label:>24} {name:>25} {summary['n']:>5} {summary['median']:>8.4f} "
-                  f"{summary['p95']:>8.4f} {summary['max']:>8.4f} {failed[name]:>6} {ms:>7.2f}")
+            entry = {"all": ratio_summary(ratios[name]), "detour": ratio_summary(detour[name]),
+                     "failed": failed[name], "query_ms": ms}
+            out[label][name] = entry
+            for which in ("all", "detour"):
+                sm = entry[which]
+                print(f"{label:>24} {name:>25} {which + ' ' + str(sm['n']):>10} "
+                      f"{sm['median']:>9.6f} {sm['p95']:>9.6f} {sm['max']:>9.6f} "
+                      f"{failed[name]:>6} {ms:>6.2f}")
     return out
 
 
@@ -335,9 +347,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("part", nargs="?", default="all", choices=["speed", "ratios", "all"])
     parser.add_argument("--quick", action="store_true", help="small maps, fewer seeds")
     parser.add_argument("--repeats", type=int, default=5)
-    parser.add_argument("--competitors-max", type=int, default=500,
+    parser.add_argument("--competitors-max", type=int, default=100,
                         help="largest map for extremitypathfinder")
-    parser.add_argument("--pyvisgraph-max", type=int, default=100,
+    parser.add_argument("--pyvisgraph-max", type=int, default=50,
                         help="largest map for pyvisgraph (pure Python, slow)")
     parser.add_argument("--out", type=Path, help="write the raw results as JSON")
     args = parser.parse_args(argv)

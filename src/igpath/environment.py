@@ -165,7 +165,7 @@ class Environment:
         return self._polygons()[0]
 
     def _polygons(self) -> tuple[ObstacleSet, ObstacleSet]:
-        """The polygon model (reference, planning), built on first use."""
+        """Return the polygon model (reference, planning), built on first use."""
         if self._polygon_model is None:
             grow = self.clearance if self.safety is Safety.INFLATE else 0.0
             self._polygon_model = polygon_model(
@@ -360,7 +360,7 @@ class Environment:
 def polygon_model(
     raw: Iterable[Any], origin: np.ndarray, clearance: float, quad_segs: int = 4
 ) -> tuple[ObstacleSet, ObstacleSet]:
-    """The original polygons as obstacles: their union, holes kept, grown by ``clearance``.
+    """Return the original polygons as obstacles: their union, holes kept, grown by α.
 
     Parameters
     ----------
@@ -423,7 +423,7 @@ def polygon_model(
 
 def _polygon_set(union: shapely.Geometry, inputs: Sequence[shapely.Geometry],
                  owners: Sequence[int]) -> ObstacleSet:
-    """An ObstacleSet of the polygons of ``union``, each tagged with the inputs inside it."""
+    """Return the parts of ``union`` as an ObstacleSet, each tagged with its inputs."""
     polys = shapely.get_parts(union)
     polys = polys[shapely.get_type_id(polys) == 3]
     geoms = np.empty(len(polys), dtype=object)

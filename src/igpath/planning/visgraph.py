@@ -59,7 +59,8 @@ _CHUNK_PAIRS = 1 << 21
 _CHECK_BATCH = 1 << 16
 # Relative error margin of the NumPy orientation tests (far above float64 rounding).
 _MARGIN = 1e-12
-# Most cells of the "deep inside an obstacle" grid.
+# Candidates from which the "deep inside an obstacle" grid pays off, and its most cells.
+_GRID_FROM = 4_000
 _GRID_CELLS = 1 << 22
 # A* iterations between deadline checks.
 _DEADLINE_EVERY = 256
@@ -270,9 +271,10 @@ def convex_graph(obstacles: ObstacleSet) -> VisibilityGraph:
 
     # 3. Cheap proofs of blocking, then the local tests.
     ci, cj = i[~doubt], j[~doubt]
-    grid = _InsideGrid(verts, nodes)
-    deep = grid.blocked(nodes[ci], nodes[cj])
-    ci, cj = ci[~deep], cj[~deep]
+    deep = np.zeros(len(ci), dtype=bool)
+    if len(ci) > _GRID_FROM:  # on small maps the local tests alone are faster
+        deep = _InsideGrid(verts, nodes).blocked(nodes[ci], nodes[cj])
+        ci, cj = ci[~deep], cj[~deep]
     state = _convex_state(obstacles, verts, nodes[ci], nodes[cj], owner[ci], owner[cj], delta)
     free_i, free_j = ci[state == _FREE], cj[state == _FREE]
     # 4. GEOS decides the rest.
@@ -356,9 +358,18 @@ def _convex_state(obstacles: ObstacleSet, verts: list[np.ndarray], a: np.ndarray
     keep = (ki != own_a[si]) & (ki != own_b[si])
     si, ki = si[keep], ki[keep]
     # Inscribed and circumscribed discs around each polygon's vertex mean.
-    centre = np.array([v.mean(axis=0) for v in verts])
-    outer = np.array([np.hypot(*(v - c).T).max() for v, c in zip(verts, centre, strict=True)])
-    inner = np.array([_inradius(v, c) for v, c in zip(verts, centre, strict=True)])
+    padded, valid_edge = _padded(verts)
+    sizes = np.array([len(v) for v in verts])
+    first = np.concatenate(verts)
+    owner = np.repeat(np.arange(len(verts)), sizes)
+    centre = np.column_stack([np.bincount(owner, first[:, 0]), np.bincount(owner, first[:, 1])])
+    centre /= sizes[:, None]
+    rel = padded - centre[:, None, :]
+    outer = np.hypot(rel[..., 0], rel[..., 1]).max(axis=1)
+    edge = np.roll(padded, -1, axis=1) - padded
+    to_edge = (edge[..., 1] * rel[..., 0] - edge[..., 0] * rel[..., 1]) / np.where(
+        valid_edge, np.hypot(edge[..., 0], edge[..., 1]), 1.0)
+    inner = np.where(valid_edge, to_edge, np.inf).min(axis=1)
     p, d = a[si], b[si] - a[si]
     w = centre[ki] - p
     t = np.clip((w[:, 0] * d[:, 0] + w[:, 1] * d[:, 1]) / (d[:, 0] ** 2 + d[:, 1] ** 2), 0, 1)
@@ -369,7 +380,6 @@ def _convex_state(obstacles: ObstacleSet, verts: list[np.ndarray], a: np.ndarray
     near = (dist <= outer[ki] + tol) & (dist >= inner[ki] - tol) & ~blocked[si]
     si, ki = si[near], ki[near]
     unsure = np.zeros(len(a), dtype=bool)
-    padded, valid_edge = _padded(verts)
     step = max(1, _CHUNK_PAIRS // padded.shape[1])
     for lo in range(0, len(si), step):
         s, k = si[lo:lo + step], ki[lo:lo + step]
@@ -379,13 +389,6 @@ def _convex_state(obstacles: ObstacleSet, verts: list[np.ndarray], a: np.ndarray
     state[unsure] = _UNSURE
     state[blocked] = _BLOCKED
     return state
-
-
-def _inradius(v: np.ndarray, c: np.ndarray) -> float:
-    edges = np.roll(v, -1, axis=0) - v
-    rel = c - v
-    return float(((edges[:, 0] * rel[:, 1] - edges[:, 1] * rel[:, 0])
-                  / np.hypot(edges[:, 0], edges[:, 1])).min())
 
 
 def _padded(verts: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
@@ -410,15 +413,17 @@ def _separating_axes(a: np.ndarray, b: np.ndarray, poly: np.ndarray, valid: np.n
     _UNSURE: too close to call in floating point.
     """
     d = b - a
+    ax, ay, bx, by = a[:, 0, None], a[:, 1, None], b[:, 0, None], b[:, 1, None]
+    vx, vy = poly[..., 0], poly[..., 1]
     # The segment's own line: the polygon entirely on one side.
-    o = d[:, 0, None] * (poly[..., 1] - a[:, 1, None]) - d[:, 1, None] * (poly[..., 0] - a[:, 0, None])
+    o = d[:, 0, None] * (vy - ay) - d[:, 1, None] * (vx - ax)
     pos, neg = o >= delta, o <= -delta
     seg_sep = pos.all(axis=1) | neg.all(axis=1)
     seg_cross = pos.any(axis=1) & neg.any(axis=1)
     # Each polygon edge's line: both end points outside it.
     edge = np.roll(poly, -1, axis=1) - poly
-    ea = edge[..., 0] * (a[:, 1, None] - poly[..., 1]) - edge[..., 1] * (a[:, 0, None] - poly[..., 0])
-    eb = edge[..., 0] * (b[:, 1, None] - poly[..., 1]) - edge[..., 1] * (b[:, 0, None] - poly[..., 0])
+    ea = edge[..., 0] * (ay - vy) - edge[..., 1] * (ax - vx)
+    eb = edge[..., 0] * (by - vy) - edge[..., 1] * (bx - vx)
     edge_sep = valid & (ea <= -delta) & (eb <= -delta)
     edge_cross = ~valid | (ea >= delta) | (eb >= delta)
     free = seg_sep | edge_sep.any(axis=1)
@@ -493,7 +498,7 @@ class VisibilityGraphPlanner(Planner):
 
     # -- query ---------------------------------------------------------------------------------
     def _tangent_from(self, p: np.ndarray) -> np.ndarray:
-        """Indices of the nodes where the line from ``p`` is tangent (or that coincide with it)."""
+        """Return the nodes where the line from ``p`` is tangent (or that coincide with it)."""
         d = self.nodes - p
         return np.flatnonzero(tangent_mask(d[:, 0], d[:, 1], self._to_prev, self._to_next))
 
