@@ -1,4 +1,3 @@
 """Importing this module registers the built-in planners (one import line per planner)."""
 
-from . import igp, traditional  # noqa: F401
-from . import visgraph  # noqa: F401, I001
+from . import igp, traditional, visgraph  # noqa: F401
