@@ -14,7 +14,7 @@ from hypothesis import strategies as st
 import igpath
 from igpath.generate import random_obstacles
 from igpath.planning.base import Deadline
-from igpath.planning.visgraph import VisibilityGraphPlanner
+from igpath.planning.visgraph import VisibilityGraphPlanner, convex_graph, general_graph
 
 REL = 1e-9
 SETTINGS = settings(max_examples=200, deadline=None,
@@ -341,3 +341,38 @@ def test_deadline_passed_is_timeout():
     with pytest.raises(igpath.planning.base.PlanningTimeout):
         planner.query(env.to_local(np.array([1.0, 1.0])), env.to_local(np.array([119.0, 119.0])),
                       deadline)
+
+
+# -- the fast paths agree with the plain GEOS ones -----------------------------------------------
+def edge_set(graph):
+    pts = [tuple(p) for p in graph.nodes.tolist()]
+    return {frozenset((pts[a], pts[b])) for a, b in zip(graph.left.tolist(), graph.right.tolist(),
+                                                          strict=True)}
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_convex_prepare_matches_the_geos_prepare(seed):
+    # 60 obstacles: enough candidates that the grid filter runs too.
+    env = igpath.Environment(random_obstacles(62, 60, seed), clearance=0.5)
+    fast = convex_graph(env.planning_obstacles())
+    assert fast.stats["grid_blocked"] > 0
+    plain = general_graph(env.planning_obstacles())
+    assert edge_set(fast) == edge_set(plain)
+
+
+def test_batch_links_match_lazy_links():
+    area = 90.0
+    env = igpath.Environment(random_obstacles(area, 200, 8), clearance=0.5)
+    planner = env.planner("visgraph")
+    assert len(planner.nodes) >= 1500  # large enough for the batch links
+    rng = np.random.default_rng(8)
+    start = env.to_local(np.array([1.0, 1.0]))
+    goals = [g for g in rng.uniform(0, area, (40, 2)) if valid_points(env, (1, 1), g)][:15]
+    batch = [planner.query(start, env.to_local(g), Deadline(None)) for g in goals]
+    planner._links = None  # force the lazy, GEOS-checked links
+    lazy = [planner.query(start, env.to_local(g), Deadline(None)) for g in goals]
+    for b, z in zip(batch, lazy, strict=True):
+        assert b.status is z.status
+        lb = np.hypot(*np.diff(b.path, axis=0).T).sum()
+        lz = np.hypot(*np.diff(z.path, axis=0).T).sum()
+        assert lb == pytest.approx(lz, rel=1e-12)

@@ -62,6 +62,8 @@ _MARGIN = 1e-12
 # Candidates from which the "deep inside an obstacle" grid pays off, and its most cells.
 _GRID_FROM = 4_000
 _GRID_CELLS = 1 << 22
+# Nodes from which a query decides its start and goal links in one batch.
+_BATCH_FROM = 1_500
 # A* iterations between deadline checks.
 _DEADLINE_EVERY = 256
 
@@ -164,6 +166,35 @@ class VisibilityGraph:
     left: np.ndarray
     right: np.ndarray
     stats: dict[str, int] = field(default_factory=dict)
+    links: _Links | None = None  # batch visibility of query points (convex obstacles only)
+
+
+class _Links:
+    """Which nodes a query point sees, decided in one batch (for large convex maps)."""
+
+    def __init__(self, checker: _ConvexChecker, nodes: np.ndarray, owner: np.ndarray,
+                 strict: np.ndarray, prv: np.ndarray, ex: np.ndarray, ey: np.ndarray,
+                 const: np.ndarray, delta: float) -> None:
+        self.checker, self.nodes, self.owner, self.prv = checker, nodes, owner, prv
+        self.strict = strict
+        self.ex, self.ey, self.const, self.delta = ex, ey, const, delta
+
+    def visible(self, p: np.ndarray, targets: np.ndarray) -> np.ndarray:
+        """Return which ``targets`` (node indices) ``p`` sees without entering an obstacle."""
+        e_next = self.ex[targets] * p[1] - self.ey[targets] * p[0] + self.const[targets]
+        before = self.prv[targets]
+        e_prev = self.ex[before] * p[1] - self.ey[before] * p[0] + self.const[before]
+        # Certainly tangent at the target: its own polygon is not entered, skip it there.
+        sure = ((e_next >= self.delta) & (e_prev <= -self.delta)) | (
+            (e_next <= -self.delta) & (e_prev >= self.delta))
+        own = np.where(sure & self.strict[self.owner[targets]], self.owner[targets], -1)
+        ends = self.nodes[targets]
+        same = np.all(ends == p, axis=1)
+        out = np.ones(len(targets), dtype=bool)  # a point at a vertex sees that vertex
+        rest = np.flatnonzero(~same)
+        a = np.broadcast_to(p, (len(rest), 2))
+        out[rest] = self.checker.free(a, ends[rest], np.full(len(rest), -1), own[rest])
+        return out
 
 
 def _unit(v: np.ndarray) -> np.ndarray:
@@ -272,10 +303,13 @@ def convex_graph(obstacles: ObstacleSet) -> VisibilityGraph:
     # 3. Cheap proofs of blocking, then the local tests.
     ci, cj = i[~doubt], j[~doubt]
     deep = np.zeros(len(ci), dtype=bool)
+    grid = None
     if len(ci) > _GRID_FROM:  # on small maps the local tests alone are faster
-        deep = _InsideGrid(verts, nodes).blocked(nodes[ci], nodes[cj])
+        grid = _InsideGrid(verts, nodes)
+        deep = grid.blocked(nodes[ci], nodes[cj])
         ci, cj = ci[~deep], cj[~deep]
-    state = _convex_state(obstacles, verts, nodes[ci], nodes[cj], owner[ci], owner[cj], delta)
+    checker = _ConvexChecker(obstacles, verts, delta, grid)
+    state = checker.state(nodes[ci], nodes[cj], owner[ci], owner[cj])
     free_i, free_j = ci[state == _FREE], cj[state == _FREE]
     # 4. GEOS decides the rest.
     gi = np.concatenate([i[doubt], ci[state == _UNSURE]])
@@ -286,7 +320,8 @@ def convex_graph(obstacles: ObstacleSet) -> VisibilityGraph:
     edge_i, edge_j = np.minimum(np.arange(n), nxt), np.maximum(np.arange(n), nxt)
     left = np.concatenate([free_i, gi[geos_free], edge_i])
     right = np.concatenate([free_j, gj[geos_free], edge_j])
-    return VisibilityGraph(nodes, to_prev, to_next, left, right, stats)
+    links = _Links(checker, nodes, owner, strict, prv, ex, ey, const, delta)
+    return VisibilityGraph(nodes, to_prev, to_next, left, right, stats, links)
 
 
 _FREE, _BLOCKED, _UNSURE = 0, 1, 2
@@ -346,49 +381,71 @@ class _InsideGrid:
         return out
 
 
-def _convex_state(obstacles: ObstacleSet, verts: list[np.ndarray], a: np.ndarray,
-                  b: np.ndarray, own_a: np.ndarray, own_b: np.ndarray, delta: float
-                  ) -> np.ndarray:
-    """_FREE, _BLOCKED or _UNSURE per segment, against every convex obstacle but its own two."""
-    state = np.full(len(a), _FREE, dtype=np.int8)
-    if len(a) == 0:
+class _ConvexChecker:
+    """Segment tests against pairwise disjoint convex obstacles: NumPy first, GEOS if unsure."""
+
+    def __init__(self, obstacles: ObstacleSet, verts: list[np.ndarray], delta: float,
+                 grid: _InsideGrid | None) -> None:
+        self.obstacles, self.delta, self.grid = obstacles, delta, grid
+        # Inscribed and circumscribed discs around each polygon's vertex mean.
+        padded, valid_edge = _padded(verts)
+        sizes = np.array([len(v) for v in verts])
+        stacked = np.concatenate(verts)
+        owner = np.repeat(np.arange(len(verts)), sizes)
+        centre = np.column_stack([np.bincount(owner, stacked[:, 0]),
+                                  np.bincount(owner, stacked[:, 1])]) / sizes[:, None]
+        rel = padded - centre[:, None, :]
+        edge = np.roll(padded, -1, axis=1) - padded
+        to_edge = (edge[..., 1] * rel[..., 0] - edge[..., 0] * rel[..., 1]) / np.where(
+            valid_edge, np.hypot(edge[..., 0], edge[..., 1]), 1.0)
+        self.padded, self.valid_edge, self.centre = padded, valid_edge, centre
+        self.outer = np.hypot(rel[..., 0], rel[..., 1]).max(axis=1)
+        self.inner = np.where(valid_edge, to_edge, np.inf).min(axis=1)
+
+    def state(self, a: np.ndarray, b: np.ndarray, own_a: np.ndarray, own_b: np.ndarray
+              ) -> np.ndarray:
+        """_FREE, _BLOCKED or _UNSURE per segment, against every obstacle but ``own_a/b``."""
+        state = np.full(len(a), _FREE, dtype=np.int8)
+        if len(a) == 0:
+            return state
+        segs = shapely.linestrings(np.stack([a, b], axis=1))
+        si, ki = self.obstacles.tree.query(segs)
+        keep = (ki != own_a[si]) & (ki != own_b[si])
+        si, ki = si[keep], ki[keep]
+        p, d = a[si], b[si] - a[si]
+        w = self.centre[ki] - p
+        t = np.clip((w[:, 0] * d[:, 0] + w[:, 1] * d[:, 1]) / (d[:, 0] ** 2 + d[:, 1] ** 2), 0, 1)
+        dist = np.hypot(w[:, 0] - t * d[:, 0], w[:, 1] - t * d[:, 1])
+        tol = math.sqrt(self.delta * _MARGIN)
+        blocked = np.zeros(len(a), dtype=bool)
+        blocked[si[dist < self.inner[ki] - tol]] = True
+        near = (dist <= self.outer[ki] + tol) & (dist >= self.inner[ki] - tol) & ~blocked[si]
+        si, ki = si[near], ki[near]
+        unsure = np.zeros(len(a), dtype=bool)
+        step = max(1, _CHUNK_PAIRS // self.padded.shape[1])
+        for lo in range(0, len(si), step):
+            s, k = si[lo:lo + step], ki[lo:lo + step]
+            res = _separating_axes(a[s], b[s], self.padded[k], self.valid_edge[k], self.delta)
+            blocked[s[res == _BLOCKED]] = True
+            unsure[s[res == _UNSURE]] = True
+        state[unsure] = _UNSURE
+        state[blocked] = _BLOCKED
         return state
-    segs = shapely.linestrings(np.stack([a, b], axis=1))
-    si, ki = obstacles.tree.query(segs)
-    keep = (ki != own_a[si]) & (ki != own_b[si])
-    si, ki = si[keep], ki[keep]
-    # Inscribed and circumscribed discs around each polygon's vertex mean.
-    padded, valid_edge = _padded(verts)
-    sizes = np.array([len(v) for v in verts])
-    first = np.concatenate(verts)
-    owner = np.repeat(np.arange(len(verts)), sizes)
-    centre = np.column_stack([np.bincount(owner, first[:, 0]), np.bincount(owner, first[:, 1])])
-    centre /= sizes[:, None]
-    rel = padded - centre[:, None, :]
-    outer = np.hypot(rel[..., 0], rel[..., 1]).max(axis=1)
-    edge = np.roll(padded, -1, axis=1) - padded
-    to_edge = (edge[..., 1] * rel[..., 0] - edge[..., 0] * rel[..., 1]) / np.where(
-        valid_edge, np.hypot(edge[..., 0], edge[..., 1]), 1.0)
-    inner = np.where(valid_edge, to_edge, np.inf).min(axis=1)
-    p, d = a[si], b[si] - a[si]
-    w = centre[ki] - p
-    t = np.clip((w[:, 0] * d[:, 0] + w[:, 1] * d[:, 1]) / (d[:, 0] ** 2 + d[:, 1] ** 2), 0, 1)
-    dist = np.hypot(w[:, 0] - t * d[:, 0], w[:, 1] - t * d[:, 1])
-    tol = _MARGIN * math.sqrt(delta / _MARGIN)
-    blocked = np.zeros(len(a), dtype=bool)
-    blocked[si[dist < inner[ki] - tol]] = True
-    near = (dist <= outer[ki] + tol) & (dist >= inner[ki] - tol) & ~blocked[si]
-    si, ki = si[near], ki[near]
-    unsure = np.zeros(len(a), dtype=bool)
-    step = max(1, _CHUNK_PAIRS // padded.shape[1])
-    for lo in range(0, len(si), step):
-        s, k = si[lo:lo + step], ki[lo:lo + step]
-        res = _separating_axes(a[s], b[s], padded[k], valid_edge[k], delta)
-        blocked[s[res == _BLOCKED]] = True
-        unsure[s[res == _UNSURE]] = True
-    state[unsure] = _UNSURE
-    state[blocked] = _BLOCKED
-    return state
+
+    def free(self, a: np.ndarray, b: np.ndarray, own_a: np.ndarray, own_b: np.ndarray
+             ) -> np.ndarray:
+        """Exactly which segments enter no obstacle; ``own_*`` (or -1) are known not to."""
+        free = np.ones(len(a), dtype=bool)
+        todo = np.arange(len(a))
+        if self.grid is not None:
+            deep = self.grid.blocked(a, b)
+            free[deep] = False
+            todo = todo[~deep]
+        st = self.state(a[todo], b[todo], own_a[todo], own_b[todo])
+        free[todo[st == _BLOCKED]] = False
+        unsure = todo[st == _UNSURE]
+        free[unsure] = ~_blocked(self.obstacles, a[unsure], b[unsure])
+        return free
 
 
 def _padded(verts: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
@@ -480,6 +537,7 @@ class VisibilityGraphPlanner(Planner):
         self.nodes, self._to_prev, self._to_next = graph.nodes, graph.to_prev, graph.to_next
         self.edge_count = len(graph.left)
         self.prepare_stats = graph.stats
+        self._links = graph.links
         self._adjacency = self._build_adjacency(graph.left, graph.right)
 
     # -- prepare -------------------------------------------------------------------------------
@@ -513,8 +571,16 @@ class VisibilityGraphPlanner(Planner):
         n = len(xy)
         goal_node = n  # index of the goal in the search
         starting = self._tangent_from(start)
+        ending = self._tangent_from(goal)
+        # Small maps: check the start and goal links lazily, one by one, when A* pops them.
+        # Large maps: decide them all up front in one vectorised batch.
+        lazy = self._links is None or n < _BATCH_FROM
+        if not lazy:
+            starting = starting[self._links.visible(start, starting)]
+            ending = ending[self._links.visible(goal, ending)]
+            checks += len(starting) + len(ending)
         to_goal = np.zeros(n, dtype=bool)
-        to_goal[self._tangent_from(goal)] = True
+        to_goal[ending] = True
         to_goal_list = to_goal.tolist()
         hd = xy - goal
         h = np.hypot(hd[:, 0], hd[:, 1])
@@ -523,7 +589,7 @@ class VisibilityGraphPlanner(Planner):
         h_list = h.tolist()
         # Heap entries: (f, g, node, parent, lazy). A lazy entry's last leg (start -> node or
         # parent -> goal) has not been checked yet; it is checked when popped.
-        heap = [(gs + h_list[w], gs, w, -1, True)
+        heap = [(gs + h_list[w], gs, w, -1, lazy)
                 for w, gs in zip(starting.tolist(), g0.tolist(), strict=True)]
         heapq.heapify(heap)
         best = [math.inf] * n
@@ -532,10 +598,10 @@ class VisibilityGraphPlanner(Planner):
         adjacency = self._adjacency
         expanded = 0
         while heap:
-            f, g, node, via, lazy = heapq.heappop(heap)
+            _, g, node, via, unchecked = heapq.heappop(heap)
             if node != goal_node and closed[node]:
                 continue
-            if lazy:
+            if unchecked:
                 a, b = (start, xy[node]) if via < 0 else (xy[via], goal)
                 checks += 1
                 if not obstacles.is_free(a, b):
@@ -550,7 +616,7 @@ class VisibilityGraphPlanner(Planner):
             expanded += 1
             if to_goal_list[node]:
                 total = g + h_list[node]
-                heapq.heappush(heap, (total, total, goal_node, node, True))
+                heapq.heappush(heap, (total, total, goal_node, node, lazy))
             for nb, w in adjacency[node]:
                 if closed[nb]:
                     continue
