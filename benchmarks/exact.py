@@ -165,7 +165,8 @@ def time_extremitypathfinder(env: igpath.Environment, goals: list[np.ndarray]
     covers, start, local_goals = _local_problem(env, goals)
     lo = np.min([c.min(axis=0) for c in covers], axis=0) - 5.0
     hi = np.max([c.max(axis=0) for c in covers], axis=0) + 5.0
-    lo, hi = np.minimum(lo, start - 5.0), np.maximum(hi, start + 5.0)
+    ends = np.vstack([start, *local_goals])
+    lo, hi = np.minimum(lo, ends.min(axis=0) - 5.0), np.maximum(hi, ends.max(axis=0) + 5.0)
     boundary = [(lo[0], lo[1]), (hi[0], lo[1]), (hi[0], hi[1]), (lo[0], hi[1])]
     holes = [c[::-1] for c in covers]  # clockwise
     t0 = time.perf_counter()
