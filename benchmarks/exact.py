@@ -99,6 +99,7 @@ def time_visgraph(env: igpath.Environment, goals: list[np.ndarray], repeats: int
         lengths.append(res.length if res.success else math.inf)
     return {
         "prepare_ms": 1e3 * statistics.median(prepare),
+        "prepare_min_ms": 1e3 * min(prepare),
         "query_ms": 1e3 * statistics.median(query),
         "query_p95_ms": 1e3 * float(np.percentile(query, 95)),
         "plan_ms": 1e3 * statistics.median(plan),
@@ -224,7 +225,7 @@ def speed_table(quick: bool = False, repeats: int = 5, per_side: int = 6,
     print("visgraph (ours): prepare / query medians; 'plan' adds endpoint checks and the "
           "path checker")
     print(f"{'map':>11} {'obst':>4} {'nodes':>5} {'edges':>6} {'goals':>5} {'prepare':>10} "
-          f"{'query':>8} {'q p95':>8} {'plan':>8} {'peak MB':>7}")
+          f"{'(min)':>10} {'query':>8} {'q p95':>8} {'plan':>8} {'peak MB':>7}")
     for label, area, count in maps(quick):
         obstacles = random_obstacles(area, count, SEED)
         env = igpath.Environment(obstacles, clearance=0.5)
@@ -234,7 +235,8 @@ def speed_table(quick: bool = False, repeats: int = 5, per_side: int = 6,
         row: dict[str, Any] = {"map": label, "area": area, "obstacles": len(obstacles),
                                "goals": len(goals), "visgraph": ours, "peak_mb": peak}
         print(f"{label:>11} {len(obstacles):>4} {ours['nodes']:>5} {ours['edges']:>6} "
-              f"{len(goals):>5} {ours['prepare_ms']:>7.1f} ms {ours['query_ms']:>5.2f} ms "
+              f"{len(goals):>5} {ours['prepare_ms']:>7.1f} ms {ours['prepare_min_ms']:>7.1f} ms "
+              f"{ours['query_ms']:>5.2f} ms "
               f"{ours['query_p95_ms']:>5.2f} ms {ours['plan_ms']:>5.2f} ms {peak:>7.1f}")
         sys.stdout.flush()
         if have_epf and count <= competitors_max:
