@@ -92,6 +92,7 @@ def scenario(draw, max_obstacles: int = 8):
 
 point = st.tuples(st.floats(-2, 22), st.floats(-2, 22))
 clearances = st.sampled_from([0.0, 0.3, 0.5])
+models = st.sampled_from(["hull", "polygon"])
 
 
 def valid_points(env, start, goal, model="hull"):
@@ -148,6 +149,29 @@ def test_paper_like_maps_match_brute_force(seed, count):
     assert_matches_oracle(env, (1, 1), goal, "hull")
 
 
+@settings(max_examples=80, deadline=None,
+          suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow])
+@given(scenario(5), st.integers(0, 1000), st.sampled_from(["bottom", "top", "left", "right"]),
+       st.integers(0, 4), models)
+def test_endpoints_on_vertices_and_edges_match_brute_force(case, pick, side, eighth, model):
+    polys, _, _ = case
+    # An axis-aligned box whose edge points are exactly representable: the goal sits on it.
+    box = [(20.0, 8.0), (24.0, 8.0), (24.0, 12.0), (20.0, 12.0)]
+    env = igpath.Environment([*polys, box], clearance=0.0)
+    hulls = env.obstacles
+    ring = hulls[pick % len(hulls)]
+    start = ring[(pick // len(hulls)) % len(ring)]  # exactly a vertex (clearance 0: no growth)
+    t = 20.0 + eighth  # 20, 21, ..., 24 along the box edge
+    goal = {"bottom": (t, 8.0), "top": (t, 12.0), "left": (20.0, 8.0 + eighth),
+            "right": (24.0, 8.0 + eighth)}[side]
+    assume(valid_points(env, start, goal, model))
+    res = assert_matches_oracle(env, start, goal, model)
+    back = env.plan(goal, start, "visgraph", obstacles=model)
+    assert back.status is res.status
+    if res.success:
+        assert back.length == pytest.approx(res.length, rel=REL)
+
+
 # -- invariances -------------------------------------------------------------------------------
 def lengths(polys, queries, clearance, model, transform=lambda p: p):
     env = igpath.Environment([transform(np.asarray(p, float)) for p in polys],
@@ -174,7 +198,6 @@ def assert_same(a, b, rel):
             assert x == y
 
 
-models = st.sampled_from(["hull", "polygon"])
 draws = st.lists(st.tuples(west, east), min_size=1, max_size=4)
 
 
