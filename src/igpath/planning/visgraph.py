@@ -8,18 +8,23 @@ cut into the obstacle it wraps (it is *tangent* there). So the graph needs only
 * edges: segments between two nodes that are tangent at both ends (bitangent) and enter no
   obstacle's interior.
 
-The graph is built once per environment (the planner's constructor): tangency is tested for
-all vertex pairs at once with cross products in NumPy, and only the few bitangent candidates
-are checked against the obstacles, in one batch through the obstacle set's STRtree and GEOS's
-exact ``relate``. A query links the start and the goal to the nodes they see tangentially
-and runs A* with the Euclidean heuristic. Those links are checked *lazily*, only when A*
-pops them, so a query checks a handful of segments instead of hundreds.
+The graph is built once per environment (the planner's constructor). Among the convex covers
+(``hull``, the model every planner shares) :func:`convex_graph` does it with NumPy: tangency
+of all vertex pairs from orientation signs, then, for the few bitangent candidates, a grid of
+cells deep inside obstacles that proves most of them blocked, then disc and separating-axis
+tests against the obstacles near each (STRtree). Among general polygons (``polygon``)
+:func:`general_graph` filters by tangency and checks every candidate with GEOS.
 
-Every test of "does this segment enter an obstacle" is GEOS's exact predicate; the NumPy
-tangency tests are only a filter and err on the side of keeping a candidate (a kept
-non-tangent edge is still a real free segment, so it cannot make a path wrong or shorter
-than the optimum). Coordinates are in the environment's local frame, so tolerances are
-relative to the size of the map, not to UTM-sized world coordinates.
+A query links the start and the goal to the nodes they see tangentially and runs A* with
+the Euclidean heuristic. On small maps those links are checked lazily, only when A* pops
+them; on large ones they are decided up front in one vectorised batch.
+
+Exactness: a NumPy test only decides where its floating-point margin allows (coordinates are
+in the environment's local frame, so the margins are relative to the map's size, not to
+UTM-sized world coordinates); everything closer than that goes to GEOS's exact predicate, the
+same one that checks every returned path. The tangency filters err on the side of keeping a
+candidate: a kept non-tangent edge is still a free segment, so it can never make a path
+invalid or shorter than the optimum.
 """
 
 from __future__ import annotations
