@@ -399,3 +399,24 @@ def test_batch_links_match_lazy_links():
         lb = np.hypot(*np.diff(b.path, axis=0).T).sum()
         lz = np.hypot(*np.diff(z.path, axis=0).T).sum()
         assert lb == pytest.approx(lz, rel=1e-12)
+
+
+def test_batch_links_from_points_outside_the_obstacles_extent():
+    # Query points far outside the grid of the prepare step must not be looked up in it.
+    env = igpath.Environment(random_obstacles(90.0, 200, 9), clearance=0.5)
+    planner = env.planner("visgraph")
+    assert planner._links is not None and planner._links.checker.grid is not None
+    corners = [(-30.0, -30.0), (120.0, -30.0), (120.0, 120.0), (-30.0, 120.0), (45.0, -60.0)]
+    for s in corners:
+        for g in corners:
+            if s == g:
+                continue
+            res = env.plan(s, g, "visgraph")
+            expected = np.inf
+            if res.success:
+                expected = res.length
+            planner._links, links = None, planner._links
+            lazy = env.plan(s, g, "visgraph")
+            planner._links = links
+            assert lazy.status is res.status
+            assert lazy.length == pytest.approx(expected, rel=1e-12)

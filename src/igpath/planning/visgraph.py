@@ -366,6 +366,7 @@ class _InsideGrid:
         alive = np.arange(len(a))
         d = b - a
         length = np.hypot(d[:, 0], d[:, 1])
+        nx, ny = self.inside.shape
         m = 1
         while len(alive):
             # New samples at the odd multiples of 1 / 2m: no point is sampled twice.
@@ -376,9 +377,13 @@ class _InsideGrid:
                 idx = alive[s:s + step]
                 px = a[idx, 0, None] + t[None, :] * d[idx, 0, None]
                 py = a[idx, 1, None] + t[None, :] * d[idx, 1, None]
-                ix = ((px - self.lo[0]) / self.cell).astype(np.intp)
-                iy = ((py - self.lo[1]) / self.cell).astype(np.intp)
-                hit[s:s + step] = self.inside[ix, iy].any(axis=1)
+                ix = np.floor((px - self.lo[0]) / self.cell)
+                iy = np.floor((py - self.lo[1]) / self.cell)
+                # Points off the grid (a query point may lie outside it) are in no cell.
+                on = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)
+                ix = np.clip(ix, 0, nx - 1).astype(np.intp)
+                iy = np.clip(iy, 0, ny - 1).astype(np.intp)
+                hit[s:s + step] = (self.inside[ix, iy] & on).any(axis=1)
             out[alive[hit]] = True
             alive = alive[~hit]
             alive = alive[length[alive] / (2 * m) > self.cell / 2]
