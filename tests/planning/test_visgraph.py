@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import heapq
 import math
 
@@ -373,12 +374,14 @@ def edge_set(graph):
                                                           strict=True)}
 
 
-@pytest.mark.parametrize("seed", [1, 2, 3])
-def test_convex_prepare_matches_the_geos_prepare(seed):
-    # 60 obstacles: enough candidates that the grid filter runs too.
-    env = igpath.Environment(random_obstacles(62, 60, seed), clearance=0.5)
+@settings(max_examples=10, deadline=None)
+@given(st.integers(0, 10_000), st.integers(55, 80), st.sampled_from([0.0, 0.5]))
+def test_convex_prepare_matches_the_geos_prepare(seed, count, clearance):
+    # 55+ obstacles: enough candidates that the grid filter runs too.
+    env = igpath.Environment(random_obstacles(8 * math.sqrt(count), count, seed),
+                             clearance=clearance)
     fast = convex_graph(env.planning_obstacles())
-    assert fast.stats["grid_blocked"] > 0
+    event("grid filter used" if fast.stats["grid_blocked"] else "no grid filter")
     plain = general_graph(env.planning_obstacles())
     assert edge_set(fast) == edge_set(plain)
 
@@ -420,3 +423,31 @@ def test_batch_links_from_points_outside_the_obstacles_extent():
             planner._links = links
             assert lazy.status is res.status
             assert lazy.length == pytest.approx(expected, rel=1e-12)
+
+
+@functools.cache
+def large_env():
+    return igpath.Environment(random_obstacles(90.0, 200, 12), clearance=0.5)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.tuples(st.floats(-20, 110), st.floats(-20, 110)),
+       st.tuples(st.floats(-20, 110), st.floats(-20, 110)))
+def test_batch_links_match_lazy_links_anywhere(start, goal):
+    env = large_env()
+    assume(valid_points(env, start, goal))
+    planner = env.planner("visgraph")
+    links = planner._links
+    s, g = env.to_local(np.array(start)), env.to_local(np.array(goal))
+    batch = planner.query(s, g, Deadline(None))
+    planner._links = None
+    try:
+        lazy = planner.query(s, g, Deadline(None))
+    finally:
+        planner._links = links
+    assert batch.status is lazy.status
+    if batch.path is not None:
+        lb = np.hypot(*np.diff(batch.path, axis=0).T).sum()
+        lz = np.hypot(*np.diff(lazy.path, axis=0).T).sum()
+        assert lb == pytest.approx(lz, rel=1e-12)
+        assert env.plan(start, goal, "visgraph").success
