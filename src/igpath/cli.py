@@ -19,7 +19,8 @@ from .errors import InvalidInputError
 from .generate import random_scenario
 from .io.results import WRITERS, PlanOutput, write_output
 from .io.scenario_json import read_scenario, write_scenario
-from .options import Safety
+from .options import ObstacleModel, Safety
+from .planning.base import PlanResult
 from .planning.registry import available_methods
 
 __all__ = ["main", "build_parser"]
@@ -48,6 +49,13 @@ def _check_outputs(paths: Sequence[str], geo: bool) -> None:
             raise InvalidInputError(f"{path}: the folder does not exist")
 
 
+def _ratio_text(res: PlanResult) -> str:
+    ratio = res.ratio_to_optimal
+    if ratio is None or res.optimal_length is None:
+        return "ratio to optimum: n/a (the exact planner did not finish)"
+    return f"ratio to optimum: {ratio:.6f} (optimal length {res.optimal_length:.6g})"
+
+
 def _cmd_plan(args: argparse.Namespace) -> int:
     if Path(args.scenario).suffix.lower() == ".geojson":
         return _cmd_plan_geo(args)
@@ -60,7 +68,8 @@ def _cmd_plan(args: argparse.Namespace) -> int:
         scenario.clearance if scenario.clearance is not None else 0.5)
     env = Environment(scenario.obstacles, clearance=clearance, safety=args.safety,
                       bounds=scenario.bounds)
-    results = [env.plan(scenario.start, goal, args.method) for goal in scenario.goals]
+    results = [env.plan(scenario.start, goal, args.method, obstacles=args.obstacles,
+                        compare=args.compare) for goal in scenario.goals]
     if env.merged:
         groups = ", ".join("+".join(map(str, g)) for g in env.merged)
         print(f"merged touching obstacles: {groups}")
@@ -71,6 +80,8 @@ def _cmd_plan(args: argparse.Namespace) -> int:
             print(f"goal {_fmt_point(goal)}: {res.status.value}, length {res.length:.6g}, "
                   f"clearance {res.min_clearance:.4g}, {len(res.path)} waypoints, "
                   f"{seconds * 1e3:.3f} ms")
+            if args.compare:
+                print("  " + _ratio_text(res))
             print("  waypoints: " + " ".join(_fmt_point(p) for p in res.path))
         else:
             ok = False
@@ -92,6 +103,9 @@ def _cmd_plan_geo(args: argparse.Namespace) -> int:
     from .io.geojson import parse_lonlat, read_geojson
     from .io.mission import GeoMission
 
+    if args.obstacles != ObstacleModel.HULL.value:
+        raise InvalidInputError("--obstacles: .geojson zones are flown around as convex covers; "
+                                "only 'hull' is supported there")
     outputs = list(args.out or [])
     _check_outputs(outputs, geo=True)
     if args.plot and not Path(args.plot).resolve().parent.is_dir():
@@ -105,7 +119,7 @@ def _cmd_plan_geo(args: argparse.Namespace) -> int:
     scenario = read_geojson(args.scenario)
     clearance = 0.5 if args.clearance is None else args.clearance
     genv = GeoEnvironment(scenario, clearance, start=start, goal=goal, safety=args.safety)
-    res = genv.plan(args.method)
+    res = genv.plan(args.method, compare=args.compare)
     if genv.env.merged:
         groups = ", ".join("+".join(str(genv.zones[z].feature) for z in genv.zone_of(g))
                            for g in genv.env.merged)
@@ -118,6 +132,8 @@ def _cmd_plan_geo(args: argparse.Namespace) -> int:
     kept = f"clearance >= {res.clearance_m:.2f} m" if np.isfinite(res.clearance_m) else "no zones"
     print(f"{res.result.status.value}: {res.result.length:.1f} m, {len(res.lonlat)} waypoints, "
           f"{kept} (geodesic; asked {clearance:g} m), {seconds * 1e3:.3f} ms")
+    if args.compare:
+        print("  " + _ratio_text(res.result))
     print("  waypoints (lon, lat): "
           + " ".join(f"({lon:.7f}, {lat:.7f})" for lon, lat in res.lonlat))
     mission = GeoMission(res.lonlat, genv.zones, name=scenario.name or Path(args.scenario).stem,
@@ -186,6 +202,12 @@ def build_parser() -> argparse.ArgumentParser:
                    help="safety threshold α (default: the scenario's, else 0.5); metres for "
                         ".geojson")
     p.add_argument("--safety", default=Safety.INFLATE.value, choices=[s.value for s in Safety])
+    p.add_argument("--obstacles", default=ObstacleModel.HULL.value,
+                   choices=[m.value for m in ObstacleModel],
+                   help="obstacle model: convex covers (hull) or the polygons themselves "
+                        "(polygon; visgraph only)")
+    p.add_argument("--compare", action="store_true",
+                   help="also print each path's length ratio to the exact optimum (visgraph)")
     p.add_argument("-o", "--out", action="append", metavar="PATH",
                    help="write results; the suffix picks the format (repeatable)")
     p.add_argument("--plot", metavar="PATH.png", help="draw the obstacles and paths")

@@ -5,3 +5,4 @@
 from . import igp  # noqa: F401
 from . import traditional  # noqa: F401
 from . import astar  # noqa: F401
+from . import visgraph  # noqa: F401
