@@ -15,11 +15,11 @@ from .scenario import Scenario
 __all__ = ["DEMO_SEED", "demo_scenario", "DemoRun", "run_demo"]
 
 DEMO_SEED = 7
-_DEMO_GOAL = np.array([38.0, 37.0])
+_DEMO_GOAL = np.array([30.0, 38.0])
 
 
 def demo_scenario() -> Scenario:
-    """The demo's seeded 40×40 scenario: ~30 convex obstacles, start (1, 1), goal near (38, 37)."""
+    """The demo's seeded 40×40 scenario: ~30 convex obstacles, start (1, 1), goal (30, 38)."""
     scenario = random_scenario(40, 30, DEMO_SEED, goals=1, clearance=0.5)
     env = Environment(scenario.obstacles, clearance=0.5)
     try:

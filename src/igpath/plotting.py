@@ -15,8 +15,10 @@ if TYPE_CHECKING:
 
 __all__ = ["plot", "save_figure"]
 
-_COLOURS = {"igp": "tab:red", "traditional": "tab:orange", "astar": "tab:blue",
-            "visgraph": "tab:green"}
+# Colour, line style and width per method; the exact path is drawn thin and dashed so the
+# paths that coincide with it stay visible.
+_STYLES = {"igp": ("tab:red", "-", 2.4), "traditional": ("tab:orange", "-.", 1.4),
+           "astar": ("tab:blue", "-", 1.2), "visgraph": ("black", "--", 0.9)}
 
 
 def plot(
@@ -62,8 +64,9 @@ def plot(
     for res in results:
         if not res.success:
             continue
-        ax.plot(res.path[:, 0], res.path[:, 1], "-o", markersize=2.5, linewidth=1.4,
-                color=_COLOURS.get(res.method), label=f"{res.method} ({res.length:.2f})")
+        colour, style, width = _STYLES.get(res.method, (None, "-", 1.4))
+        ax.plot(res.path[:, 0], res.path[:, 1], marker="o", markersize=2.5, linestyle=style,
+                linewidth=width, color=colour, label=f"{res.method} ({res.length:.2f})")
         start = res.path[0] if start is None else start
         goal = res.path[-1] if goal is None else goal
     if start is not None:
