@@ -18,6 +18,11 @@ def _as_float_array(value: Any, what: str) -> np.ndarray:
     try:
         arr = np.asarray(value, dtype=np.float64)
     except (TypeError, ValueError) as exc:
+        if "inhomogeneous" in str(exc):
+            # NumPy's words for ragged nesting: a shape problem, not a numeric one.
+            raise InvalidInputError(
+                f"{what}: wrong shape, ragged coordinates (points of different lengths)"
+            ) from None
         raise InvalidInputError(f"{what}: coordinates are not numeric ({exc})") from None
     return arr
 

@@ -1,0 +1,86 @@
+"""inflate_convex: every point outside the grown polygon keeps at least α from the original."""
+
+import math
+
+import numpy as np
+import pytest
+import shapely
+from hypothesis import given
+from hypothesis import strategies as st
+
+from igpath.geometry.hull import convex_hull, signed_area
+from igpath.geometry.inflation import inflate_convex
+
+
+@st.composite
+def convex_polygons(draw):
+    """Random convex polygons, from round to thin slivers with sharp corners."""
+    rng = np.random.default_rng(draw(st.integers(0, 2**32 - 1)))
+    n = draw(st.integers(3, 12))
+    scale = draw(st.sampled_from([0.01, 1.0, 30.0]))
+    stretch = draw(st.sampled_from([1.0, 0.2, 0.02]))
+    pts = rng.normal(size=(n, 2)) * [scale, scale * stretch]
+    theta = rng.uniform(0, 2 * math.pi)
+    rot = np.array([[math.cos(theta), -math.sin(theta)], [math.sin(theta), math.cos(theta)]])
+    pts = pts @ rot.T + rng.uniform(-50, 50, 2)
+    try:
+        return convex_hull(pts)
+    except ValueError:
+        from hypothesis import reject
+
+        reject()
+
+
+alphas = st.sampled_from([0.001, 0.1, 0.5, 2.0, 25.0])
+
+
+@given(convex_polygons(), alphas, st.integers(1, 6))
+def test_boundary_keeps_clearance(ring, alpha, arcs):
+    grown = inflate_convex(ring, alpha, arcs)
+    original = shapely.Polygon(ring)
+    boundary = shapely.Polygon(grown).exterior
+    # the nearest point of the grown boundary is still α away (relative rounding only)
+    assert boundary.distance(original) >= alpha * (1 - 1e-9)
+
+
+@given(convex_polygons(), alphas, st.integers(1, 6))
+def test_contains_the_disc_offset(ring, alpha, arcs):
+    grown = shapely.Polygon(inflate_convex(ring, alpha, arcs))
+    assert grown.is_valid
+    # buffer puts its arc vertices on the circle, so its polygon is inside the true offset
+    offset = shapely.Polygon(ring).buffer(alpha * (1 - 1e-9), quad_segs=16)
+    assert grown.buffer(1e-9 * alpha).contains(offset)
+
+
+@given(convex_polygons(), alphas, st.integers(1, 6))
+def test_convex_ccw_and_tight(ring, alpha, arcs):
+    grown = inflate_convex(ring, alpha, arcs)
+    assert grown.shape[1] == 2 and grown.dtype == np.float64
+    assert signed_area(grown) > 0
+    poly = shapely.Polygon(grown)
+    assert poly.convex_hull.area == pytest.approx(poly.area, rel=1e-9)
+    # not grown more than the corner cut allows: every vertex within α / cos(π / (4 arcs))
+    original = shapely.Polygon(ring)
+    worst = max(original.distance(shapely.Point(v)) for v in grown)
+    assert worst <= alpha / math.cos(math.pi / (4 * arcs)) * (1 + 1e-6)
+
+
+def test_more_arc_segments_hug_the_offset_closer():
+    square = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], dtype=float)
+    areas = [shapely.Polygon(inflate_convex(square, 1.0, k)).area for k in (1, 2, 4, 8)]
+    assert areas == sorted(areas, reverse=True)
+    exact = 1 + 4 * 1.0 + math.pi  # square + edge strips + a full disc
+    assert areas[-1] == pytest.approx(exact, rel=1e-2)
+    assert all(a > exact for a in areas)
+
+
+def test_zero_clearance_is_the_polygon_itself():
+    tri = np.array([[0, 0], [2, 0], [1, 1]], dtype=float)
+    assert np.array_equal(inflate_convex(tri, 0.0), tri)
+
+
+def test_square_example_edges_at_exactly_alpha():
+    square = np.array([[0, 0], [2, 0], [2, 2], [0, 2]], dtype=float)
+    grown = shapely.Polygon(inflate_convex(square, 0.5))
+    assert grown.exterior.distance(shapely.Polygon(square)) == pytest.approx(0.5, rel=1e-8)
+    assert grown.bounds == pytest.approx((-0.5, -0.5, 2.5, 2.5), rel=1e-8)
