@@ -112,7 +112,9 @@ class Environment:
         self.bounds = _as_bounds(bounds)
         if not isinstance(arc_segments, int) or arc_segments < 1:
             raise InvalidInputError(f"arc_segments: must be a whole number >= 1, got {arc_segments!r}")
-        self._raw_obstacles = list(obstacles) if not isinstance(obstacles, str | bytes) else obstacles
+        # Anything but a non-string iterable goes through as is: split_raw_obstacles names it.
+        is_sequence = isinstance(obstacles, Iterable) and not isinstance(obstacles, str | bytes)
+        self._raw_obstacles = list(obstacles) if is_sequence else obstacles
         world_hulls, sources = convex_covers(self._raw_obstacles)
         self.origin = _local_origin(world_hulls)
         local = [h - self.origin for h in world_hulls]
