@@ -1,0 +1,268 @@
+"""Environment and igpath.plan: endpoint checks, trivial queries, option errors, safety modes."""
+
+import math
+
+import numpy as np
+import pytest
+import shapely
+
+import igpath
+from igpath import InvalidInputError, PlanStatus
+from igpath.planning.base import Planner, PlannerOutput, PlanningFailure
+from igpath.planning.registry import PLANNERS
+
+BOX = shapely.box(4, -1, 6, 1)
+
+
+# -- start and goal ------------------------------------------------------------------------
+@pytest.mark.parametrize("safety", ["inflate", "paper"])
+@pytest.mark.parametrize("which", ["start", "goal"])
+def test_endpoint_inside_an_obstacle(which, safety):
+    env = igpath.Environment([shapely.box(20, 20, 21, 21), BOX], clearance=0.5, safety=safety)
+    inside, free = (5.0, 0.5), (0.0, 0.0)
+    args = (inside, free) if which == "start" else (free, inside)
+    with pytest.raises(InvalidInputError, match=rf"^{which}: .*inside obstacle 1$"):
+        env.plan(*args)
+
+
+@pytest.mark.parametrize("which", ["start", "goal"])
+def test_endpoint_inside_the_inflated_cover(which):
+    env = igpath.Environment([BOX], clearance=0.5)
+    near = (6.3, 0.0)  # 0.3 from the obstacle: outside it, inside its cover
+    args = (near, (0.0, 0.0)) if which == "start" else ((0.0, 0.0), near)
+    with pytest.raises(InvalidInputError, match=rf"^{which}: .*clearance 0.5 of obstacle 0"):
+        env.plan(*args)
+    # The same point is fine with clearance 0, or in paper mode (nothing is grown).
+    assert igpath.Environment([BOX], clearance=0).plan(*args).success
+    assert igpath.Environment([BOX], clearance=0.5, safety="paper").plan(*args).success
+
+
+def test_endpoint_inside_a_merged_obstacle_names_the_inputs():
+    env = igpath.Environment([shapely.box(0, 0, 1, 1), shapely.box(1, 0, 2, 1)], clearance=0)
+    with pytest.raises(InvalidInputError, match=r"start: .*obstacles 0\+1 \(merged\)"):
+        env.plan((1.0, 0.5), (5.0, 5.0))
+
+
+def test_endpoint_on_the_boundary_is_allowed():
+    env = igpath.Environment([BOX], clearance=0)
+    for start in [(4.0, 0.0), (4.0, -1.0), (5.0, 1.0)]:
+        res = env.plan(start, (10.0, 0.0))
+        assert res.success
+        assert res.path[0].tolist() == list(start)
+    # Centred on the origin, so the local frame is the world frame and the cover's vertices
+    # are exactly on its boundary (elsewhere they are rounded on the way to world coordinates).
+    grown = igpath.Environment([shapely.box(-1, -1, 1, 1)], clearance=0.5)
+    assert np.array_equal(grown.origin, [0, 0])
+    for start in grown.covers[0]:
+        res = grown.plan(start, (10.0, 3.0))
+        assert res.success and np.array_equal(res.path[0], start)
+
+
+@pytest.mark.parametrize(
+    "point, reason",
+    [((0, float("nan")), "finite"), ((0, 1, 2), "shape"), ("ab", "string"), (None, "shape")],
+)
+def test_endpoint_must_be_a_finite_point(point, reason):
+    env = igpath.Environment([BOX])
+    with pytest.raises(InvalidInputError, match=f"start: .*{reason}"):
+        env.plan(point, (0, 0))
+    with pytest.raises(InvalidInputError, match=f"goal: .*{reason}"):
+        env.plan((0, 0), point)
+
+
+def test_endpoint_outside_the_bounds():
+    env = igpath.Environment([BOX], bounds=(0, -5, 10, 5))
+    with pytest.raises(InvalidInputError, match="goal: .*outside the bounds"):
+        env.plan((1, 1), (11, 0))
+    assert env.plan((0, -5), (10, 5)).success  # the bounds' own edge is inside
+
+
+@pytest.mark.parametrize(
+    "bounds", [(0, 0, 1), (1, 0, 0, 1), (0, 0, float("inf"), 1), "abcd", (0, 0, 0, 1)]
+)
+def test_bad_bounds(bounds):
+    with pytest.raises(InvalidInputError, match="bounds"):
+        igpath.Environment([], bounds=bounds)
+
+
+# -- trivial queries -----------------------------------------------------------------------
+@pytest.mark.parametrize("method", ["igp", "traditional"])
+def test_start_equal_goal_is_success_of_length_zero(method):
+    env = igpath.Environment([BOX])
+    res = env.plan((1.0, 1.0), (1.0, 1.0), method)
+    assert res.status is PlanStatus.SUCCESS
+    assert res.length == 0.0
+    assert res.path.shape[1] == 2 and np.all(res.path == [1.0, 1.0])
+
+
+@pytest.mark.parametrize("method", ["igp", "traditional"])
+def test_no_obstacles_gives_the_straight_line(method):
+    res = igpath.plan((0, 0), (3, -4), [], method)
+    assert res.success
+    assert res.path.tolist() == [[0, 0], [3, -4]]
+    assert res.length == 5.0
+    assert res.min_clearance == math.inf
+    assert res.method == method
+
+
+def test_free_line_among_obstacles_is_kept():
+    env = igpath.Environment([BOX, shapely.box(4, 5, 6, 6)])
+    res = env.plan((0, 2.5), (10, 2.5))
+    assert res.path.tolist() == [[0, 2.5], [10, 2.5]]
+    assert res.min_clearance == pytest.approx(1.5)
+
+
+def test_result_fields_on_success():
+    res = igpath.plan((0, 0), (10, 0), [BOX], clearance=0.5)
+    assert res.status is PlanStatus.SUCCESS and res.success
+    assert res.path.dtype == np.float64 and res.path.ndim == 2 and res.path.shape[1] == 2
+    assert res.path[0].tolist() == [0, 0] and res.path[-1].tolist() == [10, 0]
+    legs = np.diff(res.path, axis=0)
+    assert res.length == pytest.approx(float(np.hypot(*legs.T).sum()))
+    assert res.min_clearance >= 0.5 * (1 - 1e-9)
+    assert res.min_clearance == pytest.approx(BOX.distance(shapely.LineString(res.path)))
+    assert res.stats["seconds"] >= 0 and "iterations" in res.stats
+
+
+def test_plan_function_matches_environment():
+    obstacles = [BOX, [(7, 2), (9, 2), (8, 4)]]
+    env = igpath.Environment(obstacles, clearance=0.3)
+    a = env.plan((0, 0), (12, 3))
+    b = igpath.plan((0, 0), (12, 3), obstacles, clearance=0.3)
+    assert np.array_equal(a.path, b.path) and a.length == b.length
+
+
+def test_planner_is_prepared_once_and_reused():
+    env = igpath.Environment([BOX])
+    assert env.planner("igp") is env.planner("igp")
+    assert env.planner("igp", shortcut=False) is not env.planner("igp")
+
+
+def test_far_coordinates_plan_like_near_ones():
+    """A UTM-sized offset changes nothing but the offset (planning runs in a local frame)."""
+    shift = np.array([523_417.0, 4_182_901.0])
+    obstacles = [BOX, shapely.box(7, -3, 8, 2)]
+    near = igpath.plan((0, 0), (12, 0.5), obstacles)
+    far = igpath.plan(shift + (0, 0), shift + (12, 0.5),
+                      [shapely.affinity.translate(o, *shift) for o in obstacles])
+    assert far.success and len(far.path) == len(near.path)
+    assert np.allclose(far.path - shift, near.path, atol=1e-9)
+    assert far.length == pytest.approx(near.length, rel=1e-12)
+    assert far.path[0].tolist() == list(shift + (0, 0))  # end points returned exactly
+
+
+# -- options -------------------------------------------------------------------------------
+def test_unknown_method_lists_the_choices():
+    with pytest.raises(InvalidInputError, match=r"method: 'astra' is not valid; choose one of") as e:
+        igpath.Environment([BOX]).plan((0, 0), (10, 0), "astra")
+    for name in igpath.available_methods():
+        assert repr(name) in str(e.value)
+
+
+def test_unknown_safety_lists_the_choices():
+    with pytest.raises(InvalidInputError, match="safety: 'grow'.*'inflate', 'paper'"):
+        igpath.Environment([BOX], safety="grow")
+    with pytest.raises(InvalidInputError, match="safety"):
+        igpath.plan((0, 0), (1, 1), [], safety=3)
+
+
+def test_unknown_option_lists_the_valid_options():
+    with pytest.raises(InvalidInputError, match="unknown option 'shortcuts'.*shortcut"):
+        igpath.Environment([BOX]).plan((0, 0), (10, 0), shortcuts=False)
+    with pytest.raises(InvalidInputError, match="'traditional': unknown option 'shortcut'"):
+        igpath.Environment([BOX]).plan((0, 0), (10, 0), "traditional", shortcut=False)
+
+
+@pytest.mark.parametrize("clearance", [-0.1, -1, float("nan"), float("inf"), "wide", None])
+def test_bad_clearance(clearance):
+    with pytest.raises(InvalidInputError, match="clearance"):
+        igpath.Environment([BOX], clearance=clearance)
+
+
+def test_bad_obstacle_model_and_time_limit():
+    env = igpath.Environment([BOX])
+    with pytest.raises(InvalidInputError, match="obstacles: 'convex'.*'hull', 'polygon'"):
+        env.plan((0, 0), (10, 0), obstacles="convex")
+    with pytest.raises(InvalidInputError, match="supports only 'hull'"):
+        env.plan((0, 0), (10, 0), obstacles="polygon")
+    for limit in (0, -1):
+        with pytest.raises(InvalidInputError, match="time_limit"):
+            env.plan((0, 0), (10, 0), time_limit=limit)
+
+
+# -- safety modes ---------------------------------------------------------------------------
+def test_inflate_mode_keeps_the_clearance():
+    obstacles = [BOX, shapely.box(7, -3, 8, 2), shapely.box(1, 2, 3, 3)]
+    env = igpath.Environment(obstacles, clearance=0.5)
+    for goal in [(12, 0), (10, 4), (5, -4)]:
+        res = env.plan((0, 0), goal)
+        assert res.success
+        line = shapely.LineString(res.path)
+        true_clearance = min(o.distance(line) for o in obstacles)
+        assert true_clearance >= 0.5 * (1 - 1e-6)
+        assert res.min_clearance == pytest.approx(true_clearance)
+
+
+def test_paper_mode_shifts_detours_perpendicular_to_st_and_reports_clearance():
+    env = igpath.Environment([BOX], clearance=0.5, safety="paper")
+    res = env.plan((0, 0), (10, 0), shortcut=False)
+    assert res.success
+    # the right-side detour (4, -1), (6, -1): "ordinate minus α"
+    assert res.path.tolist() == [[0, 0], [4, -1.5], [6, -1.5], [10, 0]]
+    achieved = BOX.distance(shapely.LineString(res.path))
+    assert res.min_clearance == pytest.approx(achieved)
+    assert 0 < achieved < 0.5  # the paper's rule does not guarantee α: it is reported
+
+
+def test_paper_mode_shift_follows_the_st_direction():
+    # The same scene rotated by 90°: S–T along +y, the shift is along x.
+    box = shapely.box(-1, 4, 1, 6)
+    res = igpath.plan((0, 0), (0, 10), [box], clearance=0.5, safety="paper", shortcut=False)
+    assert res.success
+    side = np.sign(res.path[1, 0])
+    assert np.allclose(res.path[1:-1, 0], side * 1.5)
+    assert res.min_clearance == pytest.approx(box.distance(shapely.LineString(res.path)))
+
+
+# -- the environment checks every planner's output --------------------------------------------
+class _Bad(Planner):
+    name = "test-bad"
+
+    def __init__(self, env, obstacle_model, *, mode="through"):
+        super().__init__(env, obstacle_model)
+        self.mode = mode
+
+    def query(self, start, goal, deadline):
+        if self.mode == "through":
+            return PlannerOutput(PlanStatus.SUCCESS, np.vstack([start, goal]))
+        if self.mode == "fail":
+            raise PlanningFailure("gave up on purpose")
+        if self.mode == "none":
+            return PlannerOutput(PlanStatus.SUCCESS, None)
+        while True:
+            deadline.check()
+
+
+@pytest.fixture
+def bad_planner():
+    PLANNERS[_Bad.name] = _Bad
+    yield _Bad.name
+    del PLANNERS[_Bad.name]
+
+
+def test_an_invalid_path_is_never_returned(bad_planner):
+    env = igpath.Environment([BOX])
+    res = env.plan((0, 0), (10, 0), bad_planner)
+    assert res.status is PlanStatus.FAILED
+    assert "invalid path rejected" in res.message and "obstacle 0" in res.message
+    assert res.path.shape == (0, 2) and res.length == math.inf
+
+
+def test_planner_failures_and_timeouts_become_statuses(bad_planner):
+    env = igpath.Environment([BOX])
+    fail = env.plan((0, 0), (10, 0), bad_planner, mode="fail")
+    assert fail.status is PlanStatus.FAILED and "on purpose" in fail.message
+    none = env.plan((0, 0), (10, 0), bad_planner, mode="none")
+    assert none.status is PlanStatus.FAILED and none.path.shape == (0, 2)
+    slow = env.plan((0, 0), (10, 0), bad_planner, mode="spin", time_limit=0.01)
+    assert slow.status is PlanStatus.TIMEOUT and "time limit" in slow.message
