@@ -153,7 +153,7 @@ def test_far_coordinates_plan_like_near_ones():
 
 # -- options -------------------------------------------------------------------------------
 def test_unknown_method_lists_the_choices():
-    with pytest.raises(InvalidInputError, match=r"method: 'astra' is not valid; choose one of") as e:
+    with pytest.raises(InvalidInputError, match=r"method: 'astra' is not valid; choose one") as e:
         igpath.Environment([BOX]).plan((0, 0), (10, 0), "astra")
     for name in igpath.available_methods():
         assert repr(name) in str(e.value)

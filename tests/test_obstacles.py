@@ -97,7 +97,8 @@ def test_touching_or_overlapping_obstacles_merge_and_are_reported(second):
     env = igpath.Environment([shapely.box(0, 0, 2, 2), far, second], clearance=0)
     assert len(env.obstacles) == 2
     assert env.merged == [(0, 2)]
-    merged = next(r for r in env.obstacles if shapely.Polygon(r).intersects(shapely.box(0, 0, 2, 2)))
+    first = shapely.box(0, 0, 2, 2)
+    merged = next(r for r in env.obstacles if shapely.Polygon(r).intersects(first))
     _check_normal(merged)
     union = shapely.union_all([shapely.box(0, 0, 2, 2), second])
     assert shapely.Polygon(merged).equals(union.convex_hull)

@@ -41,7 +41,8 @@ def assert_valid_path(res, start, goal, raw_obstacles, clearance, *, scale=100.0
             nearest = min(h.distance(leg) for h in hulls)
             assert nearest >= clearance * (1 - 1e-6), f"leg {i} is {nearest} from an obstacle"
     if hulls:
-        line = shapely.LineString(path) if len(np.unique(path, axis=0)) > 1 else shapely.Point(start)
+        moving = len(np.unique(path, axis=0)) > 1
+        line = shapely.LineString(path) if moving else shapely.Point(start)
         true_clearance = min(h.distance(line) for h in hulls)
         if merged:  # measured to the hull of the merged group: never more than the truth
             assert res.min_clearance <= true_clearance * (1 + 1e-9) + 1e-12

@@ -1,4 +1,4 @@
-"""shortcut: drops every waypoint whose neighbours see each other; never lengthens, never invalid."""
+"""shortcut: drop every waypoint whose neighbours see each other; never longer, never invalid."""
 
 import numpy as np
 import pytest

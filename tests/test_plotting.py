@@ -1,0 +1,51 @@
+"""Figures: drawn with the Agg backend, written as PNG."""
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402
+import shapely  # noqa: E402
+
+import igpath  # noqa: E402
+from igpath.plotting import plot, save_figure  # noqa: E402
+
+PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
+
+
+def _env():
+    return igpath.Environment([shapely.box(4, -1, 6, 1), [(7, 2), (9, 2), (8, 4)]],
+                              clearance=0.5, bounds=(-1, -3, 11, 5))
+
+
+def test_plot_draws_obstacles_covers_and_paths(tmp_path):
+    env = _env()
+    results = [env.plan((0, 0), (10, 0), m) for m in ("igp", "traditional")]
+    ax = plot(env, results, title="two methods")
+    # two originals and two inflated covers
+    assert len(ax.patches) == 4
+    assert len([line for line in ax.get_lines() if len(line.get_xdata()) > 1]) == 2
+    assert ax.get_title() == "two methods"
+    assert ax.get_xlim() == (-1, 11)
+    out = tmp_path / "fig.png"
+    save_figure(ax, str(out))
+    assert out.read_bytes()[:8] == PNG_MAGIC
+
+
+def test_plot_into_given_axes_and_skip_failures(tmp_path):
+    env = igpath.Environment([shapely.box(10, -5, 14, 5), shapely.box(4.5, 2, 5.5, 3),
+                              shapely.box(4.5, -3, 5.5, -2)], clearance=0)
+    failed = env.plan((0, 0), (20, 0), "traditional")
+    assert not failed.success
+    fig, ax = plt.subplots()
+    assert plot(env, failed, ax=ax, start=(0, 0), goal=(20, 0)) is ax
+    assert len(ax.patches) == 3  # clearance 0: no covers drawn
+    assert ax.get_legend() is None  # no successful path to label
+    save_figure(ax, str(tmp_path / "f.png"))
+    assert (tmp_path / "f.png").read_bytes()[:8] == PNG_MAGIC
+
+
+def test_plot_environment_only():
+    ax = plot(_env())
+    assert len(ax.patches) == 4
+    plt.close(ax.figure)
