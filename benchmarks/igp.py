@@ -21,6 +21,7 @@ from __future__ import annotations
 import argparse
 import json
 import platform
+import re
 import statistics
 import sys
 import time
@@ -123,6 +124,16 @@ def report(records: list[dict], maps: list[dict]) -> int:
     print("\npreparation (median ms): " + ", ".join(
         f"{k if isinstance(k, str) else k[0] + ' ' + k[1]} {statistics.median(v):.2f}"
         for k, v in prep.items()))
+    reasons: dict[tuple[str, str], int] = defaultdict(int)
+    for r in records:
+        if r["status"] != "success":
+            # the reason without its numbers: "invalid path rejected: leg # ... enters obstacle #"
+            words = re.sub(r"\(.*?\)|-?\d+(\.\d+)?(e[-+]?\d+)?", "#", r["message"]).split(":")
+            reasons[(r["method"], ":".join(words[:2]).strip())] += 1
+    if reasons:
+        print("\nwhy queries did not succeed (method: count reason):")
+        for (method, why), n in sorted(reasons.items(), key=lambda kv: -kv[1]):
+            print(f"  {method}: {n:4d} {why}")
     failures = [r for r in records if r["method"] == "igp" and r["status"] != "success"]
     if failures:
         print(f"\nigp queries that did not succeed ({len(failures)}):")
