@@ -2,7 +2,8 @@
 
 Seeded dense 40×40 (~30 obstacles) and sparse 100×100 (~15 large obstacles) maps; on each,
 a sweep of targets from the paper's start (1, 1), planned on a prepared Environment
-(clearance 0.5, inflate). Prints one table row per (map, method):
+(clearance 0.5, inflate). Prints one table row per (map, method); ``igp-noshort`` is igp
+with ``shortcut=False`` (the paper's algorithm exactly):
 
 - ``query ms``: median wall time of ``env.plan`` (endpoint checks, planning, the path check);
   ``planner ms``: median of the planner alone (``result.stats["seconds"]``);
@@ -34,7 +35,9 @@ import igpath
 from igpath.generate import random_scenario
 
 MAPS = {"dense-40": (40, 30), "sparse-100": (100, 15)}
-METHODS = ["igp", "traditional"]
+#: (label, method, options): the planner of the bar, the paper's exact algorithm, the baseline.
+VARIANTS = [("igp", "igp", {}), ("igp-noshort", "igp", {"shortcut": False}),
+            ("traditional", "traditional", {})]
 CLEARANCE = 0.5
 
 
@@ -50,24 +53,25 @@ def collect(seeds: int, targets: int, repeat: int) -> tuple[list[dict], list[dic
                                      bounds=sc.bounds)
             t_env = time.perf_counter() - t0
             prep = {}
-            for method in METHODS + (["visgraph"] if compare else []):
+            for label, method, options in [*VARIANTS, *([("visgraph", "visgraph", {})]
+                                                          if compare else [])]:
                 t0 = time.perf_counter()
-                env.planner(method)
-                prep[method] = time.perf_counter() - t0
+                env.planner(method, **options)
+                prep[label] = time.perf_counter() - t0
             maps.append({"map": map_name, "seed": seed, "obstacles": len(sc.obstacles),
                          "environment_s": t_env, "prepare_s": prep})
             for k, goal in enumerate(sc.goals):
                 reference = env.plan(sc.start, goal, "visgraph") if compare else None
-                for method in METHODS:
+                for label, method, options in VARIANTS:
                     walls, inner, res = [], [], None
                     for _ in range(repeat):
                         t0 = time.perf_counter()
-                        res = env.plan(sc.start, goal, method)
+                        res = env.plan(sc.start, goal, method, **options)
                         walls.append(time.perf_counter() - t0)
                         inner.append(res.stats.get("seconds", float("nan")))
                     rec = {
                         "map": map_name, "seed": seed, "target": k, "goal": goal.tolist(),
-                        "method": method, "status": res.status.value, "message": res.message,
+                        "method": label, "status": res.status.value, "message": res.message,
                         "query_s": min(walls), "planner_s": min(inner),
                         "length": res.length if res.success else None,
                         "waypoints": len(res.path),

@@ -179,3 +179,28 @@ def test_time_limit_gives_timeout():
     env = igpath.Environment(sc.obstacles, clearance=0.5)
     res = env.plan(sc.start, (39.0, 39.0), "igp", time_limit=1e-9)
     assert res.status is PlanStatus.TIMEOUT and res.path.shape == (0, 2)
+
+
+TRANSFORMS = {
+    "rotate-90": lambda p: np.column_stack([-p[..., 1], p[..., 0]]).reshape(p.shape),
+    "mirror-x": lambda p: p * [-1.0, 1.0],
+    "scale-2": lambda p: p * 2.0,
+    "translate": lambda p: p + [1000.25, -3000.5],
+}
+
+
+@pytest.mark.parametrize("name", sorted(TRANSFORMS))
+def test_transformed_scene_gives_the_transformed_path(name):
+    """A rotated, mirrored, scaled or moved scene plans the same path, transformed."""
+    f = TRANSFORMS[name]
+    factor = 2.0 if name == "scale-2" else 1.0
+    for area, count, seed in [(40, 30, 11), (100, 15, 12)]:
+        sc = random_scenario(area, count, seed, goals=10)
+        env = igpath.Environment(sc.obstacles, clearance=0.5)
+        moved = igpath.Environment([f(np.asarray(o)) for o in sc.obstacles], clearance=0.5 * factor)
+        for goal in sc.goals:
+            a = env.plan(sc.start, goal)
+            b = moved.plan(f(sc.start), f(goal))
+            assert a.success and b.success
+            assert b.length == pytest.approx(a.length * factor, rel=1e-9)
+            assert np.allclose(b.path, f(a.path), rtol=0, atol=1e-9 * area)
