@@ -108,6 +108,37 @@ def test_generate_writes_a_seeded_scenario(tmp_path, capsys):
     assert main(["generate", "--area", "-5", "-o", str(tmp_path / "c.json")]) == 2
 
 
+@pytest.mark.parametrize(
+    "args, pattern",
+    [
+        (["--goals", "0"], "goals"),
+        (["--goals", "-2"], "goals"),
+        (["--seed", "-1"], "seed"),
+        (["--area", "1e300"], "area"),
+        (["--clearance", "-1"], "clearance"),
+    ],
+)
+def test_generate_bad_arguments_exit_2(tmp_path, capsys, args, pattern):
+    out = tmp_path / "s.json"
+    assert main(["generate", *args, "-o", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and pattern in err
+    assert not out.exists()
+
+
+def test_unwritable_outputs_exit_2_naming_the_file(tmp_path, capsys):
+    missing_dir = tmp_path / "no" / "such" / "s.json"
+    assert main(["generate", "-o", str(missing_dir)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and str(missing_dir) in err
+    scenario = _write(tmp_path, GOOD)
+    assert main(["plan", str(scenario), "--plot", str(tmp_path / "fig.bmpx")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "fig.bmpx" in err and "png" in err
+    assert main(["demo", "-o", str(tmp_path / "demo.nope")]) == 2
+    assert capsys.readouterr().err.count("\n") == 1
+
+
 def test_demo_writes_its_figure(tmp_path, capsys, monkeypatch):
     monkeypatch.chdir(tmp_path)
     assert main(["demo"]) == 0

@@ -71,3 +71,28 @@ def test_no_obstacles_and_bad_arguments():
         random_obstacles(float("nan"), 3, 1)
     with pytest.raises(InvalidInputError, match="obstacles"):
         random_obstacles(10, -1, 1)
+
+
+@pytest.mark.parametrize(
+    "kwargs, pattern",
+    [
+        ({"goals": 0}, "goals"),
+        ({"goals": -2}, "goals"),
+        ({"clearance": -1.0}, "clearance"),
+        ({"clearance": float("nan")}, "clearance"),
+    ],
+)
+def test_random_scenario_rejects_bad_arguments(kwargs, pattern):
+    with pytest.raises(InvalidInputError, match=pattern):
+        random_scenario(40, 5, 1, **kwargs)
+
+
+@pytest.mark.parametrize("seed", [-1, 1.5, "one"])
+def test_bad_seed(seed):
+    with pytest.raises(InvalidInputError, match="seed"):
+        random_obstacles(40, 5, seed)
+
+
+def test_huge_area_is_an_input_error_not_an_overflow():
+    with pytest.raises(InvalidInputError, match="area"):
+        random_obstacles(1e300, 3, 1)

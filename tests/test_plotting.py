@@ -49,3 +49,12 @@ def test_plot_environment_only():
     ax = plot(_env())
     assert len(ax.patches) == 4
     plt.close(ax.figure)
+
+
+def test_unknown_figure_format_is_an_input_error(tmp_path):
+    import pytest
+
+    ax = plot(_env())
+    with pytest.raises(igpath.InvalidInputError, match="fig.xyz.*png"):
+        save_figure(ax, str(tmp_path / "fig.xyz"))
+    assert list(tmp_path.iterdir()) == []

@@ -88,10 +88,12 @@ def random_obstacles(
     list of numpy.ndarray
         Counter-clockwise convex polygons.
     """
-    if not (area > 0 and math.isfinite(area)):
-        raise InvalidInputError(f"area: must be a positive number, got {area!r}")
+    # area² must stay finite: the default radii come from it.
+    if not (area > 0 and math.isfinite(area * area)):
+        raise InvalidInputError(f"area: must be a positive number (below 1e150), got {area!r}")
     if count < 0:
         raise InvalidInputError(f"obstacles: must be >= 0, got {count!r}")
+    _check_seed(seed)
     rng = np.random.default_rng(seed)
     if radius is None:
         typical = math.sqrt(0.25 * area * area / max(count, 1) / math.pi) * 1.15
@@ -113,6 +115,11 @@ def random_obstacles(
             shapes.append(candidate)
             break
     return placed
+
+
+def _check_seed(seed: object) -> None:
+    if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
+        raise InvalidInputError(f"seed: must be a whole number >= 0, got {seed!r}")
 
 
 def random_scenario(
@@ -145,6 +152,10 @@ def random_scenario(
     -------
     Scenario
     """
+    if isinstance(goals, bool) or not isinstance(goals, int | np.integer) or goals < 1:
+        raise InvalidInputError(f"goals: must be a whole number >= 1, got {goals!r}")
+    if not (math.isfinite(clearance) and clearance >= 0):
+        raise InvalidInputError(f"clearance: must be finite and >= 0, got {clearance!r}")
     obstacles = random_obstacles(area, count, seed, **kwargs)  # type: ignore[arg-type]
     rng = np.random.default_rng([seed, 1])
     union = shapely.union_all([shapely.Polygon(o) for o in obstacles]) if obstacles else None

@@ -107,9 +107,17 @@ def save_figure(ax: Axes, path: str, dpi: int = 120) -> None:
 
     from .io.atomic import write_atomic
 
+    from .errors import InvalidInputError
+
     fig = ax.figure
+    fmt = path.rsplit(".", 1)[-1].lower() if "." in path else "png"
+    formats = fig.canvas.get_supported_filetypes()
+    if fmt not in formats:
+        plt.close(fig)
+        listed = ", ".join(sorted(formats))
+        raise InvalidInputError(f"{path}: unknown figure format {fmt!r}; choose one of {listed}")
     fig.tight_layout()
     buffer = io.BytesIO()
-    fig.savefig(buffer, dpi=dpi, format=path.rsplit(".", 1)[-1].lower() if "." in path else "png")
+    fig.savefig(buffer, dpi=dpi, format=fmt)
     plt.close(fig)
     write_atomic(path, buffer.getvalue())

@@ -21,7 +21,10 @@ def write_atomic(path: str | os.PathLike[str], data: str | bytes) -> None:
     """
     path = Path(path)
     mode = "wb" if isinstance(data, bytes) else "w"
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent or ".")
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent or ".")
+    except OSError as exc:  # name the file asked for, not the temporary beside it
+        raise OSError(exc.errno, f"cannot write {path}: {exc.strerror}") from None
     try:
         # mkstemp makes the file private (0600); give it the mode a plain open() would.
         umask = os.umask(0)
