@@ -105,9 +105,8 @@ def save_figure(ax: Axes, path: str, dpi: int = 120) -> None:
 
     import matplotlib.pyplot as plt
 
-    from .io.atomic import write_atomic
-
     from .errors import InvalidInputError
+    from .io.atomic import write_atomic
 
     fig = ax.figure
     fmt = path.rsplit(".", 1)[-1].lower() if "." in path else "png"
