@@ -266,3 +266,47 @@ def test_planner_failures_and_timeouts_become_statuses(bad_planner):
     assert none.status is PlanStatus.FAILED and none.path.shape == (0, 2)
     slow = env.plan((0, 0), (10, 0), bad_planner, mode="spin", time_limit=0.01)
     assert slow.status is PlanStatus.TIMEOUT and "time limit" in slow.message
+
+
+@pytest.mark.parametrize(
+    "options, pattern",
+    [
+        ({"max_depth": "x"}, "max_depth"),
+        ({"max_depth": -1}, "max_depth"),
+        ({"max_depth": [1]}, "option max_depth: expected a scalar"),
+        ({"work_limit": 0}, "work_limit"),
+        ({"work_limit": -3}, "work_limit"),
+        ({"work_limit": 2.5}, "work_limit"),
+        ({"shortcut": "no"}, "shortcut"),
+        ({"replan": None}, "replan"),
+        ({"time_limit": "abc"}, "time_limit"),
+    ],
+)
+def test_bad_option_values_name_the_option(options, pattern):
+    env = igpath.Environment([BOX])
+    with pytest.raises(InvalidInputError, match=f"^(method 'igp': )?{pattern}"):
+        env.plan((0, 0), (10, 0), **options)
+
+
+@pytest.mark.parametrize("work_limit", ["x", 0, True])
+def test_bad_traditional_option(work_limit):
+    env = igpath.Environment([BOX])
+    with pytest.raises(InvalidInputError, match="work_limit"):
+        env.plan((0, 0), (10, 0), "traditional", work_limit=work_limit)
+
+
+def test_numpy_integers_and_bools_are_fine_as_options():
+    env = igpath.Environment([BOX])
+    assert env.plan((0, 0), (10, 0), max_depth=np.int64(3), shortcut=np.bool_(False)).success
+
+
+@pytest.mark.parametrize("value", [True, [[True, False], [1, 0], [0, 1]]])
+def test_booleans_are_not_numbers(value):
+    if value is True:
+        with pytest.raises(InvalidInputError, match="clearance"):
+            igpath.Environment([BOX], clearance=value)
+        with pytest.raises(InvalidInputError, match="start: .*not numeric"):
+            igpath.Environment([BOX]).plan((True, False), (10, 0))
+    else:
+        with pytest.raises(InvalidInputError, match="obstacle 0: .*not numeric"):
+            igpath.Environment([value])

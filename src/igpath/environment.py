@@ -5,7 +5,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import time
-from collections.abc import Iterable, Sequence
+from collections.abc import Hashable, Iterable, Sequence
 from typing import Any
 
 import numpy as np
@@ -32,6 +32,8 @@ __all__ = ["Environment", "plan", "polygon_model"]
 
 
 def _as_clearance(value: Any) -> float:
+    if isinstance(value, bool | np.bool_):
+        raise InvalidInputError(f"clearance: expected a number, got {value!r}")
     try:
         clearance = float(value)
     except (TypeError, ValueError):
@@ -255,7 +257,10 @@ class Environment:
         try:
             cached = key in self._planners
         except TypeError:
-            raise InvalidInputError(f"method {method!r}: option values must be scalars") from None
+            bad = next(k for k, v in options.items() if not isinstance(v, Hashable))
+            raise InvalidInputError(
+                f"method {method!r}: option {bad}: expected a scalar, got {options[bad]!r}"
+            ) from None
         if not cached:
             cls.check_options(options)
             self._planners[key] = cls(self, model, **options)
@@ -304,7 +309,11 @@ class Environment:
         model = parse_option("obstacles", obstacles, ObstacleModel)
         planner = self.planner(method, obstacles=model, **options)
         if time_limit is not None:
-            time_limit = float(time_limit)
+            try:
+                time_limit = float(time_limit)
+            except (TypeError, ValueError):
+                raise InvalidInputError(
+                    f"time_limit: expected seconds > 0, got {time_limit!r}") from None
             if not (time_limit > 0):
                 raise InvalidInputError(f"time_limit: must be > 0 seconds, got {time_limit!r}")
         s = self.check_endpoint(start, "start", model)

@@ -5,9 +5,11 @@ from __future__ import annotations
 from enum import StrEnum
 from typing import TypeVar
 
+import numpy as np
+
 from .errors import InvalidInputError
 
-__all__ = ["Safety", "ObstacleModel", "parse_option", "check_choice"]
+__all__ = ["Safety", "ObstacleModel", "parse_option", "check_choice", "check_flag", "check_count"]
 
 E = TypeVar("E", bound=StrEnum)
 
@@ -86,3 +88,56 @@ def parse_option(name: str, value: object, enum: type[E]) -> E:
         return value
     check_choice(name, value, [m.value for m in enum])
     return enum(value)
+
+
+def check_flag(name: str, value: object) -> bool:
+    """Return a yes/no option as a bool, or raise an error naming it.
+
+    Parameters
+    ----------
+    name : str
+        The option's name, used in the message.
+    value : object
+        ``True`` or ``False`` (NumPy bools too); anything else is an error, so that a
+        string such as ``"no"`` is not silently taken as true.
+
+    Returns
+    -------
+    bool
+
+    Examples
+    --------
+    >>> check_flag("shortcut", False)
+    False
+    """
+    if not isinstance(value, bool | np.bool_):
+        raise InvalidInputError(f"{name}: expected True or False, got {value!r}")
+    return bool(value)
+
+
+def check_count(name: str, value: object, minimum: int) -> int:
+    """Return a whole-number option, or raise an error naming it and its lower bound.
+
+    Parameters
+    ----------
+    name : str
+        The option's name, used in the message.
+    value : object
+        An int (NumPy integers too; not a bool or a float).
+    minimum : int
+        The smallest value allowed.
+
+    Returns
+    -------
+    int
+
+    Examples
+    --------
+    >>> check_count("max_depth", 3, 0)
+    3
+    """
+    if isinstance(value, bool | np.bool_) or not isinstance(value, int | np.integer):
+        raise InvalidInputError(f"{name}: expected a whole number >= {minimum}, got {value!r}")
+    if value < minimum:
+        raise InvalidInputError(f"{name}: must be >= {minimum}, got {value!r}")
+    return int(value)

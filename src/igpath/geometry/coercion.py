@@ -15,6 +15,8 @@ __all__ = ["as_point", "as_vertices"]
 def _as_float_array(value: Any, what: str) -> np.ndarray:
     if isinstance(value, str | bytes):
         raise InvalidInputError(f"{what}: expected numbers, got a string {value!r}")
+    if _has_bool(value):
+        raise InvalidInputError(f"{what}: coordinates are not numeric (got True/False)")
     try:
         arr = np.asarray(value, dtype=np.float64)
     except (TypeError, ValueError) as exc:
@@ -25,6 +27,17 @@ def _as_float_array(value: Any, what: str) -> np.ndarray:
             ) from None
         raise InvalidInputError(f"{what}: coordinates are not numeric ({exc})") from None
     return arr
+
+
+def _has_bool(value: Any, depth: int = 2) -> bool:
+    """Return True if ``value`` is or nests (``depth`` levels) a bool: JSON true is no number."""
+    if isinstance(value, bool | np.bool_):
+        return True
+    if isinstance(value, np.ndarray):
+        return value.dtype.kind == "b"
+    if depth > 0 and isinstance(value, list | tuple):
+        return any(_has_bool(v, depth - 1) for v in value)
+    return False
 
 
 def as_point(value: Any, what: str) -> np.ndarray:

@@ -19,7 +19,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..options import ObstacleModel, Safety
+from ..options import ObstacleModel, Safety, check_count, check_flag
 from .base import Deadline, Planner, PlannerOutput, PlanningFailure, PlanStatus
 from .detour_loop import WorkBudget, initial_segments
 from .registry import register
@@ -83,10 +83,10 @@ class IGPPlanner(Planner):
         work_limit: int | None = None,
     ) -> None:
         super().__init__(env, obstacle_model)
-        self.replan = bool(replan)
-        self.shortcut = bool(shortcut)
-        self.max_depth = int(max_depth)
-        self.work_limit = work_limit
+        self.replan = check_flag("replan", replan)
+        self.shortcut = check_flag("shortcut", shortcut)
+        self.max_depth = check_count("max_depth", max_depth, 0)
+        self.work_limit = None if work_limit is None else check_count("work_limit", work_limit, 1)
         self._shift = env.clearance if env.safety is Safety.PAPER else 0.0
 
     def query(self, start: np.ndarray, goal: np.ndarray, deadline: Deadline) -> PlannerOutput:

@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..options import ObstacleModel, Safety
+from ..options import ObstacleModel, Safety, check_count
 from .base import Deadline, Planner, PlannerOutput, PlanningFailure, PlanStatus
 from .detour_loop import WorkBudget, initial_segments
 from .igp import default_work_limit
@@ -61,7 +61,7 @@ class TraditionalPlanner(Planner):
         self, env: Environment, obstacle_model: ObstacleModel, *, work_limit: int | None = None
     ) -> None:
         super().__init__(env, obstacle_model)
-        self.work_limit = work_limit
+        self.work_limit = None if work_limit is None else check_count("work_limit", work_limit, 1)
         self._shift = env.clearance if env.safety is Safety.PAPER else 0.0
 
     def query(self, start: np.ndarray, goal: np.ndarray, deadline: Deadline) -> PlannerOutput:
