@@ -5,7 +5,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import time
-from collections.abc import Hashable, Iterable, Sequence
+from collections.abc import Iterable, Sequence
 from typing import Any
 
 import numpy as np
@@ -41,6 +41,14 @@ def _as_clearance(value: Any) -> float:
     if not math.isfinite(clearance) or clearance < 0:
         raise InvalidInputError(f"clearance: must be finite and >= 0, got {value!r}")
     return clearance
+
+
+def _hashable(value: Any) -> bool:
+    try:
+        hash(value)
+    except TypeError:
+        return False
+    return True
 
 
 def _as_bounds(value: Any) -> tuple[float, float, float, float] | None:
@@ -257,7 +265,7 @@ class Environment:
         try:
             cached = key in self._planners
         except TypeError:
-            bad = next(k for k, v in options.items() if not isinstance(v, Hashable))
+            bad = next((k for k, v in options.items() if not _hashable(v)), "?")
             raise InvalidInputError(
                 f"method {method!r}: option {bad}: expected a scalar, got {options[bad]!r}"
             ) from None

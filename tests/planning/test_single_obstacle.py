@@ -16,7 +16,7 @@ from hypothesis import strategies as st
 
 import igpath
 from igpath.geometry.hull import convex_hull
-from igpath.planning.single_obstacle import Side, shortest_detour, side_detours
+from igpath.planning.single_obstacle import Side, sees_vertices, shortest_detour, side_detours
 
 
 def brute_force_shortest(s, t, ring):
@@ -95,7 +95,7 @@ def test_shortest_detour_and_reversed_query(scene):
     if not shapely.relate_pattern(shapely.LineString([s, t]), poly, "T********"):
         assert expected == pytest.approx(float(np.hypot(*(t - s))), rel=1e-12)
         return
-    detour = shortest_detour(s, t, ring, poly)
+    detour = shortest_detour(s, t, ring)
     assert detour is not None
     assert detour.length == pytest.approx(expected, rel=1e-9)
     # the detour's waypoints are vertices of the obstacle, on the side it claims
@@ -104,9 +104,9 @@ def test_shortest_detour_and_reversed_query(scene):
         assert any(np.array_equal(p, v) for v in ring)
         side = np.sign(d[0] * (p[1] - s[1]) - d[1] * (p[0] - s[0]))
         assert side == int(detour.side)
-    for side_detour, step in zip(side_detours(s, t, ring, poly), (1, -1), strict=True):
+    for side_detour, step in zip(side_detours(s, t, ring), (1, -1), strict=True):
         _check_chain_definition(s, t, ring, poly, side_detour, step)
-    back = shortest_detour(t, s, ring, poly)
+    back = shortest_detour(t, s, ring)
     assert back.length == pytest.approx(detour.length, rel=1e-9)
 
 
@@ -136,13 +136,13 @@ def test_paper_fig4_both_sides():
     # A heptagon crossed by S–T along +x: three vertices below (right), four above (left).
     ring = np.array([[3, -2], [6, -2.5], [8, -1], [8, 1], [6, 3], [4, 3.5], [2, 1]], float)
     s, t = np.array([0.0, 0.0]), np.array([10.0, 0.0])
-    right, left = side_detours(s, t, ring, shapely.Polygon(ring))
+    right, left = side_detours(s, t, ring)
     assert right.side is Side.RIGHT and left.side is Side.LEFT
     assert np.all(right.points[:, 1] < 0) and np.all(left.points[:, 1] > 0)
     # each side: the last vertex S sees, through the first vertex that sees T
     assert right.points.tolist() == [[3, -2], [6, -2.5]]
     assert left.points.tolist() == [[4, 3.5], [6, 3]]
-    best = shortest_detour(s, t, ring, shapely.Polygon(ring))
+    best = shortest_detour(s, t, ring)
     assert best.length == min(right.length, left.length)
     assert best.length == pytest.approx(brute_force_shortest(s, t, ring), rel=1e-12)
 
@@ -151,8 +151,25 @@ def test_paper_fig3_quadrilateral_shorter_side_is_taken():
     # The first right vertex is nearest the S–T line, but the left side is shorter.
     ring = np.array([[2, -1], [8, -1], [5, 1.2]], float)
     s, t = np.array([0.0, 0.0]), np.array([10.0, 0.0])
-    right, left = side_detours(s, t, ring, shapely.Polygon(ring))
+    right, left = side_detours(s, t, ring)
     assert right.points.tolist() == [[2, -1], [8, -1]]
     assert left.points.tolist() == [[5, 1.2]]
     assert left.length < right.length
-    assert shortest_detour(s, t, ring, shapely.Polygon(ring)).side is Side.LEFT
+    assert shortest_detour(s, t, ring).side is Side.LEFT
+
+
+@settings(max_examples=200)
+@given(st.lists(st.tuples(st.integers(-9, 9), st.integers(-9, 9)), min_size=3, max_size=9,
+                unique=True),
+       st.tuples(st.integers(-12, 12), st.integers(-12, 12)))
+def test_sees_vertices_matches_the_exact_predicate(pts, p):
+    """The cross-product visibility test agrees with the exact one (integers: no rounding)."""
+    try:
+        ring = convex_hull(np.array(pts, float))
+    except ValueError:
+        assume(False)
+    point = np.array(p, float)
+    poly = shapely.Polygon(ring)
+    assume(not poly.contains(shapely.Point(point)))
+    expected = [_sees(point, v, poly) for v in ring]
+    assert sees_vertices(point, ring).tolist() == expected

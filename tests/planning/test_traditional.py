@@ -51,7 +51,7 @@ def test_fig3_local_side_choice_is_worse():
 def test_nearest_first_vertex_picks_by_offset_from_the_line():
     ring = np.array([[2, -1], [8, -1], [5, 1.2]], float)
     s, t = np.array([0.0, 0.0]), np.array([10.0, 0.0])
-    right, left = side_detours(s, t, ring, shapely.Polygon(ring))
+    right, left = side_detours(s, t, ring)
     assert nearest_first_vertex(s, t, right, left) is right
     assert nearest_first_vertex(s, t, None, left) is left
     assert nearest_first_vertex(s, t, None, None) is None
