@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 import shapely
+import shapely.affinity
 
 import igpath
 from igpath import InvalidInputError, PlanStatus
