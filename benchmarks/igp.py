@@ -9,7 +9,8 @@ with ``shortcut=False`` (the paper's algorithm exactly):
   ``planner ms``: median of the planner alone (``result.stats["seconds"]``);
 - ``success``: share of queries with status SUCCESS (every goal here has a path: obstacles
   are at least 1.2 apart, so none merge once grown by 0.5);
-- with ``visgraph`` registered: the length ratio to it (median / p95 / max), SUCCESS only.
+- with ``visgraph`` registered (the exact shortest-path planner): its own row, and every
+  method's length ratio to it (median / p95 / max), SUCCESS only.
 
 Bar for igp: median query <= 1 ms, SUCCESS >= 99 %. Failing queries are listed with their
 messages. ``--out FILE.json`` writes every query's raw record with versions, host and seeds.
@@ -45,6 +46,8 @@ def collect(seeds: int, targets: int, repeat: int) -> tuple[list[dict], list[dic
     """Plan every query; return one record per query and one per prepared map."""
     records, maps = [], []
     compare = "visgraph" in igpath.available_methods()
+    # the exact planner first (when registered): its answer is the reference for the others
+    variants = [*([("visgraph", "visgraph", {})] if compare else []), *VARIANTS]
     for map_name, (area, count) in MAPS.items():
         for seed in range(seeds):
             sc = random_scenario(area, count, seed, goals=targets, clearance=CLEARANCE)
@@ -53,16 +56,15 @@ def collect(seeds: int, targets: int, repeat: int) -> tuple[list[dict], list[dic
                                      bounds=sc.bounds)
             t_env = time.perf_counter() - t0
             prep = {}
-            for label, method, options in [*VARIANTS, *([("visgraph", "visgraph", {})]
-                                                          if compare else [])]:
+            for label, method, options in variants:
                 t0 = time.perf_counter()
                 env.planner(method, **options)
                 prep[label] = time.perf_counter() - t0
             maps.append({"map": map_name, "seed": seed, "obstacles": len(sc.obstacles),
                          "environment_s": t_env, "prepare_s": prep})
             for k, goal in enumerate(sc.goals):
-                reference = env.plan(sc.start, goal, "visgraph") if compare else None
-                for label, method, options in VARIANTS:
+                reference = None
+                for label, method, options in variants:
                     walls, inner, res = [], [], None
                     for _ in range(repeat):
                         t0 = time.perf_counter()
@@ -76,6 +78,8 @@ def collect(seeds: int, targets: int, repeat: int) -> tuple[list[dict], list[dic
                         "length": res.length if res.success else None,
                         "waypoints": len(res.path),
                     }
+                    if label == "visgraph":
+                        reference = res
                     if reference is not None:
                         rec["visgraph_status"] = reference.status.value
                         rec["visgraph_length"] = reference.length if reference.success else None
