@@ -172,10 +172,17 @@ def test_invalid_obstacle_named_by_index(bad, reason):
     assert str(info.value).startswith("obstacle 2")
 
 
-def test_invalid_multipolygon_part_is_named():
-    # A MultiPolygon part cannot be degenerate through Shapely, but its index is still named.
-    with pytest.raises(InvalidInputError, match="obstacle 1"):
+def test_empty_multipolygon_is_named():
+    with pytest.raises(InvalidInputError, match="^obstacle 1: empty multipolygon"):
         igpath.Environment([GOOD, shapely.MultiPolygon()])
+
+
+def test_degenerate_multipolygon_part_is_named():
+    # Shapely builds a zero-area part without complaint; the message names input and part.
+    sliver = shapely.Polygon([(5, 5), (6, 6), (7, 7)])
+    multi = shapely.MultiPolygon([shapely.box(0, 0, 1, 1), sliver])
+    with pytest.raises(InvalidInputError, match="^obstacle 1.*zero area|^obstacle 1.*collinear"):
+        igpath.Environment([GOOD, multi])
 
 
 @pytest.mark.parametrize("raw", ["abc", 5, None])
