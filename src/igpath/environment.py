@@ -67,16 +67,22 @@ def _as_bounds(value: Any) -> tuple[float, float, float, float] | None:
 
 
 def _local_origin(vertices: Sequence[np.ndarray]) -> np.ndarray:
-    """A whole-number origin at the centre of the obstacles, so planning runs on small numbers.
+    """Return the local frame's origin: 0, or a whole number at the centre of far-off obstacles.
 
     Subtracting a nearby whole number is exact for coordinates near it (Sterbenz), so
     UTM-sized inputs keep their full precision in the local frame and come back unchanged.
+    Obstacles near zero keep the world frame (origin 0).
     """
     if not vertices:
         return np.zeros(2)
     stacked = np.concatenate(vertices)
-    centre = (stacked.min(axis=0) + stacked.max(axis=0)) / 2
-    return np.round(centre)
+    lo, hi = stacked.min(axis=0), stacked.max(axis=0)
+    # Coordinates not far from zero lose nothing in the world frame, and keeping it makes
+    # world <-> local exact: a returned waypoint (on a cover's boundary) stays on it, so
+    # re-planning from it is allowed.
+    if float(np.abs(stacked).max()) <= 64.0 * max(float((hi - lo).max()), 1.0):
+        return np.zeros(2)
+    return np.round((lo + hi) / 2)
 
 
 class Environment:

@@ -204,3 +204,17 @@ def test_transformed_scene_gives_the_transformed_path(name):
             assert a.success and b.success
             assert b.length == pytest.approx(a.length * factor, rel=1e-9)
             assert np.allclose(b.path, f(a.path), rtol=0, atol=1e-9 * area)
+
+
+def test_replanning_from_any_waypoint_is_accepted():
+    """A waypoint lies on a cover's boundary, where a start is allowed: a UAV re-planning
+    from where it is (a waypoint of its last path) must not be told it is inside the cover."""
+    for area, count in MAPS.values():
+        sc = random_scenario(area, count, 4, goals=15)
+        env = igpath.Environment(sc.obstacles, clearance=0.5)
+        for goal in sc.goals:
+            res = env.plan(sc.start, goal)
+            for waypoint in res.path[1:-1]:
+                again = env.plan(waypoint, goal)  # no InvalidInputError
+                assert again.success
+                assert_valid_path(again, waypoint, goal, sc.obstacles, 0.5)
