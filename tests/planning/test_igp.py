@@ -218,3 +218,14 @@ def test_replanning_from_any_waypoint_is_accepted():
                 again = env.plan(waypoint, goal)  # no InvalidInputError
                 assert again.success
                 assert_valid_path(again, waypoint, goal, sc.obstacles, 0.5)
+
+
+@pytest.mark.xfail(strict=True, reason="far from zero the local frame rounds waypoints by an "
+                   "ulp into their cover, so some are refused as starts (known limitation)")
+def test_replanning_from_waypoints_far_from_zero():
+    shift = np.array([500_000.0, 4_100_000.0])
+    sc = random_scenario(40, 30, 4, goals=15)
+    env = igpath.Environment([o + shift for o in sc.obstacles], clearance=0.5)
+    for goal in sc.goals:
+        for waypoint in env.plan(sc.start + shift, goal + shift).path[1:-1]:
+            env.plan(waypoint, goal + shift)
