@@ -120,3 +120,19 @@ def test_signed_area_sign_follows_winding():
     sq = np.array([[0, 0], [3, 0], [3, 2], [0, 2]], dtype=float)
     assert signed_area(sq) == 6.0
     assert signed_area(sq[::-1]) == -6.0
+
+
+@pytest.mark.parametrize("offset", [1e7, 5e8, -3e9])
+@given(int_points.filter(_non_collinear))
+def test_far_from_zero_hull_is_still_right(offset, pts):
+    """Far-off coordinates (UTM northings, say) must not cost the area's sign or the hull."""
+    small = np.array(pts, dtype=float) * 0.01  # a polygon a fraction of a unit across
+    far = small + offset  # rounded to the far coordinates' precision
+    hull = convex_hull(far)
+    assert signed_area(hull) > 0
+    near = convex_hull(far - offset)  # the same points, exactly (Sterbenz), near zero
+    assert signed_area(hull) == pytest.approx(signed_area(near), rel=1e-6)
+    n = len(hull)
+    local = hull - offset
+    for i in range(n):
+        assert _cross(local[i], local[(i + 1) % n], local[(i + 2) % n]) > 0

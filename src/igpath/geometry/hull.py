@@ -28,7 +28,8 @@ def signed_area(vertices: np.ndarray) -> float:
     >>> signed_area(np.array([[0, 0], [1, 0], [0, 1]], float))
     0.5
     """
-    x, y = vertices[:, 0], vertices[:, 1]
+    # Relative to a vertex: far from zero (UTM), raw products would cancel catastrophically.
+    x, y = vertices[:, 0] - vertices[0, 0], vertices[:, 1] - vertices[0, 1]
     return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
 
 
