@@ -13,7 +13,8 @@ with ``shortcut=False`` (the paper's algorithm exactly):
   method's length ratio to it (median / p95 / max), SUCCESS only.
 
 Bar for igp: median query <= 1 ms, SUCCESS >= 99 % (exit status 1 when missed). Failing
-queries are listed with their messages. ``--out FILE.json`` writes every query's raw record with versions, host and seeds.
+queries are listed with their messages. ``--out FILE.json`` writes every query's raw
+record with versions, host and seeds.
 
 Run: ``python benchmarks/igp.py [--seeds 5] [--targets 50] [--repeat 3] [--out raw.json]``
 """
