@@ -105,6 +105,23 @@ def test_clearance_zero_and_paper_mode_paths_are_valid(random_maps):
                 assert_valid_path(res, sc.start, goal, sc.obstacles, 0.0)
 
 
+def test_paper_mode_keeps_its_shifted_points_unless_shortcut_is_asked_for(random_maps):
+    _, scenarios = random_maps
+    sc = scenarios[2]
+    env = igpath.Environment(sc.obstacles, bounds=sc.bounds, clearance=0.5, safety="paper")
+    detoured = 0
+    for goal in sc.goals:
+        default = env.plan(sc.start, goal, "igp")
+        exact = env.plan(sc.start, goal, "igp", shortcut=False)
+        short = env.plan(sc.start, goal, "igp", shortcut=True)
+        if not (default.success and exact.success and short.success):
+            continue
+        np.testing.assert_array_equal(default.path, exact.path)
+        assert short.length <= exact.length + 1e-9
+        detoured += len(exact.path) > 2
+    assert detoured > 0
+
+
 @st.composite
 def soups(draw):
     """Random convex obstacles anywhere, overlapping or touching, of any size, and a query."""

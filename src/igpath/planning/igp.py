@@ -61,9 +61,11 @@ class IGPPlanner(Planner):
     replan : bool
         Run the re-planning pass (the paper's "quadratic programming"); False gives the
         initial path of Algorithm 3 only.
-    shortcut : bool
+    shortcut : bool, optional
         Drop waypoints whose neighbours see each other (beyond the paper). False is the
-        paper's algorithm exactly.
+        paper's algorithm exactly. Default: True with ``safety="inflate"``, False with
+        ``safety="paper"``, whose clearance lives in the shifted detour points that
+        shortcutting would remove.
     max_depth : int
         Deepest recursion of the re-planning pass.
     work_limit : int, optional
@@ -78,12 +80,14 @@ class IGPPlanner(Planner):
         obstacle_model: ObstacleModel,
         *,
         replan: bool = True,
-        shortcut: bool = True,
+        shortcut: bool | None = None,
         max_depth: int = 12,
         work_limit: int | None = None,
     ) -> None:
         super().__init__(env, obstacle_model)
         self.replan = check_flag("replan", replan)
+        if shortcut is None:
+            shortcut = env.safety is not Safety.PAPER
         self.shortcut = check_flag("shortcut", shortcut)
         self.max_depth = check_count("max_depth", max_depth, 0)
         self.work_limit = None if work_limit is None else check_count("work_limit", work_limit, 1)
