@@ -1,38 +1,25 @@
-"""Shared pytest configuration: hypothesis profiles.
+"""Shared fixtures and hypothesis profiles for the igpath test suite.
 
-``ci`` (selected when the environment variable ``CI`` is ``true``) runs fewer examples,
-derandomised and without deadlines, so the suite is reproducible and fits the CI budget;
-``dev`` (the default) explores more; ``stress`` is for hunting bugs by hand.
-``HYPOTHESIS_PROFILE`` overrides the choice.
+Profiles: ``ci`` (fewer examples, derandomised, no deadline) is selected when the
+environment variable ``CI`` is ``true``; ``dev`` (alias ``default``) otherwise; ``stress``
+is for hunting bugs by hand. ``IGPATH_HYPOTHESIS_PROFILE`` (or ``HYPOTHESIS_PROFILE``)
+names one explicitly. Tests that set ``max_examples`` themselves keep their own count.
 """
 
 import os
 
+import matplotlib
 from hypothesis import HealthCheck, settings
 
-settings.register_profile(
-    "ci",
-    max_examples=25,
-    deadline=None,
-    derandomize=True,
-    print_blob=True,
-    suppress_health_check=[HealthCheck.too_slow],
-)
-settings.register_profile(
-    "dev",
-    max_examples=60,
-    deadline=None,
-    print_blob=True,
-    suppress_health_check=[HealthCheck.too_slow],
-)
+matplotlib.use("Agg")
 
-settings.register_profile(
-    "stress",
-    max_examples=600,
-    deadline=None,
-    print_blob=True,
-    suppress_health_check=[HealthCheck.too_slow],
-)
+_COMMON = {"deadline": None, "print_blob": True, "suppress_health_check": [HealthCheck.too_slow]}
+settings.register_profile("ci", max_examples=25, derandomize=True, **_COMMON)
+settings.register_profile("dev", max_examples=60, **_COMMON)
+settings.register_profile("default", max_examples=60, **_COMMON)
+settings.register_profile("stress", max_examples=600, **_COMMON)
 
-_default = "ci" if os.environ.get("CI", "").lower() == "true" else "dev"
-settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", _default))
+_chosen = os.environ.get("IGPATH_HYPOTHESIS_PROFILE") or os.environ.get("HYPOTHESIS_PROFILE")
+if not _chosen:
+    _chosen = "ci" if os.environ.get("CI", "").lower() == "true" else "dev"
+settings.load_profile(_chosen)

@@ -227,7 +227,8 @@ class ObstacleSet:
         if len(self.geoms):
             box = shapely.bounds(self.geoms)
             diagonal = np.hypot(box[:, 2] - box[:, 0], box[:, 3] - box[:, 1])
-            self.piece_length = 2.0 * float(np.median(diagonal))
+            length = 2.0 * float(np.nanmedian(diagonal)) if np.isfinite(diagonal).any() else 0.0
+            self.piece_length = length if length > 0 else np.inf
         else:
             self.piece_length = np.inf
 
@@ -241,10 +242,10 @@ class ObstacleSet:
         run on the whole segment, so answers are unchanged.
         """
         d = b - a
-        pieces = math.ceil(math.hypot(d[0], d[1]) / self.piece_length)
-        if not pieces > 4:  # also for a NaN length
+        ratio = math.hypot(d[0], d[1]) / self.piece_length
+        if not ratio > 4:  # also for NaN (an empty set's piece length is inf or nan)
             return None
-        pieces = min(pieces, 4096)
+        pieces = min(math.ceil(ratio), 4096)
         t = np.linspace(0.0, 1.0, pieces + 1)[:, None]
         pts = a + t * d
         pts[0], pts[-1] = a, b
@@ -380,7 +381,7 @@ class ObstacleSet:
         if len(self.geoms) == 0:
             return float("inf")
         xmin, ymin, xmax, ymax = shapely.bounds(geometry)
-        if math.hypot(xmax - xmin, ymax - ymin) > 4 * self.piece_length:
+        if math.hypot(xmax - xmin, ymax - ymin) > 4 * self.piece_length:  # False for NaN
             # A long path: the obstacle nearest to the whole path is nearest to one of its
             # pieces, so the nearest obstacle of every piece is a complete candidate set.
             coords = shapely.get_coordinates(shapely.segmentize(geometry, self.piece_length))

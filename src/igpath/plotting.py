@@ -15,8 +15,10 @@ if TYPE_CHECKING:
 
 __all__ = ["plot", "save_figure"]
 
-_COLOURS = {"igp": "tab:red", "traditional": "tab:orange", "astar": "tab:blue",
-            "visgraph": "tab:green"}
+# Colour, line style and width per method; the exact path is drawn thin and dashed so the
+# paths that coincide with it stay visible.
+_STYLES = {"igp": ("tab:red", "-", 2.4), "traditional": ("tab:orange", "-.", 1.4),
+           "astar": ("tab:blue", "-", 1.2), "visgraph": ("black", "--", 0.9)}
 
 
 def plot(
@@ -62,8 +64,9 @@ def plot(
     for res in results:
         if not res.success:
             continue
-        ax.plot(res.path[:, 0], res.path[:, 1], "-o", markersize=2.5, linewidth=1.4,
-                color=_COLOURS.get(res.method), label=f"{res.method} ({res.length:.2f})")
+        colour, style, width = _STYLES.get(res.method, (None, "-", 1.4))
+        ax.plot(res.path[:, 0], res.path[:, 1], marker="o", markersize=2.5, linestyle=style,
+                linewidth=width, color=colour, label=f"{res.method} ({res.length:.2f})")
         start = res.path[0] if start is None else start
         goal = res.path[-1] if goal is None else goal
     if start is not None:
@@ -102,11 +105,18 @@ def save_figure(ax: Axes, path: str, dpi: int = 120) -> None:
 
     import matplotlib.pyplot as plt
 
+    from .errors import InvalidInputError
     from .io.atomic import write_atomic
 
     fig = ax.figure
+    fmt = path.rsplit(".", 1)[-1].lower() if "." in path else "png"
+    formats = fig.canvas.get_supported_filetypes()
+    if fmt not in formats:
+        plt.close(fig)
+        listed = ", ".join(sorted(formats))
+        raise InvalidInputError(f"{path}: unknown figure format {fmt!r}; choose one of {listed}")
     fig.tight_layout()
     buffer = io.BytesIO()
-    fig.savefig(buffer, dpi=dpi, format=path.rsplit(".", 1)[-1].lower() if "." in path else "png")
+    fig.savefig(buffer, dpi=dpi, format=fmt)
     plt.close(fig)
     write_atomic(path, buffer.getvalue())

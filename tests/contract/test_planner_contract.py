@@ -47,6 +47,13 @@ METHOD_MODELS = [
 MEASURED: dict[str, str] = {}
 
 
+def _options(method: str, scene: Scene) -> dict:
+    """Options that must follow the scene's scale (a grid planner's cell size)."""
+    if "resolution" in planner_class(method).option_names():
+        return {"resolution": 0.25 * scene.scale}  # about 100 cells across a scene
+    return {}
+
+
 def _env(scene: Scene, safety: str = "inflate") -> Environment:
     return Environment(scene.obstacles, clearance=scene.clearance, safety=safety,
                        bounds=scene.bounds)
@@ -72,7 +79,8 @@ def _plan_and_check(env: Environment, scene: Scene, method: str, model: str,
                     reference: Reference) -> igpath.PlanResult | None:
     """Plan one query and check the answer independently; None when an endpoint is rejected."""
     try:
-        res = env.plan(scene.start, scene.goal, method, obstacles=model, time_limit=TIME_LIMIT)
+        res = env.plan(scene.start, scene.goal, method, obstacles=model, time_limit=TIME_LIMIT,
+                       **_options(method, scene))
     except InvalidInputError as exc:
         msg = str(exc)
         assert msg.startswith(("start:", "goal:")), f"unexpected rejection: {msg}"
@@ -171,7 +179,8 @@ def test_no_method_succeeds_where_visgraph_finds_no_path(scene: Scene) -> None:
     for method, model in METHOD_MODELS:
         try:
             answers[method, model] = env.plan(scene.start, scene.goal, method, obstacles=model,
-                                              time_limit=TIME_LIMIT).status
+                                              time_limit=TIME_LIMIT,
+                                              **_options(method, scene)).status
         except InvalidInputError:
             return  # an endpoint inside an obstacle: nothing to compare
     for model in [m for (meth, m) in answers if meth == "visgraph"]:
@@ -196,7 +205,7 @@ def test_no_method_succeeds_where_the_brute_force_oracle_finds_no_path(scene: Sc
     for method, model in METHOD_MODELS:
         if model != "hull":
             continue
-        res = env.plan(s, g, method, time_limit=TIME_LIMIT)
+        res = env.plan(s, g, method, time_limit=TIME_LIMIT, **_options(method, scene))
         if not exists:
             assert res.status is not PlanStatus.SUCCESS, f"{method} succeeded without a path"
 

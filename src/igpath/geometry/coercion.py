@@ -19,16 +19,23 @@ MAX_COORDINATE = 1e12
 def _as_float_array(value: Any, what: str) -> np.ndarray:
     if isinstance(value, str | bytes):
         raise InvalidInputError(f"{what}: expected numbers, got a string {value!r}")
+    if _has_bool(value):
+        raise InvalidInputError(f"{what}: coordinates are not numeric (got True/False)")
     try:
         raw = np.asarray(value)
         # Strings ("0", "NaN") and booleans are not coordinates, even where NumPy casts them.
         if raw.dtype.kind in "USb":
             kind = "booleans" if raw.dtype.kind == "b" else "strings"
-            raise InvalidInputError(f"{what}: expected numbers, got {kind}")
+            raise InvalidInputError(f"{what}: coordinates are not numeric (got {kind})")
         arr = raw.astype(np.float64) if raw.dtype != np.float64 else raw
     except InvalidInputError:
         raise
     except (TypeError, ValueError) as exc:
+        if "inhomogeneous" in str(exc):
+            # NumPy's words for ragged nesting: a shape problem, not a numeric one.
+            raise InvalidInputError(
+                f"{what}: wrong shape, ragged coordinates (points of different lengths)"
+            ) from None
         raise InvalidInputError(f"{what}: coordinates are not numeric ({exc})") from None
     except OverflowError:
         raise InvalidInputError(f"{what}: a coordinate is too large for a float") from None
@@ -41,6 +48,17 @@ def _check_magnitude(arr: np.ndarray, what: str) -> None:
         raise InvalidInputError(
             f"{what}: coordinates must be within ±{MAX_COORDINATE:g}, got {biggest:g}"
         )
+
+
+def _has_bool(value: Any, depth: int = 2) -> bool:
+    """Return True if ``value`` is or nests (``depth`` levels) a bool: JSON true is no number."""
+    if isinstance(value, bool | np.bool_):
+        return True
+    if isinstance(value, np.ndarray):
+        return value.dtype.kind == "b"
+    if depth > 0 and isinstance(value, list | tuple):
+        return any(_has_bool(v, depth - 1) for v in value)
+    return False
 
 
 def as_point(value: Any, what: str) -> np.ndarray:

@@ -8,7 +8,7 @@ import os
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -16,25 +16,26 @@ from ..errors import InvalidInputError
 from ..planning.base import PlanResult
 from .atomic import write_atomic
 
-__all__ = [
-    "PlanOutput",
-    "WRITERS",
-    "register_writer",
-    "check_output_path",
-    "write_output",
-    "result_to_dict",
-]
+if TYPE_CHECKING:
+    from .mission import GeoMission
+
+__all__ = ["PlanOutput", "WRITERS", "register_writer", "write_output", "result_to_dict"]
 
 
 @dataclass
 class PlanOutput:
-    """Everything an output writer may need: the results and what they were planned on."""
+    """Everything an output writer may need: the results and what they were planned on.
+
+    ``geo`` is set for a geographic (GeoJSON) scenario: the route in lon/lat, the zones and
+    the mission settings the mission writers (``.plan``, ``.waypoints``, ...) need.
+    """
 
     results: Sequence[PlanResult]
     goals: Sequence[np.ndarray]
     start: np.ndarray
     obstacles: Sequence[np.ndarray]
     extra: dict[str, Any] = field(default_factory=dict)
+    geo: GeoMission | None = None
 
 
 Writer = Callable[[str | os.PathLike[str], PlanOutput], None]
@@ -53,26 +54,6 @@ def register_writer(suffix: str) -> Callable[[Writer], Writer]:
     return deco
 
 
-def check_output_path(path: str | os.PathLike[str]) -> None:
-    """Raise InvalidInputError unless ``path`` has a known suffix and an existing directory.
-
-    Called for every output before any is written, so a bad last output never leaves the
-    earlier ones written.
-
-    Parameters
-    ----------
-    path : path-like
-        Destination.
-    """
-    suffix = Path(path).suffix.lower()
-    if suffix not in WRITERS:
-        listed = ", ".join(sorted(WRITERS))
-        raise InvalidInputError(f"{path}: unknown output suffix {suffix!r}; choose one of {listed}")
-    parent = Path(path).parent
-    if not parent.is_dir():
-        raise InvalidInputError(f"{path}: directory {str(parent)!r} does not exist")
-
-
 def write_output(path: str | os.PathLike[str], output: PlanOutput) -> None:
     """Write ``output`` in the format its suffix names.
 
@@ -88,8 +69,11 @@ def write_output(path: str | os.PathLike[str], output: PlanOutput) -> None:
     InvalidInputError
         If no writer is registered for the suffix.
     """
-    check_output_path(path)
-    WRITERS[Path(path).suffix.lower()](path, output)
+    suffix = Path(path).suffix.lower()
+    if suffix not in WRITERS:
+        listed = ", ".join(sorted(WRITERS))
+        raise InvalidInputError(f"{path}: unknown output suffix {suffix!r}; choose one of {listed}")
+    WRITERS[suffix](path, output)
 
 
 def _finite_or_none(x: float) -> float | None:

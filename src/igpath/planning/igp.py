@@ -19,7 +19,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..options import ObstacleModel, Safety
+from ..options import ObstacleModel, Safety, check_count, check_flag
 from .base import (
     Deadline,
     Planner,
@@ -68,9 +68,11 @@ class IGPPlanner(Planner):
     replan : bool
         Run the re-planning pass (the paper's "quadratic programming"); False gives the
         initial path of Algorithm 3 only.
-    shortcut : bool
+    shortcut : bool, optional
         Drop waypoints whose neighbours see each other (beyond the paper). False is the
-        paper's algorithm exactly.
+        paper's algorithm exactly. Default: True with ``safety="inflate"``, False with
+        ``safety="paper"``, whose clearance lives in the shifted detour points that
+        shortcutting would remove.
     max_depth : int
         Deepest recursion of the re-planning pass.
     work_limit : int, optional
@@ -85,15 +87,17 @@ class IGPPlanner(Planner):
         obstacle_model: ObstacleModel,
         *,
         replan: bool = True,
-        shortcut: bool = True,
+        shortcut: bool | None = None,
         max_depth: int = 12,
         work_limit: int | None = None,
     ) -> None:
         super().__init__(env, obstacle_model)
-        self.replan = bool(replan)
-        self.shortcut = bool(shortcut)
-        self.max_depth = int(max_depth)
-        self.work_limit = work_limit
+        self.replan = check_flag("replan", replan)
+        if shortcut is None:
+            shortcut = env.safety is not Safety.PAPER
+        self.shortcut = check_flag("shortcut", shortcut)
+        self.max_depth = check_count("max_depth", max_depth, 0)
+        self.work_limit = None if work_limit is None else check_count("work_limit", work_limit, 1)
         self._shift = env.clearance if env.safety is Safety.PAPER else 0.0
 
     def query(self, start: np.ndarray, goal: np.ndarray, deadline: Deadline) -> PlannerOutput:
