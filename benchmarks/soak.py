@@ -9,8 +9,10 @@ With ``--oracle`` (default on) a brute-force visibility graph says which queries
 solvable, so FAILED answers on solvable queries are counted per method.
 
 Prints: queries run, invalid paths (must be 0), exceptions (must be 0), statuses by method,
-FAILED on solvable queries, the slowest query. Exit code 1 if any path was invalid or any
-exception escaped.
+FAILED and NO_PATH answers on solvable queries, the slowest query. (Among disjoint convex
+covers a path always exists in the unbounded plane, so "unsolvable" stays 0 unless a
+planner confines itself to the bounds, as the grid of astar does.) Exit code 1 if any path
+was invalid or any exception escaped.
 
 Usage: ``python benchmarks/soak.py [--queries 100000] [--scenarios 200] [--quick]
 [--seed 0] [--json out.json]``.
@@ -35,6 +37,7 @@ import igpath  # noqa: E402
 from contract.oracle import Reference, VisibilityOracle, check_path  # noqa: E402
 from igpath import Environment, InvalidInputError, PlanStatus  # noqa: E402
 from igpath.generate import random_obstacles  # noqa: E402
+from igpath.planning.registry import planner_class  # noqa: E402
 
 
 def star(centre: np.ndarray, radius: float, rng: np.random.Generator) -> np.ndarray:
@@ -108,6 +111,7 @@ def main(argv: list[str] | None = None) -> int:
           f"time limit {args.time_limit:g} s")
     statuses: dict[str, dict[str, int]] = {m: {} for m in methods}
     failed_solvable = dict.fromkeys(methods, 0)
+    no_path_solvable = dict.fromkeys(methods, 0)
     seconds_by_method = dict.fromkeys(methods, 0.0)
     solvable = unsolvable = 0
     invalid: list[str] = []
@@ -123,6 +127,10 @@ def main(argv: list[str] | None = None) -> int:
             print(f"scenario {index}: refused ({exc})")
             continue
         reference = Reference(sc["obstacles"], "hull")
+        # A grid planner's cell follows the scenario's scale (about 4 cells per unit).
+        options = {m: ({"resolution": 0.25 * sc["scale"]}
+                       if "resolution" in planner_class(m).option_names() else {})
+                   for m in methods}
         oracle = VisibilityOracle(env.planning_obstacles().vertices) if args.oracle else None
         rng = np.random.default_rng([args.seed, index, 1])
         for s, g in free_pairs(env, sc["bounds"], per, rng):
@@ -137,7 +145,8 @@ def main(argv: list[str] | None = None) -> int:
                          f"{s.tolist()} -> {g.tolist()}")
                 t0 = time.perf_counter()
                 try:
-                    res = env.plan(s, g, method, time_limit=args.time_limit)
+                    res = env.plan(s, g, method, time_limit=args.time_limit,
+                                   **options[method])
                 except Exception:  # noqa: BLE001 - counting every escape is the point
                     crashes.append(f"{where}: {traceback.format_exc(limit=3)}")
                     continue
@@ -156,6 +165,8 @@ def main(argv: list[str] | None = None) -> int:
                         invalid.append(f"{where}: SUCCESS where the oracle finds no path")
                 elif res.status is PlanStatus.FAILED and exists:
                     failed_solvable[method] += 1
+                elif res.status is PlanStatus.NO_PATH and exists:
+                    no_path_solvable[method] += 1
     total = time.perf_counter() - t_start
 
     print(f"queries run: {run} in {total:.1f} s")
@@ -176,7 +187,8 @@ def main(argv: list[str] | None = None) -> int:
               f"unsolvable: {unsolvable}")
         for method in methods:
             rate = 100 * failed_solvable[method] / max(solvable, 1)
-            print(f"  {method:<12} FAILED on solvable: {failed_solvable[method]} ({rate:.2f} %)")
+            print(f"  {method:<12} FAILED on solvable: {failed_solvable[method]} ({rate:.2f} %), "
+                  f"NO_PATH on solvable: {no_path_solvable[method]}")
     print(f"slowest query: {slowest[0] * 1e3:.1f} ms, {slowest[1]}")
     if args.json:
         Path(args.json).write_text(json.dumps({
@@ -184,6 +196,7 @@ def main(argv: list[str] | None = None) -> int:
             "seed": args.seed, "scenarios": args.scenarios, "queries_per_method": per,
             "queries_run": run, "seconds": total, "invalid": invalid, "exceptions": crashes,
             "statuses": statuses, "solvable": solvable, "failed_on_solvable": failed_solvable,
+            "no_path_on_solvable": no_path_solvable,
             "slowest": {"seconds": slowest[0], "query": slowest[1]},
         }, indent=1), encoding="utf-8")
     return 1 if invalid or crashes else 0
