@@ -251,7 +251,7 @@ def _read_zone(index: int, what: str, gtype: str, coords: Any,
     if clearance is not None:
         if isinstance(clearance, bool) or not isinstance(clearance, int | float):
             raise InvalidInputError(f"{what}: clearance_m must be a number, got {clearance!r}")
-        if not math.isfinite(clearance) or clearance < 0:
+        if not _finite(clearance) or clearance < 0:
             raise InvalidInputError(
                 f"{what}: clearance_m must be finite and >= 0, got {clearance!r}")
         clearance = float(clearance)
@@ -297,9 +297,16 @@ def _position(value: Any, what: str) -> np.ndarray:
         raise InvalidInputError(f"{what}: expected a position [lon, lat] (or [lon, lat, alt]), "
                                 f"got {value!r}")
     for v in value:
-        if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+        if isinstance(v, bool) or not isinstance(v, int | float) or not _finite(v):
             raise InvalidInputError(f"{what}: coordinates must be finite numbers, got {value!r}")
     return _in_range(float(value[0]), float(value[1]), what)
+
+
+def _finite(v: int | float) -> bool:
+    try:
+        return math.isfinite(v)
+    except OverflowError:  # an int too large for a float (JSON allows any number of digits)
+        return False
 
 
 def _in_range(lon: float, lat: float, what: str) -> np.ndarray:
