@@ -7,8 +7,9 @@ Environment (clearance 0.5), then runs seeded random queries between free points
 ≤ 2 s and igp median ≤ 20 ms at 10,000 obstacles, judged on queries between random free
 points anywhere on the map (they cross up to ~140 obstacles at 10,000); the median of
 "local" queries (goal within ten cells of the start) is printed beside it. Every other
-registered method (``visgraph`` among them) has its preparation timed, with the growth of
-the process's peak memory.
+registered method (``visgraph`` among them) is prepared and queried in a child process
+with a time limit (``--prepare-timeout``) and an address-space cap (``--memory-cap``), and
+its preparation time and peak resident memory are printed (or why it did not finish).
 
 Usage: ``python benchmarks/scale.py [--sizes 10 100 1000 10000] [--queries 50] [--seed 0]
 [--json out.json]``.
@@ -19,6 +20,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import multiprocessing
 import platform
 import resource
 import statistics
@@ -92,6 +94,45 @@ def time_queries(env: Environment, method: str, pairs: list[tuple[np.ndarray, np
     return seconds, statuses
 
 
+def _prepare_child(conn, method: str, obstacles: list[np.ndarray], side: float,
+                   pairs: list, time_limit: float, memory_cap: float) -> None:
+    """Child process: build the environment, prepare ``method``, time its queries."""
+    cap = int(memory_cap * 2**30)
+    resource.setrlimit(resource.RLIMIT_AS, (cap, cap))
+    try:
+        env = Environment(obstacles, clearance=0.5, bounds=(0.0, 0.0, side, side))
+        t0 = time.perf_counter()
+        env.planner(method)
+        prep = time.perf_counter() - t0
+        secs, stat = time_queries(env, method, pairs, time_limit)
+        rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024  # KiB → MiB
+        conn.send({"prepare_s": prep, "peak_rss_mb": rss,
+                   "median_ms": 1e3 * statistics.median(secs), "statuses": stat})
+    except MemoryError:
+        conn.send({"error": f"prepare exceeded the {memory_cap:g} GiB memory cap"})
+    except Exception as exc:  # noqa: BLE001 - reported, not hidden
+        conn.send({"error": f"{type(exc).__name__}: {exc}"})
+
+
+def prepare_elsewhere(method: str, obstacles: list[np.ndarray], side: float, pairs: list,
+                      time_limit: float, timeout: float, memory_cap: float) -> dict:
+    """Prepare and query ``method`` in a child process with a time and memory cap."""
+    ctx = multiprocessing.get_context("fork")
+    parent, child = ctx.Pipe(duplex=False)
+    proc = ctx.Process(target=_prepare_child,
+                       args=(child, method, obstacles, side, pairs, time_limit, memory_cap))
+    t0 = time.perf_counter()
+    proc.start()
+    child.close()
+    got = parent.poll(timeout)
+    result = parent.recv() if got else {"error": f"prepare + queries took > {timeout:g} s"}
+    if proc.is_alive():
+        proc.kill()
+    proc.join()
+    result.setdefault("wall_s", time.perf_counter() - t0)
+    return result
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--sizes", type=int, nargs="+", default=[10, 100, 1000, 10000])
@@ -102,6 +143,10 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--methods", nargs="*", default=None,
                         help="other methods to time beside igp (default: all registered)")
+    parser.add_argument("--prepare-timeout", type=float, default=300.0,
+                        help="seconds allowed to prepare another method (in a child process)")
+    parser.add_argument("--memory-cap", type=float, default=4.0,
+                        help="address-space cap in GiB for that child process")
     parser.add_argument("--json", help="also write the raw results here")
     args = parser.parse_args(argv)
 
@@ -111,7 +156,7 @@ def main(argv: list[str] | None = None) -> int:
     rows = []
     header = (f"{'obstacles':>9} {'covers':>7} {'prepare s':>9} {'igp med ms':>10} "
               f"{'igp p90 ms':>10} {'igp max ms':>10} {'local med':>10}  "
-              "igp statuses; other methods: median ms, prepare s / peak-RSS growth")
+              "igp statuses; other methods: median ms (prepare s / child peak RSS)")
     print(header)
     print("-" * len(header))
     for n in args.sizes:
@@ -135,19 +180,14 @@ def main(argv: list[str] | None = None) -> int:
         for method in methods:
             if method == "igp":
                 continue
-            rss0 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-            t0 = time.perf_counter()
-            env.planner(method)
-            prep = time.perf_counter() - t0
-            # Growth of the process's peak resident memory (KiB on Linux): an upper bound
-            # of what preparing this method kept or used at once, without tracing slowdowns.
-            peak = 1024 * (resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - rss0)
-            secs, stat = time_queries(env, method, pairs[: args.other_queries], args.time_limit)
-            row["other"][method] = {"prepare_s": prep, "prepare_peak_mb": peak / 2**20,
-                                    "median_ms": 1e3 * statistics.median(secs),
-                                    "statuses": stat}
-            extra = f" prep {prep:.2f}s/{peak / 2**20:.0f}MB" if prep > 0.01 else ""
-            notes.append(f"{method} {1e3 * statistics.median(secs):.1f}{extra}")
+            other = prepare_elsewhere(method, obstacles, side, pairs[: args.other_queries],
+                                      args.time_limit, args.prepare_timeout, args.memory_cap)
+            row["other"][method] = other
+            if "error" in other:
+                notes.append(f"{method}: {other['error']}")
+            else:
+                notes.append(f"{method} {other['median_ms']:.1f} (prep "
+                             f"{other['prepare_s']:.2f}s/{other['peak_rss_mb']:.0f}MB)")
         rows.append(row)
         print(f"{n:>9} {row['covers']:>7} {prepare:>9.3f} {row['igp_median_ms']:>10.2f} "
               f"{row['igp_p90_ms']:>10.2f} {row['igp_max_ms']:>10.2f} "
