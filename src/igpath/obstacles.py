@@ -311,6 +311,43 @@ class ObstacleSet:
             return hits
         return hits[shapely.relate_pattern(seg, self.geoms[hits], INTERIORS_MEET)]
 
+    def blocked_segments(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """Return, for many segments at once, whether each meets an obstacle's interior.
+
+        The same answers as :meth:`blocking` segment by segment, with one tree query and
+        one exact predicate call for all the short segments together.
+
+        Parameters
+        ----------
+        a, b : numpy.ndarray
+            End points, shape (K, 2) each.
+
+        Returns
+        -------
+        numpy.ndarray of bool
+            Shape (K,).
+        """
+        a, b = np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64)
+        out = np.zeros(len(a), dtype=bool)
+        if len(a) == 0 or len(self.geoms) == 0:
+            return out
+        d = b - a
+        long = np.hypot(d[:, 0], d[:, 1]) > 4 * self.piece_length
+        for i in np.flatnonzero(long):
+            out[i] = len(self.blocking(a[i], b[i])) > 0
+        short = np.flatnonzero(~long)
+        if len(short) == 0:
+            return out
+        segs = shapely.linestrings(np.stack([a[short], b[short]], axis=1))
+        degenerate = np.all(a[short] == b[short], axis=1)
+        if degenerate.any():
+            segs[degenerate] = shapely.points(a[short][degenerate])
+        seg_of, geom_of = self.tree.query(segs, predicate="intersects")
+        if len(seg_of):
+            hit = shapely.relate_pattern(segs[seg_of], self.geoms[geom_of], INTERIORS_MEET)
+            out[short[seg_of[hit]]] = True
+        return out
+
     def is_free(self, a: np.ndarray, b: np.ndarray) -> bool:
         """Return True if the segment a–b meets no obstacle's interior."""
         return len(self.blocking(a, b)) == 0

@@ -115,7 +115,10 @@ class IGPPlanner(Planner):
             else:
                 inner = [p for seg in segments for p in seg]
             path = np.vstack([start, *inner, goal]) if inner else np.vstack([start, goal])
-            if self.replan:
+            if self.replan and self._shift > 0.0:
+                # Step 3 is needed only with the paper's shift. Without it every leg is
+                # already known free: each link was tested in _link, and every other leg is
+                # an edge of a cover, which cannot enter another (covers are disjoint).
                 path = self._repair_legs(path, budget, deadline, stats)
             stats["iterations"] = budget.used
             stats["waypoints_before_shortcut"] = len(path)
@@ -144,15 +147,15 @@ class IGPPlanner(Planner):
     def _link(self, a: np.ndarray, segments: list[np.ndarray], b: np.ndarray, depth: int,
               budget: WorkBudget, deadline: Deadline, stats: dict) -> list[np.ndarray]:
         """Join ``a``, the segments and ``b``, re-planning every blocked link between them."""
-        obstacles = self.obstacles
+        pieces = [*segments, b[None, :]]
+        ends = np.array([a] + [seg[-1] for seg in segments])
+        firsts = np.array([seg[0] for seg in pieces])
+        blocked = self.obstacles.blocked_segments(ends, firsts)
         out: list[np.ndarray] = []
-        previous = a
-        for seg in [*segments, b[None, :]]:
-            first = seg[0]
-            if not obstacles.is_free(previous, first):
+        for seg, previous, first, is_blocked in zip(pieces, ends, firsts, blocked, strict=True):
+            if is_blocked:
                 out.extend(self._connect(previous, first, depth + 1, budget, deadline, stats))
             out.extend(seg)
-            previous = seg[-1]
         out.pop()  # that is b itself
         return out
 

@@ -31,17 +31,19 @@ def shortcut(path: np.ndarray, obstacles: ObstacleSet, deadline: Deadline | None
     numpy.ndarray
         The simplified path, shape (M, 2), M <= N, same end points.
     """
-    points = [p for p in path]
-    changed = True
-    while changed and len(points) > 2:
+    points = np.asarray(path, dtype=np.float64).reshape(-1, 2)
+    while len(points) > 2:
         if deadline is not None:
             deadline.check()
-        changed = False
-        i = 1
-        while i < len(points) - 1:
-            if obstacles.is_free(points[i - 1], points[i + 1]):
-                del points[i]
-                changed = True
-            else:
-                i += 1
-    return np.array(points, dtype=np.float64).reshape(-1, 2)
+        # One pass: test every waypoint's two neighbours at once, then drop droppable
+        # waypoints that are not next to one dropped in this pass. Each drop replaces two
+        # legs by a segment that was tested free, so the path stays valid.
+        droppable = ~obstacles.blocked_segments(points[:-2], points[2:])
+        drop = np.zeros(len(points), dtype=bool)
+        for i in np.flatnonzero(droppable) + 1:
+            if not drop[i - 1]:
+                drop[i] = True
+        if not drop.any():
+            break
+        points = points[~drop]
+    return points

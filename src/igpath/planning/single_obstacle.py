@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from enum import IntEnum
+from functools import lru_cache
 
 import numpy as np
 
@@ -33,22 +34,29 @@ class Detour:
     length: float
 
 
+@lru_cache(maxsize=256)
+def _neighbours(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Indices of each vertex's predecessor and successor in a ring of ``n`` vertices."""
+    idx = np.arange(n)
+    return (idx - 1) % n, (idx + 1) % n
+
+
 def _chain(sides: np.ndarray, side: Side) -> np.ndarray:
     """Vertex indices strictly on ``side``, from the S end to the T end of the chain."""
     n = len(sides)
+    previous, following = _neighbours(n)
     on_side = sides == side
-    idx = np.arange(n)
     if side is Side.RIGHT:
         # Counter-clockwise run: starts where the previous vertex is not on the right.
-        starts = idx[on_side & ~np.roll(on_side, 1)]
+        starts = np.flatnonzero(on_side & ~on_side[previous])
         step = 1
     else:
         # Clockwise run: starts where the next (counter-clockwise) vertex is not on the left.
-        starts = idx[on_side & ~np.roll(on_side, -1)]
+        starts = np.flatnonzero(on_side & ~on_side[following])
         step = -1
     if len(starts) == 0:
-        return np.empty(0, dtype=np.intp)
-    count = int(on_side.sum())
+        return starts
+    count = int(np.count_nonzero(on_side))
     return (starts[0] + step * np.arange(count)) % n
 
 
@@ -71,10 +79,20 @@ def sees_vertices(p: np.ndarray, vertices: np.ndarray) -> np.ndarray:
     -------
     numpy.ndarray of bool
         Shape (N,).
+
+    Examples
+    --------
+    >>> square = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], float)
+    >>> sees_vertices(np.array([0.5, -1.0]), square).tolist()
+    [True, True, False, False]
     """
+    previous, following = _neighbours(len(vertices))
+    return _sees(p, vertices, vertices[following] - vertices, vertices - vertices[previous])
+
+
+def _sees(p: np.ndarray, vertices: np.ndarray, ahead: np.ndarray, behind: np.ndarray
+          ) -> np.ndarray:
     d = p - vertices
-    ahead = np.roll(vertices, -1, axis=0) - vertices
-    behind = vertices - np.roll(vertices, 1, axis=0)
     left_of_ahead = ahead[:, 0] * d[:, 1] - ahead[:, 1] * d[:, 0] > 0
     left_of_behind = behind[:, 0] * d[:, 1] - behind[:, 1] * d[:, 0] > 0
     return ~(left_of_ahead & left_of_behind)
@@ -124,7 +142,10 @@ def side_detours(
     d = t - s
     cr = d[0] * (vertices[:, 1] - s[1]) - d[1] * (vertices[:, 0] - s[0])
     sides = np.sign(cr).astype(np.int8)
-    seen_from_s, sees_t = sees_vertices(s, vertices), sees_vertices(t, vertices)
+    previous, following = _neighbours(len(vertices))
+    ahead, behind = vertices[following] - vertices, vertices - vertices[previous]
+    seen_from_s = _sees(s, vertices, ahead, behind)
+    sees_t = _sees(t, vertices, ahead, behind)
     return (
         _side_detour(s, t, vertices, _chain(sides, Side.RIGHT), Side.RIGHT, seen_from_s, sees_t),
         _side_detour(s, t, vertices, _chain(sides, Side.LEFT), Side.LEFT, seen_from_s, sees_t),

@@ -65,7 +65,7 @@ def check_path(
         return PathCheck(False, "path does not begin at the start", math.nan)
     if not np.array_equal(path[-1], goal):
         return PathCheck(False, "path does not end at the goal", math.nan)
-    for leg in range(len(path) - 1):
+    for leg in np.flatnonzero(obstacles.blocked_segments(path[:-1], path[1:]))[:1]:
         blockers = obstacles.blocking(path[leg], path[leg + 1])
         if len(blockers):
             a, b = path[leg], path[leg + 1]
