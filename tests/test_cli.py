@@ -59,6 +59,13 @@ def test_plan_failure_exits_1(tmp_path, capsys):
     assert main(["plan", str(scenario)]) == 0  # igp gets through
 
 
+def test_time_limit_reports_timeout_and_exits_1(tmp_path, capsys):
+    scenario = _write(tmp_path, FIG5)
+    assert main(["plan", str(scenario), "--time-limit", "1e-9"]) == 1
+    assert "timeout (time limit of 1e-09 s reached)" in capsys.readouterr().out
+    assert main(["plan", str(scenario), "--time-limit", "0"]) == 2
+    assert "time_limit" in capsys.readouterr().err
+
 @pytest.mark.parametrize(
     "content, args, pattern",
     [

@@ -69,7 +69,8 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     env = Environment(scenario.obstacles, clearance=clearance, safety=args.safety,
                       bounds=scenario.bounds)
     results = [env.plan(scenario.start, goal, args.method, obstacles=args.obstacles,
-                        compare=args.compare) for goal in scenario.goals]
+                        compare=args.compare, time_limit=args.time_limit)
+               for goal in scenario.goals]
     if env.merged:
         groups = ", ".join("+".join(map(str, g)) for g in env.merged)
         print(f"merged touching obstacles: {groups}")
@@ -119,7 +120,7 @@ def _cmd_plan_geo(args: argparse.Namespace) -> int:
     scenario = read_geojson(args.scenario)
     clearance = 0.5 if args.clearance is None else args.clearance
     genv = GeoEnvironment(scenario, clearance, start=start, goal=goal, safety=args.safety)
-    res = genv.plan(args.method, compare=args.compare)
+    res = genv.plan(args.method, compare=args.compare, time_limit=args.time_limit)
     if genv.env.merged:
         groups = ", ".join("+".join(str(genv.zones[z].feature) for z in genv.zone_of(g))
                            for g in genv.env.merged)
@@ -206,6 +207,8 @@ def build_parser() -> argparse.ArgumentParser:
                    choices=[m.value for m in ObstacleModel],
                    help="obstacle model: convex covers (hull) or the polygons themselves "
                         "(polygon; visgraph only)")
+    p.add_argument("--time-limit", type=float, default=None, metavar="SECONDS",
+                   help="give up on a goal after this long (status timeout)")
     p.add_argument("--compare", action="store_true",
                    help="also print each path's length ratio to the exact optimum (visgraph)")
     p.add_argument("-o", "--out", action="append", metavar="PATH",

@@ -336,12 +336,18 @@ class Environment:
             On a bad start, goal, method, option or time limit.
         """
         model = parse_option("obstacles", obstacles, ObstacleModel)
-        planner = self.planner(method, obstacles=model, **options)
+        try:
+            planner: Planner | None = self.planner(method, obstacles=model, **options)
+            refusal = ""
+        except PlanningFailure as exc:  # the planner cannot be prepared here (e.g. too big)
+            planner, refusal = None, str(exc)
         time_limit = _as_time_limit(time_limit)
         s = self.check_endpoint(start, "start", model)
         g = self.check_endpoint(goal, "goal", model)
         t0 = time.perf_counter()
-        if np.array_equal(s, g):
+        if planner is None:
+            out = PlannerOutput(PlanStatus.FAILED, None, refusal)
+        elif np.array_equal(s, g):
             out = PlannerOutput(PlanStatus.SUCCESS, np.vstack([s, g]) - self.origin)
         else:
             try:

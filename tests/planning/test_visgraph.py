@@ -451,3 +451,19 @@ def test_batch_links_match_lazy_links_anywhere(start, goal):
         lz = np.hypot(*np.diff(lazy.path, axis=0).T).sum()
         assert lb == pytest.approx(lz, rel=1e-12)
         assert env.plan(start, goal, "visgraph").success
+
+
+def test_memory_cap_refuses_to_prepare_with_a_failed_result():
+    from igpath.planning.visgraph import estimated_prepare_mb
+
+    obstacles = [[(3 * i, 0), (3 * i + 1, 0), (3 * i + 1, 1), (3 * i, 1)] for i in range(20)]
+    env = igpath.Environment(obstacles, clearance=0.0)
+    need = estimated_prepare_mb(env.planning_obstacles())
+    assert need > 0
+    res = env.plan((-1, 0.5), (61, 0.5), "visgraph", memory_limit_mb=need / 2)
+    assert res.status is igpath.PlanStatus.FAILED
+    assert "memory_limit_mb" in res.message and "igp" in res.message
+    ok = env.plan((-1, 0.5), (61, 0.5), "visgraph", memory_limit_mb=need * 2)
+    assert ok.success
+    with pytest.raises(igpath.InvalidInputError, match="memory_limit_mb"):
+        env.plan((-1, 0.5), (61, 0.5), "visgraph", memory_limit_mb=-1)

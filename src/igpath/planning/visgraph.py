@@ -37,9 +37,10 @@ from typing import TYPE_CHECKING
 import numpy as np
 import shapely
 
+from ..errors import InvalidInputError
 from ..geometry.predicates import INTERIORS_MEET
 from ..options import ObstacleModel
-from .base import Deadline, Planner, PlannerOutput, PlanStatus
+from .base import Deadline, Planner, PlannerOutput, PlanningFailure, PlanStatus
 from .registry import register
 
 if TYPE_CHECKING:
@@ -501,6 +502,40 @@ def _separating_axes(a: np.ndarray, b: np.ndarray, poly: np.ndarray, valid: np.n
     return out
 
 
+#: Default cap on the estimated memory of preparing the graph, in MB.
+DEFAULT_MEMORY_LIMIT_MB = 4096.0
+
+# Peak bytes per (vertex pair) when preparing, measured by benchmarks/exact.py (~5 at 5,000
+# vertices, ~6 at 10,000), with a margin.
+_BYTES_PER_PAIR = 8.0
+
+
+def estimated_prepare_mb(obstacles: ObstacleSet) -> float:
+    """Estimate the peak memory (MB) of preparing the visibility graph of ``obstacles``.
+
+    Parameters
+    ----------
+    obstacles : ObstacleSet
+        The obstacles.
+
+    Returns
+    -------
+    float
+        Megabytes, growing with the square of the vertex count.
+    """
+    if obstacles.vertices is not None:
+        n = sum(len(v) for v in obstacles.vertices)
+    else:
+        n = int(shapely.get_num_coordinates(obstacles.geoms).sum())
+    return _BYTES_PER_PAIR * float(n) * float(n) / 1e6
+
+
+def _as_limit(value: object) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float) or not value > 0:
+        raise InvalidInputError(f"memory_limit_mb: must be a number > 0, got {value!r}")
+    return float(value)
+
+
 @register
 class VisibilityGraphPlanner(Planner):
     """The exact shortest path among the obstacles (reduced visibility graph + A*).
@@ -515,6 +550,9 @@ class VisibilityGraphPlanner(Planner):
         The environment.
     obstacle_model : ObstacleModel
         ``hull`` or ``polygon``.
+    memory_limit_mb : float
+        Refuse to prepare (every query then returns FAILED, saying why) when the estimated
+        peak memory exceeds this; see :func:`estimated_prepare_mb`.
 
     Attributes
     ----------
@@ -537,9 +575,18 @@ class VisibilityGraphPlanner(Planner):
     name = "visgraph"
     obstacle_models = (ObstacleModel.HULL, ObstacleModel.POLYGON)
 
-    def __init__(self, env: Environment, obstacle_model: ObstacleModel) -> None:
+    def __init__(self, env: Environment, obstacle_model: ObstacleModel, *,
+                 memory_limit_mb: float = DEFAULT_MEMORY_LIMIT_MB) -> None:
         super().__init__(env, obstacle_model)
         obstacles = self.obstacles
+        limit = _as_limit(memory_limit_mb)
+        estimate = estimated_prepare_mb(obstacles)
+        if estimate > limit:
+            raise PlanningFailure(
+                f"visgraph: preparing {len(obstacles)} obstacles needs about {estimate:,.0f} MB "
+                f"(memory grows with the square of the vertex count), over memory_limit_mb="
+                f"{limit:g}; use igp or astar, or raise the limit"
+            )
         if obstacles.vertices is not None:
             graph = convex_graph(obstacles)
         else:
