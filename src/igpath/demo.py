@@ -1,4 +1,4 @@
-"""The built-in demonstration: the paper's kind of dense 40×40 environment, planned by every method."""
+"""The built-in demonstration: a dense 40×40 map like the paper's, planned by every method."""
 
 from __future__ import annotations
 
@@ -19,7 +19,7 @@ _DEMO_GOAL = np.array([30.0, 38.0])
 
 
 def demo_scenario() -> Scenario:
-    """The demo's seeded 40×40 scenario: ~30 convex obstacles, start (1, 1), goal (30, 38)."""
+    """Return the demo's seeded 40×40 scenario: 30 convex obstacles, start (1, 1), goal (30, 38)."""
     scenario = random_scenario(40, 30, DEMO_SEED, goals=1, clearance=0.5)
     env = Environment(scenario.obstacles, clearance=0.5)
     try:

@@ -59,9 +59,11 @@ def _as_bounds(value: Any) -> tuple[float, float, float, float] | None:
     try:
         arr = np.asarray(value, dtype=np.float64)
     except (TypeError, ValueError):
-        raise InvalidInputError(f"bounds: expected [xmin, ymin, xmax, ymax], got {value!r}") from None
+        raise InvalidInputError(
+            f"bounds: expected [xmin, ymin, xmax, ymax], got {value!r}") from None
     if arr.shape != (4,) or not np.all(np.isfinite(arr)):
-        raise InvalidInputError(f"bounds: expected 4 finite numbers [xmin, ymin, xmax, ymax], got {value!r}")
+        raise InvalidInputError(
+            f"bounds: expected 4 finite numbers [xmin, ymin, xmax, ymax], got {value!r}")
     xmin, ymin, xmax, ymax = (float(v) for v in arr)
     if not (xmin < xmax and ymin < ymax):
         raise InvalidInputError(f"bounds: need xmin < xmax and ymin < ymax, got {arr.tolist()}")
@@ -142,7 +144,8 @@ class Environment:
         self.safety = parse_option("safety", safety, Safety)
         self.bounds = _as_bounds(bounds)
         if not isinstance(arc_segments, int) or arc_segments < 1:
-            raise InvalidInputError(f"arc_segments: must be a whole number >= 1, got {arc_segments!r}")
+            raise InvalidInputError(
+                f"arc_segments: must be a whole number >= 1, got {arc_segments!r}")
         # Anything but a non-string iterable goes through as is: split_raw_obstacles names it.
         is_sequence = isinstance(obstacles, Iterable) and not isinstance(obstacles, str | bytes)
         self._raw_obstacles = list(obstacles) if is_sequence else obstacles
@@ -181,7 +184,7 @@ class Environment:
         return [src for src in self._covers.sources if len(src) > 1]
 
     def planning_obstacles(self, model: ObstacleModel = ObstacleModel.HULL) -> ObstacleSet:
-        """The obstacles the planners avoid, in the local frame (see :attr:`origin`).
+        """Return the obstacles the planners avoid, in the local frame (see :attr:`origin`).
 
         ``hull``: the convex covers (grown by the clearance in ``inflate`` mode). ``polygon``:
         the union of the original polygons, holes kept as free space, grown by the clearance
@@ -192,7 +195,7 @@ class Environment:
         return self._polygons()[1]
 
     def reference_obstacles(self, model: ObstacleModel = ObstacleModel.HULL) -> ObstacleSet:
-        """The obstacles clearance is measured to (before growing), in the local frame."""
+        """Return the obstacles clearance is measured to (before growing), local frame."""
         if model is ObstacleModel.HULL:
             return self._hulls
         return self._polygons()[0]
@@ -211,7 +214,7 @@ class Environment:
         return point - self.origin
 
     def to_world(self, points: np.ndarray) -> np.ndarray:
-        """The local planning frame → world coordinates."""
+        """Convert the local planning frame to world coordinates."""
         return points + self.origin
 
     # -- queries -------------------------------------------------------------------------------
@@ -243,7 +246,8 @@ class Environment:
         if self.bounds is not None:
             xmin, ymin, xmax, ymax = self.bounds
             if not (xmin <= p[0] <= xmax and ymin <= p[1] <= ymax):
-                raise InvalidInputError(f"{what}: {p.tolist()} lies outside the bounds {list(self.bounds)}")
+                raise InvalidInputError(
+                    f"{what}: {p.tolist()} lies outside the bounds {list(self.bounds)}")
         local = self.to_local(p)
         inside = self.reference_obstacles(model).containing(local)
         if len(inside):

@@ -148,7 +148,7 @@ def merge_touching(
 
 
 def _polygon_array(rings: Sequence[np.ndarray]) -> np.ndarray:
-    """A 1-D object array of Shapely polygons (rings may differ in length)."""
+    """Return a 1-D object array of Shapely polygons (rings may differ in length)."""
     if len(rings) == 0:
         return np.empty(0, dtype=object)
     # One vectorised construction (linearrings closes each ring) instead of one per ring.
@@ -158,7 +158,7 @@ def _polygon_array(rings: Sequence[np.ndarray]) -> np.ndarray:
 
 
 def _connected_groups(n: int, left: np.ndarray, right: np.ndarray) -> list[list[int]]:
-    """Connected components of the graph on ``range(n)`` with edges ``left[k]–right[k]``."""
+    """Return the connected components of ``range(n)`` under edges ``left[k]–right[k]``."""
     parent = list(range(n))
 
     def find(i: int) -> int:

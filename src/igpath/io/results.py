@@ -45,7 +45,7 @@ WRITERS: dict[str, Writer] = {}
 
 
 def register_writer(suffix: str) -> Callable[[Writer], Writer]:
-    """Decorator: register a writer for files ending in ``suffix`` (e.g. ``".json"``)."""
+    """Register the decorated function as the writer of files ending in ``suffix``."""
 
     def deco(fn: Writer) -> Writer:
         WRITERS[suffix] = fn
@@ -102,6 +102,8 @@ def write_results_json(path: str | os.PathLike[str], output: PlanOutput) -> None
     """Write the plan results as JSON: one entry per goal."""
     data = {
         "start": output.start.tolist(),
-        "results": [result_to_dict(r, g) for r, g in zip(output.results, output.goals, strict=True)],
+        "results": [
+            result_to_dict(r, g) for r, g in zip(output.results, output.goals, strict=True)
+        ],
     }
     write_atomic(path, json.dumps(data, indent=1) + "\n")

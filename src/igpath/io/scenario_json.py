@@ -32,7 +32,8 @@ def parse_json(text: str, what: str) -> object:
         # NaN and Infinity are not JSON; refuse them rather than plan with them.
         return json.loads(text, parse_constant=_reject_constant)
     except json.JSONDecodeError as exc:
-        raise InvalidInputError(f"{what}: not valid JSON ({exc.msg} at line {exc.lineno})") from None
+        raise InvalidInputError(
+            f"{what}: not valid JSON ({exc.msg} at line {exc.lineno})") from None
     except InvalidInputError as exc:  # a NaN or Infinity constant
         raise InvalidInputError(f"{what}: {exc}") from None
     except RecursionError:

@@ -177,7 +177,7 @@ class Planner(ABC):
 
     @classmethod
     def option_names(cls) -> list[str]:
-        """The planner's option names, from its constructor's keyword-only arguments."""
+        """Return the option names: the constructor's keyword-only arguments."""
         params = inspect.signature(cls.__init__).parameters.values()
         return [p.name for p in params if p.kind is inspect.Parameter.KEYWORD_ONLY]
 

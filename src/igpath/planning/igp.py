@@ -164,7 +164,7 @@ class IGPPlanner(Planner):
         """Re-plan every leg of ``path`` that is still blocked, for a bounded number of rounds."""
         obstacles = self.obstacles
         for _ in range(_LEG_CHECK_ROUNDS):
-            blocked = [i for i in range(len(path) - 1) if not obstacles.is_free(path[i], path[i + 1])]
+            blocked = set(np.flatnonzero(obstacles.blocked_segments(path[:-1], path[1:])).tolist())
             if not blocked:
                 return path
             stats["leg_rounds"] += 1

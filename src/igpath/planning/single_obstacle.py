@@ -36,7 +36,7 @@ class Detour:
 
 @lru_cache(maxsize=256)
 def _neighbours(n: int) -> tuple[np.ndarray, np.ndarray]:
-    """Indices of each vertex's predecessor and successor in a ring of ``n`` vertices."""
+    """Return each vertex's predecessor and successor indices in a ring of ``n``."""
     idx = np.arange(n)
     return (idx - 1) % n, (idx + 1) % n
 
