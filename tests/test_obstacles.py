@@ -229,3 +229,24 @@ def test_distance_and_name(three):
     assert empty.distance(shapely.Point(0, 0)) == float("inf")
     assert empty.is_free(np.zeros(2), np.ones(2))
     assert len(empty.containing(np.zeros(2))) == 0
+
+
+def test_entry_distances_of_convex_obstacles_match_shapely():
+    # first_blocking orders convex obstacles by a Cyrus–Beck entry distance; it must agree
+    # with the distance from a to the segment's intersection with each obstacle.
+    from igpath.generate import random_convex_polygon
+
+    rng = np.random.default_rng(5)
+    polys = [random_convex_polygon(rng, (3.0 * k, rng.uniform(-1, 1)), 1.2) for k in range(1, 9)]
+    obstacles = ObstacleSet.from_convex(polys, [(k,) for k in range(len(polys))])
+    for _ in range(50):
+        a = np.array([-1.0, rng.uniform(-2, 2)])
+        b = np.array([30.0, rng.uniform(-2, 2)])
+        hits = obstacles.blocking(a, b)
+        if len(hits) == 0:
+            continue
+        ours = obstacles._entries(a, b, hits)
+        crossings = shapely.intersection(shapely.LineString([a, b]), obstacles.geoms[hits])
+        theirs = shapely.distance(shapely.Point(a), crossings)
+        np.testing.assert_allclose(ours, theirs, rtol=1e-9, atol=1e-9)
+        assert obstacles.first_blocking(a, b) == int(hits[np.argmin(theirs)])

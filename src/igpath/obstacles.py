@@ -392,6 +392,10 @@ class ObstacleSet:
             cand = cand[~tested[cand]]
             tested[cand] = True
             if len(cand):
+                # The prepared-geometry test is far cheaper than relate; most candidates
+                # from the boxes do not meet the segment at all.
+                cand = cand[shapely.intersects(seg, self.geoms[cand])]
+            if len(cand):
                 hits = cand[shapely.relate_pattern(seg, self.geoms[cand], INTERIORS_MEET)]
                 if len(hits):
                     entry = self._entries(a, b, hits)
@@ -404,8 +408,22 @@ class ObstacleSet:
 
     def _entries(self, a: np.ndarray, b: np.ndarray, hits: np.ndarray) -> np.ndarray:
         """Distance from ``a`` to where a–b enters each of the obstacles ``hits``."""
-        crossings = shapely.intersection(segment_geometry(a, b), self.geoms[hits])
-        return shapely.distance(shapely.points(a), crossings)
+        if self.vertices is None:
+            crossings = shapely.intersection(segment_geometry(a, b), self.geoms[hits])
+            return shapely.distance(shapely.points(a), crossings)
+        # Convex obstacles: where a + t (b - a) enters the intersection of the edges'
+        # half-planes (Cyrus–Beck); only used to order obstacles the segment is known to enter.
+        d = b - a
+        entries = np.empty(len(hits))
+        for k, index in enumerate(hits.tolist()):
+            v = self.vertices[index]
+            e = np.roll(v, -1, axis=0) - v
+            normal_dot_d = e[:, 1] * d[0] - e[:, 0] * d[1]
+            offset = e[:, 1] * (v[:, 0] - a[0]) - e[:, 0] * (v[:, 1] - a[1])
+            facing = normal_dot_d < 0
+            t = (offset[facing] / normal_dot_d[facing]).max() if facing.any() else 0.0
+            entries[k] = max(float(t), 0.0)
+        return entries * math.hypot(d[0], d[1])
 
     def containing(self, point: np.ndarray) -> np.ndarray:
         """Return the indices of obstacles that have ``point`` in their interior."""
