@@ -178,3 +178,23 @@ def test_python_dash_m_end_to_end(tmp_path):
     assert bad.stderr.count("\n") == 1 and "Traceback" not in bad.stderr
     demo = _run(["demo"], tmp_path)
     assert demo.returncode == 0 and (tmp_path / "igpath-demo.png").exists()
+
+
+def test_bad_plot_path_is_refused_before_anything_is_written(tmp_path, capsys):
+    scenario = _write(tmp_path, GOOD)
+    out = tmp_path / "res.json"
+    assert main(["plan", str(scenario), "-o", str(out), "--plot", str(tmp_path / "p.xyz")]) == 2
+    assert "unknown figure format" in capsys.readouterr().err
+    assert not out.exists()
+    missing = tmp_path / "nowhere" / "p.png"
+    assert main(["plan", str(scenario), "-o", str(out), "--plot", str(missing)]) == 2
+    assert "folder does not exist" in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_usage_errors_are_one_line(capsys):
+    with pytest.raises(SystemExit) as info:
+        main(["plan", "x.json", "--clearance", "abc"])
+    assert info.value.code == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "invalid float value" in err

@@ -311,3 +311,28 @@ def test_booleans_are_not_numbers(value):
     else:
         with pytest.raises(InvalidInputError, match="obstacle 0: .*not numeric"):
             igpath.Environment([value])
+
+
+def test_compare_gives_the_reference_the_same_time_limit():
+    env = igpath.Environment([[(4, -1), (6, -1), (6, 1), (4, 1)]], clearance=0)
+    res = env.plan((0, 0), (10, 0), "igp", compare=True, time_limit=1e-9)
+    assert res.status is igpath.PlanStatus.TIMEOUT
+    assert res.optimal_length is None  # the exact reference timed out too
+    ok = env.plan((0, 0), (10, 0), "igp", compare=True)
+    assert ok.ratio_to_optimal == pytest.approx(1.0)
+
+
+def test_a_planner_whose_path_misses_its_end_points_is_failed(monkeypatch):
+    from igpath.planning.base import Planner, PlannerOutput, PlanStatus
+    from igpath.planning.registry import PLANNERS
+
+    class Sloppy(Planner):
+        name = "sloppy"
+
+        def query(self, start, goal, deadline):
+            return PlannerOutput(PlanStatus.SUCCESS, np.vstack([start + 1e-3, goal]))
+
+    monkeypatch.setitem(PLANNERS, "sloppy", Sloppy)
+    res = igpath.Environment([], clearance=0).plan((0, 0), (5, 5), "sloppy")
+    assert res.status is igpath.PlanStatus.FAILED
+    assert "does not begin at the start" in res.message

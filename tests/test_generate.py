@@ -96,3 +96,10 @@ def test_bad_seed(seed):
 def test_huge_area_is_an_input_error_not_an_overflow():
     with pytest.raises(InvalidInputError, match="area"):
         random_obstacles(1e300, 3, 1)
+
+
+def test_too_many_random_obstacles_is_refused():
+    from igpath.generate import MAX_RANDOM_OBSTACLES, random_obstacles
+
+    with pytest.raises(igpath.InvalidInputError, match="at most"):
+        random_obstacles(100, MAX_RANDOM_OBSTACLES + 1, 0)

@@ -10,6 +10,7 @@ import argparse
 import sys
 from collections.abc import Sequence
 from pathlib import Path
+from typing import NoReturn
 
 import numpy as np
 
@@ -32,9 +33,16 @@ def _fmt_point(p: np.ndarray) -> str:
     return f"({p[0]:.6g}, {p[1]:.6g})"
 
 
-def _check_outputs(paths: Sequence[str], geo: bool) -> None:
+def _check_outputs(paths: Sequence[str], geo: bool, plot: str | None = None) -> None:
     """Refuse unknown suffixes and missing folders before planning, so no file is half done."""
     from .io import mission  # noqa: F401  (registers the mission writers)
+
+    if plot is not None:
+        from .plotting import figure_format
+
+        figure_format(plot)
+        if not Path(plot).resolve().parent.is_dir():
+            raise InvalidInputError(f"{plot}: the folder does not exist")
 
     for path in paths:
         suffix = Path(path).suffix.lower()
@@ -62,7 +70,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     for option in ("start", "goal", "altitude", "speed", "acceptance_radius"):
         if getattr(args, option) is not None:
             raise InvalidInputError(f"--{option.replace('_', '-')}: only for .geojson scenarios")
-    _check_outputs(args.out or [], geo=False)
+    _check_outputs(args.out or [], geo=False, plot=args.plot)
     scenario = read_scenario(args.scenario)
     clearance = args.clearance if args.clearance is not None else (
         scenario.clearance if scenario.clearance is not None else 0.5)
@@ -108,9 +116,7 @@ def _cmd_plan_geo(args: argparse.Namespace) -> int:
         raise InvalidInputError("--obstacles: .geojson zones are flown around as convex covers; "
                                 "only 'hull' is supported there")
     outputs = list(args.out or [])
-    _check_outputs(outputs, geo=True)
-    if args.plot and not Path(args.plot).resolve().parent.is_dir():
-        raise InvalidInputError(f"{args.plot}: the folder does not exist")
+    _check_outputs(outputs, geo=True, plot=args.plot)
     start = parse_lonlat(args.start, "--start") if args.start is not None else None
     goal = parse_lonlat(args.goal, "--goal") if args.goal is not None else None
     altitude = 60.0 if args.altitude is None else args.altitude
@@ -189,9 +195,16 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     return 0 if any(r.success for r in run.results) else 1
 
 
+class _Parser(argparse.ArgumentParser):
+    """An argument parser whose usage errors are one line on stderr, exit status 2."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """Return the argument parser of the ``igpath`` command."""
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="igpath", description="Collision-free UAV paths among polygon obstacles.")
     parser.add_argument("--version", action="version", version=f"igpath {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)

@@ -13,9 +13,9 @@ from typing import Any
 
 import numpy as np
 
-from .environment import Environment
+from .environment import Environment, optimal_length_of
 from .options import ObstacleModel, Safety, parse_option
-from .planning.base import PlanResult, PlanStatus
+from .planning.base import PlanResult
 
 __all__ = ["compare", "ratio_summary"]
 
@@ -68,13 +68,8 @@ def compare(
     env = obstacles if isinstance(obstacles, Environment) else Environment(
         obstacles, clearance=clearance, safety=safety, bounds=bounds)
     model = parse_option("obstacles", model, ObstacleModel)
-    exact = env.plan(start, goal, "visgraph", obstacles=model)
-    if exact.success:
-        optimal: float | None = exact.length
-    elif exact.status is PlanStatus.NO_PATH:
-        optimal = math.inf
-    else:
-        optimal = None
+    exact = env.plan(start, goal, "visgraph", obstacles=model, time_limit=time_limit)
+    optimal = optimal_length_of(exact)
     out: dict[str, PlanResult] = {}
     for method in methods:
         if method == "visgraph":

@@ -340,14 +340,16 @@ class Environment:
             On a bad start, goal, method, option or time limit.
         """
         model = parse_option("obstacles", obstacles, ObstacleModel)
+        time_limit = _as_time_limit(time_limit)
+        s = self.check_endpoint(start, "start", model)
+        g = self.check_endpoint(goal, "goal", model)
+        # Checked before preparing, which can take seconds (a visibility graph, a grid).
+        planner_class(method).check_options(options)
         try:
             planner: Planner | None = self.planner(method, obstacles=model, **options)
             refusal = ""
         except PlanningFailure as exc:  # the planner cannot be prepared here (e.g. too big)
             planner, refusal = None, str(exc)
-        time_limit = _as_time_limit(time_limit)
-        s = self.check_endpoint(start, "start", model)
-        g = self.check_endpoint(goal, "goal", model)
         t0 = time.perf_counter()
         if planner is None:
             out = PlannerOutput(PlanStatus.FAILED, None, refusal)
@@ -364,14 +366,9 @@ class Environment:
         result = self._finish(out, s, g, method, model, time.perf_counter() - t0)
         if not compare:
             return result
-        exact = result if method == "visgraph" else self.plan(s, g, "visgraph", obstacles=model)
-        if exact.success:
-            optimal = exact.length
-        elif exact.status is PlanStatus.NO_PATH:
-            optimal = math.inf
-        else:  # the reference timed out or failed: no optimum to compare with
-            optimal = None
-        return dataclasses.replace(result, optimal_length=optimal)
+        exact = result if method == "visgraph" else self.plan(
+            s, g, "visgraph", obstacles=model, time_limit=time_limit)
+        return dataclasses.replace(result, optimal_length=optimal_length_of(exact))
 
     def _finish(self, out: PlannerOutput, start: np.ndarray, goal: np.ndarray, method: str,
                 model: ObstacleModel, seconds: float) -> PlanResult:
@@ -383,11 +380,12 @@ class Environment:
             return _empty_result(status, method, out.message or "planner returned no path", stats)
         local = np.array(out.path, dtype=np.float64)
         local_start, local_goal = self.to_local(start), self.to_local(goal)
-        local[0], local[-1] = local_start, local_goal
-        keep = np.ones(len(local), dtype=bool)
-        keep[1:] = np.any(local[1:] != local[:-1], axis=1)
-        keep[-1] = True
-        local = local[keep] if len(local[keep]) >= 2 else np.vstack([local_start, local_goal])
+        if local.ndim == 2 and local.shape[1] == 2 and len(local) >= 2:
+            # Repeated waypoints are dropped; the end points are checked, not patched.
+            keep = np.ones(len(local), dtype=bool)
+            keep[1:] = np.any(local[1:] != local[:-1], axis=1)
+            keep[-1] = True
+            local = local[keep] if keep.sum() >= 2 else local[[0, -1]]
         promised = self.clearance if self.safety is Safety.INFLATE else 0.0
         verdict = check_path(
             local, local_start, local_goal, self.planning_obstacles(model),
@@ -484,6 +482,26 @@ def _polygon_set(union: shapely.Geometry, inputs: Sequence[shapely.Geometry],
     for m, p in zip(member.tolist(), part.tolist(), strict=True):
         sources[p].add(owners[m])
     return ObstacleSet(geoms, [tuple(sorted(s)) for s in sources])
+
+
+def optimal_length_of(exact: PlanResult) -> float | None:
+    """Return the optimum an exact result stands for: its length, inf if none, None if unknown.
+
+    Parameters
+    ----------
+    exact : PlanResult
+        A ``visgraph`` result.
+
+    Returns
+    -------
+    float or None
+        The length on SUCCESS, ``inf`` on NO_PATH, None when it timed out or failed.
+    """
+    if exact.success:
+        return exact.length
+    if exact.status is PlanStatus.NO_PATH:
+        return math.inf
+    return None
 
 
 def _empty_result(status: PlanStatus, method: str, message: str, stats: dict) -> PlanResult:

@@ -14,6 +14,9 @@ from .scenario import Scenario
 
 __all__ = ["random_convex_polygon", "random_obstacles", "random_scenario", "PAPER_START"]
 
+#: Most obstacles random_obstacles places (its placement test is quadratic in the count).
+MAX_RANDOM_OBSTACLES = 5000
+
 #: The paper's start point.
 PAPER_START = (1.0, 1.0)
 
@@ -93,6 +96,10 @@ def random_obstacles(
         raise InvalidInputError(f"area: must be a positive number (below 1e150), got {area!r}")
     if count < 0:
         raise InvalidInputError(f"obstacles: must be >= 0, got {count!r}")
+    if count > MAX_RANDOM_OBSTACLES:
+        # Placement tests every new obstacle against all placed ones: quadratic.
+        raise InvalidInputError(
+            f"obstacles: at most {MAX_RANDOM_OBSTACLES} random obstacles, got {count!r}")
     _check_seed(seed)
     rng = np.random.default_rng(seed)
     if radius is None:

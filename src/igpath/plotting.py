@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
+from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -13,7 +14,7 @@ if TYPE_CHECKING:
     from .environment import Environment
     from .planning.base import PlanResult
 
-__all__ = ["plot", "save_figure"]
+__all__ = ["plot", "save_figure", "figure_format"]
 
 # Colour, line style and width per method; the exact path is drawn thin and dashed so the
 # paths that coincide with it stay visible.
@@ -89,6 +90,31 @@ def plot(
     return ax
 
 
+def figure_format(path: str) -> str:
+    """Return the image format a figure path names, or raise an error listing the formats.
+
+    Parameters
+    ----------
+    path : str
+        Destination; its suffix picks the format (PNG when it has none).
+
+    Returns
+    -------
+    str
+        The format, e.g. ``"png"``.
+    """
+    from matplotlib.backend_bases import FigureCanvasBase
+
+    from .errors import InvalidInputError
+
+    fmt = path.rsplit(".", 1)[-1].lower() if "." in Path(path).name else "png"
+    formats = FigureCanvasBase.get_supported_filetypes()
+    if fmt not in formats:
+        listed = ", ".join(sorted(formats))
+        raise InvalidInputError(f"{path}: unknown figure format {fmt!r}; choose one of {listed}")
+    return fmt
+
+
 def save_figure(ax: Axes, path: str, dpi: int = 120) -> None:
     """Save the figure holding ``ax`` to ``path`` and close it.
 
@@ -109,12 +135,11 @@ def save_figure(ax: Axes, path: str, dpi: int = 120) -> None:
     from .io.atomic import write_atomic
 
     fig = ax.figure
-    fmt = path.rsplit(".", 1)[-1].lower() if "." in path else "png"
-    formats = fig.canvas.get_supported_filetypes()
-    if fmt not in formats:
+    try:
+        fmt = figure_format(path)
+    except InvalidInputError:
         plt.close(fig)
-        listed = ", ".join(sorted(formats))
-        raise InvalidInputError(f"{path}: unknown figure format {fmt!r}; choose one of {listed}")
+        raise
     fig.tight_layout()
     buffer = io.BytesIO()
     fig.savefig(buffer, dpi=dpi, format=fmt)

@@ -207,8 +207,12 @@ def test_mission_files_need_a_geographic_plan(tmp_path):
     ({"speed": -1.0}, "speed: must be > 0"),
     ({"acceptance_radius": -2.0}, "acceptance_radius: must be >= 0"),
     ({"route": np.zeros((1, 2))}, "route: expected"),
+    ({"route": [[0, 0], [1]]}, "route: wrong shape"),
+    ({"route": "ab"}, "route: expected numbers"),
+    ({"home_altitude": "x"}, "home_altitude: expected a finite number"),
 ])
 def test_mission_options_are_checked(options, reason):
     kwargs = {"route": np.array([[0.0, 0.0], [0.1, 0.1]]), **options}
     with pytest.raises(InvalidInputError, match=reason):
         GeoMission(**kwargs)
+

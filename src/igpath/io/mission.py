@@ -100,7 +100,9 @@ class GeoMission:
     properties: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
-        route = np.asarray(self.route, dtype=np.float64)
+        from ..geometry.coercion import as_vertices
+
+        route = as_vertices(self.route, "route")
         if route.ndim != 2 or route.shape[1] != 2 or len(route) < 2:
             raise InvalidInputError(f"route: expected (lon, lat) waypoints, shape (N >= 2, 2), "
                                     f"got shape {route.shape}")
@@ -109,7 +111,8 @@ class GeoMission:
         if self.speed is not None:
             _check_number(self.speed, "speed", positive=True)
         _check_number(self.acceptance_radius, "acceptance_radius")
-        if isinstance(self.home_altitude, bool) or not math.isfinite(self.home_altitude):
+        if (isinstance(self.home_altitude, bool) or not isinstance(self.home_altitude, int | float)
+                or not math.isfinite(self.home_altitude)):
             raise InvalidInputError(f"home_altitude: expected a finite number, got "
                                     f"{self.home_altitude!r}")
 

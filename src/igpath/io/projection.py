@@ -96,7 +96,7 @@ class LocalProjection:
         """
         pts = np.asarray(lonlat, dtype=np.float64)
         flat = pts.reshape(-1, 2)
-        x, y = self._transformer.transform(flat[:, 0], flat[:, 1])
+        x, y = self._transform(flat)
         return np.column_stack([x, y]).reshape(pts.shape)
 
     def inverse(self, xy: Any) -> np.ndarray:
@@ -114,8 +114,14 @@ class LocalProjection:
         """
         pts = np.asarray(xy, dtype=np.float64)
         flat = pts.reshape(-1, 2)
-        lon, lat = self._transformer.transform(flat[:, 0], flat[:, 1], direction="INVERSE")
+        lon, lat = self._transform(flat, direction="INVERSE")
         return np.column_stack([lon, lat]).reshape(pts.shape)
+
+    def _transform(self, flat: np.ndarray, **kwargs: Any) -> tuple[Any, Any]:
+        if len(flat) == 1:  # pyproj takes a one-element array for a scalar, with a warning
+            a, b = self._transformer.transform(float(flat[0, 0]), float(flat[0, 1]), **kwargs)
+            return np.array([a]), np.array([b])
+        return self._transformer.transform(flat[:, 0], flat[:, 1], **kwargs)
 
     def distance_from_centre(self, lonlat: Any) -> np.ndarray:
         """Return the geodesic distance (metres) of each point from the centre.
@@ -132,6 +138,9 @@ class LocalProjection:
         """
         pts = np.asarray(lonlat, dtype=np.float64).reshape(-1, 2)
         n = len(pts)
+        if n == 1:  # pyproj takes a one-element array for a scalar, with a NumPy warning
+            _, _, d = self.geod.inv(self.lon0, self.lat0, float(pts[0, 0]), float(pts[0, 1]))
+            return np.array([d], dtype=np.float64)
         _, _, dist = self.geod.inv(np.full(n, self.lon0), np.full(n, self.lat0),
                                    pts[:, 0], pts[:, 1])
         return np.asarray(dist, dtype=np.float64)

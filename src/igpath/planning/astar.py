@@ -296,6 +296,7 @@ class AStarPlanner(Planner):
     def query(self, start: np.ndarray, goal: np.ndarray, deadline: Deadline) -> PlannerOutput:
         """Search the grid from the start's cell to the goal's cell."""
         grid = self._grid_for(start, goal)
+        deadline.check()  # rebuilding the grid for a far query may have used the time up
         flat = self._flat
         assert flat is not None
         rows, cols = grid.shape

@@ -31,23 +31,15 @@ from .base import (
 from .detour_loop import WorkBudget, initial_segments
 from .registry import register
 from .simplify import shortcut as shortcut_path
-from .single_obstacle import Detour
+from .single_obstacle import shorter_side
 
 if TYPE_CHECKING:
     from ..environment import Environment
 
-__all__ = ["IGPPlanner", "shorter_side", "default_work_limit"]
+__all__ = ["IGPPlanner", "default_work_limit"]
 
 # Rounds of the final leg check (step 3); each round re-plans every still-blocked leg.
 _LEG_CHECK_ROUNDS = 4
-
-
-def shorter_side(
-    s: np.ndarray, t: np.ndarray, right: Detour | None, left: Detour | None
-) -> Detour | None:
-    """Side chooser of Algorithm 2: the shorter feasible detour."""
-    options = [d for d in (right, left) if d is not None]
-    return min(options, key=lambda d: d.length) if options else None
 
 
 def default_work_limit(n_obstacles: int) -> int:
@@ -115,10 +107,7 @@ class IGPPlanner(Planner):
             else:
                 inner = [p for seg in segments for p in seg]
             path = np.vstack([start, *inner, goal]) if inner else np.vstack([start, goal])
-            if self.replan and self._shift > 0.0:
-                # Step 3 is needed only with the paper's shift. Without it every leg is
-                # already known free: each link was tested in _link, and every other leg is
-                # an edge of a cover, which cannot enter another (covers are disjoint).
+            if self.replan:
                 path = self._repair_legs(path, budget, deadline, stats)
             stats["iterations"] = budget.used
             stats["waypoints_before_shortcut"] = len(path)

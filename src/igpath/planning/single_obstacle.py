@@ -15,7 +15,7 @@ from functools import lru_cache
 
 import numpy as np
 
-__all__ = ["Side", "Detour", "side_detours", "shortest_detour", "sees_vertices"]
+__all__ = ["Side", "Detour", "side_detours", "shortest_detour", "shorter_side", "sees_vertices"]
 
 
 class Side(IntEnum):
@@ -174,8 +174,12 @@ def shortest_detour(s: np.ndarray, t: np.ndarray, vertices: np.ndarray) -> Detou
     >>> d.side.name, d.points.tolist()
     ('RIGHT', [[0.0, 0.0], [2.0, 0.0]])
     """
-    right, left = side_detours(s, t, vertices)
+    return shorter_side(s, t, *side_detours(s, t, vertices))
+
+
+def shorter_side(
+    s: np.ndarray, t: np.ndarray, right: Detour | None, left: Detour | None
+) -> Detour | None:
+    """Side chooser of Algorithm 2: the shorter feasible detour (None if neither is)."""
     options = [d for d in (right, left) if d is not None]
-    if not options:
-        return None
-    return min(options, key=lambda d: d.length)
+    return min(options, key=lambda d: d.length) if options else None

@@ -65,18 +65,19 @@ def check_path(
         return PathCheck(False, "path does not begin at the start", math.nan)
     if not np.array_equal(path[-1], goal):
         return PathCheck(False, "path does not end at the goal", math.nan)
-    for leg in np.flatnonzero(obstacles.blocked_segments(path[:-1], path[1:]))[:1]:
-        blockers = obstacles.blocking(path[leg], path[leg + 1])
-        if len(blockers):
-            a, b = path[leg], path[leg + 1]
-            if origin is not None:
-                a, b = a + origin, b + origin
-            return PathCheck(
-                False,
-                f"leg {leg} ({a[0]:.6g}, {a[1]:.6g}) -> ({b[0]:.6g}, {b[1]:.6g}) "
-                f"enters {obstacles.name(int(blockers[0]))}",
-                math.nan,
-            )
+    flagged = np.flatnonzero(obstacles.blocked_segments(path[:-1], path[1:]))
+    if len(flagged):  # the batched test decides; blocking() only names the obstacle
+        leg = int(flagged[0])
+        a, b = path[leg], path[leg + 1]
+        blockers = obstacles.blocking(a, b)
+        what = obstacles.name(int(blockers[0])) if len(blockers) else "an obstacle"
+        if origin is not None:
+            a, b = a + origin, b + origin
+        return PathCheck(
+            False,
+            f"leg {leg} ({a[0]:.6g}, {a[1]:.6g}) -> ({b[0]:.6g}, {b[1]:.6g}) enters {what}",
+            math.nan,
+        )
     line = shapely.linestrings(path) if len(np.unique(path, axis=0)) > 1 else shapely.points(start)
     clearance = reference.distance(line)
     if required_clearance > 0 and clearance < required_clearance * (1 - CLEARANCE_TOLERANCE):
