@@ -107,7 +107,11 @@ class IGPPlanner(Planner):
             else:
                 inner = [p for seg in segments for p in seg]
             path = np.vstack([start, *inner, goal]) if inner else np.vstack([start, goal])
-            if self.replan:
+            if self.replan and self._shift > 0.0:
+                # Step 3 can only find work with the paper's shift, which moves detours off
+                # their covers. Without it every leg is known free already: each link was
+                # tested in _link, every other leg is an edge of a cover and covers are
+                # disjoint. (The environment's checker still tests every leg.)
                 path = self._repair_legs(path, budget, deadline, stats)
             stats["iterations"] = budget.used
             stats["waypoints_before_shortcut"] = len(path)
