@@ -11,11 +11,11 @@ import json
 from pathlib import Path
 
 import pytest
+from _fuzz_cli import assert_refused, run_plan, write_input
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from igpath import InvalidInputError
-from igpath.cli import main
 from igpath.io.geojson import read_geojson
 
 
@@ -83,33 +83,14 @@ MALFORMED: dict[str, str | bytes] = {
 }
 
 
+
 def _write(tmp_path: Path, name: str, content: str | bytes) -> Path:
-    path = tmp_path / f"{name}.geojson"
-    if isinstance(content, bytes):
-        path.write_bytes(content)
-    else:
-        path.write_text(content, encoding="utf-8")
-    return path
+    return write_input(tmp_path, name, content, ".geojson")
 
-
-def _run_cli(tmp_path: Path, scenario: Path, capsys: pytest.CaptureFixture[str]
-             ) -> tuple[int, str, Path]:
-    out = tmp_path / "result.json"
-    out.unlink(missing_ok=True)
-    code = main(["plan", str(scenario), "-o", str(out)])
-    return code, capsys.readouterr().err, out
-
-
-def _assert_refused(code: int, err: str, out: Path) -> None:
-    assert code == 2
-    lines = err.splitlines()
-    assert len(lines) == 1 and lines[0].startswith("igpath: error: ")
-    assert not out.exists()
-    assert not [p for p in out.parent.iterdir() if p.name.startswith(f".{out.name}.")]
 
 
 def test_the_valid_file_plans(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    code, err, out = _run_cli(tmp_path, _write(tmp_path, "ok", VALID_TEXT), capsys)
+    code, err, out = run_plan(tmp_path, _write(tmp_path, "ok", VALID_TEXT), capsys)
     assert code == 0 and err == "" and out.exists()
 
 
@@ -121,8 +102,8 @@ def test_malformed_geojson_is_refused(tmp_path: Path, capsys: pytest.CaptureFixt
         read_geojson(path)
     except InvalidInputError as exc:
         assert str(exc).startswith(str(path))
-    code, err, out = _run_cli(tmp_path, path, capsys)
-    _assert_refused(code, err, out)
+    code, err, out = run_plan(tmp_path, path, capsys)
+    assert_refused(code, err, out)
 
 
 _numbers = st.one_of(st.floats(allow_nan=False, allow_infinity=False),
@@ -182,9 +163,9 @@ def test_the_cli_never_crashes_on_any_geojson(tmp_path: Path, capsys, data: obje
         text = text[: int(len(text) * cut / 0.3)]
     path = tmp_path / "g.geojson"
     path.write_text(text, encoding="utf-8")
-    code, err, out = _run_cli(tmp_path, path, capsys)
+    code, err, out = run_plan(tmp_path, path, capsys)
     assert code in (0, 1, 2)
     if code == 2:
-        _assert_refused(code, err, out)
+        assert_refused(code, err, out)
     else:
         assert out.exists()

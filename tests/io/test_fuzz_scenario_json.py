@@ -13,6 +13,7 @@ import sys
 from pathlib import Path
 
 import pytest
+from _fuzz_cli import assert_refused, run_plan, write_input
 from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
@@ -79,30 +80,10 @@ MALFORMED: dict[str, str | bytes] = {
 }
 
 
+
 def _write(tmp_path: Path, name: str, content: str | bytes) -> Path:
-    path = tmp_path / f"{name}.json"
-    if isinstance(content, bytes):
-        path.write_bytes(content)
-    else:
-        path.write_text(content, encoding="utf-8")
-    return path
+    return write_input(tmp_path, name, content, ".json")
 
-
-def _run_cli(tmp_path: Path, scenario: Path, capsys: pytest.CaptureFixture[str]
-             ) -> tuple[int, str, Path]:
-    out = tmp_path / "result.json"
-    out.unlink(missing_ok=True)
-    code = main(["plan", str(scenario), "-o", str(out)])
-    return code, capsys.readouterr().err, out
-
-
-def _assert_refused(code: int, err: str, out: Path) -> None:
-    assert code == 2
-    lines = err.splitlines()
-    assert len(lines) == 1 and lines[0].startswith("igpath: error: ") and len(lines[0]) > 16
-    assert not out.exists()
-    leftovers = [p.name for p in out.parent.iterdir() if p.name.startswith(f".{out.name}.")]
-    assert not leftovers, f"temporary output files left behind: {leftovers}"
 
 
 @pytest.mark.parametrize("name", sorted(MALFORMED))
@@ -114,13 +95,13 @@ def test_malformed_file_is_an_input_error_and_the_cli_exits_2(
     except InvalidInputError as exc:
         assert str(exc)
     # Either the reader or the environment/planning step refuses it; never another error.
-    code, err, out = _run_cli(tmp_path, path, capsys)
-    _assert_refused(code, err, out)
+    code, err, out = run_plan(tmp_path, path, capsys)
+    assert_refused(code, err, out)
 
 
 def test_a_missing_file_exits_2(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    code, err, out = _run_cli(tmp_path, tmp_path / "nope.json", capsys)
-    _assert_refused(code, err, out)
+    code, err, out = run_plan(tmp_path, tmp_path / "nope.json", capsys)
+    assert_refused(code, err, out)
 
 
 def test_a_bad_second_output_leaves_no_first_output(tmp_path: Path,
@@ -128,14 +109,14 @@ def test_a_bad_second_output_leaves_no_first_output(tmp_path: Path,
     scenario = _write(tmp_path, "ok", VALID_TEXT)
     good, bad = tmp_path / "good.json", tmp_path / "bad.unknown-suffix"
     code = main(["plan", str(scenario), "-o", str(good), "-o", str(bad)])
-    _assert_refused(code, capsys.readouterr().err, good)
+    assert_refused(code, capsys.readouterr().err, good)
     code = main(["plan", str(scenario), "-o", str(good), "-o", str(tmp_path / "no/dir/r.json")])
-    _assert_refused(code, capsys.readouterr().err, good)
+    assert_refused(code, capsys.readouterr().err, good)
 
 
 def test_a_valid_file_plans_and_writes_its_output(tmp_path: Path,
                                                   capsys: pytest.CaptureFixture[str]) -> None:
-    code, err, out = _run_cli(tmp_path, _write(tmp_path, "ok", VALID_TEXT), capsys)
+    code, err, out = run_plan(tmp_path, _write(tmp_path, "ok", VALID_TEXT), capsys)
     assert code == 0 and err == ""
     assert json.loads(out.read_text())["results"][0]["status"] == "success"
 
@@ -218,10 +199,10 @@ def test_the_cli_never_crashes_on_any_scenario(tmp_path: Path, capsys, data: obj
         text = text[: int(len(text) * cut / 0.3)]
     path = tmp_path / "s.json"
     path.write_text(text, encoding="utf-8")
-    code, err, out = _run_cli(tmp_path, path, capsys)
+    code, err, out = run_plan(tmp_path, path, capsys)
     assert code in (0, 1, 2)
     if code == 2:
-        _assert_refused(code, err, out)
+        assert_refused(code, err, out)
     else:
         assert out.exists() and err == ""
 

@@ -5,12 +5,12 @@ checked with Shapely against the polygon shrunk by a hair (so sliding along an e
 touching a vertex is allowed), and Dijkstra.
 """
 
-import heapq
 import math
 
 import numpy as np
 import pytest
 import shapely
+from _dijkstra import dijkstra
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
@@ -28,22 +28,12 @@ def brute_force_shortest(s, t, ring):
     def free(a, b):
         return not core.intersects(shapely.LineString([a, b]))
 
-    dist = [math.inf] * len(nodes)
-    dist[0] = 0.0
-    heap = [(0.0, 0)]
-    while heap:
-        d, u = heapq.heappop(heap)
-        if d > dist[u]:
-            continue
-        if u == 1:
-            return d
+    def neighbours(u):
         for v in range(len(nodes)):
             if v != u and free(nodes[u], nodes[v]):
-                nd = d + float(np.hypot(*(nodes[v] - nodes[u])))
-                if nd < dist[v]:
-                    dist[v] = nd
-                    heapq.heappush(heap, (nd, v))
-    return math.inf
+                yield v, float(np.hypot(*(nodes[v] - nodes[u])))
+
+    return dijkstra(len(nodes), neighbours)
 
 
 @st.composite

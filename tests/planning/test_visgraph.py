@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 import functools
-import heapq
 import math
 
 import numpy as np
 import pytest
 import shapely
+from _dijkstra import dijkstra
 from hypothesis import HealthCheck, assume, event, given, settings
 from hypothesis import strategies as st
 
@@ -45,20 +45,7 @@ def brute_force_length(obstacles, start, goal) -> float:
         w = math.dist(pts[a], pts[b])
         adj[a].append((b, w))
         adj[b].append((a, w))
-    dist = [math.inf] * n
-    dist[0] = 0.0
-    heap = [(0.0, 0)]
-    while heap:
-        d, u = heapq.heappop(heap)
-        if d > dist[u]:
-            continue
-        if u == 1:
-            return d
-        for v, w in adj[u]:
-            if d + w < dist[v]:
-                dist[v] = d + w
-                heapq.heappush(heap, (d + w, v))
-    return math.inf
+    return dijkstra(n, adj.__getitem__)
 
 
 # -- random scenarios ------------------------------------------------------------------------
