@@ -44,6 +44,7 @@ from .records import (
     Progress,
     benchmark_methods,
     path_to_text,
+    prepare_run,
     provenance,
     time_method,
     write_csv,
@@ -258,13 +259,7 @@ def run_paper(out: str | Path, *, quick: bool = False,
     pathlib.Path
         The CSV written.
     """
-    from ..errors import InvalidInputError
-
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    repeats = repeats if repeats is not None else (2 if quick else 7)
-    if repeats < 1:
-        raise InvalidInputError(f"repeats: must be >= 1, got {repeats!r}")
+    out, repeats = prepare_run(out, repeats, 2 if quick else 7)
     n_targets = n_targets if n_targets is not None else (3 if quick else 12)
     methods, notes = benchmark_methods()
     specs = environment_specs(coverages, gap)

@@ -26,6 +26,7 @@ from ..planning.registry import available_methods
 __all__ = [
     "MethodSpec",
     "benchmark_methods",
+    "prepare_run",
     "provenance",
     "write_csv",
     "read_csv",
@@ -70,6 +71,38 @@ def benchmark_methods() -> tuple[list[MethodSpec], list[str]]:
              + ("; no ratio to the optimum" if m.method == "visgraph" else "")
              for m in wanted if m.method not in registered]
     return methods, notes
+
+
+def prepare_run(out: str | Path, repeats: int | None, default: int) -> tuple[Path, int]:
+    """Create the output folder and settle the repeat count (``default`` when None).
+
+    Parameters
+    ----------
+    out : path-like
+        The run's output folder (created if missing).
+    repeats : int or None
+        Repeats asked for.
+    default : int
+        Repeats when none were asked for.
+
+    Returns
+    -------
+    pathlib.Path, int
+        The folder and the repeat count.
+
+    Raises
+    ------
+    InvalidInputError
+        If the repeat count is below 1.
+    """
+    from ..errors import InvalidInputError
+
+    folder = Path(out)
+    folder.mkdir(parents=True, exist_ok=True)
+    repeats = default if repeats is None else repeats
+    if repeats < 1:
+        raise InvalidInputError(f"repeats: must be >= 1, got {repeats!r}")
+    return folder, repeats
 
 
 def provenance(**extra: Any) -> dict[str, str]:

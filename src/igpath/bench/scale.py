@@ -35,6 +35,7 @@ from .records import (
     MethodSpec,
     Progress,
     benchmark_methods,
+    prepare_run,
     provenance,
     read_csv,
     time_method,
@@ -95,13 +96,7 @@ def run_scale(out: str | Path, *, quick: bool = False, repeats: int | None = Non
     pathlib.Path
         The CSV written.
     """
-    from ..errors import InvalidInputError
-
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    repeats = repeats if repeats is not None else (1 if quick else 3)
-    if repeats < 1:
-        raise InvalidInputError(f"repeats: must be >= 1, got {repeats!r}")
+    out, repeats = prepare_run(out, repeats, 1 if quick else 3)
     methods, notes = benchmark_methods()
     counts = QUICK_COUNTS if quick else FULL_COUNTS
     sides = QUICK_SIDES if quick else FULL_SIDES
