@@ -6,3 +6,4 @@ from . import igp  # noqa: F401
 from . import traditional  # noqa: F401
 from . import astar  # noqa: F401
 from . import visgraph  # noqa: F401
+from . import polyanya  # noqa: F401

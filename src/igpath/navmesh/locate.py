@@ -1,0 +1,144 @@
+"""Point location in a navigation mesh: which free triangles hold a point.
+
+A coarse grid over the box remembers one triangle per cell (one whose centroid falls in it);
+a query walks from the cell's triangle towards the point across any triangle (free or not),
+which ends because the box is convex. A point on an edge or a vertex is held by every free
+triangle around it, so all of them are returned: the search starts from each.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .mesh import NavMesh
+
+__all__ = ["PointLocator"]
+
+#: Relative distance below which a point counts as on a triangle's edge (rounding of the
+#: orientation test; a triangle too many only adds a search start, which the exact path
+#: check then judges).
+_ON_EDGE = 1e-12
+
+
+class PointLocator:
+    """Locate points in a :class:`NavMesh`.
+
+    Parameters
+    ----------
+    mesh : NavMesh
+        The mesh.
+    """
+
+    def __init__(self, mesh: NavMesh) -> None:
+        self.mesh = mesh
+        xmin, ymin, xmax, ymax = mesh.box
+        inside = np.arange(len(mesh.triangles))  # walks cross obstacles too
+        tri = mesh.triangles[inside]
+        centroid = mesh.vertices[tri].mean(axis=1)
+        ok = ((centroid[:, 0] >= xmin) & (centroid[:, 0] <= xmax)
+              & (centroid[:, 1] >= ymin) & (centroid[:, 1] <= ymax))
+        inside, centroid = inside[ok], centroid[ok]
+        side = max(1, int(math.sqrt(max(len(inside), 1) / 2)))
+        self._side = side
+        self._lo = np.array([xmin, ymin])
+        self._cell = np.array([(xmax - xmin) / side, (ymax - ymin) / side])
+        seeds = np.full(side * side, -1, dtype=np.int64)
+        cx, cy = self._cell_of(centroid)
+        seeds[cy * side + cx] = inside
+        if (seeds < 0).any():  # empty cells (large triangles): borrow a filled cell's seed
+            filled = np.flatnonzero(seeds >= 0)
+            empty = np.flatnonzero(seeds < 0)
+            seeds[empty] = seeds[filled[np.searchsorted(filled, empty).clip(0, len(filled) - 1)]]
+        self._seeds = seeds.tolist()
+        self._xy = mesh.vertices.tolist()
+        self._tri = mesh.triangles.tolist()
+        self._nb = mesh.neighbours.tolist()
+        self._scale = float(np.abs(np.asarray(mesh.box)).max()) + 1e-300
+
+    def _cell_of(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        c = np.floor((xy - self._lo) / self._cell).astype(np.int64).clip(0, self._side - 1)
+        return c[:, 0], c[:, 1]
+
+    def containing(self, point: np.ndarray) -> list[int]:
+        """Return the free triangles whose closure holds ``point`` (empty outside free space).
+
+        Parameters
+        ----------
+        point : numpy.ndarray
+            Shape (2,), inside the mesh's box.
+
+        Returns
+        -------
+        list of int
+        """
+        return self.locate(point)[0]
+
+    def locate(self, point: np.ndarray) -> tuple[list[int], int]:
+        """Return the free triangles holding ``point`` and the mesh vertex it lies on (or -1).
+
+        Parameters
+        ----------
+        point : numpy.ndarray
+            Shape (2,), inside the mesh's box.
+
+        Returns
+        -------
+        triangles : list of int
+            Free triangles whose closure holds the point (empty outside free space).
+        vertex : int
+            The vertex at the point, -1 if none.
+        """
+        t = self._walk(float(point[0]), float(point[1]))
+        if t < 0:
+            return [], -1
+        mesh = self.mesh
+        tri, xy = self._tri[t], self._xy
+        px, py = float(point[0]), float(point[1])
+        on = []
+        for k in range(3):
+            a, b = xy[tri[k]], xy[tri[(k + 1) % 3]]
+            length = math.hypot(b[0] - a[0], b[1] - a[1])
+            dist = ((b[0] - a[0]) * (py - a[1]) - (b[1] - a[1]) * (px - a[0])) / length
+            if abs(dist) <= _ON_EDGE * self._scale:
+                on.append(k)
+        if len(on) >= 2:  # at a vertex: every triangle around it
+            shared = ({tri[on[0]], tri[(on[0] + 1) % 3]} & {tri[on[1]], tri[(on[1] + 1) % 3]})
+            vertex = shared.pop()
+            cand = mesh.triangles_at(vertex).tolist()
+        else:
+            vertex = -1
+            cand = [t] + [self._nb[t][k] for k in on if self._nb[t][k] >= 0]
+        free = mesh.free
+        return sorted({c for c in cand if free[c]}), vertex
+
+    def _walk(self, px: float, py: float) -> int:
+        """Return a triangle whose closure holds (px, py), walking from the cell's seed."""
+        cx, cy = self._cell_of(np.array([[px, py]]))
+        t = self._seeds[int(cy[0]) * self._side + int(cx[0])]
+        tri, nb, xy = self._tri, self._nb, self._xy
+        limit = min(4 * len(tri), 1 << 20) + 16
+        offset = 0
+        for _ in range(limit):
+            moved = False
+            for j in range(3):
+                k = (j + offset) % 3
+                a, b = xy[tri[t][k]], xy[tri[t][(k + 1) % 3]]
+                if (b[0] - a[0]) * (py - a[1]) - (b[1] - a[1]) * (px - a[0]) < 0:
+                    t = nb[t][k]
+                    if t < 0:
+                        return -1
+                    moved = True
+                    break
+            if not moved:
+                return t
+            offset = (offset + 1) % 3  # vary the first edge tried, so walks cannot cycle
+        return self._scan(px, py)
+
+    def _scan(self, px: float, py: float) -> int:  # pragma: no cover - a walk that cycled
+        p = self.mesh.vertices[self.mesh.triangles]
+        o = [(p[:, (k + 1) % 3, 0] - p[:, k, 0]) * (py - p[:, k, 1])
+             - (p[:, (k + 1) % 3, 1] - p[:, k, 1]) * (px - p[:, k, 0]) for k in range(3)]
+        hit = np.flatnonzero((o[0] >= 0) & (o[1] >= 0) & (o[2] >= 0))
+        return int(hit[0]) if len(hit) else -1

@@ -1,0 +1,294 @@
+"""The navigation mesh: a constrained Delaunay triangulation of the free space.
+
+Free space is a box (the flight area) minus the obstacles. Every ring of every obstacle
+(outer rings and holes) and the box's four sides are the constraint edges of one CDT
+(``pythoncdt``); a triangle is free when it lies inside an odd number of rings (inside the
+box, outside the obstacles, or inside an obstacle's hole). The triangulation keeps every
+triangle, free or not, so point location can walk across obstacles; the search sees only
+free triangles (``adjacent`` is -1 across an obstacle edge).
+
+What the search needs per vertex is precomputed: ``corner`` (the free space turns there by
+more than a straight angle, so a shortest path may bend there) and the *pinch* vertices,
+where free space touches itself at a single point (two polygons touching at a vertex with
+clearance 0): a path may pass through such a point from one fan of triangles to another that
+no edge connects. ``component`` labels triangles connected through free edges or vertices,
+so a goal in enclosed free space is ``NO_PATH`` at once.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import shapely
+
+__all__ = ["NavMesh", "build_navmesh", "obstacle_rings", "free_box"]
+
+#: Relative slack on "more than a straight angle": a nearly flat vertex counts as a corner
+#: (bending there is harmless; missing a bend would lose the shortest path).
+_FLAT_SLACK = 1e-9
+
+
+@dataclass(eq=False)
+class NavMesh:
+    """A triangulated free space with the adjacency the Polyanya search walks.
+
+    Attributes
+    ----------
+    vertices : numpy.ndarray
+        Coordinates, shape (V, 2).
+    triangles : numpy.ndarray
+        Counter-clockwise vertex indices, shape (T, 3). Edge ``k`` of triangle ``t`` runs from
+        ``triangles[t, k]`` to ``triangles[t, (k + 1) % 3]``.
+    neighbours : numpy.ndarray
+        The triangle across edge ``k`` (any, free or not; -1 at the outside), shape (T, 3).
+    adjacent : numpy.ndarray
+        The free triangle across edge ``k`` of a free triangle, else -1, shape (T, 3).
+    adjacent_edge : numpy.ndarray
+        The index of the same edge inside ``adjacent[t, k]`` (-1 where there is none).
+    free : numpy.ndarray of bool
+        Whether each triangle is free space.
+    corner : numpy.ndarray of bool
+        Vertices where a shortest path may bend.
+    component : numpy.ndarray
+        A connected-component label per triangle (-1 for non-free ones).
+    fans : dict
+        For each pinch vertex, its fans of free triangles (lists of triangle indices).
+    box : tuple of float
+        The free space's outer box ``(xmin, ymin, xmax, ymax)``.
+    """
+
+    vertices: np.ndarray
+    triangles: np.ndarray
+    neighbours: np.ndarray
+    adjacent: np.ndarray
+    adjacent_edge: np.ndarray
+    free: np.ndarray
+    corner: np.ndarray
+    component: np.ndarray
+    fans: dict[int, list[list[int]]]
+    box: tuple[float, float, float, float]
+    incident: tuple[np.ndarray, np.ndarray] = field(repr=False, default=None)  # type: ignore
+
+    @property
+    def free_count(self) -> int:
+        """The number of free triangles."""
+        return int(self.free.sum())
+
+    def triangles_at(self, vertex: int) -> np.ndarray:
+        """Return the triangles (free or not) that have ``vertex`` as a corner."""
+        start, order = self.incident
+        return order[start[vertex]:start[vertex + 1]] // 3
+
+
+def free_box(lo: np.ndarray, hi: np.ndarray, pad_fraction: float = 0.05
+             ) -> tuple[float, float, float, float]:
+    """Return a box around ``lo``–``hi`` grown on every side, never touching what it holds.
+
+    Parameters
+    ----------
+    lo, hi : numpy.ndarray
+        Corners of what the box must hold strictly inside, shape (2,).
+    pad_fraction : float
+        The margin, as a share of the larger side (at least 1 unit of the local frame's
+        scale of the coordinates).
+
+    Returns
+    -------
+    tuple of float
+        ``(xmin, ymin, xmax, ymax)``.
+    """
+    span = float(max(hi[0] - lo[0], hi[1] - lo[1]))
+    scale = float(max(np.abs(lo).max(), np.abs(hi).max()))
+    pad = max(span * pad_fraction, scale * 1e-6, 1e-9)
+    return (float(lo[0]) - pad, float(lo[1]) - pad, float(hi[0]) + pad, float(hi[1]) + pad)
+
+
+def obstacle_rings(geoms: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Return the vertices of every ring of ``geoms`` and the ring each belongs to.
+
+    Closing points and repeated consecutive points are dropped.
+
+    Parameters
+    ----------
+    geoms : numpy.ndarray of shapely.Polygon
+        The obstacles.
+
+    Returns
+    -------
+    coords : numpy.ndarray
+        Shape (N, 2).
+    ring : numpy.ndarray
+        Ring index of each point, non-decreasing, shape (N,).
+    """
+    if len(geoms) == 0:
+        return np.empty((0, 2)), np.empty(0, dtype=np.intp)
+    rings = shapely.get_rings(np.asarray(geoms, dtype=object))
+    coords, ring = shapely.get_coordinates(rings, return_index=True)
+    # Drop each ring's closing point and any point equal to the one before it (same ring).
+    last = np.r_[ring[1:] != ring[:-1], True]
+    same = np.r_[False, (ring[1:] == ring[:-1]) & np.all(coords[1:] == coords[:-1], axis=1)]
+    keep = ~last & ~same
+    return coords[keep], ring[keep]
+
+
+def _unique_points(coords: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Return the distinct points (exact equality) and each input's index among them."""
+    if len(coords) == 0:
+        return coords, np.empty(0, dtype=np.intp)
+    order = np.lexsort((coords[:, 1], coords[:, 0]))
+    s = coords[order]
+    new = np.r_[True, np.any(s[1:] != s[:-1], axis=1)]
+    ids = np.cumsum(new) - 1
+    inverse = np.empty(len(coords), dtype=np.intp)
+    inverse[order] = ids
+    return s[new], inverse
+
+
+def _ring_edges(ring: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Return (from, to) point positions of every ring edge (each ring closed)."""
+    n = len(ring)
+    nxt = np.arange(1, n + 1)
+    first = np.r_[True, ring[1:] != ring[:-1]]
+    starts = np.flatnonzero(first)
+    ends = np.r_[starts[1:], n] - 1
+    nxt[ends] = starts
+    return np.arange(n), nxt
+
+
+def _components(n: int, u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Return a component label per node of the graph with edges u–v (vectorised hooking)."""
+    label = np.arange(n)
+    if len(u) == 0:
+        return label
+    while True:
+        lu, lv = label[u], label[v]
+        if np.array_equal(lu, lv):
+            return label
+        low = np.minimum(lu, lv)
+        np.minimum.at(label, lu, low)
+        np.minimum.at(label, lv, low)
+        while True:  # pointer jumping until every node points at a root
+            jumped = label[label]
+            if np.array_equal(jumped, label):
+                break
+            label = jumped
+
+
+def _corner_angles(xy: np.ndarray, tri: np.ndarray, free: np.ndarray) -> np.ndarray:
+    """Return the free-space angle at every vertex (the sum over its free triangles)."""
+    t = tri[free]
+    total = np.zeros(len(xy))
+    for i in range(3):
+        o = xy[t[:, i]]
+        a = xy[t[:, (i + 1) % 3]] - o
+        b = xy[t[:, (i + 2) % 3]] - o
+        crs = np.abs(a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0])
+        dot = a[:, 0] * b[:, 0] + a[:, 1] * b[:, 1]
+        np.add.at(total, t[:, i], np.arctan2(crs, dot))
+    return total
+
+
+def _fans(vertex: int, tris: np.ndarray, tri: np.ndarray, adjacent: np.ndarray
+          ) -> list[list[int]]:
+    """Group the free triangles around ``vertex`` into fans joined by free edges at it."""
+    members = set(tris.tolist())
+    fans: list[list[int]] = []
+    seen: set[int] = set()
+    for t0 in tris.tolist():
+        if t0 in seen:
+            continue
+        fan, todo = [], [t0]
+        seen.add(t0)
+        while todo:
+            t = todo.pop()
+            fan.append(t)
+            for k in range(3):
+                a, b = tri[t, k], tri[t, (k + 1) % 3]
+                n = adjacent[t, k]
+                if vertex in (a, b) and n >= 0 and n in members and n not in seen:
+                    seen.add(n)
+                    todo.append(n)
+        fans.append(fan)
+    return fans
+
+
+def _triangulate(points: np.ndarray, edges: np.ndarray
+                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Run the CDT; return vertices, triangles, neighbours (-1 for none) and depths."""
+    import pythoncdt as cdt
+
+    t = cdt.Triangulation(cdt.VertexInsertionOrder.AUTO,
+                          cdt.IntersectingConstraintEdges.TRY_RESOLVE, 0.0)
+    t.insert_vertices(np.ascontiguousarray(points, dtype=np.float64))
+    t.insert_edges(np.ascontiguousarray(edges, dtype=np.uintc))
+    depth = np.asarray(t.calculate_triangle_depths(), dtype=np.int64)
+    vv = t.vertices_array()
+    tt = t.triangles_array()
+    xy = np.column_stack([vv["x"], vv["y"]])
+    tri = tt["vertices"].astype(np.int64)
+    nb = tt["neighbors"].astype(np.int64)
+    nb[nb == cdt.NO_NEIGHBOR] = -1
+    return xy, tri, nb, depth
+
+
+def build_navmesh(geoms: np.ndarray, box: tuple[float, float, float, float]) -> NavMesh:
+    """Triangulate the box minus ``geoms`` (holes of a polygon are free space).
+
+    Parameters
+    ----------
+    geoms : numpy.ndarray of shapely.Polygon
+        Pairwise interior-disjoint obstacles (they may touch at points), inside ``box``.
+    box : tuple of float
+        ``(xmin, ymin, xmax, ymax)``, strictly around every obstacle.
+
+    Returns
+    -------
+    NavMesh
+    """
+    xmin, ymin, xmax, ymax = box
+    coords, ring = obstacle_rings(geoms)
+    corners = np.array([[xmin, ymin], [xmax, ymin], [xmax, ymax], [xmin, ymax]])
+    ring = np.r_[ring + 1, np.zeros(4, dtype=np.intp)] if len(ring) else np.zeros(4, np.intp)
+    order = np.argsort(ring, kind="stable")
+    all_xy, ring = np.concatenate([coords, corners])[order], ring[order]
+    points, index = _unique_points(all_xy)
+    frm, to = _ring_edges(ring)
+    u, v = index[frm], index[to]
+    keep = u != v
+    u, v = np.minimum(u[keep], v[keep]), np.maximum(u[keep], v[keep])
+    edges = np.unique(np.column_stack([u, v]), axis=0)
+    xy, tri, nb, depth = _triangulate(points, edges)
+    free = depth % 2 == 1
+    adjacent = np.where(nb >= 0, nb, 0)
+    adjacent = np.where((nb >= 0) & free[adjacent] & free[:, None], nb, -1)
+    adjacent_edge = np.full_like(adjacent, -1)
+    rows, ks = np.nonzero(adjacent >= 0)
+    target = adjacent[rows, ks]
+    start_vertex = tri[rows, ks]  # the neighbour runs the edge the other way: ends here
+    for j in range(3):
+        hit = tri[target, (j + 1) % 3] == start_vertex
+        adjacent_edge[rows[hit], ks[hit]] = j
+    # Vertex -> triangle incidence (CSR over the flattened corner slots).
+    slots = tri.ravel()
+    order = np.argsort(slots, kind="stable")
+    start = np.searchsorted(slots[order], np.arange(len(xy) + 1))
+    corner = _corner_angles(xy, tri, free) > math.pi * (1 - _FLAT_SLACK)
+    # Pinch vertices: more fans of free triangles than one (fans = triangles - inner edges).
+    fslots = tri[free].ravel()
+    n_tris = np.bincount(fslots, minlength=len(xy))
+    inner = (adjacent >= 0) & (np.arange(len(tri))[:, None] < adjacent)
+    er, ek = np.nonzero(inner)
+    n_edges = np.bincount(np.r_[tri[er, ek], tri[er, (ek + 1) % 3]], minlength=len(xy))
+    fans: dict[int, list[list[int]]] = {}
+    for vtx in np.flatnonzero((n_tris - n_edges) >= 2).tolist():
+        around = order[start[vtx]:start[vtx + 1]] // 3
+        fans[vtx] = _fans(vtx, around[free[around]], tri, adjacent)
+        corner[vtx] = True
+    ft = tri[free]
+    label = _components(len(xy), np.r_[ft[:, 0], ft[:, 1]], np.r_[ft[:, 1], ft[:, 2]])
+    component = np.full(len(tri), -1, dtype=np.int64)
+    component[free] = label[ft[:, 0]]
+    return NavMesh(xy, tri, nb, adjacent, adjacent_edge, free, corner, component, fans,
+                   (float(xmin), float(ymin), float(xmax), float(ymax)), (start, order))

@@ -1,0 +1,135 @@
+"""The exact Euclidean shortest path by Polyanya on a navigation mesh of the free space.
+
+Prepared once per environment and obstacle model: the free space (a box around the
+obstacles and the flight area, minus the obstacles) is triangulated with a constrained
+Delaunay triangulation (:mod:`igpath.navmesh.mesh`). A query locates its end points in the
+mesh and runs the interval search of :mod:`igpath.navmesh.search`. Memory is linear in the
+mesh; there is no visibility graph.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+import shapely
+
+from ..navmesh import PointLocator, SearchMesh, build_navmesh, free_box, polyanya
+from ..options import ObstacleModel
+from .base import Deadline, Planner, PlannerOutput, PlanStatus
+from .registry import register
+
+if TYPE_CHECKING:
+    from ..environment import Environment
+    from ..obstacles import ObstacleSet
+
+__all__ = ["PolyanyaPlanner", "mesh_box"]
+
+
+def mesh_box(obstacles: ObstacleSet, extra: list[np.ndarray]
+             ) -> tuple[float, float, float, float]:
+    """Return the box the mesh spans: around the obstacles and the points in ``extra``.
+
+    A shortest path stays inside the convex hull of its end points and the obstacles, so a
+    box strictly around both never bends it.
+
+    Parameters
+    ----------
+    obstacles : ObstacleSet
+        The obstacles (local frame).
+    extra : list of numpy.ndarray
+        Points of shape (2,) or (N, 2) the box must hold (flight area corners, end points).
+
+    Returns
+    -------
+    tuple of float
+    """
+    pts = [np.asarray(p, dtype=np.float64).reshape(-1, 2) for p in extra]
+    if len(obstacles):
+        b = shapely.bounds(obstacles.geoms)
+        pts.append(np.vstack([b[:, :2].min(axis=0), b[:, 2:].max(axis=0)]))
+    stacked = np.vstack(pts) if pts else np.zeros((1, 2))
+    return free_box(stacked.min(axis=0), stacked.max(axis=0))
+
+
+@register
+class PolyanyaPlanner(Planner):
+    """Polyanya (Cui, Harabor & Grastien, IJCAI 2017): exact, online, on a navigation mesh.
+
+    Supports both obstacle models. Paths equal ``visgraph``'s in length, without its
+    quadratic visibility graph: prepare is a triangulation, memory linear in the obstacles.
+
+    Parameters
+    ----------
+    env : Environment
+        The environment.
+    obstacle_model : ObstacleModel
+        ``hull`` or ``polygon``.
+
+    Examples
+    --------
+    >>> import igpath
+    >>> env = igpath.Environment([[(4, -1), (6, -1), (6, 2), (4, 2)]], clearance=0)
+    >>> res = env.plan((0, 0), (10, 0), "polyanya")
+    >>> res.path.tolist(), round(res.length, 6)
+    ([[0.0, 0.0], [4.0, -1.0], [6.0, -1.0], [10.0, 0.0]], 10.246211)
+    """
+
+    name = "polyanya"
+    obstacle_models = (ObstacleModel.HULL, ObstacleModel.POLYGON)
+
+    def __init__(self, env: Environment, obstacle_model: ObstacleModel) -> None:
+        super().__init__(env, obstacle_model)
+        extra = []
+        if env.bounds is not None:
+            xmin, ymin, xmax, ymax = env.bounds
+            extra.append(np.array([[xmin, ymin], [xmax, ymax]]) - env.origin)
+        self._build(mesh_box(self.obstacles, extra))
+
+    def _build(self, box: tuple[float, float, float, float]) -> None:
+        self.mesh = build_navmesh(self.obstacles.geoms, box)
+        self.locator = PointLocator(self.mesh)
+        self._search_mesh = SearchMesh.from_mesh(self.mesh)
+
+    def _holds(self, p: np.ndarray) -> bool:
+        xmin, ymin, xmax, ymax = self.mesh.box
+        return bool(xmin < p[0] < xmax and ymin < p[1] < ymax)
+
+    def query(self, start: np.ndarray, goal: np.ndarray, deadline: Deadline) -> PlannerOutput:
+        """Return the shortest path from ``start`` to ``goal`` (local frame)."""
+        obstacles = self.obstacles
+        if obstacles.is_free(start, goal):
+            return PlannerOutput(PlanStatus.SUCCESS, np.vstack([start, goal]), "",
+                                 {"expanded": 0})
+        if not (self._holds(start) and self._holds(goal)):
+            # No flight area, and a query beyond the mesh: span it too (kept for later queries).
+            xmin, ymin, xmax, ymax = self.mesh.box
+            corners = np.array([[xmin, ymin], [xmax, ymax]])
+            self._build(mesh_box(obstacles, [corners, start, goal]))
+        s_tris, s_vertex = self.locator.locate(start)
+        g_tris, _ = self.locator.locate(goal)
+        for tris, what in ((s_tris, "start"), (g_tris, "goal")):
+            if not tris:
+                return PlannerOutput(PlanStatus.FAILED, None,
+                                     f"polyanya: the {what} lies in no free triangle of the mesh")
+        comp = self.mesh.component
+        if not {int(comp[t]) for t in s_tris} & {int(comp[t]) for t in g_tris}:
+            return PlannerOutput(
+                PlanStatus.NO_PATH, None,
+                "no path: the goal is not reachable from the start (enclosed by obstacles)",
+                {"expanded": 0})
+
+        def leg_free(a: tuple, b: tuple) -> bool:
+            return obstacles.is_free(np.array(a), np.array(b))
+
+        result = polyanya(self._search_mesh, (float(start[0]), float(start[1])),
+                          (float(goal[0]), float(goal[1])), s_tris, g_tris, s_vertex,
+                          leg_free, deadline.check)
+        if result.path is None:
+            return PlannerOutput(
+                PlanStatus.FAILED, None,
+                "polyanya: the search ended without a checked path to a reachable goal",
+                result.stats)
+        path = np.array(result.path, dtype=np.float64)
+        path[0], path[-1] = start, goal
+        return PlannerOutput(PlanStatus.SUCCESS, path, "", result.stats)
