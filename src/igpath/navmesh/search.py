@@ -344,7 +344,7 @@ class _Search:
         while self.heap:
             node = heapq.heappop(self.heap)
             popped += 1
-            if popped % _CHECK_EVERY == 0:
+            if popped % _CHECK_EVERY == 1:
                 deadline_check()
             _, _, root, lox, loy, hix, hiy, lo_v, hi_v, t, k = node
             rv, g = roots[root][2], roots[root][4]

@@ -1,0 +1,185 @@
+"""Polyanya against the brute-force oracle and visgraph: equal lengths on random scenes."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import shapely
+from hypothesis import HealthCheck, assume, event, example, given, settings
+from hypothesis import strategies as st
+from test_visgraph import brute_force_length, scenario, star_polygon, valid_points
+
+import igpath
+from igpath.planning.base import Deadline, PlanningTimeout
+from igpath.planning.polyanya import PolyanyaPlanner
+
+REL = 1e-9
+SETTINGS = settings(deadline=None,
+                    suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow])
+clearances = st.sampled_from([0.0, 0.3, 0.5])
+models = st.sampled_from(["hull", "polygon"])
+
+
+def assert_exact(env, start, goal, model):
+    """Polyanya's length equals brute force's and visgraph's (NO_PATH where they find none)."""
+    res = env.plan(start, goal, "polyanya", obstacles=model)
+    expected = brute_force_length(env.planning_obstacles(igpath.ObstacleModel(model)),
+                                  env.to_local(np.asarray(start, float)),
+                                  env.to_local(np.asarray(goal, float)))
+    vis = env.plan(start, goal, "visgraph", obstacles=model)
+    if math.isinf(expected):
+        event("no path")
+        assert res.status is igpath.PlanStatus.NO_PATH, res.message
+        assert vis.status is igpath.PlanStatus.NO_PATH
+    else:
+        event("straight" if len(res.path) == 2 else "detour")
+        assert res.status is igpath.PlanStatus.SUCCESS, res.message
+        assert res.length == pytest.approx(expected, rel=REL)
+        assert res.length == pytest.approx(vis.length, rel=REL)
+    return res
+
+
+@st.composite
+def ring_with_gap(draw):
+    """A square ring (a polygon with a hole), closed or with a slot cut into its wall."""
+    cx, cy = draw(st.floats(6, 14)), draw(st.floats(6, 14))
+    outer, inner = draw(st.floats(3.0, 5.0)), draw(st.floats(1.0, 2.5))
+    ring = shapely.box(cx - outer, cy - outer, cx + outer, cy + outer).difference(
+        shapely.box(cx - inner, cy - inner, cx + inner, cy + inner))
+    if draw(st.booleans()):
+        width = draw(st.floats(0.2, 1.5))
+        ring = ring.difference(shapely.box(cx - width / 2, cy, cx + width / 2, cy + outer + 1))
+    return ring, (cx, cy)
+
+
+@SETTINGS
+@given(scenario(), clearances, models)
+def test_matches_brute_force_and_visgraph(case, clearance, model):
+    polys, start, goal = case
+    env = igpath.Environment(polys, clearance=clearance)
+    assume(valid_points(env, start, goal, model))
+    assert_exact(env, start, goal, model)
+
+
+@SETTINGS
+@given(scenario(5), clearances, models)
+def test_reversed_query_has_the_same_length(case, clearance, model):
+    polys, start, goal = case
+    env = igpath.Environment(polys, clearance=clearance)
+    assume(valid_points(env, start, goal, model))
+    there = assert_exact(env, start, goal, model)
+    back = env.plan(goal, start, "polyanya", obstacles=model)
+    assert back.status is there.status
+    if there.success:
+        assert back.length == pytest.approx(there.length, rel=REL)
+
+
+@settings(deadline=None,
+          suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow])
+@given(ring_with_gap(), st.lists(star_polygon(), max_size=3), st.sampled_from([0.0, 0.1]),
+       st.tuples(st.floats(-2, 22), st.floats(-2, 22)), st.floats(-0.9, 0.9),
+       st.floats(-0.9, 0.9))
+def test_holes_are_free_space(ring_case, others, clearance, start, dx, dy):
+    ring, (cx, cy) = ring_case
+    goal = (cx + dx, cy + dy)  # inside the hole
+    env = igpath.Environment([ring, *others], clearance=clearance)
+    assume(valid_points(env, start, goal, "polygon"))
+    assert_exact(env, start, goal, "polygon")
+
+
+@settings(deadline=None,
+          suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow])
+@given(scenario(5), st.integers(0, 1000), st.sampled_from(["bottom", "top", "left", "right"]),
+       st.integers(0, 4), models)
+def test_end_points_on_vertices_and_edges(case, pick, side, eighth, model):
+    polys, _, _ = case
+    box = [(20.0, 8.0), (24.0, 8.0), (24.0, 12.0), (20.0, 12.0)]
+    env = igpath.Environment([*polys, box], clearance=0.0)
+    ring = env.obstacles[pick % len(env.obstacles)]
+    start = ring[(pick // len(env.obstacles)) % len(ring)]
+    t = 20.0 + eighth
+    goal = {"bottom": (t, 8.0), "top": (t, 12.0), "left": (20.0, 8.0 + eighth),
+            "right": (24.0, 8.0 + eighth)}[side]
+    assume(valid_points(env, start, goal, model))
+    there = assert_exact(env, start, goal, model)
+    back = env.plan(goal, start, "polyanya", obstacles=model)
+    assert back.status is there.status
+    if there.success:
+        assert back.length == pytest.approx(there.length, rel=REL)
+
+
+@st.composite
+def lattice(draw):
+    """Axis-aligned boxes on a lattice: collinear edges, touching and overlapping boxes."""
+    size = draw(st.sampled_from([1.0, 2.0]))
+    cells = draw(st.lists(st.tuples(st.integers(0, 7), st.integers(0, 7)), min_size=1,
+                          max_size=14, unique=True))
+    grow = draw(st.sampled_from([0.0, 0.0, 0.5]))  # 0: boxes touch along edges and corners
+    return [[(2 + x * size - grow, 2 + y * size - grow), (2 + (x + 1) * size, 2 + y * size),
+             (2 + (x + 1) * size, 2 + (y + 1) * size), (2 + x * size, 2 + (y + 1) * size)]
+            for x, y in cells]
+
+
+@settings(deadline=None,
+          suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow])
+@given(lattice(), st.tuples(st.integers(0, 40), st.integers(0, 40)),
+       st.tuples(st.integers(0, 40), st.integers(0, 40)), st.sampled_from([0.0, 0.25]), models)
+@example([[(2, 2), (3, 2), (3, 3), (2, 3)], [(3, 3), (4, 3), (4, 4), (3, 4)]],
+         (8, 12), (16, 20), 0.0, "polygon")  # through the point where two boxes touch
+def test_lattices_with_touching_and_collinear_edges(polys, a, b, clearance, model):
+    start, goal = (a[0] * 0.5, a[1] * 0.5), (b[0] * 0.5, b[1] * 0.5)  # often on edges/corners
+    env = igpath.Environment(polys, clearance=clearance)
+    assume(valid_points(env, start, goal, model))
+    assert_exact(env, start, goal, model)
+
+
+def test_enclosed_goal_is_no_path():
+    ring = shapely.box(0, 0, 10, 10).difference(shapely.box(3, 3, 7, 7))
+    env = igpath.Environment([ring], clearance=0.0)
+    res = env.plan((-2, 5), (5, 5), "polyanya", obstacles="polygon")
+    assert res.status is igpath.PlanStatus.NO_PATH
+    assert res.stats["expanded"] == 0  # decided by the component labels, without a search
+    inside = env.plan((4, 4), (6, 5), "polyanya", obstacles="polygon")
+    assert inside.success and inside.length == pytest.approx(math.hypot(2, 1))
+
+
+def test_start_in_a_concave_notch():
+    u_zone = [(0, 0), (6, 0), (6, 6), (4, 6), (4, 2), (2, 2), (2, 6), (0, 6)]
+    env = igpath.Environment([u_zone], clearance=0.0)
+    with pytest.raises(igpath.InvalidInputError):
+        env.plan((3, 4), (3, 8), "polyanya")  # the hull model fills the notch
+    res = env.plan((3, 4), (3, -2), "polyanya", obstacles="polygon")
+    assert res.success
+    expected = 2 * math.hypot(1, 2) + 2 * math.hypot(1, 2)  # out of the notch, round a corner
+    del expected
+    assert res.length == pytest.approx(
+        brute_force_length(env.planning_obstacles(igpath.ObstacleModel("polygon")),
+                           np.array([3.0, 4.0]), np.array([3.0, -2.0])), rel=REL)
+
+
+def test_query_beyond_the_mesh_grows_it():
+    env = igpath.Environment([[(4, -1), (6, -1), (6, 2), (4, 2)]], clearance=0.0)
+    planner = env.planner("polyanya")
+    first = planner.mesh.box
+    res = env.plan((-100, 0), (100, 0.5), "polyanya")
+    assert res.success and len(res.path) == 4
+    assert planner.mesh.box[0] < -100 < first[0]
+
+
+def test_no_obstacles_is_a_straight_line():
+    env = igpath.Environment([], clearance=0.5)
+    res = env.plan((0, 0), (3, 4), "polyanya")
+    assert res.success and res.length == pytest.approx(5.0)
+
+
+def test_deadline_passed_raises_timeout():
+    from igpath.generate import random_obstacles
+
+    env = igpath.Environment(random_obstacles(40, 25, 3), clearance=0.5)
+    planner = PolyanyaPlanner(env, igpath.ObstacleModel.HULL)
+    deadline = Deadline(1e-9)
+    with pytest.raises(PlanningTimeout):
+        for _ in range(200):
+            planner.query(np.array([0.5, 0.5]), np.array([39.5, 39.0]), deadline)
