@@ -166,6 +166,18 @@ def _cmd_plan_geo(args: argparse.Namespace) -> int:
 
 
 def _cmd_generate(args: argparse.Namespace) -> int:
+    if args.shape is not None:  # building-like footprints on city blocks
+        from .generate import building_scenario
+
+        block = 10.0 if args.block is None else args.block
+        scenario = building_scenario(args.obstacles, args.seed, shape=args.shape,
+                                     goals=args.goals, clearance=args.clearance, block=block)
+        write_scenario(scenario, args.out)
+        xmin, ymin, xmax, ymax = scenario.bounds or (0, 0, 0, 0)
+        print(f"wrote {args.out}: {len(scenario.obstacles)} {args.shape} buildings in "
+              f"{xmax - xmin:g}x{ymax - ymin:g}, start {_fmt_point(scenario.start)}, "
+              f"{len(scenario.goals)} goal(s)")
+        return 0
     scenario = random_scenario(args.area, args.obstacles, args.seed, goals=args.goals,
                                clearance=args.clearance)
     write_scenario(scenario, args.out)
@@ -243,6 +255,10 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--seed", type=int, default=1)
     g.add_argument("--goals", type=int, default=1, help="number of random goals")
     g.add_argument("--clearance", type=float, default=0.5)
+    g.add_argument("--shape", choices=["lshape", "convex", "mixed"], default=None,
+                   help="building-like footprints on a grid of city blocks (--area unused)")
+    g.add_argument("--block", type=float, default=None,
+                   help="with --shape: side of a city block (default 10)")
     g.add_argument("-o", "--out", required=True, metavar="PATH.json")
     g.set_defaults(func=_cmd_generate)
 

@@ -81,6 +81,9 @@ def test_reversed_query_has_the_same_length(case, clearance, model):
 @given(ring_with_gap(), st.lists(star_polygon(), max_size=3), st.sampled_from([0.0, 0.1]),
        st.tuples(st.floats(-2, 22), st.floats(-2, 22)), st.floats(-0.9, 0.9),
        st.floats(-0.9, 0.9))
+@example((shapely.Polygon([(3, 9), (5.5, 9), (5.5, 7), (5, 7), (5, 5), (7, 5), (7, 7), (6.5, 7),
+                           (6.5, 9), (9, 9), (9, 3), (3, 3)]), (6.0, 6.0)),
+         [], 0.0, (6.0, 0.0), 0.5, 0.0)  # the path slides along the slot's wall into the hole
 def test_holes_are_free_space(ring_case, others, clearance, start, dx, dy):
     ring, (cx, cy) = ring_case
     goal = (cx + dx, cy + dy)  # inside the hole

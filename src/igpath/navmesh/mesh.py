@@ -55,6 +55,10 @@ class NavMesh:
         A connected-component label per triangle (-1 for non-free ones).
     fans : dict
         For each pinch vertex, its fans of free triangles (lists of triangle indices).
+    wedge : numpy.ndarray
+        For every vertex, the vertices next to it along the free space's boundary: column 0
+        clockwise (free space lies counter-clockwise of it), column 1 counter-clockwise; -1
+        where there is no single free wedge (pinch vertices, vertices without free space).
     box : tuple of float
         The free space's outer box ``(xmin, ymin, xmax, ymax)``.
     """
@@ -69,6 +73,7 @@ class NavMesh:
     component: np.ndarray
     fans: dict[int, list[list[int]]]
     box: tuple[float, float, float, float]
+    wedge: np.ndarray = field(repr=False, default=None)  # type: ignore
     incident: tuple[np.ndarray, np.ndarray] = field(repr=False, default=None)  # type: ignore
 
     @property
@@ -286,9 +291,30 @@ def build_navmesh(geoms: np.ndarray, box: tuple[float, float, float, float]) -> 
         around = order[start[vtx]:start[vtx + 1]] // 3
         fans[vtx] = _fans(vtx, around[free[around]], tri, adjacent)
         corner[vtx] = True
+    wedge = _wedges(len(xy), tri, free, adjacent)
+    wedge[list(fans)] = -1
     ft = tri[free]
     label = _components(len(xy), np.r_[ft[:, 0], ft[:, 1]], np.r_[ft[:, 1], ft[:, 2]])
     component = np.full(len(tri), -1, dtype=np.int64)
     component[free] = label[ft[:, 0]]
     return NavMesh(xy, tri, nb, adjacent, adjacent_edge, free, corner, component, fans,
-                   (float(xmin), float(ymin), float(xmax), float(ymax)), (start, order))
+                   (float(xmin), float(ymin), float(xmax), float(ymax)), wedge,
+                   (start, order))
+
+
+def _wedges(n: int, tri: np.ndarray, free: np.ndarray, adjacent: np.ndarray) -> np.ndarray:
+    """Return each vertex's boundary neighbours (clockwise, counter-clockwise) of free space.
+
+    In a free triangle, edge ``i`` leaves vertex ``tri[i]`` with free space on its left: when
+    it is a boundary edge, its far end is the clockwise boundary neighbour of ``tri[i]``.
+    Edge ``i - 1`` arrives at ``tri[i]`` with free space on its left too: when it is a
+    boundary edge, its near end is the counter-clockwise neighbour.
+    """
+    wedge = np.full((n, 2), -1, dtype=np.int64)
+    rows = np.flatnonzero(free)
+    for i in range(3):
+        out = adjacent[rows, i] < 0
+        wedge[tri[rows[out], i], 0] = tri[rows[out], (i + 1) % 3]
+        back = adjacent[rows, (i + 2) % 3] < 0
+        wedge[tri[rows[back], i], 1] = tri[rows[back], (i + 2) % 3]
+    return wedge

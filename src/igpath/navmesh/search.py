@@ -56,13 +56,15 @@ class SearchMesh:
     corner: list
     fans: dict
     scale: float
+    wedge: list
 
     @classmethod
     def from_mesh(cls, mesh: NavMesh) -> SearchMesh:
         """Convert a :class:`NavMesh` (once per mesh)."""
         return cls(mesh.vertices.tolist(), mesh.triangles.tolist(), mesh.adjacent.tolist(),
                    mesh.adjacent_edge.tolist(), mesh.corner.tolist(), mesh.fans,
-                   float(np.abs(mesh.vertices[3:]).max()) if len(mesh.vertices) > 3 else 1.0)
+                   float(np.abs(mesh.vertices[3:]).max()) if len(mesh.vertices) > 3 else 1.0,
+                   mesh.wedge.tolist())
 
 
 @dataclass
@@ -184,6 +186,28 @@ class _Search:
                     continue  # the root lies on this edge: the triangle beyond is in the list
                 self.push(root, t, e, (bx, by), (ax, ay), b, a)
 
+    def taut(self, rx: float, ry: float, vertex: int, side: int) -> bool:
+        """Whether a path from (rx, ry) can bend taut at ``vertex``: round the obstacle there.
+
+        ``side`` 1 is a left (counter-clockwise) bend, 0 a right one. The bend is taut when
+        the free wedge's boundary on that side lies within a straight angle of the ray's
+        continuation; otherwise the path would bend away from the obstacle, and the region
+        behind is seen straight from the root. Unknown wedges (pinches) allow every bend.
+        """
+        w = self.sm.wedge[vertex][side]
+        if w < 0:
+            return True
+        vx, vy = self.sm.xy[vertex]
+        wx, wy = self.sm.xy[w]
+        o = _orient(rx, ry, vx, vy, wx, wy)
+        return o >= 0 if side == 1 else o <= 0
+
+    def _grazes(self, rx: float, ry: float, p: list, v: list, side: int) -> bool:
+        """Whether the ray root→p runs along p→v (within rounding), ``side`` as in taut."""
+        o = _orient(rx, ry, p[0], p[1], v[0], v[1])
+        tol = self.tol * (math.hypot(p[0] - rx, p[1] - ry) + math.hypot(v[0] - rx, v[1] - ry))
+        return o >= -tol if side == 1 else o <= tol
+
     def bend(self, root: int, vertex: int, t: int) -> int:
         """Return a root at corner ``vertex`` (or -1); jump across it where it is a pinch."""
         new = self.new_root(root, vertex)
@@ -224,8 +248,14 @@ class _Search:
                 bends[vertex] = self.bend(root, vertex, t)
             return bends[vertex]
 
-        lo_bend = lo_v == i0 and sm.corner[i0]
-        hi_bend = hi_v == i1 and sm.corner[i1]
+        lo_bend = lo_v == i0 and sm.corner[i0] and self.taut(rx, ry, i0, 1)
+        hi_bend = hi_v == i1 and sm.corner[i1] and self.taut(rx, ry, i1, 0)
+        # A ray along the edge p0–v (or v–p1) leaves nothing of this triangle behind it, but
+        # the triangle across that edge is: bend there too (within rounding of collinear).
+        if lo_bend and ca == 0.0:
+            lo_bend = self._grazes(rx, ry, p0, v, 1)
+        if hi_bend and cb == 2.0:
+            hi_bend = self._grazes(rx, ry, p1, v, 0)
         if t in self.goal_tris:
             self._goal_in_triangle(root, lo, hi, i0 if lo_bend else -1,
                                    i1 if hi_bend else -1, bend_at)
@@ -241,13 +271,13 @@ class _Search:
                           self._at(cb, p0, p1, v), iv if first == 1.0 else -1,
                           i1 if cb == 2.0 else -1)
         # Non-observable: bend at an interval end that is a corner.
-        if lo_bend and ca > 0.0:
+        if lo_bend:
             new = bend_at(i0)
             if new >= 0:
                 self.push(new, t, e_left, p0, v, i0, iv)  # collinear with the new root: a fan
                 if ca > 1.0:
                     self.push(new, t, e_right, v, self._at(ca, p0, p1, v), iv, -1)
-        if hi_bend and cb < 2.0:
+        if hi_bend:
             new = bend_at(i1)
             if new >= 0:
                 if cb < 1.0:
