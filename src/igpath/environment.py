@@ -451,15 +451,18 @@ def polygon_model(
             raise InvalidInputError(f"obstacle {index}: zero area")
         parts.extend(polys)
         owners.extend([index] * len(polys))
-    union = shapely.union_all(parts) if parts else shapely.Polygon()
+    from .navmesh.clusters import boundary_distance, buffer_by_cluster, union_by_cluster
+
+    # Per overlapping cluster, not one union_all of everything (seconds vs. minutes at 1e5).
+    union = union_by_cluster(parts) if parts else shapely.Polygon()
     reference = _polygon_set(union, parts, owners)
     if clearance <= 0 or union.is_empty:
         return reference, reference
     step = math.pi / (2 * quad_segs)
     radius = clearance / math.cos(0.75 * step) * (1 + 1e-9)
     for _ in range(8):
-        grown = shapely.buffer(union, radius, quad_segs=quad_segs)
-        if shapely.distance(grown.boundary, union) >= clearance:
+        grown = buffer_by_cluster(union, radius, quad_segs)
+        if boundary_distance(grown, union) >= clearance:
             break
         radius *= 1.01
     else:  # pragma: no cover - GEOS would have to change its buffer

@@ -131,6 +131,8 @@ def lattice(draw):
        st.tuples(st.integers(0, 40), st.integers(0, 40)), st.sampled_from([0.0, 0.25]), models)
 @example([[(2, 2), (3, 2), (3, 3), (2, 3)], [(3, 3), (4, 3), (4, 4), (3, 4)]],
          (8, 12), (16, 20), 0.0, "polygon")  # through the point where two boxes touch
+@example([[(3, 2), (4, 2), (4, 3), (3, 3)], [(4, 3), (5, 3), (5, 4), (4, 4)]],
+         (7, 6), (8, 0), 0.0, "polygon")  # from an edge, along it, through the touching point
 def test_lattices_with_touching_and_collinear_edges(polys, a, b, clearance, model):
     start, goal = (a[0] * 0.5, a[1] * 0.5), (b[0] * 0.5, b[1] * 0.5)  # often on edges/corners
     env = igpath.Environment(polys, clearance=clearance)
@@ -183,6 +185,6 @@ def test_deadline_passed_raises_timeout():
     env = igpath.Environment(random_obstacles(40, 25, 3), clearance=0.5)
     planner = PolyanyaPlanner(env, igpath.ObstacleModel.HULL)
     deadline = Deadline(1e-9)
-    with pytest.raises(PlanningTimeout):
+    with pytest.raises(PlanningTimeout):  # checked on the first pop of every kernel call
         for _ in range(200):
             planner.query(np.array([0.5, 0.5]), np.array([39.5, 39.0]), deadline)

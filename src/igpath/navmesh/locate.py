@@ -51,10 +51,10 @@ class PointLocator:
             filled = np.flatnonzero(seeds >= 0)
             empty = np.flatnonzero(seeds < 0)
             seeds[empty] = seeds[filled[np.searchsorted(filled, empty).clip(0, len(filled) - 1)]]
-        self._seeds = seeds.tolist()
-        self._xy = mesh.vertices.tolist()
-        self._tri = mesh.triangles.tolist()
-        self._nb = mesh.neighbours.tolist()
+        self._seeds = seeds
+        self._xy = mesh.vertices
+        self._tri = mesh.triangles
+        self._nb = mesh.neighbours
         self._scale = float(np.abs(np.asarray(mesh.box)).max()) + 1e-300
 
     def _cell_of(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -94,11 +94,11 @@ class PointLocator:
         if t < 0:
             return [], -1
         mesh = self.mesh
-        tri, xy = self._tri[t], self._xy
+        tri, xy = self._tri[t].tolist(), self._xy
         px, py = float(point[0]), float(point[1])
         on = []
         for k in range(3):
-            a, b = xy[tri[k]], xy[tri[(k + 1) % 3]]
+            a, b = xy[tri[k]].tolist(), xy[tri[(k + 1) % 3]].tolist()
             length = math.hypot(b[0] - a[0], b[1] - a[1])
             dist = ((b[0] - a[0]) * (py - a[1]) - (b[1] - a[1]) * (px - a[0])) / length
             if abs(dist) <= _ON_EDGE * self._scale:
@@ -109,24 +109,25 @@ class PointLocator:
             cand = mesh.triangles_at(vertex).tolist()
         else:
             vertex = -1
-            cand = [t] + [self._nb[t][k] for k in on if self._nb[t][k] >= 0]
+            cand = [t] + [int(self._nb[t, k]) for k in on if self._nb[t, k] >= 0]
         free = mesh.free
         return sorted({c for c in cand if free[c]}), vertex
 
     def _walk(self, px: float, py: float) -> int:
         """Return a triangle whose closure holds (px, py), walking from the cell's seed."""
         cx, cy = self._cell_of(np.array([[px, py]]))
-        t = self._seeds[int(cy[0]) * self._side + int(cx[0])]
+        t = int(self._seeds[int(cy[0]) * self._side + int(cx[0])])
         tri, nb, xy = self._tri, self._nb, self._xy
         limit = min(4 * len(tri), 1 << 20) + 16
         offset = 0
         for _ in range(limit):
             moved = False
+            corners = xy[tri[t]].tolist()
             for j in range(3):
                 k = (j + offset) % 3
-                a, b = xy[tri[t][k]], xy[tri[t][(k + 1) % 3]]
+                a, b = corners[k], corners[(k + 1) % 3]
                 if (b[0] - a[0]) * (py - a[1]) - (b[1] - a[1]) * (px - a[0]) < 0:
-                    t = nb[t][k]
+                    t = int(nb[t, k])
                     if t < 0:
                         return -1
                     moved = True

@@ -127,9 +127,11 @@ def obstacle_rings(geoms: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     ring : numpy.ndarray
         Ring index of each point, non-decreasing, shape (N,).
     """
+    geoms = np.asarray(geoms, dtype=object)
+    geoms = geoms[~shapely.is_empty(geoms)] if len(geoms) else geoms
     if len(geoms) == 0:
         return np.empty((0, 2)), np.empty(0, dtype=np.intp)
-    rings = shapely.get_rings(np.asarray(geoms, dtype=object))
+    rings = shapely.get_rings(geoms)
     coords, ring = shapely.get_coordinates(rings, return_index=True)
     # Drop each ring's closing point and any point equal to the one before it (same ring).
     last = np.r_[ring[1:] != ring[:-1], True]

@@ -8,63 +8,109 @@ Expanding it projects the two rays root→lo and root→hi through that triangle
 * the part of the far edges between the rays is *observable* from the root: new intervals
   with the same root;
 * the parts outside the rays are *non-observable*; they are reachable only by bending at an
-  interval end that is a mesh corner, so only then do they become intervals rooted there.
+  interval end that is a mesh corner (and only where the bend wraps the obstacle there: a
+  taut bend), so only then do they become intervals rooted there.
 
 When the root is itself an end of the entry edge (just after bending), the whole triangle is
 visible from it and the search fans around that vertex. ``f = g + h`` where ``g`` is the
 length to the root and ``h`` the shortest distance from the root through the interval to the
 goal, found by reflecting the goal across the interval's line when both lie on the same
-side. Nodes whose root was already reached more cheaply are pruned. A* order makes the first
-goal node popped the shortest path; its legs are checked with the exact predicate before it
-is accepted (floating-point projections decide near-degenerate visibility generously, the
-exact check has the last word).
+side. Nodes whose root was already reached more cheaply are pruned. In A* order the first
+goal node popped is the shortest path; its legs are checked with the exact predicate before
+it is accepted (floating-point projections decide near-degenerate visibility generously;
+the exact check has the last word, and a rejected goal node just lets the search go on).
 
-Everything here works on plain lists built once per mesh (:class:`SearchMesh`), in the
-mesh's coordinates.
+The kernel works on flat NumPy arrays (struct-of-arrays node and root pools, an array
+binary heap), so the same code runs compiled by numba when it is installed and as plain
+Python otherwise, with identical results (numba keeps IEEE semantics: no fast-math).
+``IGPATH_NO_NUMBA=1`` forces the plain-Python path.
 """
 
 from __future__ import annotations
 
-import heapq
 import math
+import os
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
 from .mesh import NavMesh
 
-__all__ = ["SearchMesh", "SearchResult", "polyanya"]
+__all__ = ["SearchMesh", "SearchResult", "polyanya", "JIT"]
+
+try:  # numba is optional: the kernel below is plain Python that numba can compile
+    if os.environ.get("IGPATH_NO_NUMBA", "") not in ("", "0"):
+        raise ImportError("disabled by IGPATH_NO_NUMBA")
+    from numba import njit as _njit
+
+    JIT = True
+
+    def _kernel(f: Callable) -> Callable:
+        return _njit(cache=True, nogil=True)(f)
+except ImportError:
+    JIT = False
+
+    def _kernel(f: Callable) -> Callable:
+        return f
 
 #: Relative tolerance of the root pruning: a root reached this much worse than its best is
 #: dropped; within it both are kept (rounding must not discard the only valid one).
 _PRUNE_SLACK = 1e-12
-#: At most this many roots per vertex within the pruning tolerance of its best g.
+#: At most this many further roots per vertex within the pruning tolerance of its best g.
 _TIES = 3
-#: Pops between deadline checks.
-_CHECK_EVERY = 512
+#: Pops per kernel call between deadline checks.
+_POPS_PER_CALL = 4096
+
+# Kernel status codes.
+_EXHAUSTED, _FOUND, _PAUSED, _FULL = 0, 1, 2, 3
+# Counter slots.
+_NODES, _HEAP, _ROOTS, _POPPED, _GENERATED, _QID, _FOUND_ROOT = range(7)
 
 
 @dataclass
 class SearchMesh:
-    """The mesh as Python lists, for the search's scalar inner loop."""
+    """The mesh as the kernel's arrays, with the per-vertex scratch of the queries."""
 
-    xy: list
-    tri: list
-    adj: list
-    adj_edge: list
-    corner: list
-    fans: dict
+    mesh: tuple
     scale: float
-    wedge: list
+    margin: int
+    best: np.ndarray
+    stamp: np.ndarray
+    ties: np.ndarray
+    queries: int = 0
 
     @classmethod
     def from_mesh(cls, mesh: NavMesh) -> SearchMesh:
         """Convert a :class:`NavMesh` (once per mesh)."""
-        return cls(mesh.vertices.tolist(), mesh.triangles.tolist(), mesh.adjacent.tolist(),
-                   mesh.adjacent_edge.tolist(), mesh.corner.tolist(), mesh.fans,
-                   float(np.abs(mesh.vertices[3:]).max()) if len(mesh.vertices) > 3 else 1.0,
-                   mesh.wedge.tolist())
+        n = len(mesh.vertices)
+        pinch = np.full(n, -1, dtype=np.int64)
+        fan_ptr, fan_tri_ptr, fan_tris = [0], [0], []
+        for p, (vertex, fans) in enumerate(sorted(mesh.fans.items())):
+            pinch[vertex] = p
+            for fan in fans:
+                fan_tris.extend(fan)
+                fan_tri_ptr.append(len(fan_tris))
+            fan_ptr.append(len(fan_tri_ptr) - 1)
+        arrays = (
+            np.ascontiguousarray(mesh.vertices, dtype=np.float64),
+            np.ascontiguousarray(mesh.triangles, dtype=np.int64),
+            np.ascontiguousarray(mesh.adjacent, dtype=np.int64),
+            np.ascontiguousarray(mesh.adjacent_edge, dtype=np.int64),
+            np.ascontiguousarray(mesh.corner, dtype=np.bool_),
+            np.ascontiguousarray(mesh.wedge, dtype=np.int64),
+            pinch,
+            np.asarray(fan_ptr, dtype=np.int64),
+            np.asarray(fan_tri_ptr, dtype=np.int64),
+            np.asarray(fan_tris, dtype=np.int64),
+        )
+        # One expansion bends at most twice; a bend at a pinch queues up to 4 nodes for each
+        # triangle around it.
+        biggest = max((sum(len(f) for f in fans) for fans in mesh.fans.values()), default=0)
+        scale = float(np.abs(mesh.vertices[3:]).max()) if n > 3 else 1.0
+        return cls(arrays, scale, 32 + 8 * biggest,
+                   np.zeros(n), np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.int64))
 
 
 @dataclass
@@ -75,326 +121,408 @@ class SearchResult:
     stats: dict = field(default_factory=dict)
 
 
+# -- the kernel --------------------------------------------------------------------------------
+@_kernel
 def _orient(ax: float, ay: float, bx: float, by: float, px: float, py: float) -> float:
     return (bx - ax) * (py - ay) - (by - ay) * (px - ax)
 
 
-class _Search:
-    """One query's state: the open list, the roots and their best lengths."""
+@_kernel
+def _less(nodes_f: np.ndarray, a: int, b: int) -> bool:
+    fa, fb = nodes_f[a], nodes_f[b]
+    return fa < fb or (fa == fb and a < b)
 
-    def __init__(self, sm: SearchMesh, start: tuple, goal: tuple, goal_tris: set,
-                 leg_free: Callable[[tuple, tuple], bool]) -> None:
-        self.sm = sm
-        self.goal = goal
-        self.goal_tris = goal_tris
-        self.leg_free = leg_free
-        self.heap: list = []
-        self.seq = 0
-        # Roots: (x, y, vertex or -1, parent root, g).
-        self.roots: list[tuple] = [(start[0], start[1], -1, -1, 0.0)]
-        self.best: dict[int, float] = {}
-        self.ties: dict[int, int] = {}
-        self.generated = 0
-        self.tol = 1e-12 * max(sm.scale, abs(goal[0]), abs(goal[1]), abs(start[0]),
-                               abs(start[1]), 1e-300)
-        self.leg_ok: dict[int, bool] = {0: True}
 
-    # -- roots ------------------------------------------------------------------------------
-    def new_root(self, parent: int, vertex: int) -> int:
-        """Return a root at ``vertex`` reached from root ``parent``, or -1 if pruned."""
-        rx, ry, _, _, g = self.roots[parent]
-        vx, vy = self.sm.xy[vertex]
-        g2 = g + math.hypot(vx - rx, vy - ry)
-        best = self.best.get(vertex, math.inf)
-        if g2 > best * (1 + _PRUNE_SLACK):
-            return -1
-        if g2 >= best:
-            ties = self.ties.get(vertex, 0)
-            if ties >= _TIES:
-                return -1
-            self.ties[vertex] = ties + 1
+@_kernel
+def _heap_push(heap: np.ndarray, cnt: np.ndarray, nodes_f: np.ndarray, node: int) -> None:
+    i = cnt[1]
+    cnt[1] = i + 1
+    heap[i] = node
+    while i > 0:
+        parent = (i - 1) // 2
+        if _less(nodes_f, heap[i], heap[parent]):
+            heap[i], heap[parent] = heap[parent], heap[i]
+            i = parent
         else:
-            self.best[vertex] = g2
-            self.ties[vertex] = 0
-        self.roots.append((vx, vy, vertex, parent, g2))
-        return len(self.roots) - 1
+            break
 
-    # -- pushing ----------------------------------------------------------------------------
-    def push_goal(self, root: int) -> None:
-        """Queue the goal, reached straight from ``root``."""
-        rx, ry, _, _, g = self.roots[root]
-        f = g + math.hypot(self.goal[0] - rx, self.goal[1] - ry)
-        self.seq += 1
-        heapq.heappush(self.heap, (f, self.seq, root, 0.0, 0.0, 0.0, 0.0, -1, -1, -1, -1))
 
-    def push(self, root: int, t: int, e: int, lo: tuple, hi: tuple, lo_v: int, hi_v: int
-             ) -> None:
-        """Queue the interval on edge ``e`` of triangle ``t`` (``lo`` nearer its end vertex).
-
-        The node enters the free triangle across the edge; nothing is queued at an obstacle.
-        """
-        n = self.sm.adj[t][e]
-        if n < 0:
-            return
-        k = self.sm.adj_edge[t][e]
-        rx, ry, rv, _, g = self.roots[root]
-        gx, gy = self.goal
-        h = self.heuristic(rx, ry, rv, n, k, lo, hi, gx, gy)
-        self.seq += 1
-        self.generated += 1
-        heapq.heappush(self.heap, (g + h, self.seq, root, lo[0], lo[1], hi[0], hi[1],
-                                   lo_v, hi_v, n, k))
-
-    def heuristic(self, rx: float, ry: float, rv: int, n: int, k: int, lo: tuple, hi: tuple,
-                  gx: float, gy: float) -> float:
-        """Shortest distance root → interval → goal (the goal reflected when on the root's side)."""
-        tri = self.sm.tri[n]
-        p0, p1 = tri[k], tri[(k + 1) % 3]
-        if rv == p0 or rv == p1:
-            return math.hypot(gx - rx, gy - ry)
-        ax, ay = self.sm.xy[p0]
-        bx, by = self.sm.xy[p1]
-        side_r = _orient(ax, ay, bx, by, rx, ry)
-        side_g = _orient(ax, ay, bx, by, gx, gy)
-        if (side_r < 0) == (side_g < 0) and side_g != 0:
-            dx, dy = bx - ax, by - ay
-            s = ((gx - ax) * dx + (gy - ay) * dy) / (dx * dx + dy * dy)
-            fx, fy = ax + s * dx, ay + s * dy
-            gx, gy = 2 * fx - gx, 2 * fy - gy
-        if _orient(rx, ry, lo[0], lo[1], gx, gy) > 0:
-            return math.hypot(lo[0] - rx, lo[1] - ry) + math.hypot(gx - lo[0], gy - lo[1])
-        if _orient(rx, ry, hi[0], hi[1], gx, gy) < 0:
-            return math.hypot(hi[0] - rx, hi[1] - ry) + math.hypot(gx - hi[0], gy - hi[1])
-        return math.hypot(gx - rx, gy - ry)
-
-    # -- expanding --------------------------------------------------------------------------
-    def expand_from_point(self, root: int, triangles: list, skip_vertex: int) -> None:
-        """Queue every edge of ``triangles`` seen whole from the root (a start or a pinch)."""
-        rx, ry = self.roots[root][0], self.roots[root][1]
-        xy = self.sm.xy
-        for t in triangles:
-            if t in self.goal_tris:
-                self.push_goal(root)
-            tri = self.sm.tri[t]
-            for e in range(3):
-                a, b = tri[e], tri[(e + 1) % 3]
-                if skip_vertex in (a, b):
-                    continue
-                (ax, ay), (bx, by) = xy[a], xy[b]
-                if abs(_orient(ax, ay, bx, by, rx, ry)) <= self.tol * math.hypot(
-                        bx - ax, by - ay):
-                    continue  # the root lies on this edge: the triangle beyond is in the list
-                self.push(root, t, e, (bx, by), (ax, ay), b, a)
-
-    def taut(self, rx: float, ry: float, vertex: int, side: int) -> bool:
-        """Whether a path from (rx, ry) can bend taut at ``vertex``: round the obstacle there.
-
-        ``side`` 1 is a left (counter-clockwise) bend, 0 a right one. The bend is taut when
-        the free wedge's boundary on that side lies within a straight angle of the ray's
-        continuation; otherwise the path would bend away from the obstacle, and the region
-        behind is seen straight from the root. Unknown wedges (pinches) allow every bend.
-        """
-        w = self.sm.wedge[vertex][side]
-        if w < 0:
-            return True
-        vx, vy = self.sm.xy[vertex]
-        wx, wy = self.sm.xy[w]
-        o = _orient(rx, ry, vx, vy, wx, wy)
-        return o >= 0 if side == 1 else o <= 0
-
-    def _grazes(self, rx: float, ry: float, p: list, v: list, side: int) -> bool:
-        """Whether the ray root→p runs along p→v (within rounding), ``side`` as in taut."""
-        o = _orient(rx, ry, p[0], p[1], v[0], v[1])
-        tol = self.tol * (math.hypot(p[0] - rx, p[1] - ry) + math.hypot(v[0] - rx, v[1] - ry))
-        return o >= -tol if side == 1 else o <= tol
-
-    def bend(self, root: int, vertex: int, t: int) -> int:
-        """Return a root at corner ``vertex`` (or -1); jump across it where it is a pinch."""
-        new = self.new_root(root, vertex)
-        if new >= 0 and vertex in self.sm.fans:
-            for fan in self.sm.fans[vertex]:
-                if t not in fan:
-                    self.expand_from_point(new, fan, vertex)
-        return new
-
-    def expand(self, root: int, lo: tuple, hi: tuple, lo_v: int, hi_v: int, t: int, k: int
-               ) -> None:
-        """Queue the successors of the interval [lo, hi] entering triangle ``t`` by edge ``k``."""
-        sm = self.sm
-        tri = sm.tri[t]
-        i0, i1, iv = tri[k], tri[(k + 1) % 3], tri[(k + 2) % 3]
-        e_left, e_right = (k + 2) % 3, (k + 1) % 3  # edges v→p0 and p1→v
-        p0, p1, v = sm.xy[i0], sm.xy[i1], sm.xy[iv]
-        rx, ry, rv = self.roots[root][0], self.roots[root][1], self.roots[root][2]
-        if rv == i0 or rv == i1:  # fanning around the root: the whole triangle is visible
-            if t in self.goal_tris:
-                self.push_goal(root)
-            if rv == i0:
-                self.push(root, t, e_right, v, p1, iv, i1)
-                self.push(root, t, e_left, p0, v, i0, iv)
+@_kernel
+def _heap_pop(heap: np.ndarray, cnt: np.ndarray, nodes_f: np.ndarray) -> int:
+    top = heap[0]
+    size = cnt[1] - 1
+    cnt[1] = size
+    if size > 0:
+        heap[0] = heap[size]
+        i = 0
+        while True:
+            left = 2 * i + 1
+            if left >= size:
+                break
+            child = left
+            if left + 1 < size and _less(nodes_f, heap[left + 1], heap[left]):
+                child = left + 1
+            if _less(nodes_f, heap[child], heap[i]):
+                heap[i], heap[child] = heap[child], heap[i]
+                i = child
             else:
-                self.push(root, t, e_left, p0, v, i0, iv)
-                self.push(root, t, e_right, v, p1, iv, i1)
-            return
-        ca = self._chain(rx, ry, lo, lo_v == i0, p0, p1, v)
-        cb = self._chain(rx, ry, hi, False, p0, p1, v)
-        if hi_v == i1 and cb > 1.0 and _orient(rx, ry, p1[0], p1[1], v[0], v[1]) >= 0:
-            cb = 2.0  # the ray through p1 leaves by p1 itself
-        cb = max(ca, cb)
-        bends: dict[int, int] = {}
+                break
+    return top
 
-        def bend_at(vertex: int) -> int:
-            if vertex not in bends:
-                bends[vertex] = self.bend(root, vertex, t)
-            return bends[vertex]
 
-        lo_bend = lo_v == i0 and sm.corner[i0] and self.taut(rx, ry, i0, 1)
-        hi_bend = hi_v == i1 and sm.corner[i1] and self.taut(rx, ry, i1, 0)
-        # A ray along the edge p0–v (or v–p1) leaves nothing of this triangle behind it, but
-        # the triangle across that edge is: bend there too (within rounding of collinear).
-        if lo_bend and ca == 0.0:
-            lo_bend = self._grazes(rx, ry, p0, v, 1)
-        if hi_bend and cb == 2.0:
-            hi_bend = self._grazes(rx, ry, p1, v, 0)
-        if t in self.goal_tris:
-            self._goal_in_triangle(root, lo, hi, i0 if lo_bend else -1,
-                                   i1 if hi_bend else -1, bend_at)
-        # Observable: the far chain p0 → v → p1 between the rays.
-        if ca < 1.0 or ca == cb == 1.0:
-            end = min(cb, 1.0)
-            self.push(root, t, e_left, self._at(ca, p0, p1, v), self._at(end, p0, p1, v),
-                      i0 if ca == 0.0 else -1, iv if end == 1.0 else -1)
-        if cb > 1.0 and (ca < cb or ca == cb):
-            first = max(ca, 1.0)
-            if first < cb or ca == cb:
-                self.push(root, t, e_right, self._at(first, p0, p1, v),
-                          self._at(cb, p0, p1, v), iv if first == 1.0 else -1,
-                          i1 if cb == 2.0 else -1)
-        # Non-observable: bend at an interval end that is a corner.
-        if lo_bend:
-            new = bend_at(i0)
-            if new >= 0:
-                self.push(new, t, e_left, p0, v, i0, iv)  # collinear with the new root: a fan
-                if ca > 1.0:
-                    self.push(new, t, e_right, v, self._at(ca, p0, p1, v), iv, -1)
-        if hi_bend:
-            new = bend_at(i1)
-            if new >= 0:
-                if cb < 1.0:
-                    self.push(new, t, e_left, self._at(cb, p0, p1, v), v, -1, iv)
-                self.push(new, t, e_right, v, p1, iv, i1)  # collinear with the new root
+@_kernel
+def _new_root(parent: int, vertex: int, xy: np.ndarray, st: tuple) -> int:
+    """Return a root at ``vertex`` reached from root ``parent``, or -1 if pruned."""
+    roots_f, roots_i, best, stamp, ties, cnt = st[4], st[5], st[6], st[7], st[8], st[9]
+    vx, vy = xy[vertex, 0], xy[vertex, 1]
+    g2 = roots_f[parent, 2] + math.hypot(vx - roots_f[parent, 0], vy - roots_f[parent, 1])
+    b = best[vertex] if stamp[vertex] == cnt[5] else math.inf
+    if g2 > b * (1 + 1e-12):
+        return -1
+    if g2 >= b:
+        if ties[vertex] >= 3:
+            return -1
+        ties[vertex] += 1
+    else:
+        best[vertex] = g2
+        ties[vertex] = 0
+        stamp[vertex] = cnt[5]
+    idx = cnt[2]
+    cnt[2] = idx + 1
+    roots_f[idx, 0], roots_f[idx, 1], roots_f[idx, 2] = vx, vy, g2
+    roots_i[idx, 0], roots_i[idx, 1] = vertex, parent
+    return idx
 
-    def _goal_in_triangle(self, root: int, lo: tuple, hi: tuple, lo_corner: int,
-                          hi_corner: int, bend_at: Callable[[int], int]) -> None:
-        """Queue the goal in this triangle: straight from the root, or bending at an end."""
-        rx, ry = self.roots[root][0], self.roots[root][1]
-        gx, gy = self.goal
-        tol = self.tol * (math.hypot(gx - rx, gy - ry) + self.tol)
-        o_lo = _orient(rx, ry, lo[0], lo[1], gx, gy)
-        o_hi = _orient(rx, ry, hi[0], hi[1], gx, gy)
-        if o_lo <= tol and o_hi >= -tol:
-            self.push_goal(root)
-        for vertex, beyond in ((lo_corner, o_lo >= -tol), (hi_corner, o_hi <= tol)):
-            if vertex >= 0 and beyond:
-                new = bend_at(vertex)
-                if new >= 0:
-                    self.push_goal(new)
 
-    @staticmethod
-    def _chain(rx: float, ry: float, x: tuple, at_p0: bool, p0: list, p1: list, v: list
-               ) -> float:
-        """Where the ray root→x leaves the triangle, as a position on the chain p0→v→p1.
+@_kernel
+def _heuristic(rx: float, ry: float, rv: int, n: int, k: int, lox: float, loy: float,
+               hix: float, hiy: float, gx: float, gy: float, xy: np.ndarray,
+               tri: np.ndarray) -> float:
+    """Shortest distance root → interval → goal (the goal reflected when on the root's side)."""
+    p0, p1 = tri[n, k], tri[n, (k + 1) % 3]
+    if rv == p0 or rv == p1:
+        return math.hypot(gx - rx, gy - ry)
+    ax, ay, bx, by = xy[p0, 0], xy[p0, 1], xy[p1, 0], xy[p1, 1]
+    side_r = _orient(ax, ay, bx, by, rx, ry)
+    side_g = _orient(ax, ay, bx, by, gx, gy)
+    if (side_r < 0) == (side_g < 0) and side_g != 0:
+        dx, dy = bx - ax, by - ay
+        s = ((gx - ax) * dx + (gy - ay) * dy) / (dx * dx + dy * dy)
+        gx, gy = 2 * (ax + s * dx) - gx, 2 * (ay + s * dy) - gy
+    if _orient(rx, ry, lox, loy, gx, gy) > 0:
+        return math.hypot(lox - rx, loy - ry) + math.hypot(gx - lox, gy - loy)
+    if _orient(rx, ry, hix, hiy, gx, gy) < 0:
+        return math.hypot(hix - rx, hiy - ry) + math.hypot(gx - hix, gy - hiy)
+    return math.hypot(gx - rx, gy - ry)
 
-        0 is p0, 1 is v, 2 is p1; [0, 1] is the edge p0–v and [1, 2] the edge v–p1.
-        """
-        o = _orient(rx, ry, x[0], x[1], v[0], v[1])
-        if at_p0 and o <= 0:
-            return 0.0
-        if o == 0:
-            return 1.0
-        dx, dy = x[0] - rx, x[1] - ry
-        if o < 0:  # v lies right of the ray: it leaves by the edge p0–v
-            ax, ay, bx, by, base = p0[0], p0[1], v[0], v[1], 0.0
-        else:
-            ax, ay, bx, by, base = v[0], v[1], p1[0], p1[1], 1.0
-        den = dx * (by - ay) - dy * (bx - ax)
-        if den == 0:
-            return base
-        s = (dx * (ry - ay) - dy * (rx - ax)) / den
-        return base + min(1.0, max(0.0, s))
 
-    @staticmethod
-    def _at(c: float, p0: list, p1: list, v: list) -> tuple:
-        """The point at chain position ``c`` (exact at the vertices)."""
-        if c <= 0.0:
-            return (p0[0], p0[1])
-        if c == 1.0:
-            return (v[0], v[1])
-        if c >= 2.0:
-            return (p1[0], p1[1])
-        if c < 1.0:
-            return (p0[0] + c * (v[0] - p0[0]), p0[1] + c * (v[1] - p0[1]))
-        s = c - 1.0
-        return (v[0] + s * (p1[0] - v[0]), v[1] + s * (p1[1] - v[1]))
+@_kernel
+def _push(root: int, t: int, e: int, lox: float, loy: float, hix: float, hiy: float,
+          lo_v: int, hi_v: int, ms: tuple, st: tuple, q: np.ndarray) -> None:
+    """Queue the interval on edge ``e`` of ``t`` (lo nearer its end vertex), entering beyond."""
+    xy, tri, adj, adj_edge = ms[0], ms[1], ms[2], ms[3]
+    n = adj[t, e]
+    if n < 0:
+        return
+    k = adj_edge[t, e]
+    nodes_f, nodes_i, nodes_p, heap, roots_f, roots_i, cnt = (
+        st[0], st[1], st[2], st[3], st[4], st[5], st[9])
+    h = _heuristic(roots_f[root, 0], roots_f[root, 1], roots_i[root, 0], n, k, lox, loy,
+                   hix, hiy, q[0], q[1], xy, tri)
+    node = cnt[0]
+    cnt[0] = node + 1
+    cnt[4] += 1
+    nodes_f[node] = roots_f[root, 2] + h
+    nodes_i[node, 0], nodes_i[node, 1], nodes_i[node, 2] = root, lo_v, hi_v
+    nodes_i[node, 3], nodes_i[node, 4] = n, k
+    nodes_p[node, 0], nodes_p[node, 1], nodes_p[node, 2], nodes_p[node, 3] = lox, loy, hix, hiy
+    _heap_push(heap, cnt, nodes_f, node)
 
-    # -- the goal ---------------------------------------------------------------------------
-    def path_of(self, root: int) -> list:
-        """The waypoints from the start to the goal through the chain of roots."""
-        chain = []
-        while root >= 0:
-            r = self.roots[root]
-            chain.append((r[0], r[1]))
-            root = r[3]
-        chain.reverse()
-        chain.append(self.goal)
-        return chain
 
-    def legs_free(self, root: int) -> bool:
-        """Whether every leg of the path through ``root`` to the goal passes the exact check."""
-        r = self.roots[root]
-        if not self.leg_free((r[0], r[1]), self.goal):
-            return False
-        pending = []
-        while root not in self.leg_ok:
-            pending.append(root)
-            root = self.roots[root][3]
-        ok = self.leg_ok[root]
-        for node in reversed(pending):
-            if ok:
-                x, y, _, parent, _ = self.roots[node]
-                px, py = self.roots[parent][0], self.roots[parent][1]
-                ok = self.leg_free((px, py), (x, y))
-            self.leg_ok[node] = ok
-        return ok
+@_kernel
+def _push_goal(root: int, st: tuple, q: np.ndarray) -> None:
+    """Queue the goal, reached straight from ``root``."""
+    nodes_f, nodes_i, heap, roots_f, cnt = st[0], st[1], st[3], st[4], st[9]
+    node = cnt[0]
+    cnt[0] = node + 1
+    nodes_f[node] = roots_f[root, 2] + math.hypot(q[0] - roots_f[root, 0],
+                                                  q[1] - roots_f[root, 1])
+    nodes_i[node, 0], nodes_i[node, 3] = root, -1
+    _heap_push(heap, cnt, nodes_f, node)
 
-    def run(self, deadline_check: Callable[[], None]) -> SearchResult:
-        """Pop nodes until the goal comes out of the open list with a checked path."""
-        popped = rejected = 0
-        best, roots = self.best, self.roots
-        while self.heap:
-            node = heapq.heappop(self.heap)
-            popped += 1
-            if popped % _CHECK_EVERY == 1:
-                deadline_check()
-            _, _, root, lox, loy, hix, hiy, lo_v, hi_v, t, k = node
-            rv, g = roots[root][2], roots[root][4]
-            if rv >= 0 and g > best[rv] * (1 + _PRUNE_SLACK):
+
+@_kernel
+def _in(t: int, tris: np.ndarray) -> bool:
+    for x in tris:
+        if x == t:
+            return True
+    return False
+
+
+@_kernel
+def _expand_from_point(root: int, tris: np.ndarray, skip: int, ms: tuple, st: tuple,
+                       q: np.ndarray, goal_tris: np.ndarray) -> None:
+    """Queue every edge of ``tris`` seen whole from the root (a start, or across a pinch)."""
+    xy, tri, pinch = ms[0], ms[1], ms[6]
+    roots_f = st[4]
+    rx, ry = roots_f[root, 0], roots_f[root, 1]
+    for t in tris:
+        if _in(t, goal_tris):
+            _push_goal(root, st, q)
+        for e in range(3):
+            a, b = tri[t, e], tri[t, (e + 1) % 3]
+            if a != skip and pinch[a] >= 0:  # seen from the root, and a way to other fans
+                _bend(root, a, t, ms, st, q, goal_tris)
+            if a == skip or b == skip:
                 continue
-            if t < 0:
-                if self.legs_free(root):
-                    return SearchResult(self.path_of(root), self._stats(popped, rejected))
-                rejected += 1
-                continue
-            self.expand(root, (lox, loy), (hix, hiy), lo_v, hi_v, t, k)
-        return SearchResult(None, self._stats(popped, rejected))
+            ax, ay, bx, by = xy[a, 0], xy[a, 1], xy[b, 0], xy[b, 1]
+            if abs(_orient(ax, ay, bx, by, rx, ry)) <= q[2] * math.hypot(bx - ax, by - ay):
+                continue  # the root lies on this edge: the triangle beyond is in the list
+            _push(root, t, e, bx, by, ax, ay, b, a, ms, st, q)
 
-    def _stats(self, popped: int, rejected: int) -> dict:
-        return {"expanded": popped, "generated": self.generated, "roots": len(self.roots),
-                "rejected_goals": rejected}
+
+@_kernel
+def _taut(rx: float, ry: float, vertex: int, side: int, ms: tuple) -> bool:
+    """Whether a path from the root may bend at ``vertex``: round the obstacle there.
+
+    ``side`` 1 is a left (counter-clockwise) bend, 0 a right one. The bend is taut when the
+    free wedge's boundary on that side lies within a straight angle of the ray's
+    continuation; otherwise the path would bend away from the obstacle, and what lies behind
+    is seen straight from the root. Unknown wedges (pinches) allow every bend.
+    """
+    xy, wedge = ms[0], ms[5]
+    w = wedge[vertex, side]
+    if w < 0:
+        return True
+    o = _orient(rx, ry, xy[vertex, 0], xy[vertex, 1], xy[w, 0], xy[w, 1])
+    return o >= 0 if side == 1 else o <= 0
+
+
+@_kernel
+def _grazes(rx: float, ry: float, px: float, py: float, vx: float, vy: float, side: int,
+            tol: float) -> bool:
+    """Whether the ray root→p runs along p→v (within rounding); ``side`` as in _taut."""
+    o = _orient(rx, ry, px, py, vx, vy)
+    slack = tol * (math.hypot(px - rx, py - ry) + math.hypot(vx - rx, vy - ry))
+    return o >= -slack if side == 1 else o <= slack
+
+
+@_kernel
+def _bend(root: int, vertex: int, t: int, ms: tuple, st: tuple, q: np.ndarray,
+          goal_tris: np.ndarray) -> int:
+    """Return a root at corner ``vertex`` (or -1); jump across it where it is a pinch."""
+    xy, pinch, fan_ptr, fan_tri_ptr, fan_tris = ms[0], ms[6], ms[7], ms[8], ms[9]
+    new = _new_root(root, vertex, xy, st)
+    p = pinch[vertex]
+    if new >= 0 and p >= 0:
+        for f in range(fan_ptr[p], fan_ptr[p + 1]):
+            members = fan_tris[fan_tri_ptr[f]:fan_tri_ptr[f + 1]]
+            if not _in(t, members):
+                _expand_from_point(new, members, vertex, ms, st, q, goal_tris)
+    return new
+
+
+@_kernel
+def _chain(rx: float, ry: float, x: float, y: float, at_p0: bool, p0x: float, p0y: float,
+           p1x: float, p1y: float, vx: float, vy: float) -> float:
+    """Where the ray root→(x, y) leaves the triangle, as a position on the chain p0→v→p1.
+
+    0 is p0, 1 is v, 2 is p1; [0, 1] is the edge p0–v and [1, 2] the edge v–p1.
+    """
+    o = _orient(rx, ry, x, y, vx, vy)
+    if at_p0 and o <= 0:
+        return 0.0
+    if o == 0:
+        return 1.0
+    dx, dy = x - rx, y - ry
+    if o < 0:  # v lies right of the ray: it leaves by the edge p0–v
+        ax, ay, bx, by, base = p0x, p0y, vx, vy, 0.0
+    else:
+        ax, ay, bx, by, base = vx, vy, p1x, p1y, 1.0
+    den = dx * (by - ay) - dy * (bx - ax)
+    if den == 0:
+        return base
+    s = (dx * (ry - ay) - dy * (rx - ax)) / den
+    return base + min(1.0, max(0.0, s))
+
+
+@_kernel
+def _at_x(c: float, p0: float, p1: float, v: float) -> float:
+    """One coordinate of the point at chain position ``c`` (exact at the vertices)."""
+    if c <= 0.0:
+        return p0
+    if c == 1.0:
+        return v
+    if c >= 2.0:
+        return p1
+    if c < 1.0:
+        return p0 + c * (v - p0)
+    return v + (c - 1.0) * (p1 - v)
+
+
+@_kernel
+def _goal_here(root: int, lox: float, loy: float, hix: float, hiy: float, lo_corner: int,
+               hi_corner: int, lo_root: int, hi_root: int, t: int, ms: tuple, st: tuple,
+               q: np.ndarray, goal_tris: np.ndarray) -> tuple:
+    """Queue the goal in this triangle: straight from the root, or bending at an end.
+
+    Returns the bend roots (made here, or those given; -2 for not made yet).
+    """
+    roots_f = st[4]
+    rx, ry = roots_f[root, 0], roots_f[root, 1]
+    gx, gy = q[0], q[1]
+    tol = q[2] * (math.hypot(gx - rx, gy - ry) + q[2])
+    o_lo = _orient(rx, ry, lox, loy, gx, gy)
+    o_hi = _orient(rx, ry, hix, hiy, gx, gy)
+    if o_lo <= tol and o_hi >= -tol:
+        _push_goal(root, st, q)
+    if lo_corner >= 0 and o_lo >= -tol:
+        if lo_root == -2:
+            lo_root = _bend(root, lo_corner, t, ms, st, q, goal_tris)
+        if lo_root >= 0:
+            _push_goal(lo_root, st, q)
+    if hi_corner >= 0 and o_hi <= tol:
+        if hi_root == -2:
+            hi_root = _bend(root, hi_corner, t, ms, st, q, goal_tris)
+        if hi_root >= 0:
+            _push_goal(hi_root, st, q)
+    return lo_root, hi_root
+
+
+@_kernel
+def _expand(node: int, ms: tuple, st: tuple, q: np.ndarray, goal_tris: np.ndarray) -> None:
+    """Queue the successors of an interval node (see the module docstring)."""
+    xy, tri, corner = ms[0], ms[1], ms[4]
+    nodes_i, nodes_p, roots_f, roots_i = st[1], st[2], st[4], st[5]
+    root, lo_v, hi_v, t, k = (nodes_i[node, 0], nodes_i[node, 1], nodes_i[node, 2],
+                              nodes_i[node, 3], nodes_i[node, 4])
+    lox, loy, hix, hiy = nodes_p[node, 0], nodes_p[node, 1], nodes_p[node, 2], nodes_p[node, 3]
+    i0, i1, iv = tri[t, k], tri[t, (k + 1) % 3], tri[t, (k + 2) % 3]
+    e_left, e_right = (k + 2) % 3, (k + 1) % 3  # the edges v→p0 and p1→v
+    p0x, p0y, p1x, p1y, vx, vy = xy[i0, 0], xy[i0, 1], xy[i1, 0], xy[i1, 1], xy[iv, 0], xy[iv, 1]
+    rx, ry, rv = roots_f[root, 0], roots_f[root, 1], roots_i[root, 0]
+    pinch = ms[6]
+    if rv == i0 or rv == i1:  # fanning around the root: the whole triangle is visible
+        if _in(t, goal_tris):
+            _push_goal(root, st, q)
+        if pinch[iv] >= 0:
+            _bend(root, iv, t, ms, st, q, goal_tris)
+        other = i1 if rv == i0 else i0
+        if pinch[other] >= 0:
+            _bend(root, other, t, ms, st, q, goal_tris)
+        _push(root, t, e_right, vx, vy, p1x, p1y, iv, i1, ms, st, q)
+        _push(root, t, e_left, p0x, p0y, vx, vy, i0, iv, ms, st, q)
+        return
+    ca = _chain(rx, ry, lox, loy, lo_v == i0, p0x, p0y, p1x, p1y, vx, vy)
+    cb = _chain(rx, ry, hix, hiy, False, p0x, p0y, p1x, p1y, vx, vy)
+    if hi_v == i1 and cb > 1.0 and _orient(rx, ry, p1x, p1y, vx, vy) >= 0:
+        cb = 2.0  # the ray through p1 leaves by p1 itself
+    cb = max(ca, cb)
+    lo_bend = lo_v == i0 and corner[i0] and _taut(rx, ry, i0, 1, ms)
+    hi_bend = hi_v == i1 and corner[i1] and _taut(rx, ry, i1, 0, ms)
+    # A ray along the edge p0–v (or v–p1) leaves nothing of this triangle behind it, but
+    # the triangle across that edge is: bend there too (within rounding of collinear).
+    # A pinch vertex seen from the root always leads on, to its other fans.
+    if lo_bend and ca == 0.0 and pinch[i0] < 0:
+        lo_bend = _grazes(rx, ry, p0x, p0y, vx, vy, 1, q[2])
+    if hi_bend and cb == 2.0 and pinch[i1] < 0:
+        hi_bend = _grazes(rx, ry, p1x, p1y, vx, vy, 0, q[2])
+    if pinch[iv] >= 0 and ca <= 1.0 <= cb:
+        _bend(root, iv, t, ms, st, q, goal_tris)
+    lo_root, hi_root = -2, -2
+    if _in(t, goal_tris):
+        lo_root, hi_root = _goal_here(root, lox, loy, hix, hiy, i0 if lo_bend else -1,
+                                      i1 if hi_bend else -1, lo_root, hi_root, t, ms, st, q,
+                                      goal_tris)
+    # Observable: the far chain p0 → v → p1 between the rays.
+    if ca < 1.0 or (ca == 1.0 and cb == 1.0):
+        end = min(cb, 1.0)
+        _push(root, t, e_left, _at_x(ca, p0x, p1x, vx), _at_x(ca, p0y, p1y, vy),
+              _at_x(end, p0x, p1x, vx), _at_x(end, p0y, p1y, vy),
+              i0 if ca == 0.0 else -1, iv if end == 1.0 else -1, ms, st, q)
+    if cb > 1.0:
+        first = max(ca, 1.0)
+        if first < cb or ca == cb:
+            _push(root, t, e_right, _at_x(first, p0x, p1x, vx), _at_x(first, p0y, p1y, vy),
+                  _at_x(cb, p0x, p1x, vx), _at_x(cb, p0y, p1y, vy),
+                  iv if first == 1.0 else -1, i1 if cb == 2.0 else -1, ms, st, q)
+    # Non-observable: bend at an interval end that is a corner.
+    if lo_bend:
+        if lo_root == -2:
+            lo_root = _bend(root, i0, t, ms, st, q, goal_tris)
+        if lo_root >= 0:
+            _push(lo_root, t, e_left, p0x, p0y, vx, vy, i0, iv, ms, st, q)  # a fan
+            if ca > 1.0:
+                _push(lo_root, t, e_right, vx, vy, _at_x(ca, p0x, p1x, vx),
+                      _at_x(ca, p0y, p1y, vy), iv, -1, ms, st, q)
+    if hi_bend:
+        if hi_root == -2:
+            hi_root = _bend(root, i1, t, ms, st, q, goal_tris)
+        if hi_root >= 0:
+            if cb < 1.0:
+                _push(hi_root, t, e_left, _at_x(cb, p0x, p1x, vx), _at_x(cb, p0y, p1y, vy),
+                      vx, vy, -1, iv, ms, st, q)
+            _push(hi_root, t, e_right, vx, vy, p1x, p1y, iv, i1, ms, st, q)  # a fan
+
+
+@_kernel
+def _run(ms: tuple, st: tuple, q: np.ndarray, goal_tris: np.ndarray, max_pops: int,
+         margin: int) -> int:
+    """Pop up to ``max_pops`` nodes; return a status (and the goal's root in cnt[6])."""
+    nodes_f, nodes_i, heap, roots_f, roots_i, best, stamp, cnt = (
+        st[0], st[1], st[3], st[4], st[5], st[6], st[7], st[9])
+    for _ in range(max_pops):
+        if cnt[1] == 0:
+            return 0
+        if cnt[0] + margin > len(nodes_f) or cnt[2] + 8 > len(roots_f):
+            return 3
+        node = _heap_pop(heap, cnt, nodes_f)
+        cnt[3] += 1
+        root = nodes_i[node, 0]
+        rv = roots_i[root, 0]
+        if rv >= 0 and stamp[rv] == cnt[5] and roots_f[root, 2] > best[rv] * (1 + 1e-12):
+            continue
+        if nodes_i[node, 3] < 0:
+            cnt[6] = root
+            return 1
+        _expand(node, ms, st, q, goal_tris)
+    return 2
+
+
+# -- the driver --------------------------------------------------------------------------------
+def _new_state(sm: SearchMesh, nodes: int, roots: int) -> tuple:
+    sm.queries += 1
+    cnt = np.zeros(8, dtype=np.int64)
+    cnt[_QID] = sm.queries
+    return (np.empty(nodes), np.empty((nodes, 5), dtype=np.int64), np.empty((nodes, 4)),
+            np.empty(nodes, dtype=np.int64), np.empty((roots, 3)),
+            np.empty((roots, 2), dtype=np.int64), sm.best, sm.stamp, sm.ties, cnt)
+
+
+def _grown(st: tuple) -> tuple:
+    """Double the node and root pools (the kernel asked for room)."""
+    def bigger(a: np.ndarray) -> np.ndarray:
+        out = np.empty((2 * len(a),) + a.shape[1:], dtype=a.dtype)
+        out[:len(a)] = a
+        return out
+
+    return (bigger(st[0]), bigger(st[1]), bigger(st[2]), bigger(st[3]), bigger(st[4]),
+            bigger(st[5]), *st[6:])
+
+
+def _path_of(st: tuple, root: int, goal: tuple) -> list:
+    roots_f, roots_i = st[4], st[5]
+    chain = []
+    while root >= 0:
+        chain.append((float(roots_f[root, 0]), float(roots_f[root, 1])))
+        root = int(roots_i[root, 1])
+    chain.reverse()
+    chain.append(goal)
+    return chain
 
 
 def polyanya(sm: SearchMesh, start: tuple, goal: tuple, start_tris: list, goal_tris: list,
-             start_vertex: int, leg_free: Callable[[tuple, tuple], bool],
+             start_vertex: int, leg_free: Callable[[Any, Any], bool],
              deadline_check: Callable[[], None] = lambda: None) -> SearchResult:
     """Return the shortest path from ``start`` to ``goal`` over the mesh.
 
@@ -411,16 +539,66 @@ def polyanya(sm: SearchMesh, start: tuple, goal: tuple, start_tris: list, goal_t
     leg_free : callable
         ``leg_free(a, b)``: the exact test that segment a–b enters no obstacle.
     deadline_check : callable
-        Called every few hundred pops; raises to stop the search.
+        Called every few thousand pops; raises to stop the search.
 
     Returns
     -------
     SearchResult
         ``path`` is None when no path exists in the mesh.
     """
-    search = _Search(sm, start, goal, set(goal_tris), leg_free)
+    st = _new_state(sm, 1024 + 4 * len(start_tris) + sm.margin, 256)
+    cnt = st[9]
+    tol = 1e-12 * max(sm.scale, abs(goal[0]), abs(goal[1]), abs(start[0]), abs(start[1]),
+                      1e-300)
+    q = np.array([goal[0], goal[1], tol, 0.0])
+    g_tris = np.asarray(goal_tris, dtype=np.int64)
+    roots_f, roots_i = st[4], st[5]
+    roots_f[0] = (start[0], start[1], 0.0)
+    roots_i[0] = (start_vertex, -1)
+    cnt[_ROOTS] = 1
     if start_vertex >= 0:
-        search.roots[0] = (start[0], start[1], start_vertex, -1, 0.0)
-        search.best[start_vertex] = 0.0
-    search.expand_from_point(0, list(start_tris), start_vertex)
-    return search.run(deadline_check)
+        sm.best[start_vertex], sm.stamp[start_vertex] = 0.0, cnt[_QID]
+        sm.ties[start_vertex] = 0
+    _expand_from_point(0, np.asarray(start_tris, dtype=np.int64), start_vertex, sm.mesh, st,
+                       q, g_tris)
+    checked: dict[int, bool] = {0: True}
+    rejected = 0
+    while True:
+        deadline_check()
+        status = _run(sm.mesh, st, q, g_tris, _POPS_PER_CALL, sm.margin)
+        if status == _FULL:
+            st = _grown(st)
+            continue
+        if status == _PAUSED:
+            continue
+        if status == _EXHAUSTED:
+            return SearchResult(None, _stats(st, rejected))
+        root = int(st[9][_FOUND_ROOT])
+        if _legs_free(st, root, goal, leg_free, checked):
+            return SearchResult(_path_of(st, root, goal), _stats(st, rejected))
+        rejected += 1
+
+
+def _legs_free(st: tuple, root: int, goal: tuple, leg_free: Callable, checked: dict) -> bool:
+    """Whether every leg through ``root`` to the goal passes the exact check (memoised)."""
+    roots_f, roots_i = st[4], st[5]
+    if not leg_free((roots_f[root, 0], roots_f[root, 1]), goal):
+        return False
+    pending = []
+    node = root
+    while node not in checked:
+        pending.append(node)
+        node = int(roots_i[node, 1])
+    ok = checked[node]
+    for r in reversed(pending):
+        if ok:
+            parent = int(roots_i[r, 1])
+            ok = leg_free((roots_f[parent, 0], roots_f[parent, 1]), (roots_f[r, 0], roots_f[r, 1]))
+        checked[r] = ok
+    return ok
+
+
+def _stats(st: tuple, rejected: int) -> dict:
+    cnt = st[9]
+    return {"expanded": int(cnt[_POPPED]), "generated": int(cnt[_GENERATED]),
+            "roots": int(cnt[_ROOTS]), "rejected_goals": rejected, "jit": JIT}

@@ -1,0 +1,106 @@
+"""Unions and buffers of many polygons, one overlapping cluster at a time.
+
+``shapely.union_all`` of 100,000 footprints takes tens of seconds, although most of them
+touch nothing: the cost is in merging everything into one geometry. Here an STRtree finds
+the pairs that meet, the pairs' connected components are unioned separately, and untouched
+polygons pass through as they are. The result is the same point set as one union (the parts
+of different clusters are disjoint), as a MultiPolygon of the parts.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import shapely
+
+from .mesh import _components
+
+__all__ = ["union_by_cluster", "buffer_by_cluster", "boundary_distance"]
+
+
+def _parts(geoms: np.ndarray) -> np.ndarray:
+    parts = shapely.get_parts(np.asarray(geoms, dtype=object))
+    return parts[shapely.get_type_id(parts) == 3]
+
+
+def union_by_cluster(geoms: np.ndarray | list) -> shapely.Geometry:
+    """Return the union of ``geoms`` (polygons), computed per cluster of ones that meet.
+
+    Parameters
+    ----------
+    geoms : array_like of shapely.Polygon or MultiPolygon
+        Valid polygonal geometries.
+
+    Returns
+    -------
+    shapely.Geometry
+        A MultiPolygon (or an empty Polygon when there is nothing), the same point set as
+        ``shapely.union_all(geoms)``.
+    """
+    polys = _parts(np.asarray(list(geoms), dtype=object)) if len(geoms) else np.empty(0, object)
+    if len(polys) == 0:
+        return shapely.Polygon()
+    tree = shapely.STRtree(polys)
+    left, right = tree.query(polys, predicate="intersects")
+    pair = left < right
+    label = _components(len(polys), left[pair], right[pair])
+    order = np.argsort(label, kind="stable")
+    sorted_label = label[order]
+    starts = np.flatnonzero(np.r_[True, sorted_label[1:] != sorted_label[:-1]])
+    ends = np.r_[starts[1:], len(order)]
+    out = []
+    for a, b in zip(starts.tolist(), ends.tolist(), strict=True):
+        if b - a == 1:
+            out.append(polys[order[a]])
+        else:
+            out.extend(_parts([shapely.union_all(polys[order[a:b]])]))
+    return shapely.multipolygons(np.asarray(out, dtype=object))
+
+
+def buffer_by_cluster(geom: shapely.Geometry, radius: float, quad_segs: int
+                      ) -> shapely.Geometry:
+    """Return ``shapely.buffer(geom, radius, quad_segs=quad_segs)``, part by part.
+
+    Parameters
+    ----------
+    geom : shapely.Geometry
+        Polygonal.
+    radius : float
+        Growth (> 0).
+    quad_segs : int
+        Segments per quarter circle.
+
+    Returns
+    -------
+    shapely.Geometry
+        A MultiPolygon of the grown parts, those that meet unioned.
+    """
+    grown = shapely.buffer(_parts([geom]), radius, quad_segs=quad_segs)
+    return union_by_cluster(grown)
+
+
+def boundary_distance(grown: shapely.Geometry, inner: shapely.Geometry) -> float:
+    """Return the distance from the boundary of ``grown`` to ``inner`` (inf if either is empty).
+
+    The same number as ``shapely.distance(grown.boundary, inner)``, from each grown part's
+    nearest inner part.
+    """
+    outer, core = _parts([grown]), _parts([inner])
+    if len(outer) == 0 or len(core) == 0:
+        return float("inf")
+    # Each grown part holds the inner parts it grew from; the nearest inner part to its
+    # boundary is one of those or one within reach of it (its bounding box, grown by the
+    # distance to its own parts).
+    tree = shapely.STRtree(core)
+    rings = shapely.boundary(outer)
+    own_outer, own_core = tree.query(outer, predicate="intersects")
+    near = np.full(len(outer), np.inf)
+    np.minimum.at(near, own_outer, shapely.distance(rings[own_outer], core[own_core]))
+    reach = np.where(np.isfinite(near), near, 0.0)
+    cand_outer, cand_core = tree.query(rings, predicate="dwithin", distance=float(reach.max()))
+    if len(cand_outer):
+        np.minimum.at(near, cand_outer, shapely.distance(rings[cand_outer], core[cand_core]))
+    missing = ~np.isfinite(near)
+    if missing.any():  # pragma: no cover - a grown part always holds an inner one
+        _, dist = tree.query_nearest(rings[missing], return_distance=True, all_matches=False)
+        near[missing] = dist
+    return float(near.min())
