@@ -105,11 +105,13 @@ class SearchMesh:
             np.asarray(fan_tri_ptr, dtype=np.int64),
             np.asarray(fan_tris, dtype=np.int64),
         )
-        # One expansion bends at most twice; a bend at a pinch queues up to 4 nodes for each
-        # triangle around it.
-        biggest = max((sum(len(f) for f in fans) for fans in mesh.fans.values()), default=0)
+        # The most nodes (and roots) one expansion can queue: a triangle's goal, edges and
+        # bends, where each bend at a pinch queues one node per other fan; a fan queues that
+        # for each of its triangles.
+        fan_len = max((len(f) for fans in mesh.fans.values() for f in fans), default=1)
+        fan_count = max((len(fans) for fans in mesh.fans.values()), default=0)
         scale = float(np.abs(mesh.vertices[3:]).max()) if n > 3 else 1.0
-        return cls(arrays, scale, 32 + 8 * biggest,
+        return cls(arrays, scale, 64 + fan_len * (8 + 3 * fan_count),
                    np.zeros(n), np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.int64))
 
 
@@ -315,10 +317,18 @@ def _bend(root: int, vertex: int, t: int, ms: tuple, st: tuple, q: np.ndarray,
     new = _new_root(root, vertex, xy, st)
     p = pinch[vertex]
     if new >= 0 and p >= 0:
+        # Queue the other fans as nodes of their own (expanded when popped), so that one
+        # expansion stays bounded even along a chain of pinches.
+        nodes_f, nodes_i, heap, roots_f, cnt = st[0], st[1], st[3], st[4], st[9]
         for f in range(fan_ptr[p], fan_ptr[p + 1]):
-            members = fan_tris[fan_tri_ptr[f]:fan_tri_ptr[f + 1]]
-            if not _in(t, members):
-                _expand_from_point(new, members, vertex, ms, st, q, goal_tris)
+            if not _in(t, fan_tris[fan_tri_ptr[f]:fan_tri_ptr[f + 1]]):
+                node = cnt[0]
+                cnt[0] = node + 1
+                nodes_f[node] = roots_f[new, 2] + math.hypot(q[0] - roots_f[new, 0],
+                                                             q[1] - roots_f[new, 1])
+                nodes_i[node, 0], nodes_i[node, 1] = new, vertex
+                nodes_i[node, 3], nodes_i[node, 4] = -2, f
+                _heap_push(heap, cnt, nodes_f, node)
     return new
 
 
@@ -474,7 +484,7 @@ def _run(ms: tuple, st: tuple, q: np.ndarray, goal_tris: np.ndarray, max_pops: i
     for _ in range(max_pops):
         if cnt[1] == 0:
             return 0
-        if cnt[0] + margin > len(nodes_f) or cnt[2] + 8 > len(roots_f):
+        if cnt[0] + margin > len(nodes_f) or cnt[2] + margin > len(roots_f):
             return 3
         node = _heap_pop(heap, cnt, nodes_f)
         cnt[3] += 1
@@ -482,10 +492,16 @@ def _run(ms: tuple, st: tuple, q: np.ndarray, goal_tris: np.ndarray, max_pops: i
         rv = roots_i[root, 0]
         if rv >= 0 and stamp[rv] == cnt[5] and roots_f[root, 2] > best[rv] * (1 + 1e-12):
             continue
-        if nodes_i[node, 3] < 0:
+        kind = nodes_i[node, 3]
+        if kind == -1:
             cnt[6] = root
             return 1
-        _expand(node, ms, st, q, goal_tris)
+        if kind == -2:  # a fan across a pinch vertex, seen whole from it
+            fan_tri_ptr, fan_tris, f = ms[8], ms[9], nodes_i[node, 4]
+            _expand_from_point(root, fan_tris[fan_tri_ptr[f]:fan_tri_ptr[f + 1]],
+                               nodes_i[node, 1], ms, st, q, goal_tris)
+        else:
+            _expand(node, ms, st, q, goal_tris)
     return 2
 
 
@@ -546,7 +562,8 @@ def polyanya(sm: SearchMesh, start: tuple, goal: tuple, start_tris: list, goal_t
     SearchResult
         ``path`` is None when no path exists in the mesh.
     """
-    st = _new_state(sm, 1024 + 4 * len(start_tris) + sm.margin, 256)
+    room = 1024 + len(start_tris) * sm.margin + sm.margin  # the start is a fan of its own
+    st = _new_state(sm, room, room)
     cnt = st[9]
     tol = 1e-12 * max(sm.scale, abs(goal[0]), abs(goal[1]), abs(start[0]), abs(start[1]),
                       1e-300)
