@@ -133,6 +133,8 @@ def lattice(draw):
          (8, 12), (16, 20), 0.0, "polygon")  # through the point where two boxes touch
 @example([[(3, 2), (4, 2), (4, 3), (3, 3)], [(4, 3), (5, 3), (5, 4), (4, 4)]],
          (7, 6), (8, 0), 0.0, "polygon")  # from an edge, along it, through the touching point
+@example([[(3, 3), (4, 3), (4, 4), (3, 4)], [(4, 2), (5, 2), (5, 3), (4, 3)]],
+         (6, 11), (9, 1), 0.0, "polygon")  # bend at a corner, then straight through a pinch
 def test_lattices_with_touching_and_collinear_edges(polys, a, b, clearance, model):
     start, goal = (a[0] * 0.5, a[1] * 0.5), (b[0] * 0.5, b[1] * 0.5)  # often on edges/corners
     env = igpath.Environment(polys, clearance=clearance)

@@ -88,6 +88,19 @@ def _cmd_scale(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_navmesh(args: argparse.Namespace) -> int:
+    from .navmesh import plot_navmesh, run_navmesh
+
+    csv_path, verdicts = run_navmesh(args.out, quick=args.quick, sizes=args.size,
+                                     queries=args.queries, seed=args.seed,
+                                     compare=not args.no_compare)
+    print(f"wrote {csv_path}")
+    print((Path(args.out) / "summary-navmesh.md").read_text(encoding="utf-8").rstrip())
+    if not args.no_plot:
+        print(f"wrote {plot_navmesh(args.out)}")
+    return 1 if any(v.startswith("MISSED") for v in verdicts) else 0
+
+
 def add_bench_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     """Add ``bench`` (with ``paper``, ``plot``, ``scale``) to the ``igpath`` subcommands.
 
@@ -133,4 +146,18 @@ def add_bench_parser(subparsers: argparse._SubParsersAction) -> argparse.Argumen
     s.add_argument("--seed", type=int, default=1)
     s.add_argument("--no-plot", action="store_true", help="skip scale.png")
     s.set_defaults(func=_cmd_scale)
+
+    n = sub.add_parser("navmesh", help="polyanya from 100 to 100,000 L-shaped obstacles: "
+                                       "prepare, query, memory (exit 1 on a missed bar)")
+    n.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    n.add_argument("--quick", action="store_true", help="100 to 1,000 obstacles only")
+    n.add_argument("--size", type=_positive_int, action="append", metavar="N",
+                   help="an obstacle count (repeatable; default 100 ... 100,000)")
+    n.add_argument("--queries", type=_positive_int, default=None,
+                   help="cross-map queries per size (default 9; 5 with --quick)")
+    n.add_argument("--seed", type=int, default=0)
+    n.add_argument("--no-compare", action="store_true",
+                   help="skip visgraph and extremitypathfinder")
+    n.add_argument("--no-plot", action="store_true", help="skip navmesh.png")
+    n.set_defaults(func=_cmd_navmesh)
     return bench

@@ -465,6 +465,8 @@ def _expand(node: int, ms: tuple, st: tuple, q: np.ndarray, goal_tris: np.ndarra
             if ca > 1.0:
                 _push(lo_root, t, e_right, vx, vy, _at_x(ca, p0x, p1x, vx),
                       _at_x(ca, p0y, p1y, vy), iv, -1, ms, st, q)
+                if pinch[iv] >= 0:  # v is seen from the bend only: on to its other fans
+                    _bend(lo_root, iv, t, ms, st, q, goal_tris)
     if hi_bend:
         if hi_root == -2:
             hi_root = _bend(root, i1, t, ms, st, q, goal_tris)
@@ -472,6 +474,8 @@ def _expand(node: int, ms: tuple, st: tuple, q: np.ndarray, goal_tris: np.ndarra
             if cb < 1.0:
                 _push(hi_root, t, e_left, _at_x(cb, p0x, p1x, vx), _at_x(cb, p0y, p1y, vy),
                       vx, vy, -1, iv, ms, st, q)
+                if pinch[iv] >= 0:
+                    _bend(hi_root, iv, t, ms, st, q, goal_tris)
             _push(hi_root, t, e_right, vx, vy, p1x, p1y, iv, i1, ms, st, q)  # a fan
 
 

@@ -1,0 +1,348 @@
+"""``igpath bench navmesh``: Polyanya's prepare, query and memory from 100 to 100,000 buildings.
+
+Maps: :func:`igpath.generate.building_obstacles` L-shaped footprints on city blocks,
+clearance 0.5 (inflate), the ``polygon`` model (the footprints themselves, grown). Each size
+runs in a fresh child process (``spawn``), so its peak resident memory is its own:
+
+* ``env_s``: the :class:`~igpath.Environment` constructor (shared by every method: convex
+  covers, inflation, index — not used by the polygon model);
+* ``model_s``: the polygon model (union per cluster, grown by the clearance);
+* ``mesh_s``: the planner's constructor (the CDT navigation mesh and point location);
+* ``prepare_s`` = ``model_s + mesh_s``: what polyanya adds to an environment (the bars);
+* ``first_s``: the first query in the process (numba's cached kernel loaded, or compiled);
+* ``query_ms``: the median over cross-map queries (corner to opposite corner; whole
+  ``env.plan`` calls, so every path is checked as always);
+* ``peak_mb``: the child's peak resident set size.
+
+In the same child, at the small sizes: ``visgraph`` on the same polygon model (its prepare,
+queries and lengths) and extremitypathfinder (the ``[bench]`` extra) on the same grown
+polygons. The run writes ``navmesh.csv`` (provenance header), ``summary-navmesh.md`` and
+``navmesh.png``, and fails (exit 1) when a bar is missed.
+"""
+
+from __future__ import annotations
+
+import math
+import multiprocessing
+import statistics
+import time
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .records import prepare_run, provenance, read_csv, write_csv
+
+__all__ = ["run_navmesh", "plot_navmesh", "check_bars", "NAVMESH_COLUMNS", "BARS",
+           "FULL_SIZES", "QUICK_SIZES"]
+
+CLEARANCE = 0.5
+FULL_SIZES = (100, 200, 1000, 3000, 10_000, 30_000, 100_000)
+QUICK_SIZES = (100, 200, 1000)
+#: Sizes at which visgraph (polygon model) and extremitypathfinder run beside polyanya.
+VISGRAPH_SIZES = (100, 200)
+EPF_MAX = 1000
+#: size -> (prepare s, query median ms, peak MB) bars.
+BARS = {10_000: (3.0, 20.0, 1024.0), 100_000: (20.0, 200.0, 4096.0)}
+#: At this size polyanya's prepare must be this many times faster than visgraph's.
+RATIO_SIZE, RATIO_BAR = 200, 100.0
+
+NAVMESH_COLUMNS = [
+    "obstacles", "triangles", "env_s", "model_s", "mesh_s", "prepare_s", "first_s",
+    "query_ms", "query_max_ms", "queries", "solved", "expanded_median", "peak_mb",
+    "visgraph_prepare_s", "visgraph_query_ms", "visgraph_max_rel_diff",
+    "epf_prepare_s", "epf_query_ms", "epf_valid", "epf_max_rel_diff", "jit",
+]
+
+
+def _queries(obstacles: list, width: float, height: float, count: int, seed: int
+             ) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Cross-map queries: a free point near one corner to one near the opposite corner."""
+    import shapely
+
+    from ..obstacles import _polygon_array
+
+    tree = shapely.STRtree(_polygon_array(obstacles))
+    rng = np.random.default_rng([seed, 7])
+    size = np.array([width, height])
+
+    def free_points(corner: np.ndarray, n: int) -> np.ndarray:
+        picked: list[np.ndarray] = []
+        while len(picked) < n:
+            pts = corner * size + (1 - 2 * corner) * rng.uniform(0, 0.08, (8 * n, 2)) * size
+            near, _ = tree.query(shapely.points(pts), predicate="dwithin",
+                                 distance=CLEARANCE * 1.05)
+            picked.extend(np.delete(pts, np.unique(near), axis=0))
+        return np.array(picked[:n])
+
+    half = (count + 1) // 2
+    pairs = []
+    for a, b, n in (((0, 0), (1, 1), half), ((0, 1), (1, 0), count - half)):
+        starts = free_points(np.array(a, float), n)
+        goals = free_points(np.array(b, float), n)
+        pairs.extend(zip(starts, goals, strict=True))
+    return pairs
+
+
+def _epf(env: Any, model: Any, pairs: list, ours: list[float]) -> dict[str, Any]:
+    """extremitypathfinder on the same grown polygons: prepare, queries, agreement."""
+    import shapely
+    from extremitypathfinder import PolygonEnvironment
+
+    from ..planning.validation import check_path
+
+    planning = env.planning_obstacles(model)
+    planner = env.planner("polyanya", obstacles=model)
+    xmin, ymin, xmax, ymax = planner.mesh.box
+    boundary = [(xmin, ymin), (xmax, ymin), (xmax, ymax), (xmin, ymax)]
+    oriented = shapely.orient_polygons(planning.geoms, exterior_cw=True)
+    holes = [np.asarray(p.exterior.coords)[:-1] for p in oriented]  # clockwise holes
+    t0 = time.perf_counter()
+    epf = PolygonEnvironment()
+    epf.store(boundary, holes, validate=False)
+    prepare = time.perf_counter() - t0
+    times, diffs, valid = [], [], 0
+    for (s, g), best in zip(pairs, ours, strict=True):
+        s_local, g_local = env.to_local(s), env.to_local(g)
+        t0 = time.perf_counter()
+        path, _ = epf.find_shortest_path(tuple(s_local), tuple(g_local), verify=False)
+        times.append(time.perf_counter() - t0)
+        if not path:
+            continue
+        local = np.asarray(path, dtype=np.float64)
+        verdict = check_path(local, s_local, g_local, planning, env.reference_obstacles(model),
+                             CLEARANCE, env.origin)
+        if verdict.ok and math.isfinite(best):
+            legs = np.diff(local, axis=0)
+            valid += 1
+            diffs.append(abs(float(np.hypot(legs[:, 0], legs[:, 1]).sum()) - best) / best)
+    return {"epf_prepare_s": prepare, "epf_query_ms": 1e3 * statistics.median(times),
+            "epf_valid": f"{valid}/{len(pairs)}",
+            "epf_max_rel_diff": max(diffs) if diffs else math.nan}
+
+
+def measure_size(count: int, seed: int, queries: int, compare: bool) -> dict[str, Any]:
+    """Measure one size (run in a child process); return a CSV row."""
+    import resource
+
+    from ..environment import Environment
+    from ..generate import building_obstacles
+    from ..navmesh.search import JIT
+    from ..options import ObstacleModel
+
+    model = ObstacleModel.POLYGON
+    obstacles, width, height = building_obstacles(count, seed, shape="lshape")
+    pairs = _queries(obstacles, width, height, queries, seed)
+    t0 = time.perf_counter()
+    env = Environment(obstacles, clearance=CLEARANCE, bounds=(0, 0, width, height))
+    t1 = time.perf_counter()
+    env.planning_obstacles(model)
+    t2 = time.perf_counter()
+    planner = env.planner("polyanya", obstacles=model)
+    t3 = time.perf_counter()
+    warm = env.plan(pairs[0][0], pairs[0][0] + [0.01, 0.0], "polyanya", obstacles=model)
+    first = time.perf_counter() - t3
+    del warm
+    times, lengths, expanded = [], [], []
+    for s, g in pairs:
+        t0q = time.perf_counter()
+        res = env.plan(s, g, "polyanya", obstacles=model)
+        times.append(time.perf_counter() - t0q)
+        lengths.append(res.length if res.success else math.inf)
+        expanded.append(res.stats.get("expanded", 0))
+    row: dict[str, Any] = {
+        "obstacles": count, "triangles": int(planner.mesh.free_count), "env_s": t1 - t0,
+        "model_s": t2 - t1, "mesh_s": t3 - t2, "prepare_s": t3 - t1, "first_s": first,
+        "query_ms": 1e3 * statistics.median(times), "query_max_ms": 1e3 * max(times),
+        "queries": len(pairs), "solved": sum(math.isfinite(x) for x in lengths),
+        "expanded_median": statistics.median(expanded), "jit": JIT,
+    }
+    if compare and count in VISGRAPH_SIZES:
+        t0 = time.perf_counter()
+        env.planner("visgraph", obstacles=model)
+        row["visgraph_prepare_s"] = time.perf_counter() - t0
+        vis_times, diffs = [], []
+        for (s, g), ours in zip(pairs, lengths, strict=True):
+            t0q = time.perf_counter()
+            res = env.plan(s, g, "visgraph", obstacles=model)
+            vis_times.append(time.perf_counter() - t0q)
+            if res.success and math.isfinite(ours):
+                diffs.append(abs(res.length - ours) / res.length)
+            elif res.success != math.isfinite(ours):
+                diffs.append(math.inf)
+        row["visgraph_query_ms"] = 1e3 * statistics.median(vis_times)
+        row["visgraph_max_rel_diff"] = max(diffs) if diffs else math.nan
+    if compare and count <= EPF_MAX:
+        try:
+            row.update(_epf(env, model, pairs, lengths))
+        except ImportError:
+            row["epf_valid"] = "not installed"
+    row["peak_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+    return row
+
+
+def _in_child(count: int, seed: int, queries: int, compare: bool) -> dict[str, Any]:
+    ctx = multiprocessing.get_context("spawn")
+    with ctx.Pool(1) as pool:
+        return pool.apply(measure_size, (count, seed, queries, compare))
+
+
+def check_bars(rows: Sequence[dict]) -> list[str]:
+    """Return one line per bar, each starting with ``ok`` or ``MISSED``."""
+    by_size = {int(float(r["obstacles"])): r for r in rows}
+    lines = []
+    for size, (prep, query, peak) in BARS.items():
+        r = by_size.get(size)
+        if r is None:
+            continue
+        for name, value, bar, unit in (("prepare", float(r["prepare_s"]), prep, "s"),
+                                       ("query median", float(r["query_ms"]), query, "ms"),
+                                       ("peak memory", float(r["peak_mb"]), peak, "MB")):
+            verdict = "ok" if value <= bar else "MISSED"
+            lines.append(f"{verdict}: {size} obstacles, {name} {value:.4g} {unit} "
+                         f"(bar <= {bar:g} {unit})")
+        if int(float(r["solved"])) != int(float(r["queries"])):
+            lines.append(f"MISSED: {size} obstacles, solved {r['solved']}/{r['queries']}")
+    r = by_size.get(RATIO_SIZE)
+    if r is not None and str(r.get("visgraph_prepare_s", "")) not in ("", "nan"):
+        ratio = float(r["visgraph_prepare_s"]) / float(r["mesh_s"])
+        verdict = "ok" if ratio >= RATIO_BAR else "MISSED"
+        lines.append(f"{verdict}: {RATIO_SIZE} obstacles, visgraph prepare / polyanya prepare "
+                     f"= {ratio:.4g}x (bar >= {RATIO_BAR:g}x; both after the polygon model)")
+    for r in rows:
+        diff = str(r.get("visgraph_max_rel_diff", ""))
+        if diff not in ("", "nan") and float(diff) > 1e-9:
+            lines.append(f"MISSED: {r['obstacles']} obstacles, length differs from visgraph "
+                         f"by {float(diff):.3g} (relative)")
+    return lines
+
+
+def summary_table(rows: Sequence[dict]) -> str:
+    """A markdown table of the rows."""
+    def f(r: dict, key: str, scale: float = 1.0, fmt: str = ".3g") -> str:
+        v = r.get(key, "")
+        try:
+            x = float(v) * scale
+        except (TypeError, ValueError):
+            return str(v) if v not in ("", None) else "–"
+        return "–" if math.isnan(x) else format(x, fmt)
+
+    out = ["| obstacles | free triangles | env s | polygon model s | mesh s | prepare s | "
+           "first query s | query median ms | query max ms | solved | expanded (median) | "
+           "peak MB | visgraph prepare s | visgraph query ms | epf prepare s | epf query ms | "
+           "epf valid |",
+           "|" + "---|" * 17]
+    for r in rows:
+        out.append("| " + " | ".join([
+            f(r, "obstacles", fmt=".0f"), f(r, "triangles", fmt=".0f"), f(r, "env_s"),
+            f(r, "model_s"), f(r, "mesh_s"), f(r, "prepare_s"), f(r, "first_s"),
+            f(r, "query_ms"), f(r, "query_max_ms"),
+            f"{f(r, 'solved', fmt='.0f')}/{f(r, 'queries', fmt='.0f')}",
+            f(r, "expanded_median", fmt=".0f"), f(r, "peak_mb", fmt=".0f"),
+            f(r, "visgraph_prepare_s"), f(r, "visgraph_query_ms"), f(r, "epf_prepare_s"),
+            f(r, "epf_query_ms"), str(r.get("epf_valid", "") or "–")]) + " |")
+    return "\n".join(out)
+
+
+def run_navmesh(out: str | Path, *, quick: bool = False, sizes: Sequence[int] | None = None,
+                queries: int | None = None, seed: int = 0, compare: bool = True
+                ) -> tuple[Path, list[str]]:
+    """Run the sweep; write ``navmesh.csv`` and ``summary-navmesh.md`` into ``out``.
+
+    Parameters
+    ----------
+    out : path-like
+        Output folder (created).
+    quick : bool
+        Sizes 100 to 1,000 only.
+    sizes : sequence of int, optional
+        Obstacle counts (default :data:`FULL_SIZES`, or :data:`QUICK_SIZES`).
+    queries : int, optional
+        Cross-map queries per size (default 9, 5 when quick).
+    seed : int
+        Map seed.
+    compare : bool
+        Also run visgraph and extremitypathfinder at the small sizes.
+
+    Returns
+    -------
+    pathlib.Path, list of str
+        The CSV written and the bar verdicts.
+    """
+    folder, queries = prepare_run(out, queries, 5 if quick else 9)
+    sizes = tuple(sizes) if sizes else (QUICK_SIZES if quick else FULL_SIZES)
+    rows = []
+    for count in sizes:
+        print(f"navmesh: {count} L-shaped obstacles ...", flush=True)
+        rows.append(_in_child(int(count), seed, queries, compare))
+    try:
+        import numba
+
+        jit_version = numba.__version__
+    except ImportError:
+        jit_version = "not installed"
+    import pythoncdt
+
+    header = provenance(benchmark="igpath bench navmesh", seed=seed, queries=queries,
+                        clearance=f"{CLEARANCE:g} (inflate), polygon model",
+                        shape="lshape (building_obstacles, block 10, street 2)",
+                        numba=jit_version, pythoncdt=pythoncdt.__version__,
+                        bars=f"{BARS}; {RATIO_SIZE}: >= {RATIO_BAR:g}x faster than visgraph")
+    csv_path = folder / "navmesh.csv"
+    write_csv(csv_path, header, rows, NAVMESH_COLUMNS)
+    verdicts = check_bars(rows)
+    text = (summary_table(rows) + "\n\n" + "\n".join(f"- {v}" for v in verdicts) + "\n")
+    (folder / "summary-navmesh.md").write_text(text, encoding="utf-8")
+    return csv_path, verdicts
+
+
+def plot_navmesh(folder: str | Path) -> Path:
+    """Draw ``navmesh.png`` (log-log: prepare, query median, peak memory) from the CSV."""
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+
+    from .figures import save_small_png
+
+    folder = Path(folder)
+    header, rows = read_csv(folder / "navmesh.csv")
+
+    def series(key: str, scale: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
+        xs, ys = [], []
+        for r in rows:
+            try:
+                y = float(r.get(key, "")) * scale
+            except ValueError:
+                continue
+            if math.isfinite(y) and y > 0:
+                xs.append(float(r["obstacles"]))
+                ys.append(y)
+        return np.array(xs), np.array(ys)
+
+    fig, axes = plt.subplots(1, 3, figsize=(13, 4))
+    panels = (("prepare (s)", [("polyanya", "prepare_s", 1.0), ("visgraph", "visgraph_prepare_s",
+                                                                 1.0),
+                               ("extremitypathfinder", "epf_prepare_s", 1.0)], 0),
+              ("cross-map query median (ms)", [("polyanya", "query_ms", 1.0),
+                                               ("visgraph", "visgraph_query_ms", 1.0),
+                                               ("extremitypathfinder", "epf_query_ms", 1.0)], 1),
+              ("peak memory (MB)", [("polyanya", "peak_mb", 1.0)], 2))
+    for title, lines, bar_index in panels:
+        ax = axes[bar_index]
+        for label, key, scale in lines:
+            x, y = series(key, scale)
+            if len(x):
+                ax.plot(x, y, "o-", label=label, markersize=4, linewidth=1.1)
+        for size, bars in BARS.items():
+            ax.plot([size], [bars[bar_index]], "r_", markersize=18, markeredgewidth=2)
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("L-shaped obstacles (clearance 0.5, polygon model)")
+        ax.set_title(title, fontsize=9)
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0].legend(fontsize=7)
+    fig.suptitle(f"igpath bench navmesh (red: the bars); igpath {header.get('igpath', '?')}, "
+                 f"numba {header.get('numba', '?')}, seed {header.get('seed', '?')}", fontsize=9)
+    return save_small_png(fig, folder / "navmesh.png")
