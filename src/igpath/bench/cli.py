@@ -154,7 +154,7 @@ def add_bench_parser(subparsers: argparse._SubParsersAction) -> argparse.Argumen
     n.add_argument("--size", type=_positive_int, action="append", metavar="N",
                    help="an obstacle count (repeatable; default 100 ... 100,000)")
     n.add_argument("--queries", type=_positive_int, default=None,
-                   help="cross-map queries per size (default 9; 5 with --quick)")
+                   help="cross-map queries per size (default 5; 3 with --quick)")
     n.add_argument("--seed", type=int, default=0)
     n.add_argument("--no-compare", action="store_true",
                    help="skip visgraph and extremitypathfinder")

@@ -42,7 +42,10 @@ FULL_SIZES = (100, 200, 1000, 3000, 10_000, 30_000, 100_000)
 QUICK_SIZES = (100, 200, 1000)
 #: Sizes at which visgraph (polygon model) and extremitypathfinder run beside polyanya.
 VISGRAPH_SIZES = (100, 200)
-EPF_MAX = 1000
+#: extremitypathfinder's prepare takes minutes already at 100 grown L-shapes (2,500 vertices).
+EPF_MAX = 100
+#: From this size on, fewer cross-map queries (each expands millions of nodes).
+FEW_QUERIES_FROM, FEW_QUERIES = 30_000, 3
 #: size -> (prepare s, query median ms, peak MB) bars.
 BARS = {10_000: (3.0, 20.0, 1024.0), 100_000: (20.0, 200.0, 4096.0)}
 #: At this size polyanya's prepare must be this many times faster than visgraph's.
@@ -86,7 +89,7 @@ def _queries(obstacles: list, width: float, height: float, count: int, seed: int
 
 
 def _epf(env: Any, model: Any, pairs: list, ours: list[float]) -> dict[str, Any]:
-    """extremitypathfinder on the same grown polygons: prepare, queries, agreement."""
+    """Extremitypathfinder on the same grown polygons: prepare, queries, agreement."""
     import shapely
     from extremitypathfinder import PolygonEnvironment
 
@@ -141,9 +144,9 @@ def measure_size(count: int, seed: int, queries: int, compare: bool) -> dict[str
     t2 = time.perf_counter()
     planner = env.planner("polyanya", obstacles=model)
     t3 = time.perf_counter()
-    warm = env.plan(pairs[0][0], pairs[0][0] + [0.01, 0.0], "polyanya", obstacles=model)
+    # The first query loads numba's cached kernel (or compiles it): timed on its own.
+    env.plan(pairs[0][0], pairs[0][1], "polyanya", obstacles=model)
     first = time.perf_counter() - t3
-    del warm
     times, lengths, expanded = [], [], []
     for s, g in pairs:
         t0q = time.perf_counter()
@@ -219,7 +222,7 @@ def check_bars(rows: Sequence[dict]) -> list[str]:
 
 
 def summary_table(rows: Sequence[dict]) -> str:
-    """A markdown table of the rows."""
+    """Return the rows as a markdown table."""
     def f(r: dict, key: str, scale: float = 1.0, fmt: str = ".3g") -> str:
         v = r.get(key, "")
         try:
@@ -259,7 +262,7 @@ def run_navmesh(out: str | Path, *, quick: bool = False, sizes: Sequence[int] | 
     sizes : sequence of int, optional
         Obstacle counts (default :data:`FULL_SIZES`, or :data:`QUICK_SIZES`).
     queries : int, optional
-        Cross-map queries per size (default 9, 5 when quick).
+        Cross-map queries per size (default 5, 3 when quick; at most 3 from 30,000 obstacles).
     seed : int
         Map seed.
     compare : bool
@@ -270,12 +273,13 @@ def run_navmesh(out: str | Path, *, quick: bool = False, sizes: Sequence[int] | 
     pathlib.Path, list of str
         The CSV written and the bar verdicts.
     """
-    folder, queries = prepare_run(out, queries, 5 if quick else 9)
+    folder, queries = prepare_run(out, queries, 3 if quick else 5)
     sizes = tuple(sizes) if sizes else (QUICK_SIZES if quick else FULL_SIZES)
     rows = []
     for count in sizes:
         print(f"navmesh: {count} L-shaped obstacles ...", flush=True)
-        rows.append(_in_child(int(count), seed, queries, compare))
+        n_queries = min(queries, FEW_QUERIES) if count >= FEW_QUERIES_FROM else queries
+        rows.append(_in_child(int(count), seed, n_queries, compare))
     try:
         import numba
 
