@@ -7,10 +7,11 @@ stderr, no traceback).
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from collections.abc import Sequence
 from pathlib import Path
-from typing import NoReturn
+from typing import NoReturn, TextIO
 
 import numpy as np
 
@@ -18,7 +19,8 @@ from . import __version__
 from .environment import Environment
 from .errors import InvalidInputError
 from .generate import random_scenario
-from .io.results import WRITERS, PlanOutput, write_output
+from .io.registry import check_output, reader_for, write_output
+from .io.results import PlanOutput
 from .io.scenario_json import read_scenario, write_scenario
 from .options import ObstacleModel, Safety
 from .planning.base import PlanResult
@@ -26,7 +28,11 @@ from .planning.registry import available_methods
 
 __all__ = ["main", "build_parser"]
 
-_GEO_SUFFIXES = (".plan", ".waypoints", ".geojson", ".kml")
+#: Options whose value is a LON,LAT point: "--start -0.5,51.4" must not read as an option.
+_POINT_OPTIONS = ("--start", "--goal")
+
+#: The mission options of ``igpath plan`` (their defaults live in check_mission_options).
+_MISSION_OPTIONS = ("altitude", "speed", "acceptance_radius", "end")
 
 
 def _fmt_point(p: np.ndarray) -> str:
@@ -35,26 +41,24 @@ def _fmt_point(p: np.ndarray) -> str:
 
 def _check_outputs(paths: Sequence[str], geo: bool, plot: str | None = None) -> None:
     """Refuse unknown suffixes and missing folders before planning, so no file is half done."""
-    from .io import mission  # noqa: F401  (registers the mission writers)
-
     if plot is not None:
         from .plotting import figure_format
 
         figure_format(plot)
         if not Path(plot).resolve().parent.is_dir():
             raise InvalidInputError(f"{plot}: the folder does not exist")
-
     for path in paths:
-        suffix = Path(path).suffix.lower()
-        if suffix not in WRITERS:
-            listed = ", ".join(sorted(WRITERS))
-            raise InvalidInputError(f"{path}: unknown output suffix {suffix!r}; choose one of "
-                                    f"{listed}")
-        if not geo and suffix in _GEO_SUFFIXES:
-            raise InvalidInputError(f"{path}: {suffix} output needs a geographic scenario "
-                                    "(a .geojson input)")
-        if not Path(path).resolve().parent.is_dir():
-            raise InvalidInputError(f"{path}: the folder does not exist")
+        check_output(path, geographic=geo)
+
+
+def _mission_options(args: argparse.Namespace) -> dict[str, object]:
+    """The mission options given on the command line, checked (before any planning)."""
+    from .io.mission import check_mission_options
+
+    given = {k: getattr(args, k) for k in _MISSION_OPTIONS if getattr(args, k) is not None}
+    options = check_mission_options(**given)
+    del options["home_altitude"]  # not a command-line option (yet)
+    return options
 
 
 def _ratio_text(res: PlanResult) -> str:
@@ -65,9 +69,9 @@ def _ratio_text(res: PlanResult) -> str:
 
 
 def _cmd_plan(args: argparse.Namespace) -> int:
-    if Path(args.scenario).suffix.lower() == ".geojson":
+    if reader_for(args.scenario).geographic:
         return _cmd_plan_geo(args)
-    for option in ("start", "goal", "altitude", "speed", "acceptance_radius"):
+    for option in ("start", "goal", *_MISSION_OPTIONS):
         if getattr(args, option) is not None:
             raise InvalidInputError(f"--{option.replace('_', '-')}: only for .geojson scenarios")
     _check_outputs(args.out or [], geo=False, plot=args.plot)
@@ -109,8 +113,8 @@ def _cmd_plan(args: argparse.Namespace) -> int:
 
 def _cmd_plan_geo(args: argparse.Namespace) -> int:
     from .io.geoenv import GeoEnvironment
-    from .io.geojson import parse_lonlat, read_geojson
-    from .io.mission import GeoMission
+    from .io.geojson import parse_lonlat
+    from .io.mission import EndAction, GeoMission
 
     if args.obstacles != ObstacleModel.HULL.value:
         raise InvalidInputError("--obstacles: .geojson zones are flown around as convex covers; "
@@ -119,11 +123,8 @@ def _cmd_plan_geo(args: argparse.Namespace) -> int:
     _check_outputs(outputs, geo=True, plot=args.plot)
     start = parse_lonlat(args.start, "--start") if args.start is not None else None
     goal = parse_lonlat(args.goal, "--goal") if args.goal is not None else None
-    altitude = 60.0 if args.altitude is None else args.altitude
-    mission_options = {"altitude": altitude, "speed": args.speed,
-                       "acceptance_radius": args.acceptance_radius or 0.0}
-    GeoMission(np.zeros((2, 2)), **mission_options)  # check the options before planning
-    scenario = read_geojson(args.scenario)
+    mission_options = _mission_options(args)
+    scenario = reader_for(args.scenario).read(args.scenario)
     clearance = 0.5 if args.clearance is None else args.clearance
     genv = GeoEnvironment(scenario, clearance, start=start, goal=goal, safety=args.safety)
     res = genv.plan(args.method, compare=args.compare, time_limit=args.time_limit)
@@ -152,6 +153,9 @@ def _cmd_plan_geo(args: argparse.Namespace) -> int:
                          **mission_options)
     output = PlanOutput([res.result], [genv.goal_m], genv.start_m, genv.env.obstacles,
                         extra={"projection": genv.projection.to_dict()}, geo=mission)
+    if mission.end is EndAction.RTL:
+        print("  note: --end rtl returns by the autopilot's own straight route, which igpath "
+              "has not planned around the zones")
     for path in outputs:
         write_output(path, output)
         print(f"wrote {path}")
@@ -195,6 +199,77 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     return 0 if any(r.success for r in run.results) else 1
 
 
+def _end_actions() -> list:
+    from .io.mission import EndAction
+
+    return list(EndAction)
+
+
+def _output_suffixes() -> list[str]:
+    from .io.registry import WRITERS, available_outputs
+
+    return [s + (" (geographic)" if WRITERS[s].geographic else "") for s in available_outputs()]
+
+
+def _attach_point_values(argv: Sequence[str]) -> list[str]:
+    """Join ``--start -0.5,51.4`` into ``--start=-0.5,51.4``.
+
+    argparse takes a value that starts with "-" and is not a plain number for an option, so
+    a negative longitude would need the ``=`` form; this lets both forms work.
+    """
+    out: list[str] = []
+    args = list(argv)
+    k = 0
+    while k < len(args):
+        if args[k] in _POINT_OPTIONS and k + 1 < len(args) and args[k + 1].startswith("-"):
+            out.append(f"{args[k]}={args[k + 1]}")
+            k += 2
+            continue
+        out.append(args[k])
+        k += 1
+    return out
+
+
+class _QuietPipe:
+    """stdout that goes quiet when the reader leaves (``igpath plan ... | head``).
+
+    The command keeps running, so its output files are still written; only the printing
+    stops. ``broken`` records that it happened.
+    """
+
+    def __init__(self, stream: TextIO) -> None:
+        self._stream = stream
+        self.broken = False
+
+    def write(self, text: str) -> int:
+        if not self.broken:
+            try:
+                self._stream.write(text)
+            except BrokenPipeError:
+                self._silence()
+        return len(text)
+
+    def flush(self) -> None:
+        if not self.broken:
+            try:
+                self._stream.flush()
+            except BrokenPipeError:
+                self._silence()
+
+    def _silence(self) -> None:
+        self.broken = True
+        # Point the descriptor at /dev/null so that the interpreter's last flush is quiet too.
+        try:
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, self._stream.fileno())
+            os.close(devnull)
+        except (OSError, ValueError):
+            pass
+
+    def __getattr__(self, name: str) -> object:
+        return getattr(self._stream, name)
+
+
 class _Parser(argparse.ArgumentParser):
     """An argument parser whose usage errors are one line on stderr, exit status 2."""
 
@@ -225,7 +300,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--compare", action="store_true",
                    help="also print each path's length ratio to the exact optimum (visgraph)")
     p.add_argument("-o", "--out", action="append", metavar="PATH",
-                   help="write results; the suffix picks the format (repeatable)")
+                   help="write results; the suffix picks the format (repeatable): "
+                        + ", ".join(_output_suffixes()))
     p.add_argument("--plot", metavar="PATH.png", help="draw the obstacles and paths")
     geo = p.add_argument_group("geographic scenarios (.geojson)")
     geo.add_argument("--start", metavar="LON,LAT", help="start (else the role 'start' Point)")
@@ -235,6 +311,9 @@ def build_parser() -> argparse.ArgumentParser:
     geo.add_argument("--speed", type=float, default=None, help="mission speed, m/s")
     geo.add_argument("--acceptance-radius", type=float, default=None,
                      help="waypoint acceptance radius, metres (default: the autopilot's)")
+    geo.add_argument("--end", default=None, choices=[e.value for e in _end_actions()],
+                     help="what the aircraft does at the goal (default land; rtl flies home "
+                          "by the autopilot's straight route, not around the zones)")
     p.set_defaults(func=_cmd_plan)
 
     g = sub.add_parser("generate", help="write a seeded random scenario like the paper's")
@@ -268,8 +347,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     int
         0 on success, 1 when a path was not found, 2 on bad input.
     """
-    args = build_parser().parse_args(argv)
+    argv = _attach_point_values(sys.argv[1:] if argv is None else argv)
+    stdout = sys.stdout
+    quiet = _QuietPipe(stdout)
+    sys.stdout = quiet  # type: ignore[assignment]
     try:
+        args = build_parser().parse_args(argv)
         return args.func(args)
     except InvalidInputError as exc:
         print(f"igpath: error: {exc}", file=sys.stderr)
@@ -277,6 +360,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except OSError as exc:
         print(f"igpath: error: {exc}", file=sys.stderr)
         return 2
+    finally:
+        quiet.flush()
+        sys.stdout = stdout
 
 
 if __name__ == "__main__":  # pragma: no cover

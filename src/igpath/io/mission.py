@@ -1,46 +1,44 @@
-"""Mission and map files for a geographic plan, chosen by suffix (see :mod:`igpath.io.results`).
+"""A flyable mission: take-off, the route at its altitudes, an end action, and the zones.
 
-- ``.plan``: QGroundControl plan JSON: the route as NAV_WAYPOINT items at a height above
-  home, the no-fly zones as exclusion geofence polygons.
-- ``.waypoints``: the ``QGC WPL 110`` text format of Mission Planner and ArduPilot.
-- ``.geojson``: the route as a ``role: route`` LineString plus the start, the goal and the
-  zones with their properties; :func:`igpath.io.geojson.read_geojson` reads it back.
-- ``.kml``: the route and the zones for Google Earth.
+This module holds the *model* every mission and map writer shares (the writers themselves are
+one module per format in :mod:`igpath.io.formats`):
 
-Every mission starts at home (the start): the first waypoint is the start itself at the
-mission altitude, then the route's turning points, ending over the goal. ``speed``, when
-given, adds a DO_CHANGE_SPEED item before the first waypoint.
+- :class:`MissionZone`: a zone as the files show it: its footprint (polygons or a circle),
+  its vertical limits, its restriction and whether (and why) the route avoided it.
+- :class:`GeoMission`: the route in lon/lat with an altitude per waypoint (metres above home),
+  the zones and the settings (speed, acceptance radius, end action).
+- :func:`mission_items`: the MAVLink items of the mission after home, in order: NAV_TAKEOFF
+  at the start to the first altitude, DO_CHANGE_SPEED (when a speed is given), one
+  NAV_WAYPOINT per remaining waypoint at its own altitude, then the end action at the goal
+  (NAV_LAND, NAV_RETURN_TO_LAUNCH, NAV_LOITER_UNLIM, or nothing). The ``.plan`` and
+  ``.waypoints`` writers both write exactly these items.
 """
 
 from __future__ import annotations
 
-import json
 import math
-import os
-import xml.etree.ElementTree as ET
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+from enum import StrEnum
 from typing import Any
 
 import numpy as np
 
 from ..errors import InvalidInputError
-from .atomic import write_atomic
-from .geojson import NoFlyZone
-from .results import PlanOutput, register_writer
 
 __all__ = [
+    "EndAction",
+    "MissionZone",
     "GeoMission",
+    "MissionItem",
     "mission_items",
-    "plan_document",
-    "waypoints_text",
-    "route_geojson",
-    "kml_document",
-    "write_plan",
-    "write_waypoints",
-    "write_route_geojson",
-    "write_kml",
+    "check_mission_options",
+    "as_mission_zone",
     "MAV_CMD_NAV_WAYPOINT",
+    "MAV_CMD_NAV_LOITER_UNLIM",
+    "MAV_CMD_NAV_RETURN_TO_LAUNCH",
+    "MAV_CMD_NAV_LAND",
+    "MAV_CMD_NAV_TAKEOFF",
     "MAV_CMD_DO_CHANGE_SPEED",
     "MAV_FRAME_GLOBAL",
     "MAV_FRAME_GLOBAL_RELATIVE_ALT",
@@ -48,21 +46,259 @@ __all__ = [
 ]
 
 MAV_CMD_NAV_WAYPOINT = 16
+MAV_CMD_NAV_LOITER_UNLIM = 17
+MAV_CMD_NAV_RETURN_TO_LAUNCH = 20
+MAV_CMD_NAV_LAND = 21
+MAV_CMD_NAV_TAKEOFF = 22
 MAV_CMD_DO_CHANGE_SPEED = 178
 MAV_FRAME_GLOBAL = 0
-MAV_FRAME_GLOBAL_RELATIVE_ALT = 3
 MAV_FRAME_MISSION = 2
-_MAV_TYPE_QUADROTOR = 2
-_MAV_AUTOPILOT_GENERIC = 0
-_KML_NS = "http://www.opengis.net/kml/2.2"
+MAV_FRAME_GLOBAL_RELATIVE_ALT = 3
+
+#: The restriction of a zone read from plain GeoJSON (no restriction given: a no-fly zone).
+NO_FLY = "NO_FLY"
 
 
-def _check_number(value: Any, what: str, *, positive: bool = False) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+class EndAction(StrEnum):
+    """What the aircraft does at the goal.
+
+    ``land`` lands there (NAV_LAND); ``rtl`` returns to launch (NAV_RETURN_TO_LAUNCH: the
+    autopilot flies home by its own straight route, which igpath has *not* planned around the
+    zones); ``loiter`` circles over the goal until told otherwise (NAV_LOITER_UNLIM); ``none``
+    ends the mission over the goal.
+    """
+
+    LAND = "land"
+    RTL = "rtl"
+    LOITER = "loiter"
+    NONE = "none"
+
+
+def _number(value: Any, what: str, *, minimum: float | None = 0.0,
+            positive: bool = False) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float | np.integer | np.floating):
         raise InvalidInputError(f"{what}: expected a finite number, got {value!r}")
-    if value < 0 or (positive and value == 0):
-        raise InvalidInputError(f"{what}: must be {'> 0' if positive else '>= 0'}, got {value!r}")
-    return float(value)
+    try:
+        out = float(value)
+    except OverflowError:
+        raise InvalidInputError(f"{what}: expected a finite number, got {value!r}") from None
+    if not math.isfinite(out):
+        raise InvalidInputError(f"{what}: expected a finite number, got {value!r}")
+    if positive and out <= 0:
+        raise InvalidInputError(f"{what}: must be > 0, got {value!r}")
+    if minimum is not None and out < minimum:
+        raise InvalidInputError(f"{what}: must be >= {minimum:g}, got {value!r}")
+    return out
+
+
+def check_mission_options(*, altitude: Any = 60.0, speed: Any = None,
+                          acceptance_radius: Any = 0.0, end: Any = EndAction.LAND,
+                          home_altitude: Any = 0.0) -> dict[str, Any]:
+    """Check the mission settings and return them converted (the CLI calls this before planning).
+
+    Parameters
+    ----------
+    altitude : float
+        Metres above home for a 2-D route (> 0).
+    speed : float, optional
+        Metres per second (> 0).
+    acceptance_radius : float
+        Metres (>= 0; 0 lets the autopilot use its default).
+    end : str or EndAction
+        ``land``, ``rtl``, ``loiter`` or ``none``.
+    home_altitude : float
+        Home's altitude above mean sea level, metres (any finite number).
+
+    Returns
+    -------
+    dict
+        The same keys, as floats (``speed`` may stay None) and an :class:`EndAction`.
+
+    Raises
+    ------
+    InvalidInputError
+        Naming the setting and why.
+
+    Examples
+    --------
+    >>> check_mission_options(altitude=45, end="rtl")["end"]
+    <EndAction.RTL: 'rtl'>
+    """
+    from ..options import parse_option
+
+    return {
+        "altitude": _number(altitude, "altitude", positive=True),
+        "speed": None if speed is None else _number(speed, "speed", positive=True),
+        "acceptance_radius": _number(acceptance_radius, "acceptance_radius"),
+        "end": parse_option("end", end, EndAction),
+        "home_altitude": _number(home_altitude, "home_altitude", minimum=None),
+    }
+
+
+@dataclass(frozen=True, eq=False)
+class MissionZone:
+    """A zone as the mission and map files show it.
+
+    Attributes
+    ----------
+    name : str
+        How the zone is labelled ("" when unnamed).
+    rings : list of numpy.ndarray
+        Exterior rings, (lon, lat) degrees, shape (N, 2), not closed; empty for a circle.
+    holes : list of list of numpy.ndarray
+        Interior rings per exterior ring (kept for the map and KML; igpath does not fly into
+        them with the convex model).
+    circle : tuple of float, optional
+        ``(lon, lat, radius_m)`` for a circular zone.
+    lower_m, upper_m : float, optional
+        Vertical limits, metres above home; None for the ground and for no ceiling.
+    restriction : str
+        ``NO_FLY`` for plain GeoJSON zones; ED-269 readers fill PROHIBITED,
+        REQ_AUTHORISATION, CONDITIONAL or NO_RESTRICTION.
+    avoided : bool
+        Whether the route was planned around it (an ignored zone is drawn but not fenced).
+    reason : str
+        Why it was avoided or ignored, for tooltips ("no-fly zone", "not active at ...").
+    feature : int or None
+        Index of the source feature, when read from a file.
+    properties : dict
+        The source feature's properties (written back by the GeoJSON writer).
+    """
+
+    name: str = ""
+    rings: list[np.ndarray] = field(default_factory=list)
+    holes: list[list[np.ndarray]] = field(default_factory=list)
+    circle: tuple[float, float, float] | None = None
+    lower_m: float | None = None
+    upper_m: float | None = None
+    restriction: str = NO_FLY
+    avoided: bool = True
+    reason: str = "no-fly zone"
+    feature: int | None = None
+    properties: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        what = self.label
+        from ..geometry.coercion import as_vertices
+
+        object.__setattr__(self, "rings", [as_vertices(r, f"{what}: ring") for r in self.rings])
+        if self.circle is not None:
+            lon, lat, radius = (_number(v, f"{what}: circle", minimum=None) for v in self.circle)
+            if radius <= 0:
+                raise InvalidInputError(f"{what}: circle radius must be > 0 m, got {radius!r}")
+            object.__setattr__(self, "circle", (lon, lat, radius))
+        elif not self.rings:
+            raise InvalidInputError(f"{what}: a zone needs a polygon or a circle")
+        for name in ("lower_m", "upper_m"):
+            value = getattr(self, name)
+            if value is not None:
+                object.__setattr__(self, name, _number(value, f"{what}: {name}", minimum=None))
+        if (self.lower_m is not None and self.upper_m is not None
+                and self.lower_m >= self.upper_m):
+            raise InvalidInputError(f"{what}: lower_m {self.lower_m:g} is not below upper_m "
+                                    f"{self.upper_m:g}")
+
+    @property
+    def label(self) -> str:
+        """How messages name the zone."""
+        base = f"feature {self.feature}" if self.feature is not None else "zone"
+        return base + (f" ({self.name!r})" if self.name else "")
+
+    def limits_text(self) -> str:
+        """``"ground to unlimited"``, ``"50 m to 120 m above home"``..."""
+        low = "ground" if self.lower_m is None or self.lower_m <= 0 else f"{self.lower_m:g} m"
+        high = "unlimited" if self.upper_m is None else f"{self.upper_m:g} m"
+        suffix = "" if self.lower_m is None and self.upper_m is None else " above home"
+        return f"{low} to {high}{suffix}"
+
+    def spans(self, low: float, high: float) -> bool:
+        """True when the zone covers every altitude from ``low`` to ``high`` (metres)."""
+        return ((self.lower_m is None or self.lower_m <= low)
+                and (self.upper_m is None or self.upper_m >= high))
+
+    def polygon_rings(self, sides: int = 64) -> list[np.ndarray]:
+        """The footprint as rings; a circle as a polygon that contains it (edges outside)."""
+        if self.circle is None:
+            return list(self.rings)
+        from pyproj import Geod
+
+        lon, lat, radius = self.circle
+        # A regular n-gon whose edges touch the circle has its vertices at r / cos(pi / n).
+        az = np.linspace(0.0, 360.0, sides, endpoint=False)
+        far = radius / math.cos(math.pi / sides)
+        lons, lats, _ = Geod(ellps="WGS84").fwd(np.full(sides, lon), np.full(sides, lat), az,
+                                                np.full(sides, far))
+        return [np.column_stack([lons, lats])[::-1]]  # counter-clockwise
+
+
+def as_mission_zone(zone: Any) -> MissionZone:
+    """Return ``zone`` as a :class:`MissionZone` (a NoFlyZone from a GeoJSON file, or itself).
+
+    Attributes a reader may add to its zones are used when present: ``circle``,
+    ``lower_m``/``upper_m`` (else the ``lower_m``/``upper_m`` properties), ``restriction``,
+    ``avoided`` and ``reason``.
+
+    Parameters
+    ----------
+    zone : MissionZone or NoFlyZone
+        The zone.
+
+    Returns
+    -------
+    MissionZone
+    """
+    if isinstance(zone, MissionZone):
+        return zone
+    props: Mapping[str, Any] = getattr(zone, "properties", {}) or {}
+    limits = {}
+    for name in ("lower_m", "upper_m"):
+        value = getattr(zone, name, props.get(name))
+        limits[name] = value if isinstance(value, int | float) and not isinstance(
+            value, bool) else None
+    return MissionZone(
+        name=getattr(zone, "name", ""), rings=list(getattr(zone, "rings", [])),
+        holes=list(getattr(zone, "holes", [])), circle=getattr(zone, "circle", None),
+        restriction=str(getattr(zone, "restriction", NO_FLY)),
+        avoided=bool(getattr(zone, "avoided", True)),
+        reason=str(getattr(zone, "reason", "no-fly zone")),
+        feature=getattr(zone, "feature", None), properties=dict(props), **limits)
+
+
+@dataclass(frozen=True)
+class MissionItem:
+    """One MAVLink mission item (after home): ``params`` p1–p7 with p5, p6, p7 = lat, lon, alt.
+
+    A NaN param (the yaw of a waypoint) means "leave it alone"; the ``.plan`` writes it as
+    null and the ``.waypoints`` as 0.
+    """
+
+    command: int
+    frame: int
+    params: tuple[float, float, float, float, float, float, float]
+
+    @property
+    def has_position(self) -> bool:
+        """True for the items that fly to a place (take-off, waypoint, land, loiter)."""
+        return self.command in (MAV_CMD_NAV_TAKEOFF, MAV_CMD_NAV_WAYPOINT, MAV_CMD_NAV_LAND,
+                                MAV_CMD_NAV_LOITER_UNLIM)
+
+
+def _as_route(value: Any) -> np.ndarray:
+    """Return the route as float64 (N >= 2, 2 or 3), or raise naming what is wrong."""
+    from ..geometry.coercion import as_vertices
+
+    try:
+        raw = None if isinstance(value, str | bytes) else np.asarray(value)
+    except (TypeError, ValueError):
+        raw = None
+    if raw is not None and raw.ndim == 2 and raw.shape[1] == 3 and raw.dtype.kind in "iuf":
+        route = np.column_stack([as_vertices(raw[:, :2], "route"), raw[:, 2].astype(float)])
+    else:
+        route = as_vertices(value, "route")
+    if len(route) < 2:
+        raise InvalidInputError(f"route: expected (lon, lat) or (lon, lat, alt) waypoints, "
+                                f"shape (N >= 2, 2 or 3), got shape {route.shape}")
+    return route
 
 
 @dataclass(frozen=True)
@@ -72,58 +308,106 @@ class GeoMission:
     Parameters
     ----------
     route : numpy.ndarray
-        Waypoints (lon, lat) degrees, shape (N >= 2, 2), start first.
-    zones : sequence of NoFlyZone
-        The no-fly zones (written as geofence exclusion polygons and map features).
+        Waypoints, start first: (lon, lat) degrees, shape (N >= 2, 2), or (lon, lat, alt)
+        with each waypoint's altitude in metres above home, shape (N, 3).
+    zones : sequence of MissionZone or NoFlyZone
+        The zones (geofence exclusions and map features); converted with
+        :func:`as_mission_zone`.
     altitude : float
-        Metres above home for every waypoint.
+        Metres above home for every waypoint of a 2-D route (ignored for a 3-D one).
     speed : float, optional
         Metres per second; adds a DO_CHANGE_SPEED item and sets the plan's speeds.
     acceptance_radius : float
         Metres; 0 lets the autopilot use its default.
+    end : str or EndAction
+        What happens at the goal (default ``land``).
     home_altitude : float
         Home's altitude above mean sea level, metres (0 when unknown; it does not move the
         waypoints, which are relative to home).
+    altitudes : array_like, optional
+        Per-waypoint altitudes above home for a 2-D ``route`` (instead of ``altitude``).
     name : str
         A label for the files.
     properties : dict
         Extra properties of the route feature (method, length, clearance...).
+
+    Raises
+    ------
+    InvalidInputError
+        On a bad route, a bad setting, a negative altitude, or a take-off altitude of 0.
     """
 
     route: np.ndarray
-    zones: Sequence[NoFlyZone] = ()
+    zones: Sequence[Any] = ()
     altitude: float = 60.0
     speed: float | None = None
     acceptance_radius: float = 0.0
+    end: EndAction | str = EndAction.LAND
     home_altitude: float = 0.0
+    altitudes: Any = None
     name: str = "igpath route"
     properties: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
-        from ..geometry.coercion import as_vertices
-
-        route = as_vertices(self.route, "route")
-        if route.ndim != 2 or route.shape[1] != 2 or len(route) < 2:
-            raise InvalidInputError(f"route: expected (lon, lat) waypoints, shape (N >= 2, 2), "
-                                    f"got shape {route.shape}")
-        object.__setattr__(self, "route", route)
-        _check_number(self.altitude, "altitude", positive=True)
-        if self.speed is not None:
-            _check_number(self.speed, "speed", positive=True)
-        _check_number(self.acceptance_radius, "acceptance_radius")
-        if (isinstance(self.home_altitude, bool) or not isinstance(self.home_altitude, int | float)
-                or not math.isfinite(self.home_altitude)):
-            raise InvalidInputError(f"home_altitude: expected a finite number, got "
-                                    f"{self.home_altitude!r}")
+        options = check_mission_options(altitude=self.altitude, speed=self.speed,
+                                        acceptance_radius=self.acceptance_radius, end=self.end,
+                                        home_altitude=self.home_altitude)
+        for key, value in options.items():
+            object.__setattr__(self, key, value)
+        route = _as_route(self.route)
+        if route.shape[1] == 3:
+            alts = route[:, 2]
+        elif self.altitudes is not None:
+            alts = np.asarray(self.altitudes, dtype=np.float64).reshape(-1)
+            if alts.shape != (len(route),):
+                raise InvalidInputError(f"altitudes: expected one per waypoint ({len(route)}), "
+                                        f"got {alts.size}")
+        else:
+            alts = np.full(len(route), self.altitude)
+        if not np.all(np.isfinite(alts)) or np.any(alts < 0):
+            bad = int(np.flatnonzero(~(np.isfinite(alts) & (alts >= 0)))[0])
+            raise InvalidInputError(f"altitudes: waypoint {bad} has altitude {alts[bad]!r}; "
+                                    "expected a finite number >= 0 m above home")
+        lonlat = np.ascontiguousarray(route[:, :2], dtype=np.float64)
+        object.__setattr__(self, "route", lonlat)
+        object.__setattr__(self, "altitudes", np.array(alts, dtype=np.float64))
+        object.__setattr__(self, "zones", tuple(as_mission_zone(z) for z in self.zones))
+        first = self._climb_end()
+        if self.altitudes[first] <= 0:
+            raise InvalidInputError("altitudes: the take-off altitude (the first waypoint's) "
+                                    "must be > 0 m above home")
 
     @property
     def home(self) -> np.ndarray:
         """The home position (the start), (lon, lat)."""
         return self.route[0]
 
+    @property
+    def route3d(self) -> np.ndarray:
+        """The waypoints as (lon, lat, altitude above home), shape (N, 3)."""
+        return np.column_stack([self.route, self.altitudes])
 
-def mission_items(mission: GeoMission) -> list[dict[str, Any]]:
-    """Return the mission items (after home): speed change, if any, then the waypoints.
+    def _climb_end(self) -> int:
+        """Index of the last waypoint of the vertical climb at the start (0 when none)."""
+        same = np.all(self.route == self.route[0], axis=1)
+        k = 0
+        while k + 1 < len(same) and same[k + 1]:
+            k += 1
+        return k
+
+    def fenced_zones(self) -> list[MissionZone]:
+        """The zones written as geofence exclusions.
+
+        A geofence has no floor or ceiling, so only avoided zones that cover every altitude
+        the mission flies at, from the ground to its highest waypoint, are fenced; a zone the
+        route may fly over or under would make the autopilot refuse the mission.
+        """
+        top = float(self.altitudes.max())
+        return [z for z in self.zones if z.avoided and z.spans(0.0, top)]
+
+
+def mission_items(mission: GeoMission) -> list[MissionItem]:
+    """Return the mission items after home (see the module docstring for the order).
 
     Parameters
     ----------
@@ -132,231 +416,49 @@ def mission_items(mission: GeoMission) -> list[dict[str, Any]]:
 
     Returns
     -------
-    list of dict
-        ``{"command", "frame", "params": [p1..p7]}`` with ``p5, p6, p7 = lat, lon, alt``;
-        a NaN yaw means "leave the heading alone".
+    list of MissionItem
+
+    Raises
+    ------
+    InvalidInputError
+        If a waypoint after the take-off is at 0 m above home (only a last one, landed on by
+        ``end=land``, may be).
+
+    Examples
+    --------
+    >>> m = GeoMission(np.array([[0.0, 0.0], [0.001, 0.0]]), altitude=30)
+    >>> [i.command for i in mission_items(m)]  # take-off, waypoint, land
+    [22, 16, 21]
     """
-    items: list[dict[str, Any]] = []
+    rel = MAV_FRAME_GLOBAL_RELATIVE_ALT
+    nan = math.nan
+    first = mission._climb_end()
+    lon0, lat0 = (float(v) for v in mission.route[0])
+    items = [MissionItem(MAV_CMD_NAV_TAKEOFF, rel,
+                         (0.0, 0.0, 0.0, nan, lat0, lon0, float(mission.altitudes[first])))]
     if mission.speed is not None:
-        items.append({"command": MAV_CMD_DO_CHANGE_SPEED, "frame": MAV_FRAME_MISSION,
-                      "params": [1.0, float(mission.speed), -1.0, 0.0, 0.0, 0.0, 0.0]})
-    for lon, lat in mission.route:
-        items.append({"command": MAV_CMD_NAV_WAYPOINT, "frame": MAV_FRAME_GLOBAL_RELATIVE_ALT,
-                      "params": [0.0, float(mission.acceptance_radius), 0.0, math.nan,
-                                 float(lat), float(lon), float(mission.altitude)]})
+        items.append(MissionItem(MAV_CMD_DO_CHANGE_SPEED, MAV_FRAME_MISSION,
+                                 (1.0, float(mission.speed), -1.0, 0.0, 0.0, 0.0, 0.0)))
+    last = len(mission.route)
+    if mission.end is EndAction.LAND and last - 1 > first and mission.altitudes[-1] == 0:
+        last -= 1  # the descent onto the goal is the landing itself
+    for k in range(first + 1, last):
+        alt = float(mission.altitudes[k])
+        if alt <= 0:
+            raise InvalidInputError(f"altitudes: waypoint {k} is at {alt:g} m above home; "
+                                    "only the take-off point and a landing may be on the ground")
+        lon, lat = (float(v) for v in mission.route[k])
+        items.append(MissionItem(MAV_CMD_NAV_WAYPOINT, rel,
+                                 (0.0, float(mission.acceptance_radius), 0.0, nan, lat, lon,
+                                  alt)))
+    glon, glat = (float(v) for v in mission.route[-1])
+    if mission.end is EndAction.LAND:
+        items.append(MissionItem(MAV_CMD_NAV_LAND, rel, (0.0, 0.0, 0.0, nan, glat, glon, 0.0)))
+    elif mission.end is EndAction.RTL:
+        items.append(MissionItem(MAV_CMD_NAV_RETURN_TO_LAUNCH, MAV_FRAME_MISSION,
+                                 (0.0,) * 7))
+    elif mission.end is EndAction.LOITER:
+        items.append(MissionItem(MAV_CMD_NAV_LOITER_UNLIM, rel,
+                                 (0.0, 0.0, 0.0, nan, glat, glon,
+                                  float(mission.altitudes[-1]))))
     return items
-
-
-def plan_document(mission: GeoMission) -> dict[str, Any]:
-    """Return the QGroundControl ``.plan`` document (JSON-ready).
-
-    Parameters
-    ----------
-    mission : GeoMission
-        The mission.
-
-    Returns
-    -------
-    dict
-        ``fileType "Plan"``, ``mission.items`` as ``SimpleItem`` entries (frame 3,
-        ``AltitudeMode`` 1, params with a null yaw), ``plannedHomePosition`` at the start,
-        ``geoFence.polygons`` holding each zone (each MultiPolygon part) as an exclusion
-        polygon in [lat, lon] order, and no rally points.
-    """
-    items = []
-    for seq, item in enumerate(mission_items(mission), start=1):
-        params = [None if math.isnan(p) else p for p in item["params"]]
-        entry: dict[str, Any] = {"autoContinue": True, "command": item["command"],
-                                 "doJumpId": seq, "frame": item["frame"], "params": params,
-                                 "type": "SimpleItem"}
-        if item["command"] == MAV_CMD_NAV_WAYPOINT:
-            entry.update({"AMSLAltAboveTerrain": None, "Altitude": float(mission.altitude),
-                          "AltitudeMode": 1})
-        items.append(dict(sorted(entry.items())))
-    polygons = [{"inclusion": False, "polygon": ring[:, ::-1].tolist(), "version": 1}
-                for zone in mission.zones for ring in zone.rings]
-    home = mission.home
-    speed = mission.speed
-    return {
-        "fileType": "Plan",
-        "geoFence": {"circles": [], "polygons": polygons, "version": 2},
-        "groundStation": "QGroundControl",
-        "mission": {
-            "cruiseSpeed": speed if speed is not None else 15.0,
-            "firmwareType": _MAV_AUTOPILOT_GENERIC,
-            "globalPlanAltitudeMode": 1,
-            "hoverSpeed": speed if speed is not None else 5.0,
-            "items": items,
-            "plannedHomePosition": [float(home[1]), float(home[0]), float(mission.home_altitude)],
-            "vehicleType": _MAV_TYPE_QUADROTOR,
-            "version": 2,
-        },
-        "rallyPoints": {"points": [], "version": 2},
-        "version": 1,
-    }
-
-
-def _fmt(value: float, decimals: int) -> str:
-    return f"{value:.{decimals}f}"
-
-
-def waypoints_text(mission: GeoMission) -> str:
-    """Return the mission as ``QGC WPL 110`` text (Mission Planner, ArduPilot).
-
-    Each row has 12 tab-separated columns: index, current, frame, command, param1–4,
-    latitude, longitude, altitude, autocontinue. Row 0 is home (the start, frame 0, at
-    ``home_altitude`` above sea level); the others follow :func:`mission_items` (yaw 0).
-
-    Parameters
-    ----------
-    mission : GeoMission
-        The mission.
-
-    Returns
-    -------
-    str
-        The file's content.
-    """
-    home = mission.home
-    rows = [[0, 1, MAV_FRAME_GLOBAL, MAV_CMD_NAV_WAYPOINT, 0.0, 0.0, 0.0, 0.0,
-             float(home[1]), float(home[0]), float(mission.home_altitude), 1]]
-    for seq, item in enumerate(mission_items(mission), start=1):
-        p = [0.0 if math.isnan(v) else v for v in item["params"]]
-        rows.append([seq, 0, item["frame"], item["command"], *p, 1])
-    lines = ["QGC WPL 110"]
-    for r in rows:
-        cells = [str(r[0]), str(r[1]), str(r[2]), str(r[3])]
-        cells += [_fmt(v, 8) for v in r[4:8]]
-        cells += [_fmt(r[8], 10), _fmt(r[9], 10), _fmt(r[10], 6), str(r[11])]
-        lines.append("\t".join(cells))
-    return "\n".join(lines) + "\n"
-
-
-def route_geojson(mission: GeoMission) -> dict[str, Any]:
-    """Return the route, start, goal and zones as a GeoJSON FeatureCollection.
-
-    The route is a LineString with ``role: route`` (ignored when read back), the end points
-    are Points with ``role`` start and goal, and the zones keep their properties, so
-    :func:`igpath.io.geojson.read_geojson` reads the file back as the same scenario.
-
-    Parameters
-    ----------
-    mission : GeoMission
-        The mission.
-
-    Returns
-    -------
-    dict
-    """
-    route_props = {"role": "route", "altitude_m": float(mission.altitude), **mission.properties}
-    features: list[dict[str, Any]] = [
-        {"type": "Feature", "properties": route_props,
-         "geometry": {"type": "LineString", "coordinates": mission.route.tolist()}},
-        {"type": "Feature", "properties": {"role": "start"},
-         "geometry": {"type": "Point", "coordinates": mission.route[0].tolist()}},
-        {"type": "Feature", "properties": {"role": "goal"},
-         "geometry": {"type": "Point", "coordinates": mission.route[-1].tolist()}},
-    ]
-    for zone in mission.zones:
-        features.append({"type": "Feature", "properties": dict(zone.properties),
-                         "geometry": zone.to_geometry()})
-    return {"type": "FeatureCollection", "name": mission.name, "features": features}
-
-
-def _coords(points: np.ndarray, altitude: float) -> str:
-    return " ".join(f"{_fmt(lon, 10)},{_fmt(lat, 10)},{_fmt(altitude, 3)}" for lon, lat in points)
-
-
-def _sub(parent: ET.Element, tag: str, text: str | None = None) -> ET.Element:
-    el = ET.SubElement(parent, f"{{{_KML_NS}}}{tag}")
-    if text is not None:
-        el.text = text
-    return el
-
-
-def kml_document(mission: GeoMission) -> bytes:
-    """Return the route (at its altitude above ground) and the zones as KML 2.2.
-
-    Parameters
-    ----------
-    mission : GeoMission
-        The mission.
-
-    Returns
-    -------
-    bytes
-        UTF-8 XML.
-    """
-    ET.register_namespace("", _KML_NS)
-    root = ET.Element(f"{{{_KML_NS}}}kml")
-    doc = _sub(root, "Document")
-    _sub(doc, "name", mission.name)
-    for style_id, line, width, poly in (("zone", "ff0000b4", "1.5", "590000ff"),
-                                        ("route", "ffff7f00", "3", None)):
-        style = _sub(doc, "Style")
-        style.set("id", style_id)
-        ls = _sub(style, "LineStyle")
-        _sub(ls, "color", line)
-        _sub(ls, "width", width)
-        if poly is not None:
-            _sub(_sub(style, "PolyStyle"), "color", poly)
-    folder = _sub(doc, "Folder")
-    _sub(folder, "name", "No-fly zones")
-    for zone in mission.zones:
-        pm = _sub(folder, "Placemark")
-        _sub(pm, "name", zone.name or f"zone (feature {zone.feature})")
-        _sub(pm, "styleUrl", "#zone")
-        parent = _sub(pm, "MultiGeometry") if len(zone.rings) > 1 else pm
-        for k, ring in enumerate(zone.rings):
-            poly = _sub(parent, "Polygon")
-            _sub(poly, "tessellate", "1")
-            outer = _sub(_sub(poly, "outerBoundaryIs"), "LinearRing")
-            _sub(outer, "coordinates", _coords(np.vstack([ring, ring[:1]]), 0.0))
-            for hole in zone.holes[k] if k < len(zone.holes) else []:
-                inner = _sub(_sub(poly, "innerBoundaryIs"), "LinearRing")
-                _sub(inner, "coordinates", _coords(np.vstack([hole, hole[:1]]), 0.0))
-    pm = _sub(doc, "Placemark")
-    _sub(pm, "name", "Route")
-    _sub(pm, "styleUrl", "#route")
-    line = _sub(pm, "LineString")
-    _sub(line, "altitudeMode", "relativeToGround")
-    _sub(line, "coordinates", _coords(mission.route, mission.altitude))
-    for name, point in (("Start", mission.route[0]), ("Goal", mission.route[-1])):
-        pm = _sub(doc, "Placemark")
-        _sub(pm, "name", name)
-        _sub(_sub(pm, "Point"), "coordinates", _coords(point[None, :], 0.0))
-    ET.indent(root)
-    return ET.tostring(root, encoding="utf-8", xml_declaration=True) + b"\n"
-
-
-def _mission(path: str | os.PathLike[str], output: PlanOutput) -> GeoMission:
-    if output.geo is None:
-        raise InvalidInputError(
-            f"{path}: mission files need a geographic scenario (a .geojson input)")
-    return output.geo
-
-
-@register_writer(".plan")
-def write_plan(path: str | os.PathLike[str], output: PlanOutput) -> None:
-    """Write a QGroundControl ``.plan`` file (see :func:`plan_document`)."""
-    text = json.dumps(plan_document(_mission(path, output)), indent=4, allow_nan=False)
-    write_atomic(path, text + "\n")
-
-
-@register_writer(".waypoints")
-def write_waypoints(path: str | os.PathLike[str], output: PlanOutput) -> None:
-    """Write a ``QGC WPL 110`` ``.waypoints`` file (see :func:`waypoints_text`)."""
-    write_atomic(path, waypoints_text(_mission(path, output)))
-
-
-@register_writer(".geojson")
-def write_route_geojson(path: str | os.PathLike[str], output: PlanOutput) -> None:
-    """Write the route and zones as GeoJSON (see :func:`route_geojson`)."""
-    text = json.dumps(route_geojson(_mission(path, output)), indent=1, allow_nan=False)
-    write_atomic(path, text + "\n")
-
-
-@register_writer(".kml")
-def write_kml(path: str | os.PathLike[str], output: PlanOutput) -> None:
-    """Write the route and zones as KML (see :func:`kml_document`)."""
-    write_atomic(path, kml_document(_mission(path, output)))
