@@ -19,7 +19,7 @@ def _plan(tmp_path, *extra, scenario=EXAMPLE):
 
 def test_the_readme_command_writes_every_output(tmp_path, capsys):
     outs = [tmp_path / n for n in ("mission.plan", "mission.waypoints", "route.geojson",
-                                   "route.kml")]
+                                   "route.kml", "route.html", "result.json")]
     png = tmp_path / "route.png"
     args = ["--altitude", "60", "--speed", "10", "--acceptance-radius", "5"]
     for o in outs:
@@ -29,10 +29,17 @@ def test_the_readme_command_writes_every_output(tmp_path, capsys):
     assert "success" in stdout and "clearance >= " in stdout
     assert all(o.stat().st_size > 0 for o in outs) and png.read_bytes()[:4] == b"\x89PNG"
     plan = json.loads(outs[0].read_text())
-    assert plan["mission"]["items"][1]["params"][1] == 5.0
+    commands = [i["command"] for i in plan["mission"]["items"]]
+    assert commands[:2] == [22, 178] and commands[-1] == 21 and set(commands[2:-1]) == {16}
+    assert plan["mission"]["items"][1]["params"][1] == 10.0
+    assert plan["mission"]["items"][2]["params"][1] == 5.0
     loader = mavwp.MAVWPLoader()
     assert loader.load(str(outs[1])) == len(plan["mission"]["items"]) + 1
-    # the route file is itself a scenario
+    # the results carry lon/lat, the route file is itself a scenario, the map is a page
+    result = json.loads(outs[5].read_text())
+    assert result["start_lonlat"] == [float(v) for v in START.split(",")]
+    assert result["results"][0]["path_lonlat"][-1] == [*map(float, GOAL.split(",")), 60.0]
+    assert outs[4].read_text().startswith("<!DOCTYPE html>")
     assert main(["plan", str(outs[2]), "--clearance", "30"]) == 0
 
 
@@ -109,6 +116,7 @@ def test_bad_geojson_exits_2_with_one_line(tmp_path, capsys, data, reason):
                                                    "feature 0"),
     (["--start=x,0", "--goal=0.02,0.005"], "--start: expected two numbers"),
     (["--start=-0.01,0.005", "--goal=0.02,0.005", "--altitude", "-5"], "altitude: must be > 0"),
+    (["--start=-0.01,0.005", "--goal=0.02,0.005", "--speed", "0"], "speed: must be > 0"),
     (["--start=-0.01,0.005", "--goal=0.02,0.005", "-o", "m.xyz"], "unknown output suffix"),
     (["--start=-0.01,0.005", "--goal=0.02,0.005", "-o", "/nonexistent/dir/m.plan"],
      "the folder does not exist"),
@@ -129,6 +137,8 @@ def test_geo_options_are_refused_for_json_scenarios(tmp_path, capsys):
     scenario.write_text(json.dumps({"start": [0, 0], "goal": [10, 0], "obstacles": []}))
     assert main(["plan", str(scenario), "--altitude", "50"]) == 2
     assert "--altitude: only for .geojson scenarios" in capsys.readouterr().err
+    assert main(["plan", str(scenario), "--end", "rtl"]) == 2
+    assert "--end: only for .geojson scenarios" in capsys.readouterr().err
     assert main(["plan", str(scenario), "-o", str(tmp_path / "m.plan")]) == 2
     assert "needs a geographic scenario" in capsys.readouterr().err
     assert not (tmp_path / "m.plan").exists()
@@ -152,3 +162,41 @@ def test_no_path_exits_1_and_writes_nothing(tmp_path, capsys, monkeypatch):
     assert _plan(tmp_path, "-o", str(out), "--plot", str(tmp_path / "r.png")) == 1
     assert "no_path: goal enclosed" in capsys.readouterr().out
     assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize(("end", "last"), [("land", 21), ("rtl", 20), ("loiter", 17),
+                                           ("none", 16)])
+def test_end_action_at_the_goal(tmp_path, capsys, end, last):
+    out = tmp_path / "m.plan"
+    assert _plan(tmp_path, "--end", end, "-o", str(out)) == 0
+    items = json.loads(out.read_text())["mission"]["items"]
+    assert items[0]["command"] == 22 and items[-1]["command"] == last
+    note = "not planned around the zones" in capsys.readouterr().out
+    assert note == (end == "rtl")
+
+
+def test_a_bad_end_action_exits_2(tmp_path, capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["plan", str(EXAMPLE), "--end", "crash"])
+    assert exc.value.code == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "invalid choice: 'crash'" in err
+
+
+def test_a_negative_longitude_needs_no_equals_sign(tmp_path):
+    out = tmp_path / "r.json"
+    code = main(["plan", str(EXAMPLE), "--start", START, "--goal", GOAL, "--clearance", "30",
+                 "-o", str(out)])
+    assert code == 0
+    assert json.loads(out.read_text())["start_lonlat"] == [-0.506, 51.472]
+
+
+def test_a_closed_pipe_ends_quietly_and_still_writes_the_files(tmp_path):
+    out = tmp_path / "m.plan"
+    proc = subprocess.Popen([sys.executable, "-m", "igpath", "plan", str(EXAMPLE), "--start",
+                             START, "--goal", GOAL, "--clearance", "30", "-o", str(out)],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    proc.stdout.close()  # the reader is gone before anything is printed (like `| head -0`)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 0 and err == b"", err.decode()
+    assert json.loads(out.read_text())["fileType"] == "Plan"

@@ -52,7 +52,7 @@ def _check_outputs(paths: Sequence[str], geo: bool, plot: str | None = None) -> 
 
 
 def _mission_options(args: argparse.Namespace) -> dict[str, object]:
-    """The mission options given on the command line, checked (before any planning)."""
+    """Return the mission options given on the command line, checked before any planning."""
     from .io.mission import check_mission_options
 
     given = {k: getattr(args, k) for k in _MISSION_OPTIONS if getattr(args, k) is not None}

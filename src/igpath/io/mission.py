@@ -212,12 +212,12 @@ class MissionZone:
         return f"{low} to {high}{suffix}"
 
     def spans(self, low: float, high: float) -> bool:
-        """True when the zone covers every altitude from ``low`` to ``high`` (metres)."""
+        """Return True when the zone covers every altitude from ``low`` to ``high`` (metres)."""
         return ((self.lower_m is None or self.lower_m <= low)
                 and (self.upper_m is None or self.upper_m >= high))
 
     def polygon_rings(self, sides: int = 64) -> list[np.ndarray]:
-        """The footprint as rings; a circle as a polygon that contains it (edges outside)."""
+        """Return the footprint as rings; a circle as a polygon that contains it."""
         if self.circle is None:
             return list(self.rings)
         from pyproj import Geod
@@ -396,7 +396,7 @@ class GeoMission:
         return k
 
     def fenced_zones(self) -> list[MissionZone]:
-        """The zones written as geofence exclusions.
+        """Return the zones written as geofence exclusions.
 
         A geofence has no floor or ceiling, so only avoided zones that cover every altitude
         the mission flies at, from the ground to its highest waypoint, are fenced; a zone the

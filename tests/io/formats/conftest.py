@@ -8,7 +8,7 @@ bounded and everything is torn down at the end of the session.
 from __future__ import annotations
 
 import pytest
-from _mission_clients import WAIT_S, EXAMPLE, FakeAutopilot
+from _mission_clients import EXAMPLE, WAIT_S, FakeAutopilot
 
 
 @pytest.fixture(scope="session")

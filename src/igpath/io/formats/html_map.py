@@ -145,7 +145,7 @@ _PAGE_SCRIPT = """
     });
     return box;
   }
-  var map = L.map("map", {zoomControl: true});
+  var map = L.map("map", {zoomControl: true, zoomSnap: 0.25});
   L.tileLayer("https://tile.openstreetmap.org/{z}/{x}/{y}.png", {
     maxZoom: 19, attribution: "&copy; OpenStreetMap contributors"
   }).addTo(map);
