@@ -258,9 +258,9 @@ def as_mission_zone(zone: Any) -> MissionZone:
     return MissionZone(
         name=getattr(zone, "name", ""), rings=list(getattr(zone, "rings", [])),
         holes=list(getattr(zone, "holes", [])), circle=getattr(zone, "circle", None),
-        restriction=str(getattr(zone, "restriction", NO_FLY)),
+        restriction=str(getattr(zone, "restriction", None) or NO_FLY),
         avoided=bool(getattr(zone, "avoided", True)),
-        reason=str(getattr(zone, "reason", "no-fly zone")),
+        reason=str(getattr(zone, "reason", None) or "no-fly zone"),
         feature=getattr(zone, "feature", None), properties=dict(props), **limits)
 
 

@@ -159,7 +159,8 @@ _PAGE_SCRIPT = """
       zone.polygons.forEach(function (rings) { bounds.extend(rings[0]); });
     }
   });
-  map.fitBounds(bounds.pad(0.08));
+  // Room on the right for the waypoint labels, which are drawn to the right of each point.
+  map.fitBounds(bounds, {paddingTopLeft: [40, 40], paddingBottomRight: [170, 40]});
   data.zones.forEach(function (zone, i) {
     var style = {color: zone.colour, fillColor: zone.colour, weight: 2,
                  fillOpacity: zone.avoided ? 0.35 : 0.12, dashArray: zone.avoided ? null : "6 4",
