@@ -1,0 +1,166 @@
+"""A zone as mission and map files show it: footprint, vertical limits, restriction, why."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ..errors import InvalidInputError
+
+__all__ = ["NO_FLY", "MissionZone", "as_mission_zone", "finite_number"]
+
+#: The restriction of a zone read from plain GeoJSON (no restriction given: a no-fly zone).
+NO_FLY = "NO_FLY"
+
+
+def finite_number(value: Any, what: str, *, minimum: float | None = 0.0,
+            positive: bool = False) -> float:
+    """Return ``value`` as a float, or raise naming ``what`` (NumPy scalars count, bools not)."""
+    if isinstance(value, bool) or not isinstance(value, int | float | np.integer | np.floating):
+        raise InvalidInputError(f"{what}: expected a finite number, got {value!r}")
+    try:
+        out = float(value)
+    except OverflowError:
+        raise InvalidInputError(f"{what}: expected a finite number, got {value!r}") from None
+    if not math.isfinite(out):
+        raise InvalidInputError(f"{what}: expected a finite number, got {value!r}")
+    if positive and out <= 0:
+        raise InvalidInputError(f"{what}: must be > 0, got {value!r}")
+    if minimum is not None and out < minimum:
+        raise InvalidInputError(f"{what}: must be >= {minimum:g}, got {value!r}")
+    return out
+
+
+@dataclass(frozen=True, eq=False)
+class MissionZone:
+    """A zone as the mission and map files show it.
+
+    Attributes
+    ----------
+    name : str
+        How the zone is labelled ("" when unnamed).
+    rings : list of numpy.ndarray
+        Exterior rings, (lon, lat) degrees, shape (N, 2), not closed; empty for a circle.
+    holes : list of list of numpy.ndarray
+        Interior rings per exterior ring (kept for the map and KML; igpath does not fly into
+        them with the convex model).
+    circle : tuple of float, optional
+        ``(lon, lat, radius_m)`` for a circular zone.
+    lower_m, upper_m : float, optional
+        Vertical limits, metres above home; None for the ground and for no ceiling.
+    restriction : str
+        ``NO_FLY`` for plain GeoJSON zones; ED-269 readers fill PROHIBITED,
+        REQ_AUTHORISATION, CONDITIONAL or NO_RESTRICTION.
+    avoided : bool
+        Whether the route was planned around it (an ignored zone is drawn but not fenced).
+    reason : str
+        Why it was avoided or ignored, for tooltips ("no-fly zone", "not active at ...").
+    feature : int or None
+        Index of the source feature, when read from a file.
+    properties : dict
+        The source feature's properties (written back by the GeoJSON writer).
+    """
+
+    name: str = ""
+    rings: list[np.ndarray] = field(default_factory=list)
+    holes: list[list[np.ndarray]] = field(default_factory=list)
+    circle: tuple[float, float, float] | None = None
+    lower_m: float | None = None
+    upper_m: float | None = None
+    restriction: str = NO_FLY
+    avoided: bool = True
+    reason: str = "no-fly zone"
+    feature: int | None = None
+    properties: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        what = self.label
+        from ..geometry.coercion import as_vertices
+
+        object.__setattr__(self, "rings", [as_vertices(r, f"{what}: ring") for r in self.rings])
+        if self.circle is not None:
+            lon, lat, radius = (finite_number(v, f"{what}: circle", minimum=None)
+                                for v in self.circle)
+            if radius <= 0:
+                raise InvalidInputError(f"{what}: circle radius must be > 0 m, got {radius!r}")
+            object.__setattr__(self, "circle", (lon, lat, radius))
+        elif not self.rings:
+            raise InvalidInputError(f"{what}: a zone needs a polygon or a circle")
+        for name in ("lower_m", "upper_m"):
+            value = getattr(self, name)
+            if value is not None:
+                object.__setattr__(self, name,
+                                   finite_number(value, f"{what}: {name}", minimum=None))
+        if (self.lower_m is not None and self.upper_m is not None
+                and self.lower_m >= self.upper_m):
+            raise InvalidInputError(f"{what}: lower_m {self.lower_m:g} is not below upper_m "
+                                    f"{self.upper_m:g}")
+
+    @property
+    def label(self) -> str:
+        """How messages name the zone."""
+        base = f"feature {self.feature}" if self.feature is not None else "zone"
+        return base + (f" ({self.name!r})" if self.name else "")
+
+    def limits_text(self) -> str:
+        """``"ground to unlimited"``, ``"50 m to 120 m above home"``..."""
+        low = "ground" if self.lower_m is None or self.lower_m <= 0 else f"{self.lower_m:g} m"
+        high = "unlimited" if self.upper_m is None else f"{self.upper_m:g} m"
+        suffix = "" if self.lower_m is None and self.upper_m is None else " above home"
+        return f"{low} to {high}{suffix}"
+
+    def spans(self, low: float, high: float) -> bool:
+        """Return True when the zone covers every altitude from ``low`` to ``high`` (metres)."""
+        return ((self.lower_m is None or self.lower_m <= low)
+                and (self.upper_m is None or self.upper_m >= high))
+
+    def polygon_rings(self, sides: int = 64) -> list[np.ndarray]:
+        """Return the footprint as rings; a circle as a polygon that contains it."""
+        if self.circle is None:
+            return list(self.rings)
+        from pyproj import Geod
+
+        lon, lat, radius = self.circle
+        # A regular n-gon whose edges touch the circle has its vertices at r / cos(pi / n).
+        az = np.linspace(0.0, 360.0, sides, endpoint=False)
+        far = radius / math.cos(math.pi / sides)
+        lons, lats, _ = Geod(ellps="WGS84").fwd(np.full(sides, lon), np.full(sides, lat), az,
+                                                np.full(sides, far))
+        return [np.column_stack([lons, lats])[::-1]]  # counter-clockwise
+
+
+def as_mission_zone(zone: Any) -> MissionZone:
+    """Return ``zone`` as a :class:`MissionZone` (a NoFlyZone from a GeoJSON file, or itself).
+
+    Attributes a reader may add to its zones are used when present: ``circle``,
+    ``lower_m``/``upper_m`` (else the ``lower_m``/``upper_m`` properties), ``restriction``,
+    ``avoided`` and ``reason``.
+
+    Parameters
+    ----------
+    zone : MissionZone or NoFlyZone
+        The zone.
+
+    Returns
+    -------
+    MissionZone
+    """
+    if isinstance(zone, MissionZone):
+        return zone
+    props: Mapping[str, Any] = getattr(zone, "properties", {}) or {}
+    limits = {}
+    for name in ("lower_m", "upper_m"):
+        value = getattr(zone, name, props.get(name))
+        limits[name] = value if isinstance(value, int | float) and not isinstance(
+            value, bool) else None
+    return MissionZone(
+        name=getattr(zone, "name", ""), rings=list(getattr(zone, "rings", [])),
+        holes=list(getattr(zone, "holes", [])), circle=getattr(zone, "circle", None),
+        restriction=str(getattr(zone, "restriction", None) or NO_FLY),
+        avoided=bool(getattr(zone, "avoided", True)),
+        reason=str(getattr(zone, "reason", None) or "no-fly zone"),
+        feature=getattr(zone, "feature", None), properties=dict(props), **limits)
