@@ -49,3 +49,30 @@ def test_a_circle_becomes_a_polygon_that_contains_it(lon, lat, radius):
                                             np.full(720, radius))
     circle = proj.forward(np.column_stack([clon, clat]))
     assert bool(np.all(shapely.covers(poly, shapely.points(circle))))
+
+
+def test_unbounded_limits_are_none():
+    zone = MissionZone("z", [SQUARE], lower_m=-np.inf, upper_m=np.inf)
+    assert (zone.lower_m, zone.upper_m) == (None, None)
+    with pytest.raises(InvalidInputError, match="upper_m: expected a finite number"):
+        MissionZone("z", [SQUARE], upper_m=np.nan)
+
+
+def test_a_volume_decision_becomes_one_zone():
+    # The shape of igpath.airspace's per-volume decision, without importing it.
+    from types import SimpleNamespace as NS
+
+    source = NS(index=4, identifier="EGR001", name="Park", restriction=NS(value="CONDITIONAL"),
+                properties={"message": "m"})
+    circle = NS(zone=source, volume=NS(center=np.array([-0.47, 51.42]), radius_m=250.0),
+                avoided=True, reason="conditional zone", bottom_m=0.0, top_m=np.inf)
+    polygon = NS(zone=source, volume=NS(center=None, exterior=SQUARE, holes=()), avoided=False,
+                 reason="not active at 2022-06-18T20:00:00Z", bottom_m=50.0, top_m=120.0)
+    a, b = as_mission_zone(circle), as_mission_zone(polygon)
+    assert (a.name, a.feature, a.restriction, a.circle, a.rings) == (
+        "Park", 4, "CONDITIONAL", (-0.47, 51.42, 250.0), [])
+    assert (a.lower_m, a.upper_m, a.avoided, a.reason) == (0.0, None, True, "conditional zone")
+    assert a.limits_text() == "ground to unlimited"
+    assert b.circle is None and np.array_equal(b.rings[0], SQUARE) and b.holes == [[]]
+    assert (b.lower_m, b.upper_m, b.avoided) == (50.0, 120.0, False)
+    assert b.limits_text() == "50 m to 120 m above home"

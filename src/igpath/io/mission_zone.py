@@ -51,7 +51,8 @@ class MissionZone:
     circle : tuple of float, optional
         ``(lon, lat, radius_m)`` for a circular zone.
     lower_m, upper_m : float, optional
-        Vertical limits, metres above home; None for the ground and for no ceiling.
+        Vertical limits, metres above home; None (or -inf, inf) for the ground and for no
+        ceiling.
     restriction : str
         ``NO_FLY`` for plain GeoJSON zones; ED-269 readers fill PROHIBITED,
         REQ_AUTHORISATION, CONDITIONAL or NO_RESTRICTION.
@@ -90,11 +91,13 @@ class MissionZone:
             object.__setattr__(self, "circle", (lon, lat, radius))
         elif not self.rings:
             raise InvalidInputError(f"{what}: a zone needs a polygon or a circle")
-        for name in ("lower_m", "upper_m"):
+        for name, unbounded in (("lower_m", -math.inf), ("upper_m", math.inf)):
             value = getattr(self, name)
+            if value is not None and value == unbounded:  # no floor / no ceiling
+                value = None
             if value is not None:
-                object.__setattr__(self, name,
-                                   finite_number(value, f"{what}: {name}", minimum=None))
+                value = finite_number(value, f"{what}: {name}", minimum=None)
+            object.__setattr__(self, name, value)
         if (self.lower_m is not None and self.upper_m is not None
                 and self.lower_m >= self.upper_m):
             raise InvalidInputError(f"{what}: lower_m {self.lower_m:g} is not below upper_m "
@@ -110,8 +113,9 @@ class MissionZone:
         """``"ground to unlimited"``, ``"50 m to 120 m above home"``..."""
         low = "ground" if self.lower_m is None or self.lower_m <= 0 else f"{self.lower_m:g} m"
         high = "unlimited" if self.upper_m is None else f"{self.upper_m:g} m"
-        suffix = "" if self.lower_m is None and self.upper_m is None else " above home"
-        return f"{low} to {high}{suffix}"
+        if low == "ground" and self.upper_m is None:
+            return "ground to unlimited"
+        return f"{low} to {high} above home"
 
     def spans(self, low: float, high: float) -> bool:
         """Return True when the zone covers every altitude from ``low`` to ``high`` (metres)."""
@@ -138,11 +142,14 @@ def as_mission_zone(zone: Any) -> MissionZone:
 
     Attributes a reader may add to its zones are used when present: ``circle``,
     ``lower_m``/``upper_m`` (else the ``lower_m``/``upper_m`` properties), ``restriction``,
-    ``avoided`` and ``reason``.
+    ``avoided`` and ``reason``. A decision about one volume of a geozone (an object with
+    ``zone``, ``volume``, ``avoided``, ``reason``, ``bottom_m`` and ``top_m``, as the airspace
+    readers' selection gives) becomes one zone: that volume's polygon or circle between its
+    floor and ceiling, with the zone's name, restriction and the decision's reason.
 
     Parameters
     ----------
-    zone : MissionZone or NoFlyZone
+    zone : MissionZone, NoFlyZone or a volume decision
         The zone.
 
     Returns
@@ -151,6 +158,8 @@ def as_mission_zone(zone: Any) -> MissionZone:
     """
     if isinstance(zone, MissionZone):
         return zone
+    if hasattr(zone, "zone") and hasattr(zone, "volume"):
+        return _from_volume_decision(zone)
     props: Mapping[str, Any] = getattr(zone, "properties", {}) or {}
     limits = {}
     for name in ("lower_m", "upper_m"):
@@ -164,3 +173,21 @@ def as_mission_zone(zone: Any) -> MissionZone:
         avoided=bool(getattr(zone, "avoided", True)),
         reason=str(getattr(zone, "reason", None) or "no-fly zone"),
         feature=getattr(zone, "feature", None), properties=dict(props), **limits)
+
+
+def _from_volume_decision(decision: Any) -> MissionZone:
+    source, volume = decision.zone, decision.volume
+    restriction = getattr(source, "restriction", None)
+    center = getattr(volume, "center", None)
+    if center is not None:
+        circle = (float(center[0]), float(center[1]), float(volume.radius_m))
+        rings, holes = [], []
+    else:
+        circle, rings, holes = None, [volume.exterior], [list(getattr(volume, "holes", ()))]
+    return MissionZone(
+        name=getattr(source, "name", "") or getattr(source, "identifier", ""), rings=rings,
+        holes=holes, circle=circle, lower_m=decision.bottom_m, upper_m=decision.top_m,
+        restriction=str(getattr(restriction, "value", restriction) or NO_FLY),
+        avoided=bool(decision.avoided), reason=str(decision.reason),
+        feature=getattr(source, "index", None),
+        properties=dict(getattr(source, "properties", {}) or {}))

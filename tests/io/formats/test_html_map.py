@@ -109,3 +109,15 @@ def test_a_script_error_would_be_caught(mission, tmp_path, monkeypatch):
     write_output(path, as_output(mission))
     errors = _errors(dump_dom(path, tmp_path / "profile"))
     assert "notAFunction is not defined" in errors
+
+
+def test_a_route_without_zones_and_with_many_waypoints_draws(tmp_path):
+    lon = np.linspace(-0.5, -0.4, 60)
+    route = np.column_stack([lon, 51.4 + 0.01 * np.sin(lon * 200), np.full(60, 30.0)])
+    path = tmp_path / "plain.html"
+    write_output(path, as_output(GeoMission(route, end="loiter")))
+    dom = dump_dom(path, tmp_path / "profile")
+    assert _errors(dom) == "" and 'data-igpath-ready="1"' in dom
+    assert _attrs(dom, "igpath-zone", "data-name") == []
+    assert len(_attrs(dom, "igpath-waypoint", "data-altitude")) == 60
+    assert 'class="leaflet-tooltip igpath-label' not in dom  # labels on hover only
