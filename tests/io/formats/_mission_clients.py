@@ -3,7 +3,8 @@
 MAVSDK needs a System to build its MissionRaw plugin, and a System appears when an autopilot
 sends heartbeats. The fake autopilot is a pymavlink MAVLink 2 encoder on a loopback UDP socket
 (a PX4 quadrotor): it learns MAVSDK's address from MAVSDK's own heartbeats and answers with
-its own every 100 ms, in a thread. Every wait is bounded and everything is torn down at the end.
+its own (after each packet, at least every 100 ms), in a thread. Every wait is bounded and
+everything is torn down at the end.
 """
 
 from __future__ import annotations
@@ -47,9 +48,10 @@ class FakeAutopilot:
                 pass
             if self._peer is not None:
                 beat = self._mav.heartbeat_encode(m.MAV_TYPE_QUADROTOR, m.MAV_AUTOPILOT_PX4, 0,
-                                                  0, m.MAV_STATE_STANDBY)
+                                                  0, m.MAV_STATE_STANDBY).pack(self._mav)
+                assert beat[0] == 0xFD  # a MAVLink 2 frame
                 try:
-                    self.sock.sendto(beat.pack(self._mav), self._peer)
+                    self.sock.sendto(beat, self._peer)
                 except OSError:
                     pass
 
