@@ -66,6 +66,22 @@ def test_time_limit_reports_timeout_and_exits_1(tmp_path, capsys):
     assert main(["plan", str(scenario), "--time-limit", "0"]) == 2
     assert "time_limit" in capsys.readouterr().err
 
+
+def test_output_cut_short_by_the_reader_ends_quietly_and_writes_every_file(tmp_path):
+    # 300 goals print ~30 kB: more than the pipe holds, so the pipe breaks mid-run.
+    goals = [[10 + (k % 30) * 0.1, -3 + (k // 30) * 0.7] for k in range(300)]
+    scenario = _write(tmp_path, {**GOOD, "goals": goals})
+    out = tmp_path / "r.json"
+    proc = subprocess.Popen([sys.executable, "-m", "igpath", "plan", str(scenario), "-o",
+                             str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    first = proc.stdout.readline()  # like `| head -1`
+    proc.stdout.close()
+    _, err = proc.communicate(timeout=120)
+    assert first.startswith(b"goal (")
+    assert proc.returncode == 0 and err == b"", err.decode()
+    assert len(json.loads(out.read_text())["results"]) == 300
+
+
 @pytest.mark.parametrize(
     "content, args, pattern",
     [
@@ -199,17 +215,3 @@ def test_usage_errors_are_one_line(capsys):
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "invalid float value" in err
 
-
-def test_output_cut_short_by_the_reader_ends_quietly_and_writes_every_file(tmp_path):
-    # 300 goals print ~30 kB: more than the pipe holds, so the pipe breaks mid-run.
-    goals = [[10 + (k % 30) * 0.1, -3 + (k // 30) * 0.7] for k in range(300)]
-    scenario = _write(tmp_path, {**GOOD, "goals": goals})
-    out = tmp_path / "r.json"
-    proc = subprocess.Popen([sys.executable, "-m", "igpath", "plan", str(scenario), "-o",
-                             str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
-    first = proc.stdout.readline()  # like `| head -1`
-    proc.stdout.close()
-    _, err = proc.communicate(timeout=120)
-    assert first.startswith(b"goal (")
-    assert proc.returncode == 0 and err == b"", err.decode()
-    assert len(json.loads(out.read_text())["results"]) == 300
