@@ -198,3 +198,30 @@ def test_usage_errors_are_one_line(capsys):
     assert info.value.code == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "invalid float value" in err
+
+
+CONCAVE_SCENE = {"start": [5, 12], "goal": [5, 5], "clearance": 0,
+                 "obstacles": [[[0, 0], [10, 0], [10, 10], [6, 10], [6, 3], [4, 3], [4, 10],
+                                [0, 10]]]}
+
+
+def test_the_model_flag_and_its_deprecated_alias(tmp_path, capsys):
+    path = tmp_path / "u.json"
+    path.write_text(json.dumps(CONCAVE_SCENE))
+    assert main(["plan", str(path), "--method", "visgraph", "--model", "polygon"]) == 0
+    new = capsys.readouterr()
+    assert "success" in new.out and new.err == ""
+    assert main(["plan", str(path), "--method", "visgraph", "--obstacles", "polygon"]) == 0
+    old = capsys.readouterr()
+    assert old.out == new.out.replace(_ms(new.out), _ms(old.out))
+    assert old.err.count("\n") == 1 and "--obstacles is renamed --model" in old.err
+    assert main(["plan", str(path), "--method", "visgraph"]) == 2  # the hull holds the goal
+    assert "inside obstacle 0" in capsys.readouterr().err
+    assert main(["plan", str(path), "--model", "polygon", "--obstacles", "hull"]) == 2
+    assert "not both" in capsys.readouterr().err
+
+
+def _ms(text):
+    import re
+
+    return re.search(r"[0-9.]+ ms", text).group(0)

@@ -81,7 +81,7 @@ BAD_INPUTS = [
     ({"type": "FeatureCollection", "features": [_zone([[[0, 0], [0, 91], [1, 1], [0, 0]]])]},
      "feature 0: coordinates: ring 0: position 1: latitude 91"),
     ({"type": "FeatureCollection", "features": [_zone(SQ, clearance_m=-3)]},
-     "feature 0: clearance_m must be finite"),
+     "feature 0: clearance_m: must be >= 0"),
     ({"type": "FeatureCollection", "features": [
         _zone([[[179.9, 0], [-179.9, 0], [-179.9, 1], [179.9, 0]]])]},
      "feature 0: crosses the antimeridian"),

@@ -1,6 +1,8 @@
 """Environment and igpath.plan: endpoint checks, trivial queries, option errors, safety modes."""
 
 import math
+from dataclasses import dataclass
+from enum import StrEnum
 
 import numpy as np
 import pytest
@@ -9,6 +11,7 @@ import shapely.affinity
 
 import igpath
 from igpath import InvalidInputError, PlanStatus
+from igpath.options import OptionsBase, option
 from igpath.planning.base import Planner, PlannerOutput, PlanningFailure
 from igpath.planning.registry import PLANNERS
 
@@ -182,13 +185,43 @@ def test_bad_clearance(clearance):
 
 def test_bad_obstacle_model_and_time_limit():
     env = igpath.Environment([BOX])
-    with pytest.raises(InvalidInputError, match="obstacles: 'convex'.*'hull', 'polygon'"):
-        env.plan((0, 0), (10, 0), obstacles="convex")
-    with pytest.raises(InvalidInputError, match="supports only 'hull'"):
-        env.plan((0, 0), (10, 0), obstacles="polygon")
+    with pytest.raises(InvalidInputError, match="^model: 'convex'.*'hull', 'polygon'"):
+        env.plan((0, 0), (10, 0), model="convex")
+    with pytest.raises(InvalidInputError, match="^model: method 'igp' supports only 'hull'"):
+        env.plan((0, 0), (10, 0), model="polygon")
     for limit in (0, -1):
         with pytest.raises(InvalidInputError, match="time_limit"):
             env.plan((0, 0), (10, 0), time_limit=limit)
+
+
+CONCAVE = [(0, 0), (10, 0), (10, 10), (6, 10), (6, 3), (4, 3), (4, 10), (0, 10)]  # a U
+
+
+def test_the_obstacle_model_is_chosen_with_model_everywhere():
+    env = igpath.Environment([CONCAVE], clearance=0)
+    start, goal = (5, 12), (5, 5)  # the goal lies in the U's notch: inside the hull only
+    with pytest.raises(InvalidInputError, match="inside obstacle 0"):
+        env.plan(start, goal, "visgraph", model="hull")
+    inner = env.plan(start, goal, "visgraph", model="polygon")
+    assert inner.success
+    direct = igpath.plan(start, goal, [CONCAVE], "visgraph", clearance=0, model="polygon")
+    assert direct.path.tolist() == inner.path.tolist()
+    assert env.planner("visgraph", model="polygon").obstacle_model is igpath.ObstacleModel.POLYGON
+
+
+def test_obstacles_is_a_deprecated_alias_of_model():
+    env = igpath.Environment([CONCAVE], clearance=0)
+    with pytest.warns(DeprecationWarning, match="renamed model="):
+        old = env.plan((5, 12), (5, 5), "visgraph", obstacles="polygon")
+    assert old.path.tolist() == env.plan((5, 12), (5, 5), "visgraph", model="polygon").path.tolist()
+    with pytest.warns(DeprecationWarning):
+        assert env.planner("visgraph", obstacles="polygon") is env.planner("visgraph",
+                                                                            model="polygon")
+    with pytest.warns(DeprecationWarning), pytest.raises(InvalidInputError, match="not both"):
+        env.plan((5, 12), (5, 5), "visgraph", model="hull", obstacles="polygon")
+    with pytest.warns(DeprecationWarning), pytest.raises(InvalidInputError,
+                                                         match="^obstacles: 'convex'"):
+        env.plan((5, 12), (5, 5), obstacles="convex")
 
 
 # -- safety modes ---------------------------------------------------------------------------
@@ -226,12 +259,23 @@ def test_paper_mode_shift_follows_the_st_direction():
 
 
 # -- the environment checks every planner's output --------------------------------------------
+class _Mode(StrEnum):
+    THROUGH = "through"
+    FAIL = "fail"
+    NONE = "none"
+    SPIN = "spin"
+
+
 class _Bad(Planner):
     name = "test-bad"
 
-    def __init__(self, env, obstacle_model, *, mode="through"):
-        super().__init__(env, obstacle_model)
-        self.mode = mode
+    @dataclass(frozen=True)
+    class Options(OptionsBase):
+        mode: str = option("through", "choice", choices=_Mode)
+
+    def __init__(self, workspace, obstacle_model, options=None):
+        super().__init__(workspace, obstacle_model, options)
+        self.mode = self.options.mode
 
     def query(self, start, goal, deadline):
         if self.mode == "through":
@@ -274,7 +318,7 @@ def test_planner_failures_and_timeouts_become_statuses(bad_planner):
     [
         ({"max_depth": "x"}, "max_depth"),
         ({"max_depth": -1}, "max_depth"),
-        ({"max_depth": [1]}, "option max_depth: expected a scalar"),
+        ({"max_depth": [1]}, "max_depth: expected a whole number"),
         ({"work_limit": 0}, "work_limit"),
         ({"work_limit": -3}, "work_limit"),
         ({"work_limit": 2.5}, "work_limit"),

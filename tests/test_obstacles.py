@@ -70,7 +70,7 @@ def test_multipolygon_parts_are_separate_obstacles_of_the_same_input():
     multi = shapely.MultiPolygon([shapely.box(0, 0, 1, 1), shapely.box(3, 3, 4, 4)])
     env = igpath.Environment([shapely.box(10, 10, 11, 11), multi], clearance=0)
     assert len(env.obstacles) == 3
-    assert sorted(env._hulls.sources) == [(0,), (1,), (1,)]
+    assert sorted(env.workspace.covers().sources) == [(0,), (1,), (1,)]
     parts = split_raw_obstacles([multi])
     assert [index for index, _ in parts] == [0, 0]
 
@@ -102,7 +102,8 @@ def test_touching_or_overlapping_obstacles_merge_and_are_reported(second):
     _check_normal(merged)
     union = shapely.union_all([shapely.box(0, 0, 2, 2), second])
     assert shapely.Polygon(merged).equals(union.convex_hull)
-    assert "obstacles 0+2 (merged)" in {env._covers.name(i) for i in range(len(env.obstacles))}
+    grown = env.workspace.grown_covers()
+    assert "obstacles 0+2 (merged)" in {grown.name(i) for i in range(len(grown))}
 
 
 def test_merging_repeats_until_no_two_touch():

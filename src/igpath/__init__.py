@@ -10,11 +10,13 @@ from .environment import Environment, plan
 from .errors import IgpathError, InvalidInputError
 from .options import ObstacleModel, Safety
 from .planning import PlanResult, PlanStatus, available_methods
+from .workspace import Workspace
 
 __version__ = "0.1.0"
 
 __all__ = [
     "Environment",
+    "Workspace",
     "plan",
     "compare",
     "IgpathError",

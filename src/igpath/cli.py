@@ -20,7 +20,7 @@ from .errors import InvalidInputError
 from .generate import random_scenario
 from .io.results import WRITERS, PlanOutput, write_output
 from .io.scenario_json import read_scenario, write_scenario
-from .options import ObstacleModel, Safety
+from .options import DEFAULT_CLEARANCE, ObstacleModel, Safety
 from .planning.base import PlanResult
 from .planning.registry import available_methods
 
@@ -64,7 +64,19 @@ def _ratio_text(res: PlanResult) -> str:
     return f"ratio to optimum: {ratio:.6f} (optimal length {res.optimal_length:.6g})"
 
 
+def _model(args: argparse.Namespace) -> str:
+    """Return the obstacle model from --model or its deprecated alias --obstacles."""
+    if args.model_alias is None:
+        return args.model or ObstacleModel.HULL.value
+    print("igpath: note: --obstacles is renamed --model; --obstacles will be removed in the "
+          "next release", file=sys.stderr)
+    if args.model is not None and args.model != args.model_alias:
+        raise InvalidInputError("--model: give --model or its old name --obstacles, not both")
+    return args.model_alias
+
+
 def _cmd_plan(args: argparse.Namespace) -> int:
+    args.model = _model(args)
     if Path(args.scenario).suffix.lower() == ".geojson":
         return _cmd_plan_geo(args)
     for option in ("start", "goal", "altitude", "speed", "acceptance_radius"):
@@ -73,10 +85,10 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     _check_outputs(args.out or [], geo=False, plot=args.plot)
     scenario = read_scenario(args.scenario)
     clearance = args.clearance if args.clearance is not None else (
-        scenario.clearance if scenario.clearance is not None else 0.5)
+        scenario.clearance if scenario.clearance is not None else DEFAULT_CLEARANCE)
     env = Environment(scenario.obstacles, clearance=clearance, safety=args.safety,
                       bounds=scenario.bounds)
-    results = [env.plan(scenario.start, goal, args.method, obstacles=args.obstacles,
+    results = [env.plan(scenario.start, goal, args.method, model=args.model,
                         compare=args.compare, time_limit=args.time_limit)
                for goal in scenario.goals]
     if env.merged:
@@ -112,8 +124,8 @@ def _cmd_plan_geo(args: argparse.Namespace) -> int:
     from .io.geojson import parse_lonlat, read_geojson
     from .io.mission import GeoMission
 
-    if args.obstacles != ObstacleModel.HULL.value:
-        raise InvalidInputError("--obstacles: .geojson zones are flown around as convex covers; "
+    if args.model != ObstacleModel.HULL.value:
+        raise InvalidInputError("--model: .geojson zones are flown around as convex covers; "
                                 "only 'hull' is supported there")
     outputs = list(args.out or [])
     _check_outputs(outputs, geo=True, plot=args.plot)
@@ -124,7 +136,7 @@ def _cmd_plan_geo(args: argparse.Namespace) -> int:
                        "acceptance_radius": args.acceptance_radius or 0.0}
     GeoMission(np.zeros((2, 2)), **mission_options)  # check the options before planning
     scenario = read_geojson(args.scenario)
-    clearance = 0.5 if args.clearance is None else args.clearance
+    clearance = DEFAULT_CLEARANCE if args.clearance is None else args.clearance
     genv = GeoEnvironment(scenario, clearance, start=start, goal=goal, safety=args.safety)
     res = genv.plan(args.method, compare=args.compare, time_limit=args.time_limit)
     if genv.env.merged:
@@ -181,7 +193,8 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     run = run_demo()
     sc = run.scenario
     print(f"igpath demo: {len(sc.obstacles)} random convex obstacles in 40x40 (seed 7), "
-          f"clearance 0.5 (inflate), start {_fmt_point(sc.start)}, goal {_fmt_point(sc.goals[0])}")
+          f"clearance {run.env.clearance:g} (inflate), start {_fmt_point(sc.start)}, "
+          f"goal {_fmt_point(sc.goals[0])}")
     for res in run.results:
         if res.success:
             print(f"  {res.method:<12} {res.status.value:<8} length {res.length:8.3f}  "
@@ -190,7 +203,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
         else:
             print(f"  {res.method:<12} {res.status.value:<8} {res.message}")
     save_figure(plot(run.env, run.results, start=sc.start, goal=sc.goals[0],
-                     title="igpath demo: 40x40, clearance 0.5"), args.out)
+                     title=f"igpath demo: 40x40, clearance {run.env.clearance:g}"), args.out)
     print(f"wrote {args.out}")
     return 0 if any(r.success for r in run.results) else 1
 
@@ -213,13 +226,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("scenario", help="scenario JSON file, or a .geojson of no-fly zones (lon/lat)")
     p.add_argument("--method", default="igp", choices=available_methods())
     p.add_argument("--clearance", type=float, default=None,
-                   help="safety threshold α (default: the scenario's, else 0.5); metres for "
-                        ".geojson")
+                   help=f"safety threshold α (default: the scenario's, else "
+                        f"{DEFAULT_CLEARANCE:g}); metres for .geojson")
     p.add_argument("--safety", default=Safety.INFLATE.value, choices=[s.value for s in Safety])
-    p.add_argument("--obstacles", default=ObstacleModel.HULL.value,
+    p.add_argument("--model", default=None, choices=[m.value for m in ObstacleModel],
+                   help="obstacle model: convex covers (hull, default) or the polygons "
+                        "themselves (polygon; visgraph only)")
+    p.add_argument("--obstacles", dest="model_alias", default=None,
                    choices=[m.value for m in ObstacleModel],
-                   help="obstacle model: convex covers (hull) or the polygons themselves "
-                        "(polygon; visgraph only)")
+                   help="deprecated name of --model")
     p.add_argument("--time-limit", type=float, default=None, metavar="SECONDS",
                    help="give up on a goal after this long (status timeout)")
     p.add_argument("--compare", action="store_true",
@@ -242,7 +257,7 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--obstacles", type=int, default=30, help="number of obstacles")
     g.add_argument("--seed", type=int, default=1)
     g.add_argument("--goals", type=int, default=1, help="number of random goals")
-    g.add_argument("--clearance", type=float, default=0.5)
+    g.add_argument("--clearance", type=float, default=DEFAULT_CLEARANCE)
     g.add_argument("-o", "--out", required=True, metavar="PATH.json")
     g.set_defaults(func=_cmd_generate)
 

@@ -1,7 +1,9 @@
-"""How far from the shortest possible: plan with several methods, measure each against ``visgraph``.
+"""How far from the shortest possible: plan with several methods, measure each against the optimum.
 
-``visgraph`` finds the exact shortest path among the same obstacles every other method sees,
-so ``length / optimal_length`` is a method's optimality gap (1.0 is optimal).
+The reference is the first registered planner whose capabilities say it is exact in the
+obstacle model (``visgraph``): it finds the exact shortest path among the same obstacles
+every other method sees, so ``length / optimal_length`` is a method's optimality gap (1.0 is
+optimal).
 """
 
 from __future__ import annotations
@@ -13,9 +15,11 @@ from typing import Any
 
 import numpy as np
 
-from .environment import Environment, optimal_length_of
-from .options import ObstacleModel, Safety, parse_option
-from .planning.base import PlanResult
+from .environment import Environment, resolve_model
+from .errors import InvalidInputError
+from .options import DEFAULT_CLEARANCE, ObstacleModel, QueryOptions, Safety
+from .planning.base import PlanResult, optimal_length_of
+from .planning.registry import exact_method
 
 __all__ = ["compare", "ratio_summary"]
 
@@ -26,7 +30,7 @@ def compare(
     obstacles: Iterable[Any] | Environment = (),
     methods: Sequence[str] = ("igp", "traditional"),
     *,
-    clearance: float = 0.5,
+    clearance: float = DEFAULT_CLEARANCE,
     safety: str | Safety = Safety.INFLATE,
     bounds: Sequence[float] | None = None,
     model: str | ObstacleModel = ObstacleModel.HULL,
@@ -53,7 +57,8 @@ def compare(
     Returns
     -------
     dict of str to PlanResult
-        One result per method, in order, plus ``"visgraph"`` (the optimum itself); every
+        One result per method, in order, plus the exact reference's (``"visgraph"``, the
+        optimum itself) last; every
         result has ``optimal_length`` set (``inf`` when no path exists, None when the exact
         planner did not finish), so ``result.ratio_to_optimal`` is its gap.
 
@@ -67,16 +72,20 @@ def compare(
     """
     env = obstacles if isinstance(obstacles, Environment) else Environment(
         obstacles, clearance=clearance, safety=safety, bounds=bounds)
-    model = parse_option("obstacles", model, ObstacleModel)
-    exact = env.plan(start, goal, "visgraph", obstacles=model, time_limit=time_limit)
+    chosen = resolve_model(model)
+    time_limit = QueryOptions(time_limit=time_limit).time_limit
+    reference = exact_method(chosen)
+    if reference is None:
+        raise InvalidInputError(f"model: no exact planner supports {chosen.value!r}")
+    exact = env.plan(start, goal, reference, model=chosen, time_limit=time_limit)
     optimal = optimal_length_of(exact)
     out: dict[str, PlanResult] = {}
     for method in methods:
-        if method == "visgraph":
+        if method == reference:
             continue
-        res = env.plan(start, goal, method, obstacles=model, time_limit=time_limit)
+        res = env.plan(start, goal, method, model=chosen, time_limit=time_limit)
         out[method] = dataclasses.replace(res, optimal_length=optimal)
-    out["visgraph"] = dataclasses.replace(exact, optimal_length=optimal)
+    out[reference] = dataclasses.replace(exact, optimal_length=optimal)
     return out
 
 

@@ -1,105 +1,70 @@
-"""The planning problem's environment: obstacles normalised and indexed once, queried many times."""
+"""The front: a workspace prepared once, planners cached, every query's end points and path checked.
+
+:class:`Environment` is what users hold. It owns a :class:`~igpath.workspace.Workspace` (the
+obstacles, frame, clearance, bounds) and does only the front's jobs: the planner cache, the
+end-point checks, running a query under its deadline, the path checker, building the
+:class:`~igpath.planning.base.PlanResult`, and the comparison with the exact optimum.
+"""
 
 from __future__ import annotations
 
 import dataclasses
 import math
 import time
+import warnings
 from collections.abc import Iterable, Sequence
 from typing import Any
 
 import numpy as np
-import shapely
 
-from .errors import InvalidInputError
-from .geometry.coercion import MAX_COORDINATE, as_point
+from .errors import InvalidInputError, PlanningFailure, PlanningTimeout
+from .geometry.coercion import as_point
 from .geometry.inflation import DEFAULT_ARC_SEGMENTS
-from .obstacles import ObstacleSet, convex_covers, inflate_all, merge_touching, split_raw_obstacles
-from .options import ObstacleModel, Safety, parse_option
+from .obstacles import ObstacleSet
+from .options import DEFAULT_CLEARANCE, ObstacleModel, QueryOptions, Safety, convert_field
 from .planning.base import (
     Deadline,
     Planner,
     PlannerOutput,
-    PlanningFailure,
-    PlanningTimeout,
     PlanResult,
     PlanStatus,
+    optimal_length_of,
 )
-from .planning.registry import planner_class
+from .planning.registry import exact_method, planner_class
+from .planning.simplify import drop_repeated
 from .planning.validation import check_path
+from .workspace import Workspace, polygon_model
 
-__all__ = ["Environment", "plan", "polygon_model"]
+__all__ = ["Environment", "plan", "polygon_model", "optimal_length_of"]
 
-
-def _as_clearance(value: Any) -> float:
-    if isinstance(value, bool | np.bool_):
-        raise InvalidInputError(f"clearance: expected a number, got {value!r}")
-    try:
-        clearance = float(value)
-    except (TypeError, ValueError, OverflowError):
-        raise InvalidInputError(f"clearance: expected a number, got {value!r}") from None
-    if not math.isfinite(clearance) or clearance < 0:
-        raise InvalidInputError(f"clearance: must be finite and >= 0, got {value!r}")
-    if clearance > MAX_COORDINATE:
-        raise InvalidInputError(f"clearance: must be at most {MAX_COORDINATE:g}, got {value!r}")
-    return clearance
+_UNSET: Any = object()
 
 
-def _hashable(value: Any) -> bool:
-    try:
-        hash(value)
-    except TypeError:
-        return False
-    return True
+def resolve_model(model: Any, obstacles: Any = _UNSET, *, stacklevel: int = 3) -> ObstacleModel:
+    """Return the obstacle model from ``model=`` or its deprecated alias ``obstacles=``.
 
+    Parameters
+    ----------
+    model : str or ObstacleModel
+        The obstacle model (``"hull"`` or ``"polygon"``).
+    obstacles : str or ObstacleModel, optional
+        The old name of the same option; warns (DeprecationWarning) when given.
+    stacklevel : int
+        Where the warning points (the user's call).
 
-def _as_bounds(value: Any) -> tuple[float, float, float, float] | None:
-    if value is None:
-        return None
-    try:
-        arr = np.asarray(value, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise InvalidInputError(
-            f"bounds: expected [xmin, ymin, xmax, ymax], got {value!r}") from None
-    if arr.shape != (4,) or not np.all(np.isfinite(arr)):
-        raise InvalidInputError(
-            f"bounds: expected 4 finite numbers [xmin, ymin, xmax, ymax], got {value!r}")
-    xmin, ymin, xmax, ymax = (float(v) for v in arr)
-    if not (xmin < xmax and ymin < ymax):
-        raise InvalidInputError(f"bounds: need xmin < xmax and ymin < ymax, got {arr.tolist()}")
-    return xmin, ymin, xmax, ymax
-
-
-def _as_time_limit(value: Any) -> float | None:
-    if value is None:
-        return None
-    if isinstance(value, bool) or not isinstance(value, int | float | np.integer | np.floating):
-        raise InvalidInputError(f"time_limit: expected a number of seconds, got {value!r}")
-    seconds = float(value)
-    if not (seconds > 0):  # also refuses NaN
-        raise InvalidInputError(f"time_limit: must be > 0 seconds, got {value!r}")
-    return seconds
-
-
-def _local_origin(vertices: Sequence[np.ndarray]) -> np.ndarray:
-    """Return the local frame's origin: 0, or a whole number at the centre of far-off obstacles.
-
-    Subtracting ``o`` from ``x`` is exact when ``o/2 <= x <= 2o`` (Sterbenz), so an axis is
-    shifted only when every obstacle coordinate on it is that close to the origin: then
-    UTM-sized inputs keep their full precision in the local frame and obstacles come back
-    unchanged. Elsewhere (a map around 0) the axis is not shifted, which is exact too; a
-    shift there would round vertices by an ulp and could move a point given exactly on an
-    edge to just inside the obstacle.
+    Returns
+    -------
+    ObstacleModel
     """
-    if not vertices:
-        return np.zeros(2)
-    stacked = np.concatenate(vertices)
-    lo, hi = stacked.min(axis=0), stacked.max(axis=0)
-    centre = np.round((lo + hi) / 2)
-    near, far = np.minimum(np.abs(lo), np.abs(hi)), np.maximum(np.abs(lo), np.abs(hi))
-    same_sign = (np.sign(lo) == np.sign(centre)) & (np.sign(hi) == np.sign(centre))
-    exact = same_sign & (centre != 0) & (near >= np.abs(centre) / 2) & (far <= 2 * np.abs(centre))
-    return np.where(exact, centre, 0.0)
+    if obstacles is not _UNSET:
+        warnings.warn("the obstacles= option (the obstacle model) is renamed model=; "
+                      "obstacles= will be removed in the next release",
+                      DeprecationWarning, stacklevel=stacklevel)
+        if model is not _UNSET and model != obstacles:
+            raise InvalidInputError("model: give model= or its old name obstacles=, not both")
+        model = obstacles
+        return convert_field(QueryOptions, "model", model, label="obstacles")
+    return convert_field(QueryOptions, "model", ObstacleModel.HULL if model is _UNSET else model)
 
 
 class Environment:
@@ -122,6 +87,11 @@ class Environment:
     arc_segments : int
         Segments per quarter circle in an inflated obstacle's rounded corners.
 
+    Attributes
+    ----------
+    workspace : Workspace
+        The prepared obstacles, frame, clearance and bounds (immutable).
+
     Examples
     --------
     >>> import igpath
@@ -135,87 +105,85 @@ class Environment:
         self,
         obstacles: Iterable[Any] = (),
         *,
-        clearance: float = 0.5,
+        clearance: float = DEFAULT_CLEARANCE,
         safety: str | Safety = Safety.INFLATE,
         bounds: Sequence[float] | None = None,
         arc_segments: int = DEFAULT_ARC_SEGMENTS,
     ) -> None:
-        self.clearance = _as_clearance(clearance)
-        self.safety = parse_option("safety", safety, Safety)
-        self.bounds = _as_bounds(bounds)
-        if not isinstance(arc_segments, int) or arc_segments < 1:
-            raise InvalidInputError(
-                f"arc_segments: must be a whole number >= 1, got {arc_segments!r}")
-        # Anything but a non-string iterable goes through as is: split_raw_obstacles names it.
-        is_sequence = isinstance(obstacles, Iterable) and not isinstance(obstacles, str | bytes)
-        self._raw_obstacles = list(obstacles) if is_sequence else obstacles
-        world_hulls, sources = convex_covers(self._raw_obstacles)
-        self.origin = _local_origin(world_hulls)
-        local = [h - self.origin for h in world_hulls]
-        hulls, hull_sources = merge_touching(local, sources)
-        self._hulls = ObstacleSet.from_convex(hulls, hull_sources)
-        if self.safety is Safety.INFLATE and self.clearance > 0:
-            grown = inflate_all(hulls, self.clearance, arc_segments)
-            covers, cover_sources = merge_touching(grown, hull_sources)
-            self._covers = ObstacleSet.from_convex(covers, cover_sources)
-        else:
-            self._covers = self._hulls
-        self.input_count = len({s for src in sources for s in src})
-        self._arc_segments = arc_segments
-        self._polygon_model: tuple[ObstacleSet, ObstacleSet] | None = None
+        self.workspace = Workspace(obstacles, clearance=clearance, safety=safety, bounds=bounds,
+                                   arc_segments=arc_segments)
         self._planners: dict[tuple, Planner] = {}
 
-    # -- the obstacle model, in world coordinates -------------------------------------------
+    # -- the workspace, read through -------------------------------------------------------
     @property
-    def obstacles(self) -> list[np.ndarray]:
-        """Convex covers of the inputs (merged where they touch), counter-clockwise."""
-        assert self._hulls.vertices is not None
-        return [v + self.origin for v in self._hulls.vertices]
+    def clearance(self) -> float:
+        """The safety threshold α."""
+        return self.workspace.clearance
 
     @property
-    def covers(self) -> list[np.ndarray]:
-        """What the planners avoid: the obstacles, grown by the clearance in ``inflate`` mode."""
-        assert self._covers.vertices is not None
-        return [v + self.origin for v in self._covers.vertices]
+    def safety(self) -> Safety:
+        """How α is applied."""
+        return self.workspace.safety
+
+    @property
+    def bounds(self) -> tuple[float, float, float, float] | None:
+        """The flight area ``(xmin, ymin, xmax, ymax)``, or None."""
+        return self.workspace.bounds
+
+    @property
+    def origin(self) -> np.ndarray:
+        """The local frame's origin (world coordinates)."""
+        return self.workspace.origin
+
+    @property
+    def input_count(self) -> int:
+        """How many input obstacles there are."""
+        return self.workspace.input_count
+
+    @property
+    def input_polygons(self) -> tuple:
+        """The obstacles as given."""
+        return self.workspace.input_polygons
+
+    @property
+    def convex_covers(self) -> list[np.ndarray]:
+        """Convex covers of the inputs (merged where they touch), counter-clockwise, world."""
+        return self._world(self.workspace.covers())
+
+    @property
+    def grown_covers(self) -> list[np.ndarray]:
+        """What the planners avoid: the convex covers, grown by α in ``inflate`` mode, world."""
+        return self._world(self.workspace.grown_covers())
+
+    #: The convex covers (the name the README's paper table uses): :attr:`convex_covers`.
+    obstacles = convex_covers
+    #: The grown covers, by their older name: :attr:`grown_covers`.
+    covers = grown_covers
 
     @property
     def merged(self) -> list[tuple[int, ...]]:
         """Groups of input obstacle indices that were merged into one cover."""
-        return [src for src in self._covers.sources if len(src) > 1]
+        return self.workspace.merged
+
+    def _world(self, obstacles: ObstacleSet) -> list[np.ndarray]:
+        assert obstacles.vertices is not None
+        return [v + self.workspace.origin for v in obstacles.vertices]
 
     def planning_obstacles(self, model: ObstacleModel = ObstacleModel.HULL) -> ObstacleSet:
-        """Return the obstacles the planners avoid, in the local frame (see :attr:`origin`).
-
-        ``hull``: the convex covers (grown by the clearance in ``inflate`` mode). ``polygon``:
-        the union of the original polygons, holes kept as free space, grown by the clearance
-        in ``inflate`` mode (see :func:`polygon_model`).
-        """
-        if model is ObstacleModel.HULL:
-            return self._covers
-        return self._polygons()[1]
+        """Return the grown covers of ``model`` (local frame): see ``Workspace.grown_covers``."""
+        return self.workspace.grown_covers(model)
 
     def reference_obstacles(self, model: ObstacleModel = ObstacleModel.HULL) -> ObstacleSet:
-        """Return the obstacles clearance is measured to (before growing), local frame."""
-        if model is ObstacleModel.HULL:
-            return self._hulls
-        return self._polygons()[0]
-
-    def _polygons(self) -> tuple[ObstacleSet, ObstacleSet]:
-        """Return the polygon model (reference, planning), built on first use."""
-        if self._polygon_model is None:
-            grow = self.clearance if self.safety is Safety.INFLATE else 0.0
-            self._polygon_model = polygon_model(
-                self._raw_obstacles, self.origin, grow, 2 * self._arc_segments
-            )
-        return self._polygon_model
+        """Return the covers of ``model`` (local frame), not grown: see ``Workspace.covers``."""
+        return self.workspace.covers(model)
 
     def to_local(self, point: np.ndarray) -> np.ndarray:
         """World coordinates → the local planning frame."""
-        return point - self.origin
+        return self.workspace.to_local(point)
 
     def to_world(self, points: np.ndarray) -> np.ndarray:
         """Convert the local planning frame to world coordinates."""
-        return points + self.origin
+        return self.workspace.to_world(points)
 
     # -- queries -------------------------------------------------------------------------------
     def check_endpoint(self, point: Any, what: str,
@@ -243,60 +211,76 @@ class Environment:
             obstacle or its clearance zone (on the boundary is allowed).
         """
         p = as_point(point, what)
-        if self.bounds is not None:
-            xmin, ymin, xmax, ymax = self.bounds
+        ws = self.workspace
+        if ws.bounds is not None:
+            xmin, ymin, xmax, ymax = ws.bounds
             if not (xmin <= p[0] <= xmax and ymin <= p[1] <= ymax):
                 raise InvalidInputError(
-                    f"{what}: {p.tolist()} lies outside the bounds {list(self.bounds)}")
-        local = self.to_local(p)
-        inside = self.reference_obstacles(model).containing(local)
-        if len(inside):
-            name = self.reference_obstacles(model).name(int(inside[0]))
-            raise InvalidInputError(f"{what}: {p.tolist()} lies inside {name}")
-        covers = self.planning_obstacles(model)
+                    f"{what}: {p.tolist()} lies outside the bounds {list(ws.bounds)}")
+        local = ws.to_local(p)
+        covers = ws.covers(model)
         inside = covers.containing(local)
         if len(inside):
+            raise InvalidInputError(f"{what}: {p.tolist()} lies inside "
+                                    f"{covers.name(int(inside[0]))}")
+        grown = ws.grown_covers(model)
+        inside = grown.containing(local)
+        if len(inside):
             raise InvalidInputError(
-                f"{what}: {p.tolist()} lies within the clearance {self.clearance:g} of "
-                f"{covers.name(int(inside[0]))}"
+                f"{what}: {p.tolist()} lies within the clearance {ws.clearance:g} of "
+                f"{grown.name(int(inside[0]))}"
             )
         return p
 
-    def planner(self, method: str = "igp", *, obstacles: str | ObstacleModel = ObstacleModel.HULL,
-                **options: Any) -> Planner:
+    def planner(self, method: str = "igp", *, model: str | ObstacleModel = _UNSET,
+                obstacles: str | ObstacleModel = _UNSET, **options: Any) -> Planner:
         """Return the prepared planner for ``method`` and options (built once, then reused).
 
         Parameters
         ----------
         method : str
             A registered method name (see :func:`igpath.available_methods`).
+        model : {"hull", "polygon"}
+            The obstacle model (default ``hull``).
         obstacles : {"hull", "polygon"}
-            The obstacle model.
+            Deprecated name of ``model``.
         **options
             The planner's options.
 
         Returns
         -------
         Planner
+
+        Raises
+        ------
+        InvalidInputError
+            On an unknown method, an obstacle model it does not support, a workspace
+            without the bounds it needs, or a bad option.
+        PlanningFailure
+            When the planner cannot be prepared for this workspace (e.g. too big).
         """
+        chosen = resolve_model(model, obstacles)
+        cls, parsed = self._planner_spec(method, chosen, options)
+        return self._prepared(cls, method, chosen, parsed)
+
+    def _planner_spec(self, method: str, model: ObstacleModel, options: dict[str, Any]
+                      ) -> tuple[type[Planner], Any]:
+        """Check the method, its capabilities against the query, and its options."""
         cls = planner_class(method)
-        model = parse_option("obstacles", obstacles, ObstacleModel)
-        if model not in cls.obstacle_models:
-            supported = ", ".join(repr(m.value) for m in cls.obstacle_models)
+        caps = cls.capabilities
+        if model not in caps.obstacle_models:
+            supported = ", ".join(repr(m.value) for m in caps.obstacle_models)
             raise InvalidInputError(
-                f"obstacles: method {method!r} supports only {supported}, not {model.value!r}"
-            )
-        key = (method, model, tuple(sorted(options.items())))
-        try:
-            cached = key in self._planners
-        except TypeError:
-            bad = next((k for k, v in options.items() if not _hashable(v)), "?")
-            raise InvalidInputError(
-                f"method {method!r}: option {bad}: expected a scalar, got {options[bad]!r}"
-            ) from None
-        if not cached:
-            cls.check_options(options)
-            self._planners[key] = cls(self, model, **options)
+                f"model: method {method!r} supports only {supported}, not {model.value!r}")
+        if caps.needs_bounds and self.workspace.bounds is None:
+            raise InvalidInputError(f"bounds: method {method!r} needs the flight area's bounds")
+        return cls, cls.parse_options(options)
+
+    def _prepared(self, cls: type[Planner], method: str, model: ObstacleModel,
+                  options: Any) -> Planner:
+        key = (method, model, options)
+        if key not in self._planners:
+            self._planners[key] = cls(self.workspace, model, options)
         return self._planners[key]
 
     def plan(
@@ -305,7 +289,8 @@ class Environment:
         goal: Any,
         method: str = "igp",
         *,
-        obstacles: str | ObstacleModel = ObstacleModel.HULL,
+        model: str | ObstacleModel = _UNSET,
+        obstacles: str | ObstacleModel = _UNSET,
         time_limit: float | None = None,
         compare: bool = False,
         **options: Any,
@@ -318,13 +303,16 @@ class Environment:
             (x, y) points outside every obstacle and its clearance zone.
         method : str
             ``"igp"`` (the paper's planner), ``"traditional"``, or another registered method.
-        obstacles : {"hull", "polygon"}
+        model : {"hull", "polygon"}
             The obstacle model (``polygon`` only for methods that support it).
+        obstacles : {"hull", "polygon"}
+            Deprecated name of ``model`` (warns).
         time_limit : float, optional
             Seconds allowed; past it the result is TIMEOUT.
         compare : bool
-            Also compute the exact shortest length on the same obstacles (``visgraph``)
-            and report it as ``optimal_length`` (see ``PlanResult.ratio_to_optimal``).
+            Also compute the exact shortest length on the same obstacles (the first
+            registered exact planner, ``visgraph``) and report it as ``optimal_length``
+            (see ``PlanResult.ratio_to_optimal``).
         **options
             The method's options, e.g. ``shortcut=False`` for ``igp``.
 
@@ -332,176 +320,81 @@ class Environment:
         -------
         PlanResult
             Every SUCCESS path has been checked: it starts at ``start``, ends at ``goal``,
-            enters no obstacle and keeps the clearance promised.
+            enters no obstacle and keeps the clearance promised. A planner that cannot be
+            prepared for this workspace gives FAILED with the reason.
 
         Raises
         ------
         InvalidInputError
             On a bad start, goal, method, option or time limit.
         """
-        model = parse_option("obstacles", obstacles, ObstacleModel)
-        time_limit = _as_time_limit(time_limit)
-        s = self.check_endpoint(start, "start", model)
-        g = self.check_endpoint(goal, "goal", model)
+        chosen = resolve_model(model, obstacles)
+        query = QueryOptions(model=chosen, time_limit=time_limit, compare=compare)
+        s = self.check_endpoint(start, "start", chosen)
+        g = self.check_endpoint(goal, "goal", chosen)
         # Checked before preparing, which can take seconds (a visibility graph, a grid).
-        planner_class(method).check_options(options)
-        try:
-            planner: Planner | None = self.planner(method, obstacles=model, **options)
-            refusal = ""
-        except PlanningFailure as exc:  # the planner cannot be prepared here (e.g. too big)
-            planner, refusal = None, str(exc)
-        t0 = time.perf_counter()
-        if planner is None:
-            out = PlannerOutput(PlanStatus.FAILED, None, refusal)
-        elif np.array_equal(s, g):
-            out = PlannerOutput(PlanStatus.SUCCESS, np.vstack([s, g]) - self.origin)
-        else:
-            try:
-                out = planner.query(self.to_local(s), self.to_local(g), Deadline(time_limit))
-            except PlanningTimeout as exc:
-                # What was done before the deadline, if the planner recorded it.
-                out = PlannerOutput(PlanStatus.TIMEOUT, None, str(exc), dict(exc.stats))
-            except PlanningFailure as exc:
-                out = PlannerOutput(PlanStatus.FAILED, None, str(exc))
-        result = self._finish(out, s, g, method, model, time.perf_counter() - t0)
-        if not compare:
+        cls, parsed = self._planner_spec(method, chosen, options)
+        result = self._run(cls, method, parsed, s, g, query)
+        if not query.compare:
             return result
-        exact = result if method == "visgraph" else self.plan(
-            s, g, "visgraph", obstacles=model, time_limit=time_limit)
-        return dataclasses.replace(result, optimal_length=optimal_length_of(exact))
+        if cls.capabilities.exact:
+            exact: PlanResult | None = result
+        else:
+            reference = exact_method(chosen)
+            exact = None if reference is None else self.plan(
+                s, g, reference, model=chosen, time_limit=query.time_limit)
+        optimum = None if exact is None else optimal_length_of(exact)
+        return dataclasses.replace(result, optimal_length=optimum)
+
+    def _run(self, cls: type[Planner], method: str, options: Any, start: np.ndarray,
+             goal: np.ndarray, query: QueryOptions) -> PlanResult:
+        """Prepare (or reuse) the planner, run the query under its deadline, check the answer."""
+        ws = self.workspace
+        t0 = time.perf_counter()
+        try:
+            planner = self._prepared(cls, method, query.model, options)
+            t0 = time.perf_counter()  # preparing is not part of the query's time
+            if np.array_equal(start, goal):
+                out = PlannerOutput(PlanStatus.SUCCESS, np.vstack([start, goal]) - ws.origin)
+            else:
+                out = planner.query(ws.to_local(start), ws.to_local(goal),
+                                    Deadline(query.time_limit))
+        except PlanningTimeout as exc:
+            return _empty_result(PlanStatus.TIMEOUT, method, str(exc),
+                                 {**exc.stats, "seconds": time.perf_counter() - t0})
+        except PlanningFailure as exc:
+            return _empty_result(PlanStatus.FAILED, method, str(exc),
+                                 {**exc.stats, "seconds": time.perf_counter() - t0})
+        return self._finish(out, start, goal, method, query.model, time.perf_counter() - t0)
 
     def _finish(self, out: PlannerOutput, start: np.ndarray, goal: np.ndarray, method: str,
                 model: ObstacleModel, seconds: float) -> PlanResult:
         """Check a planner's output and turn it into a PlanResult (world coordinates)."""
-        stats = dict(out.stats)
-        stats["seconds"] = seconds
-        if out.status is not PlanStatus.SUCCESS or out.path is None:
-            status = PlanStatus.FAILED if out.status is PlanStatus.SUCCESS else out.status
-            return _empty_result(status, method, out.message or "planner returned no path", stats)
+        ws = self.workspace
+        stats = {**out.stats, "seconds": seconds}
+        if out.status is not PlanStatus.SUCCESS:
+            return _empty_result(out.status, method, out.message or "no path", stats)
+        if out.path is None:
+            return _empty_result(PlanStatus.FAILED, method, "planner returned no path", stats)
         local = np.array(out.path, dtype=np.float64)
-        local_start, local_goal = self.to_local(start), self.to_local(goal)
+        local_start, local_goal = ws.to_local(start), ws.to_local(goal)
         if local.ndim == 2 and local.shape[1] == 2 and len(local) >= 2:
             # Repeated waypoints are dropped; the end points are checked, not patched.
-            keep = np.ones(len(local), dtype=bool)
-            keep[1:] = np.any(local[1:] != local[:-1], axis=1)
-            keep[-1] = True
-            local = local[keep] if keep.sum() >= 2 else local[[0, -1]]
-        promised = self.clearance if self.safety is Safety.INFLATE else 0.0
+            local = drop_repeated(local)
         verdict = check_path(
-            local, local_start, local_goal, self.planning_obstacles(model),
-            self.reference_obstacles(model), promised, self.origin,
+            local, local_start, local_goal, ws.grown_covers(model), ws.covers(model),
+            ws.promised_clearance, ws.origin,
         )
         if not verdict.ok:
             return _empty_result(
                 PlanStatus.FAILED, method, f"invalid path rejected: {verdict.reason}", stats
             )
-        world = self.to_world(local)
+        world = ws.to_world(local)
         world[0], world[-1] = start, goal
         legs = np.diff(local, axis=0)
         length = float(np.hypot(legs[:, 0], legs[:, 1]).sum())
         return PlanResult(PlanStatus.SUCCESS, world, length, verdict.min_clearance, method,
                           out.message, stats)
-
-
-def polygon_model(
-    raw: Iterable[Any], origin: np.ndarray, clearance: float, quad_segs: int = 4
-) -> tuple[ObstacleSet, ObstacleSet]:
-    """Return the original polygons as obstacles: their union, holes kept, grown by α.
-
-    Parameters
-    ----------
-    raw : iterable
-        The raw obstacles, as :class:`Environment` takes them (already validated).
-    origin : numpy.ndarray
-        The local frame's origin, subtracted from every coordinate.
-    clearance : float
-        Growth (0 for none).
-    quad_segs : int
-        Segments per quarter circle of the grown corners.
-
-    Returns
-    -------
-    reference, planning : ObstacleSet
-        The union of the polygons (what clearance is measured to) and the union grown by
-        ``clearance`` (what a path may not enter); each part (a polygon with its holes) is
-        one obstacle, ``vertices`` is None.
-
-    Notes
-    -----
-    GEOS buffers round corners with chords *inside* the circle of the buffer radius, and an
-    arc of angle φ gets round(φ / q) chords (q = π / (2 quad_segs)), so a chord spans at most
-    1.5 q. A buffer of radius α / cos(0.75 q) keeps every chord at least α from the polygon;
-    the result is checked, and grown further in the (unexpected) case it falls short.
-    """
-    parts: list[shapely.Geometry] = []
-    owners: list[int] = []
-    for index, item in enumerate(raw):
-        geom_type = getattr(item, "geom_type", None)
-        if geom_type in ("Polygon", "MultiPolygon"):
-            geom = item
-        else:
-            (_, vertices), = split_raw_obstacles([item])
-            geom = shapely.Polygon(vertices)
-        geom = shapely.transform(geom, lambda xy: xy - origin)
-        if not geom.is_valid:
-            geom = shapely.make_valid(geom)
-        polys = shapely.get_parts(geom)
-        polys = polys[shapely.get_type_id(polys) == 3]
-        if len(polys) == 0 or shapely.area(shapely.union_all(polys)) <= 0:
-            raise InvalidInputError(f"obstacle {index}: zero area")
-        parts.extend(polys)
-        owners.extend([index] * len(polys))
-    union = shapely.union_all(parts) if parts else shapely.Polygon()
-    reference = _polygon_set(union, parts, owners)
-    if clearance <= 0 or union.is_empty:
-        return reference, reference
-    step = math.pi / (2 * quad_segs)
-    radius = clearance / math.cos(0.75 * step) * (1 + 1e-9)
-    for _ in range(8):
-        grown = shapely.buffer(union, radius, quad_segs=quad_segs)
-        if shapely.distance(grown.boundary, union) >= clearance:
-            break
-        radius *= 1.01
-    else:  # pragma: no cover - GEOS would have to change its buffer
-        raise InvalidInputError("clearance: could not grow the polygons by it")
-    return reference, _polygon_set(grown, parts, owners)
-
-
-def _polygon_set(union: shapely.Geometry, inputs: Sequence[shapely.Geometry],
-                 owners: Sequence[int]) -> ObstacleSet:
-    """Return the parts of ``union`` as an ObstacleSet, each tagged with its inputs."""
-    polys = shapely.get_parts(union)
-    polys = polys[shapely.get_type_id(polys) == 3]
-    geoms = np.empty(len(polys), dtype=object)
-    geoms[:] = list(polys)
-    if len(geoms) == 0:
-        return ObstacleSet(geoms, [])
-    tree = shapely.STRtree(geoms)
-    member, part = tree.query(np.asarray(inputs, dtype=object), predicate="intersects")
-    sources: list[set[int]] = [set() for _ in range(len(geoms))]
-    for m, p in zip(member.tolist(), part.tolist(), strict=True):
-        sources[p].add(owners[m])
-    return ObstacleSet(geoms, [tuple(sorted(s)) for s in sources])
-
-
-def optimal_length_of(exact: PlanResult) -> float | None:
-    """Return the optimum an exact result stands for: its length, inf if none, None if unknown.
-
-    Parameters
-    ----------
-    exact : PlanResult
-        A ``visgraph`` result.
-
-    Returns
-    -------
-    float or None
-        The length on SUCCESS, ``inf`` on NO_PATH, None when it timed out or failed.
-    """
-    if exact.success:
-        return exact.length
-    if exact.status is PlanStatus.NO_PATH:
-        return math.inf
-    return None
 
 
 def _empty_result(status: PlanStatus, method: str, message: str, stats: dict) -> PlanResult:
@@ -514,9 +407,10 @@ def plan(
     obstacles: Iterable[Any] = (),
     method: str = "igp",
     *,
-    clearance: float = 0.5,
+    clearance: float = DEFAULT_CLEARANCE,
     safety: str | Safety = Safety.INFLATE,
     bounds: Sequence[float] | None = None,
+    model: str | ObstacleModel = ObstacleModel.HULL,
     **options: Any,
 ) -> PlanResult:
     """Plan one query without keeping the environment (see :class:`Environment`).
@@ -535,8 +429,11 @@ def plan(
         How α is applied.
     bounds : sequence of 4 floats, optional
         The flight area.
+    model : {"hull", "polygon"}
+        The obstacle model.
     **options
-        Passed to :meth:`Environment.plan`.
+        Passed to :meth:`Environment.plan` (``time_limit``, ``compare``, the method's
+        options).
 
     Returns
     -------
@@ -550,4 +447,4 @@ def plan(
     [[0.0, 0.0], [4.0, -1.0], [6.0, -1.0], [10.0, 0.0]]
     """
     env = Environment(obstacles, clearance=clearance, safety=safety, bounds=bounds)
-    return env.plan(start, goal, method, **options)
+    return env.plan(start, goal, method, model=model, **options)

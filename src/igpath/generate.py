@@ -10,6 +10,7 @@ import shapely
 
 from .errors import InvalidInputError
 from .geometry.hull import convex_hull
+from .options import DEFAULT_CLEARANCE, WorkspaceOptions, convert_field
 from .scenario import Scenario
 
 __all__ = ["random_convex_polygon", "random_obstacles", "random_scenario", "PAPER_START"]
@@ -135,7 +136,7 @@ def random_scenario(
     seed: int,
     *,
     goals: int = 1,
-    clearance: float = 0.5,
+    clearance: float = DEFAULT_CLEARANCE,
     **kwargs: object,
 ) -> Scenario:
     """Return a seeded random scenario: obstacles, start (1, 1), goals outside every obstacle.
@@ -161,8 +162,7 @@ def random_scenario(
     """
     if isinstance(goals, bool) or not isinstance(goals, int | np.integer) or goals < 1:
         raise InvalidInputError(f"goals: must be a whole number >= 1, got {goals!r}")
-    if not (math.isfinite(clearance) and clearance >= 0):
-        raise InvalidInputError(f"clearance: must be finite and >= 0, got {clearance!r}")
+    clearance = convert_field(WorkspaceOptions, "clearance", clearance)
     obstacles = random_obstacles(area, count, seed, **kwargs)  # type: ignore[arg-type]
     rng = np.random.default_rng([seed, 1])
     union = shapely.union_all([shapely.Polygon(o) for o in obstacles]) if obstacles else None

@@ -34,6 +34,18 @@ __all__ = [
 ]
 
 
+# Segments sent to the tree per batch (bounds the memory of one query).
+_CHECK_BATCH = 1 << 16
+
+
+def _read_only(arr: np.ndarray) -> np.ndarray:
+    arr = np.asarray(arr, dtype=np.float64)
+    if arr.flags.writeable:
+        arr = arr.copy()
+        arr.flags.writeable = False
+    return arr
+
+
 def split_raw_obstacles(raw: Iterable[Any]) -> list[tuple[int, np.ndarray]]:
     """Split raw obstacles into vertex arrays, each tagged with its input index.
 
@@ -199,9 +211,12 @@ def inflate_all(
     return [inflate_convex(h, clearance, arc_segments) for h in hulls]
 
 
-@dataclass(eq=False)
+@dataclass(eq=False, frozen=True)
 class ObstacleSet:
-    """Pairwise disjoint polygon obstacles with a spatial index.
+    """Pairwise disjoint polygon obstacles with a spatial index: the validity checker.
+
+    Read-only once built (vertex arrays included), so one set can be shared by every
+    planner of a workspace.
 
     Parameters
     ----------
@@ -209,28 +224,33 @@ class ObstacleSet:
         The obstacles.
     sources : list of tuple of int
         The input indices behind each obstacle (several when obstacles were merged).
-    vertices : list of numpy.ndarray, optional
+    vertices : sequence of numpy.ndarray, optional
         Counter-clockwise vertex arrays when every obstacle is convex (the planners of the
         paper need them); ``None`` for general polygons.
     """
 
     geoms: np.ndarray
-    sources: list[tuple[int, ...]]
-    vertices: list[np.ndarray] | None = None
+    sources: tuple[tuple[int, ...], ...]
+    vertices: tuple[np.ndarray, ...] | None = None
     tree: STRtree = field(init=False, repr=False)
     #: Segments longer than this are looked up in the tree piece by piece (see _candidates).
     piece_length: float = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
-        self.tree = STRtree(self.geoms)
+        init = object.__setattr__  # frozen: the fields are set once, here
+        init(self, "sources", tuple(tuple(s) for s in self.sources))
+        if self.vertices is not None:
+            init(self, "vertices", tuple(_read_only(v) for v in self.vertices))
+        init(self, "tree", STRtree(self.geoms))
         shapely.prepare(self.geoms)
+        self.geoms.flags.writeable = False
+        piece_length = np.inf
         if len(self.geoms):
             box = shapely.bounds(self.geoms)
             diagonal = np.hypot(box[:, 2] - box[:, 0], box[:, 3] - box[:, 1])
             length = 2.0 * float(np.nanmedian(diagonal)) if np.isfinite(diagonal).any() else 0.0
-            self.piece_length = length if length > 0 else np.inf
-        else:
-            self.piece_length = np.inf
+            piece_length = length if length > 0 else np.inf
+        init(self, "piece_length", piece_length)
 
     def _piece_boxes(self, a: np.ndarray, b: np.ndarray) -> np.ndarray | None:
         """Boxes around pieces of a long segment a–b, in order from a; None for a short one.
@@ -276,7 +296,7 @@ class ObstacleSet:
         -------
         ObstacleSet
         """
-        return cls(_polygon_array(vertices), list(sources), list(vertices))
+        return cls(_polygon_array(vertices), tuple(sources), tuple(vertices))
 
     def __len__(self) -> int:
         return len(self.geoms)
@@ -311,16 +331,22 @@ class ObstacleSet:
             return hits
         return hits[shapely.relate_pattern(seg, self.geoms[hits], INTERIORS_MEET)]
 
-    def blocked_segments(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    def blocked_segments(self, a: np.ndarray, b: np.ndarray, *, split_long: bool = True
+                         ) -> np.ndarray:
         """Return, for many segments at once, whether each meets an obstacle's interior.
 
         The same answers as :meth:`blocking` segment by segment, with one tree query and
-        one exact predicate call for all the short segments together.
+        one exact predicate call per batch of segments.
 
         Parameters
         ----------
         a, b : numpy.ndarray
             End points, shape (K, 2) each.
+        split_long : bool
+            Look long segments up piece by piece (see :meth:`blocking`), which pays when
+            a few long segments cross a large map; False sends every segment to the tree
+            in batches (many long segments, as a visibility graph has). The answers are
+            the same either way.
 
         Returns
         -------
@@ -331,21 +357,23 @@ class ObstacleSet:
         out = np.zeros(len(a), dtype=bool)
         if len(a) == 0 or len(self.geoms) == 0:
             return out
-        d = b - a
-        long = np.hypot(d[:, 0], d[:, 1]) > 4 * self.piece_length
-        for i in np.flatnonzero(long):
-            out[i] = len(self.blocking(a[i], b[i])) > 0
-        short = np.flatnonzero(~long)
-        if len(short) == 0:
-            return out
-        segs = shapely.linestrings(np.stack([a[short], b[short]], axis=1))
-        degenerate = np.all(a[short] == b[short], axis=1)
-        if degenerate.any():
-            segs[degenerate] = shapely.points(a[short][degenerate])
-        seg_of, geom_of = self.tree.query(segs, predicate="intersects")
-        if len(seg_of):
-            hit = shapely.relate_pattern(segs[seg_of], self.geoms[geom_of], INTERIORS_MEET)
-            out[short[seg_of[hit]]] = True
+        batch = np.arange(len(a))
+        if split_long:
+            d = b - a
+            long = np.hypot(d[:, 0], d[:, 1]) > 4 * self.piece_length
+            for i in np.flatnonzero(long):
+                out[i] = len(self.blocking(a[i], b[i])) > 0
+            batch = batch[~long]
+        for lo in range(0, len(batch), _CHECK_BATCH):
+            short = batch[lo:lo + _CHECK_BATCH]
+            segs = shapely.linestrings(np.stack([a[short], b[short]], axis=1))
+            degenerate = np.all(a[short] == b[short], axis=1)
+            if degenerate.any():
+                segs[degenerate] = shapely.points(a[short][degenerate])
+            seg_of, geom_of = self.tree.query(segs, predicate="intersects")
+            if len(seg_of):
+                hit = shapely.relate_pattern(segs[seg_of], self.geoms[geom_of], INTERIORS_MEET)
+                out[short[seg_of[hit]]] = True
         return out
 
     def is_free(self, a: np.ndarray, b: np.ndarray) -> bool:

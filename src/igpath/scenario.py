@@ -10,6 +10,8 @@ import numpy as np
 
 from .errors import InvalidInputError
 from .geometry.coercion import as_point, as_vertices
+from .options import WorkspaceOptions, convert_field
+from .workspace import as_bounds
 
 __all__ = ["Scenario"]
 
@@ -85,21 +87,12 @@ class Scenario:
         obstacles = [as_vertices(o, f"obstacle {i}") for i, o in enumerate(raw_obstacles)]
         bounds = None
         if data.get("bounds") is not None:
-            b = data["bounds"]
-            if not isinstance(b, list) or len(b) != 4:
+            if not isinstance(data["bounds"], list):
                 raise InvalidInputError("bounds: expected [xmin, ymin, xmax, ymax]")
-            arr = as_vertices([b[:2], b[2:]], "bounds").ravel()
-            bounds = (float(arr[0]), float(arr[1]), float(arr[2]), float(arr[3]))
+            bounds = as_bounds(data["bounds"])
         clearance = data.get("clearance")
         if clearance is not None:
-            if isinstance(clearance, bool) or not isinstance(clearance, int | float):
-                raise InvalidInputError(f"clearance: expected a number, got {clearance!r}")
-            try:
-                clearance = float(clearance)
-            except OverflowError:
-                raise InvalidInputError("clearance: too large for a float") from None
-            if not np.isfinite(clearance) or clearance < 0:
-                raise InvalidInputError(f"clearance: must be finite and >= 0, got {clearance!r}")
+            clearance = convert_field(WorkspaceOptions, "clearance", clearance)
         name = data.get("name", "")
         if not isinstance(name, str):
             raise InvalidInputError("name: expected a string")

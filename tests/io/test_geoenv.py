@@ -195,7 +195,7 @@ def test_endpoint_errors_name_the_zone():
         GeoEnvironment(sc, 10.0)
     with pytest.raises(InvalidInputError, match="safety: geographic scenarios use 'inflate'"):
         GeoEnvironment(sc, 10.0, start=(-0.02, 0.0), safety="paper")
-    with pytest.raises(InvalidInputError, match="clearance: must be a finite number"):
+    with pytest.raises(InvalidInputError, match="clearance: must be >= 0"):
         GeoEnvironment(sc, -1.0, start=(-0.02, 0.0))
     with pytest.raises(InvalidInputError, match="start: latitude 100"):
         GeoEnvironment(sc, 1.0, start=(0.0, 100.0))

@@ -9,8 +9,9 @@ from hypothesis import strategies as st
 
 import igpath
 from igpath import InvalidInputError, PlanStatus
+from igpath.errors import PlanningFailure
 from igpath.generate import random_obstacles
-from igpath.planning.astar import octile, rasterize
+from igpath.planning.astar import _octile_heuristic, rasterize
 from igpath.planning.base import Deadline, PlanningTimeout
 
 SQ2 = math.sqrt(2)
@@ -95,11 +96,16 @@ def enters_any(path, env):
 
 
 # -- unit pieces ------------------------------------------------------------------------------
-def test_octile_matches_the_two_move_decomposition():
-    for dx, dy in [(0, 0), (3, 0), (0, -4), (2, 5), (-7, -7)]:
-        diag = min(abs(dx), abs(dy))
-        straight = max(abs(dx), abs(dy)) - diag
-        assert octile(dx, dy) == pytest.approx(straight + SQ2 * diag)
+def test_octile_heuristic_matches_the_two_move_decomposition():
+    width, res = 40, 0.5
+    one = _octile_heuristic([(20, 20)], width, res)
+    two = _octile_heuristic([(20, 20), (0, 0)], width, res)
+    for dr, dc in [(0, 0), (3, 0), (0, -4), (2, 5), (-7, -7)]:
+        diag = min(abs(dr), abs(dc))
+        straight = max(abs(dr), abs(dc)) - diag
+        cell = (20 + dr) * width + (20 + dc)
+        assert one(cell) == pytest.approx(res * (straight + SQ2 * diag))
+        assert two(cell) <= one(cell)  # the nearer of two targets
 
 
 @pytest.mark.parametrize("resolution", [1.0, 0.5, 0.7])
@@ -285,8 +291,12 @@ def test_without_bounds_or_obstacles_the_grid_is_built_for_the_query():
 
 
 def test_a_grid_too_large_is_refused():
-    with pytest.raises(InvalidInputError, match="coarser resolution"):
-        igpath.Environment([], bounds=[0, 0, 1e4, 1e4]).planner("astar", resolution=0.1)
+    # Not the user's bad input: the planner cannot be prepared for this workspace.
+    big = igpath.Environment([], bounds=[0, 0, 1e4, 1e4])
+    with pytest.raises(PlanningFailure, match="coarser resolution"):
+        big.planner("astar", resolution=0.1)
+    refused = big.plan((1, 1), (2, 2), "astar", resolution=0.1)
+    assert refused.status is PlanStatus.FAILED and "coarser resolution" in refused.message
     env = igpath.Environment([[(0, 0), (1, 0), (1, 1)]], clearance=0.0)
     res = env.plan((-5e3, 0.5), (5e3, 0.5), "astar", resolution=0.01)
     assert res.status is PlanStatus.FAILED and "coarser resolution" in res.message

@@ -93,7 +93,7 @@ def valid_points(env, start, goal, model="hull"):
 
 
 def assert_matches_oracle(env, start, goal, model):
-    res = env.plan(start, goal, "visgraph", obstacles=model)
+    res = env.plan(start, goal, "visgraph", model=model)
     expected = brute_force_length(env.planning_obstacles(igpath.ObstacleModel(model)),
                                   env.to_local(np.asarray(start, float)),
                                   env.to_local(np.asarray(goal, float)))
@@ -154,7 +154,7 @@ def test_endpoints_on_vertices_and_edges_match_brute_force(case, pick, side, eig
             "right": (24.0, 8.0 + eighth)}[side]
     assume(valid_points(env, start, goal, model))
     res = assert_matches_oracle(env, start, goal, model)
-    back = env.plan(goal, start, "visgraph", obstacles=model)
+    back = env.plan(goal, start, "visgraph", model=model)
     assert back.status is res.status
     if res.success:
         assert back.length == pytest.approx(res.length, rel=REL)
@@ -167,7 +167,7 @@ def lengths(polys, queries, clearance, model, transform=lambda p: p):
     out = []
     for s, g in queries:
         res = env.plan(transform(np.asarray(s, float)), transform(np.asarray(g, float)),
-                       "visgraph", obstacles=model)
+                       "visgraph", model=model)
         out.append(res.length if res.success else res.status)
     return out
 
@@ -299,14 +299,14 @@ RING = shapely.Polygon([(0, 0), (10, 0), (10, 10), (0, 10)], [[(2, 2), (8, 2), (
 
 def test_enclosed_goal_is_no_path_in_polygon_mode():
     env = igpath.Environment([RING], clearance=0.5)
-    res = env.plan((-3, -3), (5, 5), "visgraph", obstacles="polygon", time_limit=10)
+    res = env.plan((-3, -3), (5, 5), "visgraph", model="polygon", time_limit=10)
     assert res.status is igpath.PlanStatus.NO_PATH
     assert "not reachable" in res.message
 
 
 def test_path_inside_a_hole_stays_inside():
     env = igpath.Environment([RING], clearance=0.5)
-    res = env.plan((3, 3), (7, 7), "visgraph", obstacles="polygon")
+    res = env.plan((3, 3), (7, 7), "visgraph", model="polygon")
     assert res.success and res.length == pytest.approx(math.hypot(4, 4))
 
 
@@ -319,7 +319,7 @@ def test_hull_mode_rejects_a_goal_in_the_hole():
 def test_polygon_mode_enters_a_concave_pocket():
     u_shape = [(0, 0), (6, 0), (6, 6), (4, 6), (4, 2), (2, 2), (2, 6), (0, 6)]
     env = igpath.Environment([u_shape], clearance=0.0)
-    res = env.plan((3, -2), (3, 5), "visgraph", obstacles="polygon")
+    res = env.plan((3, -2), (3, 5), "visgraph", model="polygon")
     assert res.path.tolist() == [[3, -2], [6, 0], [6, 6], [4, 6], [3, 5]]
     assert res.min_clearance == pytest.approx(0.0, abs=1e-12)
 
@@ -327,14 +327,14 @@ def test_polygon_mode_enters_a_concave_pocket():
 def test_polygon_mode_keeps_the_clearance():
     u_shape = [(0, 0), (6, 0), (6, 6), (4, 6), (4, 2), (2, 2), (2, 6), (0, 6)]
     env = igpath.Environment([u_shape], clearance=0.3)
-    res = env.plan((3, -2), (3, 5), "visgraph", obstacles="polygon")
+    res = env.plan((3, -2), (3, 5), "visgraph", model="polygon")
     assert res.success and res.min_clearance >= 0.3
 
 
 def test_other_methods_reject_polygon_mode():
     env = igpath.Environment([SQUARE], clearance=0)
     with pytest.raises(igpath.InvalidInputError, match="supports only 'hull'"):
-        env.plan((0, 0), (10, 0), "igp", obstacles="polygon")
+        env.plan((0, 0), (10, 0), "igp", model="polygon")
 
 
 def test_prepared_once_per_environment():

@@ -40,7 +40,7 @@ from ..environment import Environment
 from ..errors import InvalidInputError
 from ..geometry.hull import convex_hull
 from ..geometry.inflation import inflate_convex
-from ..options import Safety, parse_option
+from ..options import Safety, WorkspaceOptions, convert_field, parse_option
 from ..planning.base import PlanResult, PlanStatus
 from .geojson import GeoScenario, NoFlyZone, as_lonlat, check_extent
 from .projection import LocalProjection
@@ -124,12 +124,8 @@ class GeoEnvironment:
         if parse_option("safety", safety, Safety) is not Safety.INFLATE:
             raise InvalidInputError(
                 "safety: geographic scenarios use 'inflate' (the clearance is a guarantee)")
-        if isinstance(clearance, bool) or not isinstance(clearance, int | float) or \
-                not math.isfinite(clearance) or clearance < 0:
-            raise InvalidInputError(f"clearance: must be a finite number >= 0 metres, got "
-                                    f"{clearance!r}")
         self.scenario = scenario
-        self.clearance = float(clearance)
+        self.clearance = convert_field(WorkspaceOptions, "clearance", clearance)
         self.start = self._endpoint(start, scenario.start, "start")
         self.goal = self._endpoint(goal, scenario.goal, "goal")
         ends = [(role if given is not None else f"{role} (feature {feature})", point)

@@ -27,6 +27,7 @@ import shapely
 
 from ..errors import InvalidInputError
 from ..geometry.coercion import as_point
+from ..options import WorkspaceOptions, convert_field
 from .projection import MAX_RADIUS_M, LocalProjection
 from .scenario_json import parse_json, read_text
 
@@ -220,10 +221,16 @@ def _read_feature(index: int, feature: Any, scenario: GeoScenario) -> None:
     if "coordinates" not in geometry and gtype != "GeometryCollection":
         raise InvalidInputError(f"{what}: {gtype or 'geometry'} has no 'coordinates'")
     coords = geometry.get("coordinates")
-    role = props.get("role")
     if gtype in _ZONE_TYPES:
         scenario.zones.append(_read_zone(index, what, gtype, coords, props))
-    elif gtype == "Point":
+    else:
+        _read_marker(index, what, gtype, coords, props.get("role"), scenario)
+
+
+def _read_marker(index: int, what: str, gtype: Any, coords: Any, role: Any,
+                 scenario: GeoScenario) -> None:
+    """Read a feature that is not a zone: a start or goal Point, or an ignored route line."""
+    if gtype == "Point":
         if role not in _ROLES:
             raise InvalidInputError(
                 f"{what}: a Point needs property role 'start' or 'goal', got {role!r}")
@@ -249,12 +256,8 @@ def _read_zone(index: int, what: str, gtype: str, coords: Any,
                props: Mapping[str, Any]) -> NoFlyZone:
     clearance = props.get("clearance_m")
     if clearance is not None:
-        if isinstance(clearance, bool) or not isinstance(clearance, int | float):
-            raise InvalidInputError(f"{what}: clearance_m must be a number, got {clearance!r}")
-        if not _finite(clearance) or clearance < 0:
-            raise InvalidInputError(
-                f"{what}: clearance_m must be finite and >= 0, got {clearance!r}")
-        clearance = float(clearance)
+        clearance = convert_field(WorkspaceOptions, "clearance", clearance,
+                                  label=f"{what}: clearance_m")
     if gtype == "Polygon":
         polygons = [_polygon(coords, f"{what}: coordinates")]
     else:

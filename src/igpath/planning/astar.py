@@ -20,50 +20,31 @@ from __future__ import annotations
 
 import heapq
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
 import shapely
 
-from ..errors import InvalidInputError
-from ..options import ObstacleModel
-from .base import Deadline, Planner, PlannerOutput, PlanningFailure, PlanStatus
+from ..errors import PlanningFailure
+from ..options import OptionsBase, option
+from .base import Capabilities, Deadline, Planner, PlannerOutput, PlanStatus
 from .registry import register
+from .simplify import drop_collinear
 
 if TYPE_CHECKING:
-    from ..environment import Environment
     from ..obstacles import ObstacleSet
+    from ..options import ObstacleModel
+    from ..workspace import Workspace
 
-__all__ = ["AStarPlanner", "OccupancyGrid", "rasterize", "octile", "MAX_CELLS"]
+__all__ = ["AStarPlanner", "OccupancyGrid", "rasterize", "MAX_CELLS"]
 
 _SQRT2 = math.sqrt(2.0)
 #: Largest grid built (cells); a finer resolution over a larger area is refused.
 MAX_CELLS = 40_000_000
 # Relative slack when deciding which cells' closed squares hold a point on a cell boundary.
 _EDGE_EPS = 1e-9
-
-
-def octile(dx: float, dy: float) -> float:
-    """Octile distance: the shortest 8-connected grid distance for offsets ``dx``, ``dy``.
-
-    Parameters
-    ----------
-    dx, dy : float
-        Offsets in cells (any sign).
-
-    Returns
-    -------
-    float
-        ``max + (√2 − 1) · min`` of the absolute offsets.
-
-    Examples
-    --------
-    >>> round(octile(3, -1), 6)
-    3.414214
-    """
-    ax, ay = abs(dx), abs(dy)
-    return max(ax, ay) + (_SQRT2 - 1.0) * min(ax, ay)
 
 
 @dataclass(frozen=True)
@@ -191,43 +172,44 @@ class AStarPlanner(Planner):
 
     Parameters
     ----------
-    env : Environment
-        The environment. The grid spans ``env.bounds`` when given, else the bounding box of
-        the obstacles, start and goal, padded by two cells.
+    workspace : Workspace
+        The workspace. The grid spans its bounds when given, else the bounding box of the
+        obstacles, start and goal, padded by two cells.
     obstacle_model : ObstacleModel
         Only ``hull``.
-    resolution : float
-        Cell side in world units (the paper's unit grid: 1.0).
+    options : AStarPlanner.Options
+        ``resolution``: cell side in world units (the paper's unit grid: 1.0).
 
     Notes
     -----
     The grid is built once per planner (and rebuilt larger only if a query without bounds
     falls outside it). ``stats`` reports ``expanded`` (cells popped), ``cells`` and
-    ``blocked`` (grid size and blocked count).
+    ``blocked`` (grid size and blocked count). A grid of more than :data:`MAX_CELLS` cells
+    is not built: the planner cannot be prepared (status FAILED, saying why).
     """
 
     name = "astar"
+    # Uses the bounds when the workspace has them; grows its grid to the query otherwise.
+    capabilities = Capabilities(exact=False)
 
-    def __init__(self, env: Environment, obstacle_model: ObstacleModel, *,
-                 resolution: float = 1.0) -> None:
-        super().__init__(env, obstacle_model)
-        try:
-            res = float(resolution)
-        except (TypeError, ValueError):
-            raise InvalidInputError(
-                f"resolution: expected a number, got {resolution!r}") from None
-        if not (math.isfinite(res) and res > 0):
-            raise InvalidInputError(f"resolution: must be a finite number > 0, got {resolution!r}")
-        self.resolution = res
+    @dataclass(frozen=True)
+    class Options(OptionsBase):
+        """The options of ``astar``."""
+
+        resolution: float = option(1.0, "number", minimum=0.0, exclusive_minimum=True,
+                                   doc="cell side in world units (the paper's unit grid)")
+
+    def __init__(self, workspace: Workspace, obstacle_model: ObstacleModel,
+                 options: AStarPlanner.Options | None = None) -> None:
+        super().__init__(workspace, obstacle_model, options)
+        self.resolution = self.options.resolution
         self._grid: OccupancyGrid | None = None
         self._flat: bytearray | None = None
         self._closed: bytearray | None = None
         self._blocked_count = 0
-        if env.bounds is not None:
-            xmin, ymin, xmax, ymax = env.bounds
-            lo = env.to_local(np.array([xmin, ymin], dtype=np.float64))
-            hi = env.to_local(np.array([xmax, ymax], dtype=np.float64))
-            self._build(lo, hi)
+        corners = workspace.local_bounds()
+        if corners is not None:
+            self._build(*corners)
         else:
             boxes = shapely.bounds(self.obstacles.geoms) if len(self.obstacles) else None
             if boxes is not None:
@@ -244,20 +226,20 @@ class AStarPlanner(Planner):
         if pad:
             # Snap to multiples of the resolution in world coordinates, two free cells around,
             # so a rebuilt (larger) grid keeps the same cells.
-            world_lo = self.env.to_world(lo)
-            world_hi = self.env.to_world(hi)
+            world_lo = self.workspace.to_world(lo)
+            world_hi = self.workspace.to_world(hi)
             world_lo = (np.floor(world_lo / res) - 2) * res
             world_hi = (np.ceil(world_hi / res) + 2) * res
-            lo, hi = self.env.to_local(world_lo), self.env.to_local(world_hi)
+            lo, hi = self.workspace.to_local(world_lo), self.workspace.to_local(world_hi)
         cols = max(1, int(math.ceil((hi[0] - lo[0]) / res - 1e-9)))
         rows = max(1, int(math.ceil((hi[1] - lo[1]) / res - 1e-9)))
         # The grid must hold the whole rectangle, whatever the rounding above.
         cols += int(lo[0] + cols * res < hi[0])
         rows += int(lo[1] + rows * res < hi[1])
         if rows * cols > MAX_CELLS:
-            raise InvalidInputError(
-                f"resolution: {res:g} gives a {cols}x{rows} grid, more than {MAX_CELLS:,} cells; "
-                "use a coarser resolution")
+            raise PlanningFailure(
+                f"astar: resolution {res:g} gives a {cols}x{rows} grid, more than "
+                f"{MAX_CELLS:,} cells; use a coarser resolution")
         origin = np.asarray(lo, dtype=np.float64)
         blocked = rasterize(self.obstacles, origin, res, (rows, cols))
         self._grid = OccupancyGrid(origin, res, blocked)
@@ -285,10 +267,7 @@ class AStarPlanner(Planner):
             boxes = shapely.bounds(self.obstacles.geoms)
             lo = np.minimum(lo, boxes[:, :2].min(axis=0))
             hi = np.maximum(hi, boxes[:, 2:].max(axis=0))
-        try:
-            self._build(lo, hi, pad=True)
-        except InvalidInputError as exc:  # the query's extent, not an option, is at fault
-            raise PlanningFailure(str(exc)) from None
+        self._build(lo, hi, pad=True)
         assert self._grid is not None
         return self._grid
 
@@ -303,35 +282,8 @@ class AStarPlanner(Planner):
         width = cols + 2
         stats = {"cells": rows * cols, "blocked": self._blocked_count, "expanded": 0}
 
-        def free_cells(point: np.ndarray, what: str) -> list[tuple[int, float]] | PlannerOutput:
-            held = grid.cells_holding(point)
-            if not held:  # cannot happen for a point inside the grid; kept as a typed failure
-                return PlannerOutput(PlanStatus.FAILED, None, f"{what} lies outside the grid",
-                                     stats)
-            out = []
-            for r, c in held:
-                if not grid.blocked[r, c]:
-                    centre = grid.centres(np.array([r]), np.array([c]))[0]
-                    out.append(((r + 1) * width + (c + 1), float(np.hypot(*(point - centre)))))
-            if out:
-                return out
-            world = self.env.to_world(point)
-            r, c = held[0]
-            x0, y0 = grid.origin + self.resolution * np.array([c, r])
-            cell = shapely.box(x0, y0, x0 + self.resolution, y0 + self.resolution)
-            hits = self.obstacles.tree.query(cell, predicate="intersects")
-            near = f" meets {self.obstacles.name(int(hits[0]))}" if len(hits) else ""
-            return PlannerOutput(
-                PlanStatus.FAILED, None,
-                f"{what} ({world[0]:.6g}, {world[1]:.6g}) lies in a blocked grid cell (the cell"
-                f"{near}); try a finer resolution than {self.resolution:g}", stats)
-
-        sources = free_cells(start, "start")
-        if isinstance(sources, PlannerOutput):
-            return sources
-        targets = free_cells(goal, "goal")
-        if isinstance(targets, PlannerOutput):
-            return targets
+        sources = self._free_cells(grid, start, "start", width, stats)
+        targets = self._free_cells(grid, goal, "goal", width, stats)
         assert self._closed is not None
         found = _search(flat, self._closed, width, sources, dict(targets), self.resolution,
                         deadline, stats)
@@ -344,9 +296,32 @@ class AStarPlanner(Planner):
         cells = np.asarray(found, dtype=np.int64)
         r_idx, c_idx = np.divmod(cells, width)
         centres = grid.centres(r_idx - 1, c_idx - 1)
-        path = _drop_collinear(np.vstack([start, centres, goal]))
+        path = drop_collinear(np.vstack([start, centres, goal]))
         stats["grid_waypoints"] = len(cells)
         return PlannerOutput(PlanStatus.SUCCESS, path, "", stats)
+
+    def _free_cells(self, grid: OccupancyGrid, point: np.ndarray, what: str, width: int,
+                    stats: dict) -> list[tuple[int, float]]:
+        """Return the free cells (flat index, distance) whose closed square holds ``point``."""
+        held = grid.cells_holding(point)
+        if not held:  # cannot happen for a point inside the grid; kept as a typed failure
+            raise PlanningFailure(f"{what} lies outside the grid", stats)
+        out = []
+        for r, c in held:
+            if not grid.blocked[r, c]:
+                centre = grid.centres(np.array([r]), np.array([c]))[0]
+                out.append(((r + 1) * width + (c + 1), float(np.hypot(*(point - centre)))))
+        if out:
+            return out
+        world = self.workspace.to_world(point)
+        r, c = held[0]
+        x0, y0 = grid.origin + self.resolution * np.array([c, r])
+        cell = shapely.box(x0, y0, x0 + self.resolution, y0 + self.resolution)
+        hits = self.obstacles.tree.query(cell, predicate="intersects")
+        near = f" meets {self.obstacles.name(int(hits[0]))}" if len(hits) else ""
+        raise PlanningFailure(
+            f"{what} ({world[0]:.6g}, {world[1]:.6g}) lies in a blocked grid cell (the cell"
+            f"{near}); try a finer resolution than {self.resolution:g}", stats)
 
 
 def _search(flat: bytearray, closed: bytearray, width: int, sources: list[tuple[int, float]],
@@ -362,34 +337,8 @@ def _search(flat: bytearray, closed: bytearray, width: int, sources: list[tuple[
     on return.
     """
     diag = res * _SQRT2
-    goal_rc = [divmod(t, width) for t in targets]
-    k = (_SQRT2 - 2.0) * res  # octile: res·(dx + dy) + (√2 − 2)·res·min(dx, dy)
-    if len(goal_rc) == 1:
-        (gr, gc), = goal_rc
-
-        def h(i: int) -> float:
-            r, c = divmod(i, width)
-            dr = r - gr if r > gr else gr - r
-            dc = c - gc if c > gc else gc - c
-            return res * (dr + dc) + k * (dr if dr < dc else dc)
-    else:
-        def h(i: int) -> float:
-            r, c = divmod(i, width)
-            best = math.inf
-            for gr, gc in goal_rc:
-                dr, dc = abs(r - gr), abs(c - gc)
-                best = min(best, res * (dr + dc) + k * min(dr, dc))
-            return best
-
-    g: dict[int, float] = {}
-    parent: dict[int, int] = {}
-    # Entries (f, −g, cell): among equal f the deeper node first, the usual A* tie-break.
-    heap: list[tuple[float, float, int]] = []
-    for cell, cost in sources:
-        if cost < g.get(cell, math.inf):
-            g[cell] = cost
-            parent[cell] = -1
-            heapq.heappush(heap, (cost + h(cell), -cost, cell))
+    h = _octile_heuristic([divmod(t, width) for t in targets], width, res)
+    g, parent, heap = _seed(sources, h)
     goal_cost, goal_parent = math.inf, -1
     # Neighbour offsets: straight moves, then diagonals with the two cells they pass between.
     straight = (1, -1, width, -width)
@@ -437,30 +386,52 @@ def _search(flat: bytearray, closed: bytearray, width: int, sources: list[tuple[
         for i in g:  # every closed cell has a g value
             closed[i] = 0
     stats["expanded"] = expanded
-    if goal_parent < 0:
-        return None
-    cells = [goal_parent]
+    return None if goal_parent < 0 else _walk_back(parent, goal_parent)
+
+
+def _seed(sources: list[tuple[int, float]], h: Callable[[int], float]
+          ) -> tuple[dict[int, float], dict[int, int], list[tuple[float, float, int]]]:
+    """Return the search's start: costs, parents and heap holding the source cells."""
+    g: dict[int, float] = {}
+    parent: dict[int, int] = {}
+    # Entries (f, −g, cell): among equal f the deeper node first, the usual A* tie-break.
+    heap: list[tuple[float, float, int]] = []
+    for cell, cost in sources:
+        if cost < g.get(cell, math.inf):
+            g[cell] = cost
+            parent[cell] = -1
+            heapq.heappush(heap, (cost + h(cell), -cost, cell))
+    return g, parent, heap
+
+
+def _octile_heuristic(goal_rc: list[tuple[int, int]], width: int, res: float
+                      ) -> Callable[[int], float]:
+    """Return h(cell): the octile distance (world units) to the nearest target cell."""
+    k = (_SQRT2 - 2.0) * res  # octile: res·(dx + dy) + (√2 − 2)·res·min(dx, dy)
+    if len(goal_rc) == 1:
+        (gr, gc), = goal_rc
+
+        def h(i: int) -> float:
+            r, c = divmod(i, width)
+            dr = r - gr if r > gr else gr - r
+            dc = c - gc if c > gc else gc - c
+            return res * (dr + dc) + k * (dr if dr < dc else dc)
+        return h
+
+    def h_many(i: int) -> float:
+        r, c = divmod(i, width)
+        best = math.inf
+        for gr, gc in goal_rc:
+            dr, dc = abs(r - gr), abs(c - gc)
+            best = min(best, res * (dr + dc) + k * min(dr, dc))
+        return best
+    return h_many
+
+
+def _walk_back(parent: dict[int, int], last: int) -> list[int]:
+    """Return the cells from a source to ``last``, following ``parent`` links."""
+    cells = [last]
     while parent[cells[-1]] >= 0:
         cells.append(parent[cells[-1]])
     cells.reverse()
     return cells
-
-
-def _drop_collinear(path: np.ndarray) -> np.ndarray:
-    """Drop repeated waypoints and interior ones where the path goes straight on."""
-    repeat = np.zeros(len(path), dtype=bool)
-    repeat[1:] = np.all(path[1:] == path[:-1], axis=1)
-    repeat[-1] = False  # keep the goal itself; drop the centre equal to it instead
-    if len(path) >= 2 and np.array_equal(path[-1], path[-2]):
-        repeat[-2] = True
-    path = path[~repeat]
-    if len(path) < 3:
-        return path
-    legs = np.diff(path, axis=0)
-    cross = legs[:-1, 0] * legs[1:, 1] - legs[:-1, 1] * legs[1:, 0]
-    dot = np.einsum("ij,ij->i", legs[:-1], legs[1:])
-    scale = np.hypot(legs[:-1, 0], legs[:-1, 1]) * np.hypot(legs[1:, 0], legs[1:, 1])
-    straight = (np.abs(cross) <= 1e-12 * scale) & (dot > 0)
-    keep = np.ones(len(path), dtype=bool)
-    keep[1:-1] = ~straight
-    return path[keep]

@@ -1,38 +1,83 @@
-"""What every planner shares: the status enum, the result, the planner interface, the deadline.
+"""What every planner shares: the status enum, result types, planner interface and deadline.
 
-A planner is prepared once per environment (it may build a graph or a grid) and then answers
-many queries. It works in the environment's local frame and returns a raw
-:class:`PlannerOutput`; :meth:`igpath.Environment.plan` checks that output against the
-obstacles before it becomes a :class:`PlanResult`, so no unchecked path reaches a user.
+A planner is prepared once per workspace and obstacle model (it may build a graph or a grid)
+and then answers many queries. It works in the workspace's local frame and returns a raw
+:class:`PlannerOutput` (internal); :meth:`igpath.Environment.plan` checks that output
+against the obstacles before it becomes a :class:`PlanResult` (what users see), so no
+unchecked path reaches a user.
+
+Adding a planner
+----------------
+One module in ``igpath/planning/`` and one import line in :mod:`igpath.planning.builtin`::
+
+    from dataclasses import dataclass
+
+    from ..errors import PlanningFailure
+    from ..options import OptionsBase, option
+    from .base import Capabilities, Deadline, Planner, PlannerOutput, PlanStatus
+    from .registry import register
+
+    @register
+    class StraightPlanner(Planner):
+        '''Fly straight when nothing is in the way.'''
+
+        name = "straight"                                  # the ``method=`` name
+        capabilities = Capabilities(exact=False)           # see Capabilities
+
+        @dataclass(frozen=True)
+        class Options(OptionsBase):                        # declared once: type, range, default
+            tolerance: float = option(0.0, "number", minimum=0.0, doc="what it does")
+
+        def __init__(self, workspace, obstacle_model, options):
+            super().__init__(workspace, obstacle_model, options)
+            # Prepare here, from self.workspace (bounds, clearance, to_local, ...),
+            # self.obstacles (the ObstacleSet to avoid) and self.options. Raise
+            # PlanningFailure("why") if it cannot be prepared for this workspace.
+
+        def query(self, start, goal, deadline: Deadline) -> PlannerOutput:
+            deadline.check()                               # raises PlanningTimeout
+            if not self.obstacles.is_free(start, goal):
+                raise PlanningFailure("the straight line is blocked", {"checks": 1})
+            return PlannerOutput(PlanStatus.SUCCESS, np.vstack([start, goal]), "", {})
+
+The front converts the options (``env.plan(..., tolerance=0.1)``) with
+:func:`igpath.options.convert` before the constructor runs, so the constructor trusts them.
+A query returns SUCCESS (a path, local frame) or NO_PATH (proved: none exists in its model);
+any other outcome is raised: :class:`PlanningFailure` (FAILED) or :class:`PlanningTimeout`
+(TIMEOUT), each with the counters so far as ``stats`` (``raise err.with_stats(stats)`` for
+one caught from an inner loop). The contract suite (tests/contract) runs every registered
+planner on every model its capabilities list, from the day it is registered.
 """
 
 from __future__ import annotations
 
-import inspect
 import math
 import time
 from abc import ABC, abstractmethod
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from enum import StrEnum
 from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
 
-from ..errors import IgpathError, InvalidInputError
-from ..options import ObstacleModel
+from ..errors import PlanningFailure, PlanningTimeout
+from ..options import NoOptions, ObstacleModel, OptionsBase
 
 if TYPE_CHECKING:
-    from ..environment import Environment
     from ..obstacles import ObstacleSet
+    from ..workspace import Workspace
 
 __all__ = [
     "PlanStatus",
     "PlanResult",
     "PlannerOutput",
     "Planner",
+    "Capabilities",
     "Deadline",
     "PlanningTimeout",
     "PlanningFailure",
+    "optimal_length_of",
 ]
 
 
@@ -52,7 +97,7 @@ class PlanStatus(StrEnum):
 
 @dataclass(frozen=True)
 class PlanResult:
-    """A checked answer to one query.
+    """A checked answer to one query (the result type users see).
 
     Attributes
     ----------
@@ -101,30 +146,75 @@ class PlanResult:
         return self.length / self.optimal_length
 
 
-@dataclass
+def optimal_length_of(exact: PlanResult) -> float | None:
+    """Return the optimum an exact result stands for: its length, inf if none, None if unknown.
+
+    Parameters
+    ----------
+    exact : PlanResult
+        A result of an exact planner (``Capabilities.exact``).
+
+    Returns
+    -------
+    float or None
+        The length on SUCCESS, ``inf`` on NO_PATH, None when it timed out or failed.
+    """
+    if exact.success:
+        return exact.length
+    if exact.status is PlanStatus.NO_PATH:
+        return math.inf
+    return None
+
+
+@dataclass(frozen=True)
 class PlannerOutput:
-    """What a planner returns before checking: local-frame waypoints or a failure status."""
+    """What a planner's query returns before checking (internal; users see PlanResult).
+
+    Attributes
+    ----------
+    status : PlanStatus
+        ``SUCCESS`` (with a local-frame path) or ``NO_PATH`` (the planner proved none
+        exists in its model). Failures and timeouts are raised, not returned.
+    path : numpy.ndarray or None
+        Waypoints, shape (N, 2), local frame.
+    message : str
+        Notes, or why there is no path.
+    stats : dict
+        The planner's counters.
+    """
 
     status: PlanStatus
     path: np.ndarray | None = None
     message: str = ""
     stats: dict[str, Any] = field(default_factory=dict)
 
+    def __post_init__(self) -> None:
+        if self.status not in (PlanStatus.SUCCESS, PlanStatus.NO_PATH):
+            raise TypeError(f"a planner returns SUCCESS or NO_PATH, not {self.status.name}; "
+                            "raise PlanningFailure or PlanningTimeout instead")
 
-class PlanningTimeout(IgpathError):
-    """Raised inside a planner when its deadline passes; becomes status TIMEOUT.
 
-    A planner may fill ``stats`` (its counters so far) before the error leaves ``query``;
-    they become the TIMEOUT result's stats.
+@dataclass(frozen=True)
+class Capabilities:
+    """What a planner can do; the front and :func:`igpath.compare` choose by these.
+
+    Attributes
+    ----------
+    exact : bool
+        Its paths are the exact shortest among the obstacles of its model (the reference
+        ``compare`` measures the others against).
+    obstacle_models : tuple of ObstacleModel
+        The obstacle models it plans among.
+    needs_bounds : bool
+        It refuses a workspace without bounds.
+    three_d : bool
+        It plans in 3-D (no built-in planner does yet).
     """
 
-    def __init__(self, *args: object) -> None:
-        super().__init__(*args)
-        self.stats: dict[str, Any] = {}
-
-
-class PlanningFailure(IgpathError):
-    """Raised inside a planner that gives up (work bound, cycle); becomes status FAILED."""
+    exact: bool = False
+    obstacle_models: tuple[ObstacleModel, ...] = (ObstacleModel.HULL,)
+    needs_bounds: bool = False
+    three_d: bool = False
 
 
 class Deadline:
@@ -149,48 +239,70 @@ class Deadline:
 
 
 class Planner(ABC):
-    """Base class of every planner: prepared once per environment, queried many times.
+    """Base class of every planner: prepared once per workspace, queried many times.
 
-    Subclasses set ``name``, take their options as keyword-only constructor arguments (the
-    option names are what the benchmark sweeps), and implement :meth:`query`.
+    Subclasses set ``name`` and ``capabilities``, declare their options as a nested frozen
+    dataclass ``Options`` (see the module docstring), and implement :meth:`query`.
 
     Parameters
     ----------
-    env : Environment
-        The environment to plan in.
+    workspace : Workspace
+        The obstacles, frame, clearance and bounds to plan in.
     obstacle_model : ObstacleModel
-        Which obstacle shapes to plan around.
+        Which obstacle shapes to plan around (one of ``capabilities.obstacle_models``).
+    options : OptionsBase, optional
+        An instance of the planner's ``Options`` (default: all defaults).
     """
 
     name: ClassVar[str]
-    #: Obstacle models the planner supports.
-    obstacle_models: ClassVar[tuple[ObstacleModel, ...]] = (ObstacleModel.HULL,)
+    #: The planner's options; a planner without options keeps NoOptions.
+    Options: ClassVar[type[OptionsBase]] = NoOptions
+    capabilities: ClassVar[Capabilities] = Capabilities()
+    #: The same as ``capabilities.obstacle_models`` (kept for callers that read it).
+    obstacle_models: ClassVar[tuple[ObstacleModel, ...]] = Capabilities().obstacle_models
 
-    def __init__(self, env: Environment, obstacle_model: ObstacleModel) -> None:
-        self.env = env
+    def __init_subclass__(cls, **kwargs: Any) -> None:
+        super().__init_subclass__(**kwargs)
+        cls.obstacle_models = cls.capabilities.obstacle_models
+
+    def __init__(self, workspace: Workspace, obstacle_model: ObstacleModel,
+                 options: OptionsBase | None = None) -> None:
+        # An Environment stands for its workspace (callers that built planners from one);
+        # the planner keeps only the workspace.
+        self.workspace = getattr(workspace, "workspace", workspace)
         self.obstacle_model = obstacle_model
+        self.options = self.Options() if options is None else options
 
     @property
     def obstacles(self) -> ObstacleSet:
         """The obstacles this planner avoids (grown by the clearance in ``inflate`` mode)."""
-        return self.env.planning_obstacles(self.obstacle_model)
+        return self.workspace.grown_covers(self.obstacle_model)
 
     @classmethod
     def option_names(cls) -> list[str]:
-        """Return the option names: the constructor's keyword-only arguments."""
-        params = inspect.signature(cls.__init__).parameters.values()
-        return [p.name for p in params if p.kind is inspect.Parameter.KEYWORD_ONLY]
+        """Return the option names, in declaration order."""
+        return cls.Options.names()
 
     @classmethod
-    def check_options(cls, options: dict[str, Any]) -> None:
-        """Raise InvalidInputError naming any option the planner does not take."""
-        valid = cls.option_names()
-        for key in options:
-            if key not in valid:
-                listed = ", ".join(valid) if valid else "none"
-                raise InvalidInputError(
-                    f"method {cls.name!r}: unknown option {key!r}; valid options: {listed}"
-                )
+    def parse_options(cls, options: Mapping[str, Any]) -> OptionsBase:
+        """Return ``options`` converted to the planner's ``Options``, or raise naming the bad one.
+
+        Parameters
+        ----------
+        options : mapping
+            Option names to values, as a user gave them.
+
+        Returns
+        -------
+        OptionsBase
+            An instance of ``cls.Options``.
+
+        Raises
+        ------
+        InvalidInputError
+            On an unknown option (listing the valid ones) or a bad value.
+        """
+        return cls.Options.from_mapping(options, owner=f"method {cls.name!r}")
 
     @abstractmethod
     def query(self, start: np.ndarray, goal: np.ndarray, deadline: Deadline) -> PlannerOutput:
@@ -206,4 +318,12 @@ class Planner(ABC):
         Returns
         -------
         PlannerOutput
+            SUCCESS or NO_PATH.
+
+        Raises
+        ------
+        PlanningFailure
+            When the planner gives up (status FAILED).
+        PlanningTimeout
+            When the deadline passes (status TIMEOUT).
         """

@@ -11,14 +11,20 @@ from collections.abc import Callable
 
 import numpy as np
 
+from ..errors import PlanningFailure
 from ..obstacles import ObstacleSet
-from .base import Deadline, PlanningFailure
+from .base import Deadline
 from .single_obstacle import Detour, Side, side_detours
 
-__all__ = ["SideChooser", "WorkBudget", "initial_segments", "shift_detour"]
+__all__ = ["SideChooser", "WorkBudget", "default_work_limit", "detours_between", "shift_detour"]
 
 #: Picks one of the (right, left) detours given S and T; None when neither is feasible.
 SideChooser = Callable[[np.ndarray, np.ndarray, Detour | None, Detour | None], Detour | None]
+
+
+def default_work_limit(n_obstacles: int) -> int:
+    """Detours allowed per query by default: generous, but linear in the obstacle count."""
+    return 64 + 16 * n_obstacles
 
 
 class WorkBudget:
@@ -73,7 +79,7 @@ def shift_detour(
     return points + (int(side) * alpha) * left_normal
 
 
-def initial_segments(
+def detours_between(
     s: np.ndarray,
     t: np.ndarray,
     obstacles: ObstacleSet,

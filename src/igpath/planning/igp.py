@@ -15,36 +15,27 @@ query always ends.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..options import ObstacleModel, Safety, check_count, check_flag
-from .base import (
-    Deadline,
-    Planner,
-    PlannerOutput,
-    PlanningFailure,
-    PlanningTimeout,
-    PlanStatus,
-)
-from .detour_loop import WorkBudget, initial_segments
+from ..errors import PlanningFailure, PlanningTimeout
+from ..options import OptionsBase, Safety, option
+from .base import Capabilities, Deadline, Planner, PlannerOutput, PlanStatus
+from .detour_loop import WorkBudget, default_work_limit, detours_between
 from .registry import register
 from .simplify import shortcut as shortcut_path
 from .single_obstacle import shorter_side
 
 if TYPE_CHECKING:
-    from ..environment import Environment
+    from ..options import ObstacleModel
+    from ..workspace import Workspace
 
 __all__ = ["IGPPlanner", "default_work_limit"]
 
 # Rounds of the final leg check (step 3); each round re-plans every still-blocked leg.
 _LEG_CHECK_ROUNDS = 4
-
-
-def default_work_limit(n_obstacles: int) -> int:
-    """Detours allowed per query by default: generous, but linear in the obstacle count."""
-    return 64 + 16 * n_obstacles
 
 
 @register
@@ -53,44 +44,48 @@ class IGPPlanner(Planner):
 
     Parameters
     ----------
-    env : Environment
-        The environment.
+    workspace : Workspace
+        The workspace.
     obstacle_model : ObstacleModel
         Only ``hull``: the algorithm needs convex obstacles.
-    replan : bool
-        Run the re-planning pass (the paper's "quadratic programming"); False gives the
-        initial path of Algorithm 3 only.
-    shortcut : bool, optional
-        Drop waypoints whose neighbours see each other (beyond the paper). False is the
-        paper's algorithm exactly. Default: True with ``safety="inflate"``, False with
-        ``safety="paper"``, whose clearance lives in the shifted detour points that
-        shortcutting would remove.
-    max_depth : int
-        Deepest recursion of the re-planning pass.
-    work_limit : int, optional
-        Obstacle detours allowed per query; default ``64 + 16 × obstacles``.
+    options : IGPPlanner.Options
+        See :class:`IGPPlanner.Options`.
     """
 
     name = "igp"
+    capabilities = Capabilities(exact=False)
 
-    def __init__(
-        self,
-        env: Environment,
-        obstacle_model: ObstacleModel,
-        *,
-        replan: bool = True,
-        shortcut: bool | None = None,
-        max_depth: int = 12,
-        work_limit: int | None = None,
-    ) -> None:
-        super().__init__(env, obstacle_model)
-        self.replan = check_flag("replan", replan)
-        if shortcut is None:
-            shortcut = env.safety is not Safety.PAPER
-        self.shortcut = check_flag("shortcut", shortcut)
-        self.max_depth = check_count("max_depth", max_depth, 0)
-        self.work_limit = None if work_limit is None else check_count("work_limit", work_limit, 1)
-        self._shift = env.clearance if env.safety is Safety.PAPER else 0.0
+    @dataclass(frozen=True)
+    class Options(OptionsBase):
+        """The options of ``igp``.
+
+        ``shortcut=None`` means: True with ``safety="inflate"``, False with
+        ``safety="paper"``, whose clearance lives in the shifted detour points that
+        shortcutting would remove.
+        """
+
+        replan: bool = option(
+            True, "flag", doc="run the re-planning pass (the paper's 'quadratic programming'); "
+                              "False gives the initial path of Algorithm 3 only")
+        shortcut: bool | None = option(
+            None, "flag", doc="drop waypoints whose neighbours see each other (beyond the "
+                              "paper; False is the paper's algorithm exactly)")
+        max_depth: int = option(12, "integer", minimum=0,
+                                doc="deepest recursion of the re-planning pass")
+        work_limit: int | None = option(
+            None, "integer", minimum=1,
+            doc="obstacle detours allowed per query; default 64 + 16 x obstacles")
+
+    def __init__(self, workspace: Workspace, obstacle_model: ObstacleModel,
+                 options: IGPPlanner.Options | None = None) -> None:
+        super().__init__(workspace, obstacle_model, options)
+        opts = self.options
+        self.replan = opts.replan
+        self.shortcut = (workspace.safety is not Safety.PAPER if opts.shortcut is None
+                         else opts.shortcut)
+        self.max_depth = opts.max_depth
+        self.work_limit = opts.work_limit
+        self._shift = workspace.detour_shift
 
     def query(self, start: np.ndarray, goal: np.ndarray, deadline: Deadline) -> PlannerOutput:
         """Plan from ``start`` to ``goal``; see the module docstring for the steps."""
@@ -99,55 +94,52 @@ class IGPPlanner(Planner):
         budget = WorkBudget(limit)
         stats = {"replans": 0, "leg_rounds": 0}
         try:
-            segments = initial_segments(
+            detours = detours_between(
                 start, goal, obstacles, shorter_side, deadline, budget, self._shift
             )
             if self.replan:
-                inner = self._link(start, segments, goal, 0, budget, deadline, stats)
+                inner = self._join(start, detours, goal, 0, budget, deadline, stats)
             else:
-                inner = [p for seg in segments for p in seg]
+                inner = [p for seg in detours for p in seg]
             path = np.vstack([start, *inner, goal]) if inner else np.vstack([start, goal])
             if self.replan and self._shift > 0.0:
                 # Step 3 can only find work with the paper's shift, which moves detours off
                 # their covers. Without it every leg is known free already: each link was
-                # tested in _link, every other leg is an edge of a cover and covers are
-                # disjoint. (The environment's checker still tests every leg.)
+                # tested in _join, every other leg is an edge of a cover and covers are
+                # disjoint. (The front's checker still tests every leg.)
                 path = self._repair_legs(path, budget, deadline, stats)
             stats["iterations"] = budget.used
             stats["waypoints_before_shortcut"] = len(path)
             if self.shortcut:
                 path = shortcut_path(path, obstacles, deadline)
-        except PlanningFailure as exc:
+        except (PlanningFailure, PlanningTimeout) as exc:
             stats["iterations"] = budget.used
-            return PlannerOutput(PlanStatus.FAILED, None, str(exc), stats)
-        except PlanningTimeout as exc:
-            stats["iterations"] = budget.used
-            exc.stats.update(stats)
-            raise
+            raise exc.with_stats(stats) from None
         return PlannerOutput(PlanStatus.SUCCESS, path, "", stats)
 
-    def _connect(self, a: np.ndarray, b: np.ndarray, depth: int, budget: WorkBudget,
-                 deadline: Deadline, stats: dict) -> list[np.ndarray]:
-        """Waypoints strictly between ``a`` and ``b`` of a sub-plan from a to b."""
+    def _replan_link(self, a: np.ndarray, b: np.ndarray, depth: int, budget: WorkBudget,
+                     deadline: Deadline, stats: dict) -> list[np.ndarray]:
+        """Waypoints strictly between ``a`` and ``b`` of a sub-plan of the blocked link a–b."""
         if depth > self.max_depth:
             raise PlanningFailure(f"re-planning recursion deeper than {self.max_depth}")
         stats["replans"] += 1
-        segments = initial_segments(
+        detours = detours_between(
             a, b, self.obstacles, shorter_side, deadline, budget, self._shift
         )
-        return self._link(a, segments, b, depth, budget, deadline, stats)
+        return self._join(a, detours, b, depth, budget, deadline, stats)
 
-    def _link(self, a: np.ndarray, segments: list[np.ndarray], b: np.ndarray, depth: int,
+    def _join(self, a: np.ndarray, detours: list[np.ndarray], b: np.ndarray, depth: int,
               budget: WorkBudget, deadline: Deadline, stats: dict) -> list[np.ndarray]:
-        """Join ``a``, the segments and ``b``, re-planning every blocked link between them."""
-        pieces = [*segments, b[None, :]]
-        ends = np.array([a] + [seg[-1] for seg in segments])
+        """Join ``a``, the detours and ``b``, re-planning every blocked link between them."""
+        pieces = [*detours, b[None, :]]
+        ends = np.array([a] + [seg[-1] for seg in detours])
         firsts = np.array([seg[0] for seg in pieces])
         blocked = self.obstacles.blocked_segments(ends, firsts)
         out: list[np.ndarray] = []
         for seg, previous, first, is_blocked in zip(pieces, ends, firsts, blocked, strict=True):
             if is_blocked:
-                out.extend(self._connect(previous, first, depth + 1, budget, deadline, stats))
+                out.extend(self._replan_link(previous, first, depth + 1, budget, deadline,
+                                             stats))
             out.extend(seg)
         out.pop()  # that is b itself
         return out
@@ -164,7 +156,7 @@ class IGPPlanner(Planner):
             pieces: list[np.ndarray] = [path[:1]]
             for i in range(len(path) - 1):
                 if i in blocked:
-                    sub = self._connect(path[i], path[i + 1], 1, budget, deadline, stats)
+                    sub = self._replan_link(path[i], path[i + 1], 1, budget, deadline, stats)
                     if sub:
                         pieces.append(np.array(sub))
                 pieces.append(path[i + 1 : i + 2])

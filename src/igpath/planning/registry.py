@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
+from ..options import ObstacleModel
 from .base import Planner
 
-__all__ = ["PLANNERS", "register", "planner_class", "available_methods"]
+__all__ = ["PLANNERS", "register", "planner_class", "available_methods", "exact_method"]
 
 PLANNERS: dict[str, type[Planner]] = {}
 
@@ -28,6 +29,32 @@ def planner_class(method: str) -> type[Planner]:
     _load_builtin()
     check_choice("method", method, list(PLANNERS))
     return PLANNERS[method]
+
+
+def exact_method(model: ObstacleModel = ObstacleModel.HULL) -> str | None:
+    """Return the first registered method whose paths are exact shortest paths in ``model``.
+
+    Parameters
+    ----------
+    model : ObstacleModel
+        The obstacle model the reference must plan among.
+
+    Returns
+    -------
+    str or None
+        The method name (``Capabilities.exact``), or None when no exact planner supports
+        the model.
+
+    Examples
+    --------
+    >>> exact_method()
+    'visgraph'
+    """
+    _load_builtin()
+    for name, cls in PLANNERS.items():
+        if cls.capabilities.exact and model in cls.capabilities.obstacle_models:
+            return name
+    return None
 
 
 def _load_builtin() -> None:

@@ -1,4 +1,8 @@
-"""Path post-processing that works on any valid path: waypoint shortcutting."""
+"""Waypoint clean-up that works on any path: repeated and collinear waypoints, shortcutting.
+
+Every planner and the front use these (one place for each job); none can make a valid path
+invalid.
+"""
 
 from __future__ import annotations
 
@@ -7,7 +11,68 @@ import numpy as np
 from ..obstacles import ObstacleSet
 from .base import Deadline
 
-__all__ = ["shortcut"]
+__all__ = ["drop_repeated", "drop_collinear", "shortcut"]
+
+
+def drop_repeated(path: np.ndarray) -> np.ndarray:
+    """Drop waypoints equal to the one before them, keeping both end points.
+
+    Parameters
+    ----------
+    path : numpy.ndarray
+        Waypoints, shape (N, 2), N >= 2.
+
+    Returns
+    -------
+    numpy.ndarray
+        At least the first and the last waypoint.
+
+    Examples
+    --------
+    >>> drop_repeated(np.array([[0., 0.], [0., 0.], [1., 0.], [2., 0.]])).tolist()
+    [[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]]
+    """
+    keep = np.ones(len(path), dtype=bool)
+    keep[1:] = np.any(path[1:] != path[:-1], axis=1)
+    keep[-1] = True
+    return path[keep] if keep.sum() >= 2 else path[[0, -1]]
+
+
+def drop_collinear(path: np.ndarray) -> np.ndarray:
+    """Drop repeated waypoints and interior ones where the path goes straight on.
+
+    The goal itself is kept (a waypoint equal to it is dropped instead).
+
+    Parameters
+    ----------
+    path : numpy.ndarray
+        Waypoints, shape (N, 2).
+
+    Returns
+    -------
+    numpy.ndarray
+
+    Examples
+    --------
+    >>> drop_collinear(np.array([[0., 0.], [1., 0.], [2., 0.], [2., 1.]])).tolist()
+    [[0.0, 0.0], [2.0, 0.0], [2.0, 1.0]]
+    """
+    repeat = np.zeros(len(path), dtype=bool)
+    repeat[1:] = np.all(path[1:] == path[:-1], axis=1)
+    repeat[-1] = False  # keep the goal itself; drop the centre equal to it instead
+    if len(path) >= 2 and np.array_equal(path[-1], path[-2]):
+        repeat[-2] = True
+    path = path[~repeat]
+    if len(path) < 3:
+        return path
+    legs = np.diff(path, axis=0)
+    cross = legs[:-1, 0] * legs[1:, 1] - legs[:-1, 1] * legs[1:, 0]
+    dot = np.einsum("ij,ij->i", legs[:-1], legs[1:])
+    scale = np.hypot(legs[:-1, 0], legs[:-1, 1]) * np.hypot(legs[1:, 0], legs[1:, 1])
+    straight = (np.abs(cross) <= 1e-12 * scale) & (dot > 0)
+    keep = np.ones(len(path), dtype=bool)
+    keep[1:-1] = ~straight
+    return path[keep]
 
 
 def shortcut(path: np.ndarray, obstacles: ObstacleSet, deadline: Deadline | None = None

@@ -8,26 +8,22 @@ checker then reports the query FAILED with the reason, so benchmarks can count i
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..options import ObstacleModel, Safety, check_count
-from .base import (
-    Deadline,
-    Planner,
-    PlannerOutput,
-    PlanningFailure,
-    PlanningTimeout,
-    PlanStatus,
-)
-from .detour_loop import WorkBudget, initial_segments
-from .igp import default_work_limit
+from ..errors import PlanningFailure, PlanningTimeout
+from ..geometry.predicates import cross
+from ..options import OptionsBase, option
+from .base import Capabilities, Deadline, Planner, PlannerOutput, PlanStatus
+from .detour_loop import WorkBudget, default_work_limit, detours_between
 from .registry import register
 from .single_obstacle import Detour
 
 if TYPE_CHECKING:
-    from ..environment import Environment
+    from ..options import ObstacleModel
+    from ..workspace import Workspace
 
 __all__ = ["TraditionalPlanner", "nearest_first_vertex"]
 
@@ -39,13 +35,7 @@ def nearest_first_vertex(
     options = [d for d in (right, left) if d is not None]
     if not options:
         return None
-    d = t - s
-
-    def offset(detour: Detour) -> float:
-        p = detour.points[0] - s
-        return abs(d[0] * p[1] - d[1] * p[0])
-
-    return min(options, key=offset)
+    return min(options, key=lambda detour: abs(cross(s, t, detour.points[0])))
 
 
 @register
@@ -54,35 +44,40 @@ class TraditionalPlanner(Planner):
 
     Parameters
     ----------
-    env : Environment
-        The environment.
+    workspace : Workspace
+        The workspace.
     obstacle_model : ObstacleModel
         Only ``hull``.
-    work_limit : int, optional
-        Obstacle detours allowed per query; default ``64 + 16 × obstacles``.
+    options : TraditionalPlanner.Options
+        ``work_limit``: obstacle detours allowed per query; default ``64 + 16 × obstacles``.
     """
 
     name = "traditional"
+    capabilities = Capabilities(exact=False)
 
-    def __init__(
-        self, env: Environment, obstacle_model: ObstacleModel, *, work_limit: int | None = None
-    ) -> None:
-        super().__init__(env, obstacle_model)
-        self.work_limit = None if work_limit is None else check_count("work_limit", work_limit, 1)
-        self._shift = env.clearance if env.safety is Safety.PAPER else 0.0
+    @dataclass(frozen=True)
+    class Options(OptionsBase):
+        """The options of ``traditional``."""
+
+        work_limit: int | None = option(
+            None, "integer", minimum=1,
+            doc="obstacle detours allowed per query; default 64 + 16 x obstacles")
+
+    def __init__(self, workspace: Workspace, obstacle_model: ObstacleModel,
+                 options: TraditionalPlanner.Options | None = None) -> None:
+        super().__init__(workspace, obstacle_model, options)
+        self.work_limit = self.options.work_limit
+        self._shift = workspace.detour_shift
 
     def query(self, start: np.ndarray, goal: np.ndarray, deadline: Deadline) -> PlannerOutput:
         """Plan from ``start`` to ``goal`` with the detour loop alone."""
         obstacles = self.obstacles
         budget = WorkBudget(self.work_limit or default_work_limit(len(obstacles)))
         try:
-            segments = initial_segments(
+            detours = detours_between(
                 start, goal, obstacles, nearest_first_vertex, deadline, budget, self._shift
             )
-        except PlanningFailure as exc:
-            return PlannerOutput(PlanStatus.FAILED, None, str(exc), {"iterations": budget.used})
-        except PlanningTimeout as exc:
-            exc.stats["iterations"] = budget.used
-            raise
-        path = np.vstack([start, *segments, goal])
+        except (PlanningFailure, PlanningTimeout) as exc:
+            raise exc.with_stats({"iterations": budget.used}) from None
+        path = np.vstack([start, *detours, goal])
         return PlannerOutput(PlanStatus.SUCCESS, path, "", {"iterations": budget.used})

@@ -1,0 +1,331 @@
+"""The workspace: everything a planner may know about the obstacles, prepared once, immutable.
+
+A :class:`Workspace` holds the three obstacle sets, in the local frame, with their validity
+checkers (:class:`~igpath.obstacles.ObstacleSet`):
+
+* the **input polygons**, as given (``input_polygons``);
+* their **convex covers** (Algorithm 1), merged where they touch (``convex_covers``), and the
+  **grown covers**: the convex covers grown by the clearance in ``inflate`` mode
+  (``grown_covers``), which is what the convex-model planners avoid;
+* the **polygon model**: the union of the input polygons, holes kept, and that union grown
+  by the clearance (built on first use; see :func:`polygon_model`).
+
+It also holds the local frame (``origin``), the clearance, the safety mode and the bounds.
+Planners are built from a workspace, an obstacle model and their own options, and see
+nothing else; the front (:class:`igpath.Environment`) keeps the planner cache, checks the
+end points and every returned path.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Sequence
+from typing import Any
+
+import numpy as np
+import shapely
+
+from .errors import InvalidInputError
+from .geometry.coercion import MAX_COORDINATE
+from .geometry.inflation import DEFAULT_ARC_SEGMENTS
+from .obstacles import ObstacleSet, convex_covers, inflate_all, merge_touching, split_raw_obstacles
+from .options import (
+    DEFAULT_CLEARANCE,
+    ObstacleModel,
+    OptionSpec,
+    Safety,
+    WorkspaceOptions,
+    convert,
+)
+
+__all__ = ["Workspace", "as_bounds", "local_origin", "polygon_model"]
+
+
+def as_bounds(value: Any) -> tuple[float, float, float, float] | None:
+    """Return ``[xmin, ymin, xmax, ymax]`` as four floats, None for None, or raise.
+
+    Parameters
+    ----------
+    value : sequence of 4 numbers or None
+        The flight area.
+
+    Returns
+    -------
+    tuple of 4 floats or None
+
+    Raises
+    ------
+    InvalidInputError
+        Unless four finite numbers with ``xmin < xmax`` and ``ymin < ymax``.
+    """
+    if value is None:
+        return None
+    try:
+        items = list(value)
+    except TypeError:
+        items = []
+    if isinstance(value, str | bytes) or len(items) != 4:
+        raise InvalidInputError(f"bounds: expected [xmin, ymin, xmax, ymax], got {value!r}")
+    spec = OptionSpec("number", minimum=-MAX_COORDINATE, maximum=MAX_COORDINATE)
+    arr = np.array([convert(f"bounds[{k}]", v, spec) for k, v in enumerate(items)])
+    xmin, ymin, xmax, ymax = (float(v) for v in arr)
+    if not (xmin < xmax and ymin < ymax):
+        raise InvalidInputError(f"bounds: need xmin < xmax and ymin < ymax, got {arr.tolist()}")
+    return xmin, ymin, xmax, ymax
+
+
+def local_origin(vertices: Sequence[np.ndarray]) -> np.ndarray:
+    """Return the local frame's origin: 0, or a whole number at the centre of far-off obstacles.
+
+    Subtracting ``o`` from ``x`` is exact when ``o/2 <= x <= 2o`` (Sterbenz), so an axis is
+    shifted only when every obstacle coordinate on it is that close to the origin: then
+    UTM-sized inputs keep their full precision in the local frame and obstacles come back
+    unchanged. Elsewhere (a map around 0) the axis is not shifted, which is exact too; a
+    shift there would round vertices by an ulp and could move a point given exactly on an
+    edge to just inside the obstacle.
+
+    Parameters
+    ----------
+    vertices : sequence of numpy.ndarray
+        Obstacle vertex arrays, world coordinates.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (2,).
+    """
+    if not vertices:
+        return np.zeros(2)
+    stacked = np.concatenate(vertices)
+    lo, hi = stacked.min(axis=0), stacked.max(axis=0)
+    centre = np.round((lo + hi) / 2)
+    near, far = np.minimum(np.abs(lo), np.abs(hi)), np.maximum(np.abs(lo), np.abs(hi))
+    same_sign = (np.sign(lo) == np.sign(centre)) & (np.sign(hi) == np.sign(centre))
+    exact = same_sign & (centre != 0) & (near >= np.abs(centre) / 2) & (far <= 2 * np.abs(centre))
+    return np.where(exact, centre, 0.0)
+
+
+def _frozen(arr: np.ndarray) -> np.ndarray:
+    arr = np.array(arr, dtype=np.float64)
+    arr.flags.writeable = False
+    return arr
+
+
+class Workspace:
+    """The obstacles, the local frame, the clearance and the bounds: prepared once, read-only.
+
+    Parameters
+    ----------
+    obstacles : iterable
+        Point sequences, (N, 2) arrays, or Shapely (Multi)Polygons, in any winding.
+    clearance : float
+        The safety threshold α, in the obstacles' units.
+    safety : {"inflate", "paper"}
+        How α is applied (see :class:`~igpath.Safety`).
+    bounds : sequence of 4 floats, optional
+        ``[xmin, ymin, xmax, ymax]`` of the flight area (world coordinates).
+    arc_segments : int
+        Segments per quarter circle in a grown obstacle's rounded corners.
+
+    Attributes
+    ----------
+    clearance : float
+    safety : Safety
+    bounds : tuple of 4 floats or None
+        World coordinates.
+    origin : numpy.ndarray
+        The local frame's origin (world coordinates), read-only.
+    input_polygons : tuple
+        The obstacles as given.
+    input_count : int
+        How many input obstacles there are.
+
+    Examples
+    --------
+    >>> ws = Workspace([[(2, -1), (4, -1), (4, 1), (2, 1)]], clearance=0.5)
+    >>> len(ws.covers()), ws.promised_clearance
+    (1, 0.5)
+    >>> ws.clearance = 1.0
+    Traceback (most recent call last):
+    ...
+    AttributeError: Workspace is immutable; build a new one
+    """
+
+    def __init__(
+        self,
+        obstacles: Iterable[Any] = (),
+        *,
+        clearance: float = DEFAULT_CLEARANCE,
+        safety: str | Safety = Safety.INFLATE,
+        bounds: Sequence[float] | None = None,
+        arc_segments: int = DEFAULT_ARC_SEGMENTS,
+    ) -> None:
+        opts = WorkspaceOptions(clearance=clearance, safety=safety, arc_segments=arc_segments)
+        init = object.__setattr__
+        init(self, "options", opts)
+        init(self, "clearance", opts.clearance)
+        init(self, "safety", opts.safety)
+        init(self, "arc_segments", opts.arc_segments)
+        init(self, "bounds", as_bounds(bounds))
+        # Anything but a non-string iterable goes through as is: split_raw_obstacles names it.
+        is_sequence = isinstance(obstacles, Iterable) and not isinstance(obstacles, str | bytes)
+        raw = tuple(obstacles) if is_sequence else obstacles
+        world_hulls, sources = convex_covers(raw)
+        init(self, "input_polygons", raw)
+        init(self, "origin", _frozen(local_origin(world_hulls)))
+        local = [h - self.origin for h in world_hulls]
+        hulls, hull_sources = merge_touching(local, sources)
+        covers = ObstacleSet.from_convex(hulls, hull_sources)
+        if self.safety is Safety.INFLATE and self.clearance > 0:
+            grown = inflate_all(hulls, self.clearance, self.arc_segments)
+            grown, grown_sources = merge_touching(grown, hull_sources)
+            grown_covers = ObstacleSet.from_convex(grown, grown_sources)
+        else:
+            grown_covers = covers
+        init(self, "_covers", covers)
+        init(self, "_grown_covers", grown_covers)
+        init(self, "input_count", len({s for src in sources for s in src}))
+        init(self, "_polygon_model", None)
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        raise AttributeError("Workspace is immutable; build a new one")
+
+    def __delattr__(self, name: str) -> None:
+        raise AttributeError("Workspace is immutable; build a new one")
+
+    # -- the obstacle sets (local frame) ---------------------------------------------------------
+    def covers(self, model: ObstacleModel = ObstacleModel.HULL) -> ObstacleSet:
+        """Return the obstacles as the model has them, not grown: what clearance is measured to.
+
+        ``hull``: the convex covers, merged where they touch. ``polygon``: the union of the
+        input polygons, holes kept as free space.
+        """
+        if model is ObstacleModel.HULL:
+            return self._covers
+        return self._polygons()[0]
+
+    def grown_covers(self, model: ObstacleModel = ObstacleModel.HULL) -> ObstacleSet:
+        """Return what a path may not enter: :meth:`covers` grown by α in ``inflate`` mode."""
+        if model is ObstacleModel.HULL:
+            return self._grown_covers
+        return self._polygons()[1]
+
+    def _polygons(self) -> tuple[ObstacleSet, ObstacleSet]:
+        """Return the polygon model (covers, grown covers), built on first use."""
+        if self._polygon_model is None:
+            grow = self.clearance if self.safety is Safety.INFLATE else 0.0
+            built = polygon_model(self.input_polygons, self.origin, grow, 2 * self.arc_segments)
+            object.__setattr__(self, "_polygon_model", built)  # a cache: still logically immutable
+        return self._polygon_model
+
+    @property
+    def merged(self) -> list[tuple[int, ...]]:
+        """Groups of input obstacle indices that were merged into one grown cover."""
+        return [src for src in self._grown_covers.sources if len(src) > 1]
+
+    @property
+    def promised_clearance(self) -> float:
+        """The clearance every path keeps: α in ``inflate`` mode, 0 in ``paper`` mode."""
+        return self.clearance if self.safety is Safety.INFLATE else 0.0
+
+    @property
+    def detour_shift(self) -> float:
+        """How far the paper's rule moves each detour point: α in ``paper`` mode, else 0."""
+        return self.clearance if self.safety is Safety.PAPER else 0.0
+
+    # -- the local frame ----------------------------------------------------------------------
+    def to_local(self, points: np.ndarray) -> np.ndarray:
+        """World coordinates → the local planning frame."""
+        return np.asarray(points, dtype=np.float64) - self.origin
+
+    def to_world(self, points: np.ndarray) -> np.ndarray:
+        """Convert the local planning frame to world coordinates."""
+        return np.asarray(points, dtype=np.float64) + self.origin
+
+    def local_bounds(self) -> tuple[np.ndarray, np.ndarray] | None:
+        """Return the bounds' lower-left and upper-right corners in the local frame, or None."""
+        if self.bounds is None:
+            return None
+        xmin, ymin, xmax, ymax = self.bounds
+        return self.to_local(np.array([xmin, ymin])), self.to_local(np.array([xmax, ymax]))
+
+
+def polygon_model(
+    raw: Iterable[Any], origin: np.ndarray, clearance: float, quad_segs: int = 4
+) -> tuple[ObstacleSet, ObstacleSet]:
+    """Return the original polygons as obstacles: their union, holes kept, grown by α.
+
+    Parameters
+    ----------
+    raw : iterable
+        The raw obstacles, as :class:`Workspace` takes them (already validated).
+    origin : numpy.ndarray
+        The local frame's origin, subtracted from every coordinate.
+    clearance : float
+        Growth (0 for none).
+    quad_segs : int
+        Segments per quarter circle of the grown corners.
+
+    Returns
+    -------
+    covers, grown : ObstacleSet
+        The union of the polygons (what clearance is measured to) and the union grown by
+        ``clearance`` (what a path may not enter); each part (a polygon with its holes) is
+        one obstacle, ``vertices`` is None.
+
+    Notes
+    -----
+    GEOS buffers round corners with chords *inside* the circle of the buffer radius, and an
+    arc of angle φ gets round(φ / q) chords (q = π / (2 quad_segs)), so a chord spans at most
+    1.5 q. A buffer of radius α / cos(0.75 q) keeps every chord at least α from the polygon;
+    the result is checked, and grown further in the (unexpected) case it falls short.
+    """
+    parts: list[shapely.Geometry] = []
+    owners: list[int] = []
+    for index, item in enumerate(raw):
+        geom_type = getattr(item, "geom_type", None)
+        if geom_type in ("Polygon", "MultiPolygon"):
+            geom = item
+        else:
+            (_, vertices), = split_raw_obstacles([item])
+            geom = shapely.Polygon(vertices)
+        geom = shapely.transform(geom, lambda xy: xy - origin)
+        if not geom.is_valid:
+            geom = shapely.make_valid(geom)
+        polys = shapely.get_parts(geom)
+        polys = polys[shapely.get_type_id(polys) == 3]
+        if len(polys) == 0 or shapely.area(shapely.union_all(polys)) <= 0:
+            raise InvalidInputError(f"obstacle {index}: zero area")
+        parts.extend(polys)
+        owners.extend([index] * len(polys))
+    union = shapely.union_all(parts) if parts else shapely.Polygon()
+    reference = _polygon_set(union, parts, owners)
+    if clearance <= 0 or union.is_empty:
+        return reference, reference
+    step = math.pi / (2 * quad_segs)
+    radius = clearance / math.cos(0.75 * step) * (1 + 1e-9)
+    for _ in range(8):
+        grown = shapely.buffer(union, radius, quad_segs=quad_segs)
+        if shapely.distance(grown.boundary, union) >= clearance:
+            break
+        radius *= 1.01
+    else:  # pragma: no cover - GEOS would have to change its buffer
+        raise InvalidInputError("clearance: could not grow the polygons by it")
+    return reference, _polygon_set(grown, parts, owners)
+
+
+def _polygon_set(union: shapely.Geometry, inputs: Sequence[shapely.Geometry],
+                 owners: Sequence[int]) -> ObstacleSet:
+    """Return the parts of ``union`` as an ObstacleSet, each tagged with its inputs."""
+    polys = shapely.get_parts(union)
+    polys = polys[shapely.get_type_id(polys) == 3]
+    geoms = np.empty(len(polys), dtype=object)
+    geoms[:] = list(polys)
+    if len(geoms) == 0:
+        return ObstacleSet(geoms, [])
+    tree = shapely.STRtree(geoms)
+    member, part = tree.query(np.asarray(inputs, dtype=object), predicate="intersects")
+    sources: list[set[int]] = [set() for _ in range(len(geoms))]
+    for m, p in zip(member.tolist(), part.tolist(), strict=True):
+        sources[p].add(owners[m])
+    return ObstacleSet(geoms, [tuple(sorted(s)) for s in sources])

@@ -1,0 +1,166 @@
+"""The planner interface: capabilities, one failure route, the raw output type, the registry."""
+
+from dataclasses import dataclass
+
+import numpy as np
+import pytest
+import shapely
+
+import igpath
+from igpath import InvalidInputError, ObstacleModel, PlanStatus
+from igpath.errors import PlanningError, PlanningFailure, PlanningTimeout
+from igpath.options import OptionsBase, option
+from igpath.planning import base
+from igpath.planning.base import Capabilities, Deadline, Planner, PlannerOutput
+from igpath.planning.registry import PLANNERS, available_methods, exact_method
+from igpath.planning.visgraph import VisibilityGraphPlanner
+
+BOX = shapely.box(4, -1, 6, 1)
+
+
+def test_built_in_capabilities():
+    caps = {m: PLANNERS[m].capabilities for m in available_methods()}
+    assert [m for m, c in caps.items() if c.exact] == ["visgraph"]
+    assert caps["visgraph"].obstacle_models == (ObstacleModel.HULL, ObstacleModel.POLYGON)
+    assert all(c.obstacle_models == (ObstacleModel.HULL,) for m, c in caps.items()
+               if m != "visgraph")
+    assert not any(c.three_d or c.needs_bounds for c in caps.values())
+    for m in available_methods():  # the older attribute reads the capability
+        assert PLANNERS[m].obstacle_models == caps[m].obstacle_models
+    assert exact_method(ObstacleModel.HULL) == exact_method(ObstacleModel.POLYGON) == "visgraph"
+
+
+class _ExactCopy(VisibilityGraphPlanner):
+    name = "exact-copy"
+    capabilities = Capabilities(exact=True)
+
+
+def test_compare_finds_the_reference_by_capability_not_by_name(monkeypatch):
+    monkeypatch.setitem(PLANNERS, _ExactCopy.name, _ExactCopy)
+    monkeypatch.setattr(VisibilityGraphPlanner, "capabilities",
+                        Capabilities(exact=False, obstacle_models=(ObstacleModel.HULL,)))
+    assert exact_method() == "exact-copy"
+    out = igpath.compare((0, 0), (10, 0.5), [BOX], clearance=0)
+    assert list(out) == ["igp", "traditional", "exact-copy"]
+    assert out["igp"].optimal_length == pytest.approx(out["exact-copy"].length)
+    env = igpath.Environment([BOX], clearance=0)
+    res = env.plan((0, 0), (10, 0.5), "visgraph", compare=True)  # not exact any more: compared
+    assert res.ratio_to_optimal == pytest.approx(1.0)
+    # An exact planner is its own reference.
+    own = env.plan((0, 0), (10, 0.5), "exact-copy", compare=True)
+    assert own.optimal_length == own.length
+
+
+def test_without_an_exact_planner_the_optimum_is_unknown(monkeypatch):
+    monkeypatch.setattr(VisibilityGraphPlanner, "capabilities",
+                        Capabilities(exact=False, obstacle_models=(ObstacleModel.HULL,)))
+    res = igpath.Environment([BOX], clearance=0).plan((0, 0), (10, 0), compare=True)
+    assert res.success and res.optimal_length is None and res.ratio_to_optimal is None
+    with pytest.raises(InvalidInputError, match="no exact planner"):
+        igpath.compare((0, 0), (10, 0), [BOX], clearance=0)
+
+
+class _NeedsBounds(Planner):
+    name = "needs-bounds"
+    capabilities = Capabilities(needs_bounds=True)
+
+    def query(self, start, goal, deadline):
+        return PlannerOutput(PlanStatus.SUCCESS, np.vstack([start, goal]))
+
+
+def test_a_planner_that_needs_bounds_is_refused_without_them(monkeypatch):
+    monkeypatch.setitem(PLANNERS, _NeedsBounds.name, _NeedsBounds)
+    with pytest.raises(InvalidInputError, match="^bounds: method 'needs-bounds' needs"):
+        igpath.Environment([BOX]).plan((0, 0), (0, 5), "needs-bounds")
+    ok = igpath.Environment([BOX], bounds=(-1, -1, 11, 6)).plan((0, 0), (0, 5), "needs-bounds")
+    assert ok.success
+
+
+# -- one failure route ------------------------------------------------------------------------
+def test_errors_live_in_one_module():
+    assert base.PlanningFailure is igpath.errors.PlanningFailure
+    assert base.PlanningTimeout is igpath.errors.PlanningTimeout
+    assert issubclass(PlanningFailure, PlanningError) and issubclass(PlanningTimeout,
+                                                                     PlanningError)
+    assert not issubclass(PlanningError, InvalidInputError)
+
+
+def test_planning_errors_carry_their_stats_from_the_constructor():
+    err = PlanningTimeout("late", {"iterations": 3})
+    assert err.stats == {"iterations": 3}
+    more = err.with_stats({"replans": 1})
+    assert type(more) is PlanningTimeout and str(more) == "late"
+    assert more.stats == {"iterations": 3, "replans": 1} and err.stats == {"iterations": 3}
+    assert PlanningFailure("x").stats == {}
+
+
+@pytest.mark.parametrize("status", [PlanStatus.FAILED, PlanStatus.TIMEOUT])
+def test_a_planner_cannot_return_a_failure(status):
+    with pytest.raises(TypeError, match="raise PlanningFailure or PlanningTimeout"):
+        PlannerOutput(status)
+    assert PlannerOutput(PlanStatus.NO_PATH, None, "enclosed").message == "enclosed"
+
+
+class _Raiser(Planner):
+    name = "raiser"
+
+    @dataclass(frozen=True)
+    class Options(OptionsBase):
+        timeout: bool = option(False, "flag", doc="raise a timeout instead of a failure")
+        in_constructor: bool = option(False, "flag", doc="fail while preparing")
+
+    def __init__(self, workspace, obstacle_model, options=None):
+        super().__init__(workspace, obstacle_model, options)
+        if self.options.in_constructor:
+            raise PlanningFailure("cannot prepare here", {"estimate_mb": 1e6})
+
+    def query(self, start, goal, deadline):
+        if self.options.timeout:
+            raise PlanningTimeout("time limit of 1 s reached", {"iterations": 7})
+        raise PlanningFailure("gave up", {"iterations": 5})
+
+
+@pytest.fixture
+def raiser(monkeypatch):
+    monkeypatch.setitem(PLANNERS, _Raiser.name, _Raiser)
+    return _Raiser.name
+
+
+def test_raised_failures_and_timeouts_become_statuses_with_their_stats(raiser):
+    env = igpath.Environment([BOX])
+    fail = env.plan((0, 0), (10, 0), raiser)
+    assert fail.status is PlanStatus.FAILED and fail.message == "gave up"
+    assert fail.stats["iterations"] == 5 and fail.stats["seconds"] >= 0
+    late = env.plan((0, 0), (10, 0), raiser, timeout=True)
+    assert late.status is PlanStatus.TIMEOUT and late.stats["iterations"] == 7
+
+
+def test_a_planner_that_cannot_be_prepared_is_failed_not_an_input_error(raiser):
+    env = igpath.Environment([BOX])
+    res = env.plan((0, 0), (10, 0), raiser, in_constructor=True)
+    assert res.status is PlanStatus.FAILED and res.message == "cannot prepare here"
+    assert res.stats["estimate_mb"] == 1e6
+    with pytest.raises(PlanningFailure):
+        env.planner(raiser, in_constructor=True)
+    # The same for a real planner: visgraph over its memory limit.
+    tiny = env.plan((0, 0), (10, 0), "visgraph", memory_limit_mb=1e-9)
+    assert tiny.status is PlanStatus.FAILED and "memory_limit_mb" in tiny.message
+
+
+@pytest.mark.parametrize("method", ["igp", "traditional"])
+def test_a_timeout_inside_a_built_in_planner_keeps_its_counters(method):
+    env = igpath.Environment([BOX], clearance=0)
+    planner = env.planner(method)
+    deadline = Deadline(-1.0)  # already over
+    with pytest.raises(PlanningTimeout) as info:
+        planner.query(np.array([-5.0, 0.0]), np.array([5.0, 0.0]), deadline)
+    assert info.value.stats["iterations"] == 0
+
+
+def test_option_names_and_parse_options():
+    cls = PLANNERS["igp"]
+    assert cls.option_names() == ["replan", "shortcut", "max_depth", "work_limit"]
+    opts = cls.parse_options({"max_depth": np.int64(4)})
+    assert opts == cls.Options(max_depth=4) and hash(opts) == hash(cls.Options(max_depth=4))
+    with pytest.raises(InvalidInputError, match="^method 'igp': unknown option 'depth'"):
+        cls.parse_options({"depth": 3})
