@@ -31,7 +31,7 @@ __all__ = ["main", "build_parser"]
 #: Options whose value is a LON,LAT point: "--start -0.5,51.4" must not read as an option.
 _POINT_OPTIONS = ("--start", "--goal")
 
-#: The mission options of ``igpath plan`` (their defaults live in check_mission_options).
+#: The mission options of ``igpath plan`` (declared, with defaults, in io.mission.MissionOptions).
 _MISSION_OPTIONS = ("altitude", "speed", "acceptance_radius", "end")
 
 
@@ -57,8 +57,7 @@ def _mission_options(args: argparse.Namespace) -> dict[str, object]:
 
     given = {k: getattr(args, k) for k in _MISSION_OPTIONS if getattr(args, k) is not None}
     options = check_mission_options(**given)
-    del options["home_altitude"]  # not a command-line option (yet)
-    return options
+    return {k: getattr(options, k) for k in _MISSION_OPTIONS}
 
 
 def _ratio_text(res: PlanResult) -> str:
@@ -212,6 +211,12 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     return 0 if any(r.success for r in run.results) else 1
 
 
+def _mission_default(name: str) -> object:
+    from .io.mission import MissionOptions
+
+    return getattr(MissionOptions, name)
+
+
 def _end_actions() -> list:
     from .io.mission import EndAction
 
@@ -322,13 +327,15 @@ def build_parser() -> argparse.ArgumentParser:
     geo.add_argument("--start", metavar="LON,LAT", help="start (else the role 'start' Point)")
     geo.add_argument("--goal", metavar="LON,LAT", help="goal (else the role 'goal' Point)")
     geo.add_argument("--altitude", type=float, default=None,
-                     help="mission altitude, metres above home (default 60)")
+                     help=f"mission altitude, metres above home (default "
+                          f"{_mission_default('altitude'):g})")
     geo.add_argument("--speed", type=float, default=None, help="mission speed, m/s")
     geo.add_argument("--acceptance-radius", type=float, default=None,
                      help="waypoint acceptance radius, metres (default: the autopilot's)")
     geo.add_argument("--end", default=None, choices=[e.value for e in _end_actions()],
-                     help="what the aircraft does at the goal (default land; rtl flies home "
-                          "by the autopilot's straight route, not around the zones)")
+                     help=f"what the aircraft does at the goal (default "
+                          f"{_mission_default('end')}; rtl flies home by the autopilot's "
+                          "straight route, not around the zones)")
     p.set_defaults(func=_cmd_plan)
 
     g = sub.add_parser("generate", help="write a seeded random scenario like the paper's")

@@ -15,6 +15,7 @@ from igpath.io.mission import (
     MAV_CMD_NAV_WAYPOINT,
     EndAction,
     GeoMission,
+    MissionOptions,
     MissionZone,
     check_mission_options,
     mission_items,
@@ -74,16 +75,17 @@ def test_a_climb_at_the_start_is_the_take_off_and_a_descent_onto_the_goal_the_la
     ({"route": np.column_stack([ROUTE, [10.0, np.nan, 10, 10]])}, "waypoint 1 has altitude nan"),
     ({"route": ROUTE, "altitudes": [1.0, 2.0]}, "one per waypoint"),
     ({"route": ROUTE, "altitude": 0.0}, "altitude: must be > 0"),
-    ({"route": ROUTE, "altitude": math.nan}, "altitude: expected a finite number"),
-    ({"route": ROUTE, "altitude": "60"}, "altitude: expected a finite number"),
-    ({"route": ROUTE, "altitude": True}, "altitude: expected a finite number"),
+    ({"route": ROUTE, "altitude": math.nan}, "altitude: must be > 0 .*got nan"),
+    ({"route": ROUTE, "altitude": "60"}, "altitude: expected a number, got '60'"),
+    ({"route": ROUTE, "altitude": True}, "altitude: expected a number, got True"),
+    ({"route": ROUTE, "altitude": math.inf}, "altitude: must be finite, got inf"),
     ({"route": ROUTE, "speed": -1.0}, "speed: must be > 0"),
     ({"route": ROUTE, "acceptance_radius": -2.0}, "acceptance_radius: must be >= 0"),
     ({"route": ROUTE, "end": "crash"}, "end: .*'land', 'rtl', 'loiter', 'none'"),
     ({"route": np.zeros((1, 2))}, "route: expected"),
     ({"route": [[0, 0], [1]]}, "route: wrong shape"),
     ({"route": "ab"}, "route: expected numbers"),
-    ({"route": ROUTE, "home_altitude": "x"}, "home_altitude: expected a finite number"),
+    ({"route": ROUTE, "home_altitude": "x"}, "home_altitude: expected a number"),
 ])
 def test_bad_missions_are_refused_naming_the_input(kwargs, reason):
     with pytest.raises(InvalidInputError, match=reason):
@@ -92,9 +94,11 @@ def test_bad_missions_are_refused_naming_the_input(kwargs, reason):
 
 def test_options_accept_numpy_scalars_and_convert_once():
     options = check_mission_options(altitude=np.float32(50), speed=np.int64(4), end="loiter")
-    assert options == {"altitude": 50.0, "speed": 4.0, "acceptance_radius": 0.0,
-                       "end": EndAction.LOITER, "home_altitude": 0.0}
-    assert type(options["altitude"]) is float
+    assert options == MissionOptions(50.0, 4.0, 0.0, EndAction.LOITER, 0.0)
+    assert type(options.altitude) is float and type(options.speed) is float
+    with pytest.raises(InvalidInputError, match="mission: unknown option 'height'; valid "
+                                                "options: altitude, speed"):
+        check_mission_options(height=50)
 
 
 def test_only_zones_covering_the_whole_flight_are_fenced():

@@ -27,9 +27,11 @@ def test_zones_from_geojson_keep_limits_from_their_properties():
 
 @pytest.mark.parametrize(("kwargs", "reason"), [
     ({}, "needs a polygon or a circle"),
-    ({"circle": (0.0, 0.0, -5.0)}, "circle radius must be > 0"),
+    ({"circle": (0.0, 0.0, -5.0)}, "circle radius: must be > 0"),
+    ({"circle": (0.0, 95.0, 5.0)}, "circle latitude: must be >= -90 and <= 90"),
     ({"rings": [SQUARE], "lower_m": 120.0, "upper_m": 50.0}, "lower_m 120 is not below"),
-    ({"rings": [SQUARE], "upper_m": "high"}, "upper_m: expected a finite number"),
+    ({"rings": [SQUARE], "upper_m": "high"}, "upper_m: expected a number"),
+    ({"rings": [SQUARE], "lower_m": np.inf}, "lower_m cannot be inf"),
 ])
 def test_bad_zones_are_refused(kwargs, reason):
     with pytest.raises(InvalidInputError, match=reason):
@@ -54,7 +56,7 @@ def test_a_circle_becomes_a_polygon_that_contains_it(lon, lat, radius):
 def test_unbounded_limits_are_none():
     zone = MissionZone("z", [SQUARE], lower_m=-np.inf, upper_m=np.inf)
     assert (zone.lower_m, zone.upper_m) == (None, None)
-    with pytest.raises(InvalidInputError, match="upper_m: expected a finite number"):
+    with pytest.raises(InvalidInputError, match="upper_m: must be finite, got nan"):
         MissionZone("z", [SQUARE], upper_m=np.nan)
 
 

@@ -21,12 +21,14 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from enum import StrEnum
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
 from ..errors import InvalidInputError
-from .mission_zone import NO_FLY, MissionZone, as_mission_zone, finite_number
+from ..geometry.coercion import MAX_COORDINATE
+from ..options import OptionsBase, option
+from .mission_zone import NO_FLY, MissionZone, as_mission_zone
 
 __all__ = [
     "EndAction",
@@ -35,6 +37,7 @@ __all__ = [
     "GeoMission",
     "MissionItem",
     "mission_items",
+    "MissionOptions",
     "check_mission_options",
     "as_mission_zone",
     "MAV_CMD_NAV_WAYPOINT",
@@ -74,48 +77,57 @@ class EndAction(StrEnum):
     NONE = "none"
 
 
-def check_mission_options(*, altitude: Any = 60.0, speed: Any = None,
-                          acceptance_radius: Any = 0.0, end: Any = EndAction.LAND,
-                          home_altitude: Any = 0.0) -> dict[str, Any]:
-    """Check the mission settings and return them converted (the CLI calls this before planning).
+@dataclass(frozen=True)
+class MissionOptions(OptionsBase):
+    """The settings of a mission, each declared once (see :mod:`igpath.options`).
+
+    Examples
+    --------
+    >>> MissionOptions(altitude=45, end="rtl").end
+    <EndAction.RTL: 'rtl'>
+    """
+
+    owner: ClassVar[str] = "mission"
+
+    altitude: float = option(
+        60.0, "number", minimum=0.0, exclusive_minimum=True, maximum=MAX_COORDINATE,
+        doc="metres above home for every waypoint of a 2-D route")
+    speed: float | None = option(
+        None, "number", minimum=0.0, exclusive_minimum=True, maximum=MAX_COORDINATE,
+        doc="metres per second; adds a DO_CHANGE_SPEED item")
+    acceptance_radius: float = option(
+        0.0, "number", minimum=0.0, maximum=MAX_COORDINATE,
+        doc="waypoint acceptance radius, metres; 0 leaves it to the autopilot")
+    end: EndAction = option(
+        EndAction.LAND, "choice", choices=EndAction, doc="what the aircraft does at the goal")
+    home_altitude: float = option(
+        0.0, "number", minimum=-MAX_COORDINATE, maximum=MAX_COORDINATE,
+        doc="home's altitude above mean sea level, metres (0 when unknown)")
+
+
+def check_mission_options(**values: Any) -> MissionOptions:
+    """Check mission settings by name (the CLI calls this before planning).
 
     Parameters
     ----------
-    altitude : float
-        Metres above home for a 2-D route (> 0).
-    speed : float, optional
-        Metres per second (> 0).
-    acceptance_radius : float
-        Metres (>= 0; 0 lets the autopilot use its default).
-    end : str or EndAction
-        ``land``, ``rtl``, ``loiter`` or ``none``.
-    home_altitude : float
-        Home's altitude above mean sea level, metres (any finite number).
+    **values
+        Any of :class:`MissionOptions`' fields; the others take their defaults.
 
     Returns
     -------
-    dict
-        The same keys, as floats (``speed`` may stay None) and an :class:`EndAction`.
+    MissionOptions
 
     Raises
     ------
     InvalidInputError
-        Naming the setting and why.
+        On an unknown name (listing the valid ones) or a bad value (naming it).
 
     Examples
     --------
-    >>> check_mission_options(altitude=45, end="rtl")["end"]
-    <EndAction.RTL: 'rtl'>
+    >>> check_mission_options(altitude=45, end="rtl").as_dict()["end"]
+    'rtl'
     """
-    from ..options import parse_option
-
-    return {
-        "altitude": finite_number(altitude, "altitude", positive=True),
-        "speed": None if speed is None else finite_number(speed, "speed", positive=True),
-        "acceptance_radius": finite_number(acceptance_radius, "acceptance_radius"),
-        "end": parse_option("end", end, EndAction),
-        "home_altitude": finite_number(home_altitude, "home_altitude", minimum=None),
-    }
+    return MissionOptions.from_mapping(values)
 
 
 @dataclass(frozen=True)
@@ -203,11 +215,11 @@ class GeoMission:
     properties: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
-        options = check_mission_options(altitude=self.altitude, speed=self.speed,
-                                        acceptance_radius=self.acceptance_radius, end=self.end,
-                                        home_altitude=self.home_altitude)
-        for key, value in options.items():
-            object.__setattr__(self, key, value)
+        options = MissionOptions(altitude=self.altitude, speed=self.speed,
+                                 acceptance_radius=self.acceptance_radius, end=self.end,
+                                 home_altitude=self.home_altitude)
+        for key in options.names():
+            object.__setattr__(self, key, getattr(options, key))
         route = _as_route(self.route)
         if route.shape[1] == 3:
             alts = route[:, 2]

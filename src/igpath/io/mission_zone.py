@@ -10,29 +10,20 @@ from typing import Any
 import numpy as np
 
 from ..errors import InvalidInputError
+from ..geometry.coercion import MAX_COORDINATE
+from ..options import OptionSpec, convert
 
-__all__ = ["NO_FLY", "MissionZone", "as_mission_zone", "finite_number"]
+__all__ = ["NO_FLY", "MissionZone", "as_mission_zone"]
 
 #: The restriction of a zone read from plain GeoJSON (no restriction given: a no-fly zone).
 NO_FLY = "NO_FLY"
 
 
-def finite_number(value: Any, what: str, *, minimum: float | None = 0.0,
-            positive: bool = False) -> float:
-    """Return ``value`` as a float, or raise naming ``what`` (NumPy scalars count, bools not)."""
-    if isinstance(value, bool) or not isinstance(value, int | float | np.integer | np.floating):
-        raise InvalidInputError(f"{what}: expected a finite number, got {value!r}")
-    try:
-        out = float(value)
-    except OverflowError:
-        raise InvalidInputError(f"{what}: expected a finite number, got {value!r}") from None
-    if not math.isfinite(out):
-        raise InvalidInputError(f"{what}: expected a finite number, got {value!r}")
-    if positive and out <= 0:
-        raise InvalidInputError(f"{what}: must be > 0, got {value!r}")
-    if minimum is not None and out < minimum:
-        raise InvalidInputError(f"{what}: must be >= {minimum:g}, got {value!r}")
-    return out
+_LONGITUDE = OptionSpec("number", minimum=-180.0, maximum=180.0)
+_LATITUDE = OptionSpec("number", minimum=-90.0, maximum=90.0)
+_RADIUS = OptionSpec("number", minimum=0.0, exclusive_minimum=True, maximum=MAX_COORDINATE)
+#: A floor or ceiling: -inf (no floor) and inf (no ceiling) are allowed and become None.
+_LIMIT = OptionSpec("number", finite=False)
 
 
 @dataclass(frozen=True, eq=False)
@@ -84,19 +75,20 @@ class MissionZone:
 
         object.__setattr__(self, "rings", [as_vertices(r, f"{what}: ring") for r in self.rings])
         if self.circle is not None:
-            lon, lat, radius = (finite_number(v, f"{what}: circle", minimum=None)
-                                for v in self.circle)
-            if radius <= 0:
-                raise InvalidInputError(f"{what}: circle radius must be > 0 m, got {radius!r}")
-            object.__setattr__(self, "circle", (lon, lat, radius))
+            lon, lat, radius = self.circle
+            circle = (convert(f"{what}: circle longitude", lon, _LONGITUDE),
+                      convert(f"{what}: circle latitude", lat, _LATITUDE),
+                      convert(f"{what}: circle radius", radius, _RADIUS))
+            object.__setattr__(self, "circle", circle)
         elif not self.rings:
             raise InvalidInputError(f"{what}: a zone needs a polygon or a circle")
         for name, unbounded in (("lower_m", -math.inf), ("upper_m", math.inf)):
             value = getattr(self, name)
-            if value is not None and value == unbounded:  # no floor / no ceiling
-                value = None
             if value is not None:
-                value = finite_number(value, f"{what}: {name}", minimum=None)
+                value = convert(f"{what}: {name}", value, _LIMIT)
+                if value == -unbounded:
+                    raise InvalidInputError(f"{what}: {name} cannot be {value}")
+                value = None if value == unbounded else value
             object.__setattr__(self, name, value)
         if (self.lower_m is not None and self.upper_m is not None
                 and self.lower_m >= self.upper_m):
