@@ -58,3 +58,24 @@ def test_unknown_figure_format_is_an_input_error(tmp_path):
     with pytest.raises(igpath.InvalidInputError, match="fig.xyz.*png"):
         save_figure(ax, str(tmp_path / "fig.xyz"))
     assert list(tmp_path.iterdir()) == []
+
+
+def test_geographic_figures_come_from_the_same_module():
+    from pathlib import Path
+
+    from igpath.io.geoenv import GeoEnvironment
+    from igpath.io.geojson import read_geojson
+    from igpath.plotting import plot_geo
+
+    example = Path(__file__).resolve().parents[1] / "examples" / "heathrow-illustrative.geojson"
+    genv = GeoEnvironment(read_geojson(example), 30.0)
+    res = genv.plan()
+    ax = plot_geo(genv, res, title="zones")
+    zone_rings = sum(len(z.rings) for z in genv.zones)
+    assert len(ax.patches) == zone_rings + len(genv.env.grown_covers)
+    assert [line.get_label() for line in ax.get_lines()][0].startswith(res.result.method)
+    assert ax.get_title() == "zones"
+    again = genv.plot(res)  # the method is this function
+    assert len(again.patches) == len(ax.patches)
+    plt.close(ax.figure)
+    plt.close(again.figure)

@@ -22,8 +22,8 @@ from shapely import STRtree
 from .errors import InvalidInputError
 from .geometry.coercion import as_vertices
 from .geometry.hull import convex_hull
-from .geometry.inflation import DEFAULT_ARC_SEGMENTS, inflate_convex
-from .geometry.predicates import INTERIORS_MEET, segment_geometry
+from .geometry.inflation import inflate_all  # noqa: F401  (kept importable from here)
+from .geometry.predicates import INTERIORS_MEET, segment_geometry, vector_cross
 
 __all__ = [
     "ObstacleSet",
@@ -187,28 +187,6 @@ def _connected_groups(n: int, left: np.ndarray, right: np.ndarray) -> list[list[
     for i in range(n):
         groups.setdefault(find(i), []).append(i)
     return list(groups.values())
-
-
-def inflate_all(
-    hulls: Sequence[np.ndarray], clearance: float, arc_segments: int = DEFAULT_ARC_SEGMENTS
-) -> list[np.ndarray]:
-    """Grow every convex polygon by ``clearance`` (see :func:`~igpath.geometry.inflate_convex`).
-
-    Parameters
-    ----------
-    hulls : sequence of numpy.ndarray
-        Convex polygons, counter-clockwise.
-    clearance : float
-        The safety threshold α.
-    arc_segments : int
-        Segments per quarter circle of a rounded corner.
-
-    Returns
-    -------
-    list of numpy.ndarray
-        The inflated convex polygons.
-    """
-    return [inflate_convex(h, clearance, arc_segments) for h in hulls]
 
 
 @dataclass(eq=False, frozen=True)
@@ -446,8 +424,8 @@ class ObstacleSet:
         for k, index in enumerate(hits.tolist()):
             v = self.vertices[index]
             e = np.roll(v, -1, axis=0) - v
-            normal_dot_d = e[:, 1] * d[0] - e[:, 0] * d[1]
-            offset = e[:, 1] * (v[:, 0] - a[0]) - e[:, 0] * (v[:, 1] - a[1])
+            normal_dot_d = vector_cross(d, e)
+            offset = vector_cross(v - a, e)
             facing = normal_dot_d < 0
             t = (offset[facing] / normal_dot_d[facing]).max() if facing.any() else 0.0
             entries[k] = max(float(t), 0.0)

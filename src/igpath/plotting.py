@@ -1,4 +1,7 @@
-"""Figures of environments and paths (Matplotlib is imported only when a figure is drawn)."""
+"""Figures of environments, geographic missions and paths: every figure igpath draws is drawn here.
+
+Matplotlib is imported only when a figure is drawn.
+"""
 
 from __future__ import annotations
 
@@ -12,14 +15,65 @@ if TYPE_CHECKING:
     from matplotlib.axes import Axes
 
     from .environment import Environment
+    from .io.geoenv import GeoEnvironment, GeoPlanResult
     from .planning.base import PlanResult
 
-__all__ = ["plot", "save_figure", "figure_format"]
+__all__ = ["plot", "plot_geo", "save_figure", "figure_format", "draw_covers", "draw_obstacles",
+           "mark_endpoints", "finish_axes"]
 
 # Colour, line style and width per method; the exact path is drawn thin and dashed so the
 # paths that coincide with it stay visible.
 _STYLES = {"igp": ("tab:red", "-", 2.4), "traditional": ("tab:orange", "-.", 1.4),
            "astar": ("tab:blue", "-", 1.2), "visgraph": ("black", "--", 0.9)}
+
+
+def draw_covers(ax: Axes, rings: Sequence[np.ndarray], edgecolor: str = "0.55") -> None:
+    """Outline grown covers (clearance boundaries), dashed."""
+    from matplotlib.patches import Polygon as Patch
+
+    for ring in rings:
+        ax.add_patch(Patch(ring, closed=True, facecolor="none", edgecolor=edgecolor,
+                           linestyle="--", linewidth=0.8))
+
+
+def draw_obstacles(ax: Axes, rings: Sequence[np.ndarray], *, facecolor: str = "0.8",
+                   edgecolor: str = "0.3", alpha: float = 1.0) -> None:
+    """Fill obstacles (or no-fly zones)."""
+    from matplotlib.patches import Polygon as Patch
+
+    for ring in rings:
+        ax.add_patch(Patch(ring, closed=True, facecolor=facecolor, edgecolor=edgecolor,
+                           linewidth=0.8, alpha=alpha))
+
+
+def mark_endpoints(ax: Axes, start: Any, goal: Any, *, start_size: float = 6.0,
+                   goal_size: float = 9.0, offset: float = 4.0) -> None:
+    """Mark S (a square) and T (a star) where given."""
+    if start is not None:
+        ax.plot(*np.asarray(start, float), "ks", markersize=start_size)
+        ax.annotate("S", np.asarray(start, float), textcoords="offset points",
+                    xytext=(offset, offset))
+    if goal is not None:
+        ax.plot(*np.asarray(goal, float), "k*", markersize=goal_size)
+        ax.annotate("T", np.asarray(goal, float), textcoords="offset points",
+                    xytext=(offset, offset))
+
+
+def finish_axes(ax: Axes, *, bounds: Sequence[float] | None = None, legend: bool = False,
+                legend_loc: str = "upper left", title: str | None = None) -> Axes:
+    """Limits (the bounds, else the data), equal aspect, legend and title."""
+    if bounds is not None:
+        xmin, ymin, xmax, ymax = bounds
+        ax.set_xlim(xmin, xmax)
+        ax.set_ylim(ymin, ymax)
+    else:
+        ax.autoscale_view()
+    ax.set_aspect("equal")
+    if legend:
+        ax.legend(loc=legend_loc, fontsize=8)
+    if title:
+        ax.set_title(title)
+    return ax
 
 
 def plot(
@@ -51,16 +105,12 @@ def plot(
     matplotlib.axes.Axes
     """
     import matplotlib.pyplot as plt
-    from matplotlib.patches import Polygon as Patch
 
     if ax is None:
         _, ax = plt.subplots(figsize=(6, 6))
-    if env.safety == "inflate" and env.clearance > 0:
-        for cover in env.covers:
-            ax.add_patch(Patch(cover, closed=True, facecolor="none", edgecolor="0.55",
-                               linestyle="--", linewidth=0.8))
-    for hull in env.obstacles:
-        ax.add_patch(Patch(hull, closed=True, facecolor="0.8", edgecolor="0.3", linewidth=0.8))
+    if env.workspace.promised_clearance > 0:
+        draw_covers(ax, env.grown_covers)
+    draw_obstacles(ax, env.convex_covers)
     results = [] if result is None else [result] if hasattr(result, "status") else list(result)
     for res in results:
         if not res.success:
@@ -70,24 +120,76 @@ def plot(
                 linewidth=width, color=colour, label=f"{res.method} ({res.length:.2f})")
         start = res.path[0] if start is None else start
         goal = res.path[-1] if goal is None else goal
-    if start is not None:
-        ax.plot(*np.asarray(start, float), "ks", markersize=6)
-        ax.annotate("S", np.asarray(start, float), textcoords="offset points", xytext=(4, 4))
-    if goal is not None:
-        ax.plot(*np.asarray(goal, float), "k*", markersize=9)
-        ax.annotate("T", np.asarray(goal, float), textcoords="offset points", xytext=(4, 4))
-    if env.bounds is not None:
-        xmin, ymin, xmax, ymax = env.bounds
-        ax.set_xlim(xmin, xmax)
-        ax.set_ylim(ymin, ymax)
-    else:
-        ax.autoscale_view()
-    ax.set_aspect("equal")
-    if any(r.success for r in results):
-        ax.legend(loc="upper left", fontsize=8)
-    if title:
-        ax.set_title(title)
+    mark_endpoints(ax, start, goal)
+    return finish_axes(ax, bounds=env.bounds, legend=any(r.success for r in results),
+                       title=title)
+
+
+def plot_geo(genv: GeoEnvironment, results: GeoPlanResult | Sequence[GeoPlanResult] = (),
+             ax: Axes | None = None, *, title: str | None = None) -> Axes:
+    """Draw no-fly zones, their clearance boundaries and routes in metres, with a scale bar.
+
+    Parameters
+    ----------
+    genv : GeoEnvironment
+        The geographic environment.
+    results : GeoPlanResult or sequence of them
+        Routes to draw (failed ones are skipped).
+    ax : matplotlib.axes.Axes, optional
+        Where to draw; a new figure when None.
+    title : str, optional
+        The axes title.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+    """
+    import textwrap
+
+    import matplotlib.pyplot as plt
+
+    covers = genv.env.grown_covers
+    if ax is None:
+        pts = np.concatenate(covers + [np.vstack([genv.start_m, genv.goal_m])])
+        dx, dy = np.ptp(pts, axis=0) + 1e-9
+        _, ax = plt.subplots(figsize=(9, float(np.clip(9 * dy / dx + 1.2, 3.5, 10))))
+    draw_covers(ax, covers, edgecolor="0.5")
+    for zone in genv.zones:
+        rings = [genv.projection.forward(ring) for ring in zone.rings]
+        draw_obstacles(ax, rings, facecolor="tab:red", edgecolor="darkred", alpha=0.35)
+        for xy in rings if zone.name else []:
+            cx, cy = xy.mean(axis=0)
+            ax.annotate(textwrap.fill(zone.name, 14), (cx, cy), fontsize=7, ha="center",
+                        va="center")
+    results = [results] if hasattr(results, "lonlat") else list(results)
+    for res in results:
+        if not res.success:
+            continue
+        p = res.result.path
+        ax.plot(p[:, 0], p[:, 1], "-o", color="tab:blue", markersize=3, linewidth=1.5,
+                label=f"{res.result.method}: {res.result.length / 1e3:.2f} km, "
+                      f"clearance ≥ {res.clearance_m:.1f} m")
+    mark_endpoints(ax, genv.start_m, genv.goal_m, start_size=8, goal_size=8, offset=5)
+    ax.margins(0.06)
+    ax.set_xlabel(f"east of {genv.projection.lon0:.5f}° (m)")
+    ax.set_ylabel(f"north of {genv.projection.lat0:.5f}° (m)")
+    finish_axes(ax, legend=any(r.success for r in results), legend_loc="best", title=title)
+    _scale_bar(ax)  # after the limits: the bar is under a quarter of their span
     return ax
+
+
+def _scale_bar(ax: Axes) -> None:
+    """Add a scale bar of a round length (1, 2 or 5 × 10^k m) under a quarter of the width."""
+    import math
+
+    from mpl_toolkits.axes_grid1.anchored_artists import AnchoredSizeBar
+
+    span = float(np.diff(ax.get_xlim())[0])
+    bar = 10 ** math.floor(math.log10(max(span / 4, 1e-9)))
+    bar = next(b for b in (5 * bar, 2 * bar, bar) if b <= span / 4)
+    text = f"{bar / 1e3:g} km" if bar >= 1000 else f"{bar:g} m"
+    ax.add_artist(AnchoredSizeBar(ax.transData, bar, text, "lower right", pad=0.5,
+                                  frameon=True, size_vertical=span / 300))
 
 
 def figure_format(path: str) -> str:

@@ -18,7 +18,6 @@ end points and every returned path.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Iterable, Sequence
 from typing import Any
 
@@ -27,8 +26,8 @@ import shapely
 
 from .errors import InvalidInputError
 from .geometry.coercion import MAX_COORDINATE
-from .geometry.inflation import DEFAULT_ARC_SEGMENTS
-from .obstacles import ObstacleSet, convex_covers, inflate_all, merge_touching, split_raw_obstacles
+from .geometry.inflation import DEFAULT_ARC_SEGMENTS, inflate_all, inflate_polygon
+from .obstacles import ObstacleSet, convex_covers, merge_touching, split_raw_obstacles
 from .options import (
     DEFAULT_CLEARANCE,
     ObstacleModel,
@@ -275,10 +274,7 @@ def polygon_model(
 
     Notes
     -----
-    GEOS buffers round corners with chords *inside* the circle of the buffer radius, and an
-    arc of angle φ gets round(φ / q) chords (q = π / (2 quad_segs)), so a chord spans at most
-    1.5 q. A buffer of radius α / cos(0.75 q) keeps every chord at least α from the polygon;
-    the result is checked, and grown further in the (unexpected) case it falls short.
+    The growth is :func:`~igpath.geometry.inflation.inflate_polygon`.
     """
     parts: list[shapely.Geometry] = []
     owners: list[int] = []
@@ -302,15 +298,10 @@ def polygon_model(
     reference = _polygon_set(union, parts, owners)
     if clearance <= 0 or union.is_empty:
         return reference, reference
-    step = math.pi / (2 * quad_segs)
-    radius = clearance / math.cos(0.75 * step) * (1 + 1e-9)
-    for _ in range(8):
-        grown = shapely.buffer(union, radius, quad_segs=quad_segs)
-        if shapely.distance(grown.boundary, union) >= clearance:
-            break
-        radius *= 1.01
-    else:  # pragma: no cover - GEOS would have to change its buffer
-        raise InvalidInputError("clearance: could not grow the polygons by it")
+    try:
+        grown = inflate_polygon(union, clearance, quad_segs)
+    except ValueError:  # pragma: no cover - GEOS would have to change its buffer
+        raise InvalidInputError("clearance: could not grow the polygons by it") from None
     return reference, _polygon_set(grown, parts, owners)
 
 

@@ -84,3 +84,20 @@ def test_square_example_edges_at_exactly_alpha():
     grown = shapely.Polygon(inflate_convex(square, 0.5))
     assert grown.exterior.distance(shapely.Polygon(square)) == pytest.approx(0.5, rel=1e-8)
     assert grown.bounds == pytest.approx((-0.5, -0.5, 2.5, 2.5), rel=1e-8)
+
+
+@pytest.mark.parametrize("quad_segs", [1, 2, 4, 8])
+@pytest.mark.parametrize("clearance", [0.05, 0.5, 3.0])
+def test_inflate_polygon_keeps_the_clearance_around_concave_shapes_and_holes(quad_segs,
+                                                                            clearance):
+    from igpath.geometry.inflation import inflate_polygon
+
+    ring = shapely.box(0, 0, 10, 10).difference(shapely.box(2, 2, 8, 8))
+    notch = shapely.Polygon([(12, 0), (20, 0), (20, 8), (17, 8), (17, 3), (15, 3), (15, 8),
+                             (12, 8)])
+    union = shapely.union_all([ring, notch])
+    grown = inflate_polygon(union, clearance, quad_segs)
+    assert shapely.distance(grown.boundary, union) >= clearance
+    # It holds the true offset (a fine buffer lies inside it, chords and all).
+    fine = shapely.buffer(union, clearance * (1 - 1e-6), quad_segs=64)
+    assert shapely.difference(fine, grown).area <= 1e-9 * fine.area

@@ -123,3 +123,16 @@ def test_segment_geometry():
     assert line.geom_type == "LineString" and line.length == 5.0
     point = segment_geometry(np.array([1.0, 2.0]), np.array([1.0, 2.0]))
     assert point.geom_type == "Point" and (point.x, point.y) == (1.0, 2.0)
+
+
+def test_the_vector_forms_of_the_cross_product_agree_with_the_point_form():
+    from igpath.geometry.predicates import cross_xy, vector_cross
+
+    rng = np.random.default_rng(3)
+    o, a, b = rng.normal(size=(3, 50, 2)) * 1e3
+    many = vector_cross(a - o, b - o)
+    assert many.shape == (50,)
+    assert many.tolist() == [cross(o[k], a[k], b[k]) for k in range(50)]  # bit for bit
+    assert cross_xy(a[:, 0], a[:, 1], b[:, 0], b[:, 1]).tolist() == vector_cross(a, b).tolist()
+    assert np.allclose(vector_cross(a, b), np.cross(np.c_[a, 0 * a[:, :1]],
+                                                    np.c_[b, 0 * b[:, :1]])[:, 2])

@@ -2,8 +2,8 @@
 
 from .coercion import as_point, as_vertices
 from .hull import convex_hull, signed_area
-from .inflation import inflate_convex
-from .predicates import cross, segment_enters_interior, segment_geometry
+from .inflation import inflate_all, inflate_convex, inflate_polygon
+from .predicates import cross, cross_xy, segment_enters_interior, segment_geometry, vector_cross
 
 __all__ = [
     "as_point",
@@ -11,7 +11,11 @@ __all__ = [
     "convex_hull",
     "signed_area",
     "inflate_convex",
+    "inflate_all",
+    "inflate_polygon",
     "cross",
+    "cross_xy",
+    "vector_cross",
     "segment_enters_interior",
     "segment_geometry",
 ]

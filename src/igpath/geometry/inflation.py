@@ -1,12 +1,20 @@
-"""Grow a convex polygon by a clearance, so that the result contains the whole disc offset."""
+"""Growing obstacles by the clearance α, the one place it is done, so every path keeps α.
+
+:func:`inflate_convex` grows a convex polygon with edges tangent to the disc offset (the
+convex model); :func:`inflate_polygon` grows any polygon union with GEOS, its radius
+enlarged so the chords of rounded corners keep α (the polygon model). Both results contain
+the whole disc offset.
+"""
 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
+import shapely
 
-__all__ = ["inflate_convex", "DEFAULT_ARC_SEGMENTS"]
+__all__ = ["inflate_convex", "inflate_all", "inflate_polygon", "DEFAULT_ARC_SEGMENTS"]
 
 #: Segments per quarter circle in the rounded corners of an inflated obstacle.
 DEFAULT_ARC_SEGMENTS = 2
@@ -66,3 +74,72 @@ def inflate_convex(
     angles = incoming[owner] + (j + 0.5) * step[owner]
     radius = alpha / np.cos(step / 2)
     return vertices[owner] + radius[owner, None] * np.column_stack([np.cos(angles), np.sin(angles)])
+
+
+def inflate_all(
+    hulls: Sequence[np.ndarray], clearance: float, arc_segments: int = DEFAULT_ARC_SEGMENTS
+) -> list[np.ndarray]:
+    """Grow every convex polygon by ``clearance`` (see :func:`inflate_convex`).
+
+    Parameters
+    ----------
+    hulls : sequence of numpy.ndarray
+        Convex polygons, counter-clockwise.
+    clearance : float
+        The safety threshold α.
+    arc_segments : int
+        Segments per quarter circle of a rounded corner.
+
+    Returns
+    -------
+    list of numpy.ndarray
+        The inflated convex polygons.
+    """
+    return [inflate_convex(h, clearance, arc_segments) for h in hulls]
+
+
+def inflate_polygon(union: shapely.Geometry, clearance: float, quad_segs: int = 4
+                    ) -> shapely.Geometry:
+    """Return ``union`` (any polygons, holes too) grown so that its boundary keeps ``clearance``.
+
+    Parameters
+    ----------
+    union : shapely.Geometry
+        The polygons, non-empty.
+    clearance : float
+        The safety threshold α, > 0.
+    quad_segs : int
+        Segments per quarter circle of the grown corners.
+
+    Returns
+    -------
+    shapely.Geometry
+        The grown polygons; every boundary point lies at least ``clearance`` from ``union``.
+
+    Raises
+    ------
+    ValueError
+        If GEOS's buffer falls short even after enlarging (not expected).
+
+    Notes
+    -----
+    GEOS buffers round corners with chords *inside* the circle of the buffer radius, and an
+    arc of angle φ gets round(φ / q) chords (q = π / (2 quad_segs)), so a chord spans at most
+    1.5 q. A buffer of radius α / cos(0.75 q) keeps every chord at least α from the polygon;
+    the result is checked, and grown further in the (unexpected) case it falls short.
+
+    Examples
+    --------
+    >>> square = shapely.box(0, 0, 1, 1)
+    >>> grown = inflate_polygon(square, 0.5)
+    >>> bool(shapely.distance(grown.boundary, square) >= 0.5)
+    True
+    """
+    step = math.pi / (2 * quad_segs)
+    radius = clearance / math.cos(0.75 * step) * (1 + 1e-9)
+    for _ in range(8):
+        grown = shapely.buffer(union, radius, quad_segs=quad_segs)
+        if shapely.distance(grown.boundary, union) >= clearance:
+            return grown
+        radius *= 1.01
+    raise ValueError("could not grow the polygons by the clearance")  # pragma: no cover

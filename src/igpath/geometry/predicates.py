@@ -8,13 +8,51 @@ tolerance that would have to scale with the coordinates.
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 import shapely
 
-__all__ = ["cross", "segment_geometry", "segment_enters_interior", "INTERIORS_MEET"]
+__all__ = ["cross", "cross_xy", "vector_cross", "segment_geometry", "segment_enters_interior",
+           "INTERIORS_MEET"]
 
 #: DE-9IM pattern: the interiors of the two geometries meet.
 INTERIORS_MEET = "T********"
+
+
+def cross_xy(ux: Any, uy: Any, vx: Any, vy: Any) -> Any:
+    """Return the z-component of u × v from the components: ``ux·vy − uy·vx``.
+
+    The one 2-D cross product of the package; the component form lets the vectorised
+    geometry pass coordinate arrays of any (broadcastable) shape without stacking them.
+
+    Parameters
+    ----------
+    ux, uy, vx, vy : float or numpy.ndarray
+        The two vectors' components.
+
+    Returns
+    -------
+    float or numpy.ndarray
+        > 0 where v lies counter-clockwise of u.
+
+    Examples
+    --------
+    >>> float(cross_xy(1.0, 0.0, 0.0, 1.0))
+    1.0
+    """
+    return ux * vy - uy * vx
+
+
+def vector_cross(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Return u × v for vectors along the last axis (shape (..., 2)), broadcasting.
+
+    Examples
+    --------
+    >>> vector_cross(np.array([[1., 0.], [0., 1.]]), np.array([0., 1.])).tolist()
+    [1.0, 0.0]
+    """
+    return cross_xy(u[..., 0], u[..., 1], v[..., 0], v[..., 1])
 
 
 def cross(o: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
@@ -35,7 +73,7 @@ def cross(o: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
     >>> cross(np.array([0., 0.]), np.array([1., 0.]), np.array([0., 1.]))
     1.0
     """
-    return float((a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]))
+    return float(cross_xy(a[0] - o[0], a[1] - o[1], b[0] - o[0], b[1] - o[1]))
 
 
 def segment_enters_interior(

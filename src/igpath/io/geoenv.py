@@ -28,7 +28,6 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import textwrap
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
@@ -40,6 +39,7 @@ from ..environment import Environment
 from ..errors import InvalidInputError
 from ..geometry.hull import convex_hull
 from ..geometry.inflation import inflate_convex
+from ..geometry.predicates import vector_cross
 from ..options import Safety, WorkspaceOptions, convert_field, parse_option
 from ..planning.base import PlanResult, PlanStatus
 from .geojson import GeoScenario, NoFlyZone, as_lonlat, check_extent
@@ -203,7 +203,7 @@ class GeoEnvironment:
         a, b, m = np.split(self.projection.forward(np.concatenate([p, q, (p + q) / 2])), 3)
         chord = b - a
         norm = np.maximum(np.hypot(chord[:, 0], chord[:, 1]), 1e-300)
-        return np.abs(chord[:, 0] * (m - a)[:, 1] - chord[:, 1] * (m - a)[:, 0]) / norm
+        return np.abs(vector_cross(chord, m - a)) / norm
 
     @staticmethod
     def _endpoint(given: Any, from_file: np.ndarray | None, role: str) -> np.ndarray:
@@ -332,50 +332,6 @@ class GeoEnvironment:
         -------
         matplotlib.axes.Axes
         """
-        import matplotlib.pyplot as plt
-        from matplotlib.patches import Polygon as Patch
-        from mpl_toolkits.axes_grid1.anchored_artists import AnchoredSizeBar
+        from ..plotting import plot_geo
 
-        if ax is None:
-            pts = np.concatenate(self.env.covers + [np.vstack([self.start_m, self.goal_m])])
-            dx, dy = np.ptp(pts, axis=0) + 1e-9
-            _, ax = plt.subplots(figsize=(9, float(np.clip(9 * dy / dx + 1.2, 3.5, 10))))
-        for cover in self.env.covers:
-            ax.add_patch(Patch(cover, closed=True, facecolor="none", edgecolor="0.5",
-                               linestyle="--", linewidth=0.8))
-        for zone in self.zones:
-            for ring in zone.rings:
-                xy = self.projection.forward(ring)
-                ax.add_patch(Patch(xy, closed=True, facecolor="tab:red", alpha=0.35,
-                                   edgecolor="darkred", linewidth=0.8))
-                if zone.name:
-                    cx, cy = xy.mean(axis=0)
-                    ax.annotate(textwrap.fill(zone.name, 14), (cx, cy), fontsize=7,
-                                ha="center", va="center")
-        results = [results] if isinstance(results, GeoPlanResult) else list(results)
-        for res in results:
-            if not res.success:
-                continue
-            p = res.result.path
-            ax.plot(p[:, 0], p[:, 1], "-o", color="tab:blue", markersize=3, linewidth=1.5,
-                    label=f"{res.result.method}: {res.result.length / 1e3:.2f} km, "
-                          f"clearance ≥ {res.clearance_m:.1f} m")
-        for xy, marker, label in ((self.start_m, "ks", "S"), (self.goal_m, "k*", "T")):
-            ax.plot(*xy, marker, markersize=8)
-            ax.annotate(label, xy, textcoords="offset points", xytext=(5, 5))
-        ax.margins(0.06)
-        ax.autoscale_view()
-        ax.set_aspect("equal")
-        ax.set_xlabel(f"east of {self.projection.lon0:.5f}° (m)")
-        ax.set_ylabel(f"north of {self.projection.lat0:.5f}° (m)")
-        span = float(np.diff(ax.get_xlim())[0])
-        bar = 10 ** math.floor(math.log10(max(span / 4, 1e-9)))
-        bar = next(b for b in (5 * bar, 2 * bar, bar) if b <= span / 4)
-        text = f"{bar / 1e3:g} km" if bar >= 1000 else f"{bar:g} m"
-        ax.add_artist(AnchoredSizeBar(ax.transData, bar, text, "lower right", pad=0.5,
-                                      frameon=True, size_vertical=span / 300))
-        if any(r.success for r in results):
-            ax.legend(loc="best", fontsize=8)
-        if title:
-            ax.set_title(title)
-        return ax
+        return plot_geo(self, results, ax, title=title)

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..geometry.predicates import vector_cross
 from ..obstacles import ObstacleSet
 from .base import Deadline
 
@@ -66,7 +67,7 @@ def drop_collinear(path: np.ndarray) -> np.ndarray:
     if len(path) < 3:
         return path
     legs = np.diff(path, axis=0)
-    cross = legs[:-1, 0] * legs[1:, 1] - legs[:-1, 1] * legs[1:, 0]
+    cross = vector_cross(legs[:-1], legs[1:])
     dot = np.einsum("ij,ij->i", legs[:-1], legs[1:])
     scale = np.hypot(legs[:-1, 0], legs[:-1, 1]) * np.hypot(legs[1:, 0], legs[1:, 1])
     straight = (np.abs(cross) <= 1e-12 * scale) & (dot > 0)

@@ -15,6 +15,8 @@ from functools import lru_cache
 
 import numpy as np
 
+from ..geometry.predicates import vector_cross
+
 __all__ = ["Side", "Detour", "side_detours", "shortest_detour", "shorter_side", "sees_vertices"]
 
 
@@ -93,8 +95,8 @@ def sees_vertices(p: np.ndarray, vertices: np.ndarray) -> np.ndarray:
 def _sees(p: np.ndarray, vertices: np.ndarray, ahead: np.ndarray, behind: np.ndarray
           ) -> np.ndarray:
     d = p - vertices
-    left_of_ahead = ahead[:, 0] * d[:, 1] - ahead[:, 1] * d[:, 0] > 0
-    left_of_behind = behind[:, 0] * d[:, 1] - behind[:, 1] * d[:, 0] > 0
+    left_of_ahead = vector_cross(ahead, d) > 0
+    left_of_behind = vector_cross(behind, d) > 0
     return ~(left_of_ahead & left_of_behind)
 
 
@@ -140,7 +142,7 @@ def side_detours(
         inside the obstacle).
     """
     d = t - s
-    cr = d[0] * (vertices[:, 1] - s[1]) - d[1] * (vertices[:, 0] - s[0])
+    cr = vector_cross(d, vertices - s)
     sides = np.sign(cr).astype(np.int8)
     previous, following = _neighbours(len(vertices))
     ahead, behind = vertices[following] - vertices, vertices - vertices[previous]

@@ -31,6 +31,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import shapely
 
+from ..geometry.predicates import cross_xy, vector_cross
 from ..obstacles import ObstacleSet
 
 __all__ = [
@@ -86,7 +87,7 @@ def ring_vertices(geoms: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray
             to_prev /= np.hypot(to_prev[:, 0], to_prev[:, 1])[:, None]
             to_next /= np.hypot(to_next[:, 0], to_next[:, 1])[:, None]
             # Left turn prev -> v -> next  <=>  cross(v - prev, next - v) > 0.
-            turn = -to_prev[:, 0] * to_next[:, 1] + to_prev[:, 1] * to_next[:, 0]
+            turn = vector_cross(to_next, to_prev)
             convex = turn >= -_TANGENT_TOL
             xys.append(pts[convex])
             prevs.append(to_prev[convex])
@@ -119,18 +120,9 @@ def tangent_mask(
     numpy.ndarray of bool
     """
     tol = _TANGENT_TOL * np.hypot(dx, dy)
-    a = dx * to_prev[..., 1] - dy * to_prev[..., 0]
-    b = dx * to_next[..., 1] - dy * to_next[..., 0]
+    a = cross_xy(dx, dy, to_prev[..., 0], to_prev[..., 1])
+    b = cross_xy(dx, dy, to_next[..., 0], to_next[..., 1])
     return ~(((a > tol) & (b < -tol)) | ((a < -tol) & (b > tol)))
-
-
-def _blocked(obstacles: ObstacleSet, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """For each segment a[k]–b[k], whether it enters some obstacle's interior (exact).
-
-    Graph edges are many and mostly long, so they go to the tree in whole batches rather
-    than piece by piece.
-    """
-    return obstacles.blocked_segments(a, b, split_long=False)
 
 
 @dataclass
@@ -158,9 +150,9 @@ class _Links:
 
     def visible(self, p: np.ndarray, targets: np.ndarray) -> np.ndarray:
         """Return which ``targets`` (node indices) ``p`` sees without entering an obstacle."""
-        e_next = self.ex[targets] * p[1] - self.ey[targets] * p[0] + self.const[targets]
+        e_next = cross_xy(self.ex[targets], self.ey[targets], p[0], p[1]) + self.const[targets]
         before = self.prv[targets]
-        e_prev = self.ex[before] * p[1] - self.ey[before] * p[0] + self.const[before]
+        e_prev = cross_xy(self.ex[before], self.ey[before], p[0], p[1]) + self.const[before]
         # Certainly tangent at the target: its own polygon is not entered, skip it there.
         sure = ((e_next >= self.delta) & (e_prev <= -self.delta)) | (
             (e_next <= -self.delta) & (e_prev >= self.delta))
@@ -205,7 +197,8 @@ def general_graph(obstacles: ObstacleSet) -> VisibilityGraph:
         lefts.append(i + lo)
         rights.append(j)
     left, right = np.concatenate(lefts), np.concatenate(rights)
-    free = ~_blocked(obstacles, nodes[left], nodes[right])
+    # Graph edges are many and mostly long: whole batches to the tree, not piece by piece.
+    free = ~obstacles.blocked_segments(nodes[left], nodes[right], split_long=False)
     stats = {"nodes": n, "candidates": len(left), "geos_checked": len(left)}
     return VisibilityGraph(nodes, to_prev, to_next, left[free], right[free], stats)
 
@@ -251,17 +244,18 @@ def convex_graph(obstacles: ObstacleSet) -> VisibilityGraph:
     delta = _MARGIN * scale * scale  # error bound on orientation values, with room to spare
     # A polygon is strictly convex when every vertex turns left by more than the margin.
     ex, ey = nodes[nxt, 0] - nodes[:, 0], nodes[nxt, 1] - nodes[:, 1]
-    turn = ex[prv] * ey - ey[prv] * ex
+    turn = cross_xy(ex[prv], ey[prv], ex, ey)
     strict = np.ones(len(verts), dtype=bool)
     strict[owner[turn <= delta]] = False
 
     # 1. Tangency matrix. e[p, k] = orient(v_k, v_k+1, p) = ex_k (p_y - y_k) - ey_k (p_x - x_k).
-    const = ey * nodes[:, 0] - ex * nodes[:, 1]
+    const = cross_xy(nodes[:, 0], nodes[:, 1], ex, ey)
     tangent = np.empty((n, n), dtype=bool)
     unsure = np.empty((n, n), dtype=bool)
     rows = max(1, _CHUNK_PAIRS // n)
     for lo in range(0, n, rows):
         hi = min(lo + rows, n)
+        # cross_xy(ex, ey, x, y) + const, written in place: these blocks are the memory peak.
         e = ex[None, :] * nodes[lo:hi, 1, None]
         e -= ey[None, :] * nodes[lo:hi, 0, None]
         e += const[None, :]
@@ -291,7 +285,7 @@ def convex_graph(obstacles: ObstacleSet) -> VisibilityGraph:
     # 4. GEOS decides the rest.
     gi = np.concatenate([i[doubt], ci[state == _UNSURE]])
     gj = np.concatenate([j[doubt], cj[state == _UNSURE]])
-    geos_free = ~_blocked(obstacles, nodes[gi], nodes[gj])
+    geos_free = ~obstacles.blocked_segments(nodes[gi], nodes[gj], split_long=False)
     stats.update(grid_blocked=int(deep.sum()), local_tested=len(ci), geos_checked=len(gi))
     # 2. Polygon edges are free.
     edge_i, edge_j = np.minimum(np.arange(n), nxt), np.maximum(np.arange(n), nxt)
@@ -378,7 +372,7 @@ class _ConvexChecker:
                                   np.bincount(owner, stacked[:, 1])]) / sizes[:, None]
         rel = padded - centre[:, None, :]
         edge = np.roll(padded, -1, axis=1) - padded
-        to_edge = (edge[..., 1] * rel[..., 0] - edge[..., 0] * rel[..., 1]) / np.where(
+        to_edge = vector_cross(rel, edge) / np.where(
             valid_edge, np.hypot(edge[..., 0], edge[..., 1]), 1.0)
         self.padded, self.valid_edge, self.centre = padded, valid_edge, centre
         self.outer = np.hypot(rel[..., 0], rel[..., 1]).max(axis=1)
@@ -426,7 +420,7 @@ class _ConvexChecker:
         st = self.state(a[todo], b[todo], own_a[todo], own_b[todo])
         free[todo[st == _BLOCKED]] = False
         unsure = todo[st == _UNSURE]
-        free[unsure] = ~_blocked(self.obstacles, a[unsure], b[unsure])
+        free[unsure] = ~self.obstacles.blocked_segments(a[unsure], b[unsure], split_long=False)
         return free
 
 
@@ -455,14 +449,14 @@ def _separating_axes(a: np.ndarray, b: np.ndarray, poly: np.ndarray, valid: np.n
     ax, ay, bx, by = a[:, 0, None], a[:, 1, None], b[:, 0, None], b[:, 1, None]
     vx, vy = poly[..., 0], poly[..., 1]
     # The segment's own line: the polygon entirely on one side.
-    o = d[:, 0, None] * (vy - ay) - d[:, 1, None] * (vx - ax)
+    o = cross_xy(d[:, 0, None], d[:, 1, None], vx - ax, vy - ay)
     pos, neg = o >= delta, o <= -delta
     seg_sep = pos.all(axis=1) | neg.all(axis=1)
     seg_cross = pos.any(axis=1) & neg.any(axis=1)
     # Each polygon edge's line: both end points outside it.
     edge = np.roll(poly, -1, axis=1) - poly
-    ea = edge[..., 0] * (ay - vy) - edge[..., 1] * (ax - vx)
-    eb = edge[..., 0] * (by - vy) - edge[..., 1] * (bx - vx)
+    ea = cross_xy(edge[..., 0], edge[..., 1], ax - vx, ay - vy)
+    eb = cross_xy(edge[..., 0], edge[..., 1], bx - vx, by - vy)
     edge_sep = valid & (ea <= -delta) & (eb <= -delta)
     edge_cross = ~valid | (ea >= delta) | (eb >= delta)
     free = seg_sep | edge_sep.any(axis=1)
