@@ -203,3 +203,14 @@ def test_the_default_clearance_is_defined_once():
 def test_query_options_defaults():
     q = QueryOptions()
     assert (q.model.value, q.time_limit, q.compare) == ("hull", None, False)
+
+
+def test_remembered_options_still_tell_1_from_true():
+    env = igpath.Environment([BOX])
+    assert env.plan((0, 0), (10, 0), shortcut=True).success
+    with pytest.raises(InvalidInputError, match="^shortcut: expected True or False, got 1"):
+        env.plan((0, 0), (10, 0), shortcut=1)
+    assert env.plan((0, 0), (10, 0), max_depth=3).success
+    assert env.plan((0, 0), (10, 0), max_depth=np.int64(3)).success
+    with pytest.raises(InvalidInputError, match="max_depth"):
+        env.plan((0, 0), (10, 0), max_depth=3.0)

@@ -108,7 +108,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
             ok = False
             print(f"goal {_fmt_point(goal)}: {res.status.value} ({res.message}), "
                   f"{seconds * 1e3:.3f} ms")
-    output = PlanOutput(results, scenario.goals, scenario.start, env.obstacles)
+    output = PlanOutput(results, scenario.goals, scenario.start, env.convex_covers)
     for path in args.out or []:
         write_output(path, output)
     if args.plot:
@@ -162,7 +162,7 @@ def _cmd_plan_geo(args: argparse.Namespace) -> int:
                                      "min_clearance_m": round(res.clearance_m, 3)
                                      if np.isfinite(res.clearance_m) else None},
                          **mission_options)
-    output = PlanOutput([res.result], [genv.goal_m], genv.start_m, genv.env.obstacles,
+    output = PlanOutput([res.result], [genv.goal_m], genv.start_m, genv.env.convex_covers,
                         extra={"projection": genv.projection.to_dict()}, geo=mission)
     for path in outputs:
         write_output(path, output)

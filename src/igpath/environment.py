@@ -113,6 +113,7 @@ class Environment:
         self.workspace = Workspace(obstacles, clearance=clearance, safety=safety, bounds=bounds,
                                    arc_segments=arc_segments)
         self._planners: dict[tuple, Planner] = {}
+        self._checked: dict[tuple, tuple[type[Planner], Any]] = {}
 
     # -- the workspace, read through -------------------------------------------------------
     @property
@@ -265,7 +266,14 @@ class Environment:
 
     def _planner_spec(self, method: str, model: ObstacleModel, options: dict[str, Any]
                       ) -> tuple[type[Planner], Any]:
-        """Check the method, its capabilities against the query, and its options."""
+        """Check the method, its capabilities against the query, and its options.
+
+        Many queries repeat the same options: a checked set is remembered, keyed by each
+        value's type as well (1 == True, but only True is a flag).
+        """
+        key = _memo_key(method, model, options)
+        if key is not None and key in self._checked:
+            return self._checked[key]
         cls = planner_class(method)
         caps = cls.capabilities
         if model not in caps.obstacle_models:
@@ -274,7 +282,10 @@ class Environment:
                 f"model: method {method!r} supports only {supported}, not {model.value!r}")
         if caps.needs_bounds and self.workspace.bounds is None:
             raise InvalidInputError(f"bounds: method {method!r} needs the flight area's bounds")
-        return cls, cls.parse_options(options)
+        checked = cls, cls.parse_options(options)
+        if key is not None and len(self._checked) < _MEMO_SIZE:
+            self._checked[key] = checked
+        return checked
 
     def _prepared(self, cls: type[Planner], method: str, model: ObstacleModel,
                   options: Any) -> Planner:
@@ -395,6 +406,20 @@ class Environment:
         length = float(np.hypot(legs[:, 0], legs[:, 1]).sum())
         return PlanResult(PlanStatus.SUCCESS, world, length, verdict.min_clearance, method,
                           out.message, stats)
+
+
+# Distinct option sets remembered per environment (a sweep may try many).
+_MEMO_SIZE = 256
+
+
+def _memo_key(method: str, model: ObstacleModel, options: dict[str, Any]) -> tuple | None:
+    """Return a key for a set of options, or None when a value cannot be a key."""
+    key = (method, model, tuple(sorted((k, type(v), v) for k, v in options.items())))
+    try:
+        hash(key)
+    except TypeError:
+        return None
+    return key
 
 
 def _empty_result(status: PlanStatus, method: str, message: str, stats: dict) -> PlanResult:

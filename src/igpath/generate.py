@@ -10,7 +10,7 @@ import shapely
 
 from .errors import InvalidInputError
 from .geometry.hull import convex_hull
-from .options import DEFAULT_CLEARANCE, WorkspaceOptions, convert_field
+from .options import DEFAULT_CLEARANCE, OptionSpec, WorkspaceOptions, convert, convert_field
 from .scenario import Scenario
 
 __all__ = ["random_convex_polygon", "random_obstacles", "random_scenario", "PAPER_START"]
@@ -92,11 +92,8 @@ def random_obstacles(
     list of numpy.ndarray
         Counter-clockwise convex polygons.
     """
-    # area² must stay finite: the default radii come from it.
-    if not (area > 0 and math.isfinite(area * area)):
-        raise InvalidInputError(f"area: must be a positive number (below 1e150), got {area!r}")
-    if count < 0:
-        raise InvalidInputError(f"obstacles: must be >= 0, got {count!r}")
+    area = convert("area", area, _AREA)
+    count = convert("obstacles", count, _COUNT)
     if count > MAX_RANDOM_OBSTACLES:
         # Placement tests every new obstacle against all placed ones: quadratic.
         raise InvalidInputError(
@@ -125,9 +122,16 @@ def random_obstacles(
     return placed
 
 
+# The generator's numbers, checked by the one conversion rule. area² must stay finite: the
+# default radii come from it.
+_AREA = OptionSpec("number", minimum=0.0, exclusive_minimum=True, maximum=1e150)
+_COUNT = OptionSpec("integer", minimum=0)
+_SEED = OptionSpec("integer", minimum=0)
+_GOALS = OptionSpec("integer", minimum=1)
+
+
 def _check_seed(seed: object) -> None:
-    if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
-        raise InvalidInputError(f"seed: must be a whole number >= 0, got {seed!r}")
+    convert("seed", seed, _SEED)
 
 
 def random_scenario(
@@ -160,8 +164,7 @@ def random_scenario(
     -------
     Scenario
     """
-    if isinstance(goals, bool) or not isinstance(goals, int | np.integer) or goals < 1:
-        raise InvalidInputError(f"goals: must be a whole number >= 1, got {goals!r}")
+    goals = convert("goals", goals, _GOALS)
     clearance = convert_field(WorkspaceOptions, "clearance", clearance)
     obstacles = random_obstacles(area, count, seed, **kwargs)  # type: ignore[arg-type]
     rng = np.random.default_rng([seed, 1])

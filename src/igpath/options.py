@@ -25,10 +25,12 @@ clearance: expected a number, got '0.5'
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 from enum import StrEnum
+from types import MappingProxyType
 from typing import Any, ClassVar, Literal, TypeVar
 
 import numpy as np
@@ -220,8 +222,9 @@ def convert(name: str, value: object, spec: OptionSpec) -> Any:
         assert spec.choices is not None
         if isinstance(value, spec.choices):
             return value
-        check_choice(name, value, [m.value for m in spec.choices])
-        return spec.choices(value)
+        if isinstance(value, str) and value in spec.choices._value2member_map_:
+            return spec.choices(value)
+        check_choice(name, value, [m.value for m in spec.choices])  # raises, listing them
     if spec.kind == "integer":
         if not isinstance(value, int | np.integer) or isinstance(value, bool | np.bool_):
             raise InvalidInputError(f"{name}: expected {spec.describe()}, got {value!r}")
@@ -242,7 +245,8 @@ def convert(name: str, value: object, spec: OptionSpec) -> Any:
     return number
 
 
-def option_fields(options_class: type) -> dict[str, OptionSpec]:
+@functools.cache
+def option_fields(options_class: type) -> Mapping[str, OptionSpec]:
     """Return the options an options dataclass declares, by name, in declaration order.
 
     Parameters
@@ -252,10 +256,12 @@ def option_fields(options_class: type) -> dict[str, OptionSpec]:
 
     Returns
     -------
-    dict of str to OptionSpec
+    mapping of str to OptionSpec
+        Read-only (computed once per class: every query converts its options).
     """
-    return {f.name: f.metadata["igpath_option"] for f in dataclasses.fields(options_class)
-            if "igpath_option" in f.metadata}
+    return MappingProxyType({f.name: f.metadata["igpath_option"]
+                             for f in dataclasses.fields(options_class)
+                             if "igpath_option" in f.metadata})
 
 
 def convert_field(options_class: type, name: str, value: object, label: str | None = None

@@ -231,8 +231,8 @@ class GeoEnvironment:
                 raise InvalidInputError(f"{text} lies inside no-fly zone {zone.label}")
             raise InvalidInputError(f"{text} lies inside the convex cover of no-fly zone "
                                     f"{zone.label} (igpath flies around each zone's convex hull)")
-        covers = self.env.planning_obstacles()
-        inside = covers.containing(self.env.to_local(xy))
+        covers = self.env.workspace.grown_covers()
+        inside = covers.containing(self.env.workspace.to_local(xy))
         if len(inside):
             zones = self.zone_of(covers.sources[int(inside[0])])
             z = min(zones, key=lambda i: float(shapely.distance(point, self._zone_geoms[i])))
