@@ -4,6 +4,7 @@ from .detect import ZoneFormat, detect_format, parse_zones, read_zones
 from .ed269 import parse_ed269
 from .ed318 import parse_ed318
 from .schedule import Applicability, DailyPeriod
+from .selection import AvoidedVolume, Decision, Selection, Why, select_zones
 from .zones import GeoZone, Limit, Restriction, VerticalReference, ZoneFile, ZoneVolume
 
 __all__ = [
@@ -21,4 +22,9 @@ __all__ = [
     "VerticalReference",
     "ZoneFile",
     "ZoneVolume",
+    "AvoidedVolume",
+    "Decision",
+    "Selection",
+    "Why",
+    "select_zones",
 ]
