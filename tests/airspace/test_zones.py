@@ -24,7 +24,8 @@ _AGL120 = Limit(120.0, VerticalReference.AGL)
 
 @pytest.mark.parametrize("text, member", [
     ("PROHIBITED", Restriction.PROHIBITED), ("REQ_AUTHORISATION", Restriction.REQ_AUTHORISATION),
-    ("REQ_AUTHORIZATION", Restriction.REQ_AUTHORISATION), (" conditional ", Restriction.CONDITIONAL),
+    ("REQ_AUTHORIZATION", Restriction.REQ_AUTHORISATION),
+    (" conditional ", Restriction.CONDITIONAL),
     ("No_Restriction", Restriction.NO_RESTRICTION)])
 def test_restrictions_in_either_spelling(text: str, member: Restriction) -> None:
     assert Restriction.parse(text, "restriction") is member
