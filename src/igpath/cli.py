@@ -252,6 +252,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     from .bench.cli import add_bench_parser
     add_bench_parser(sub)
+    from .airspace.cli import add_zones_parser
+    add_zones_parser(sub)
     return parser
 
 

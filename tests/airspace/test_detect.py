@@ -50,3 +50,12 @@ def test_format_overrides_detection() -> None:
 def test_an_unknown_format_is_refused_before_reading(tmp_path: Path) -> None:
     with pytest.raises(InvalidInputError, match="format: 'ed999' is not valid; choose one of"):
         read_zones(tmp_path / "missing.json", format="ed999")
+
+
+def test_plain_geojson_no_fly_zones_are_not_taken_for_ed318() -> None:
+    with pytest.raises(InvalidInputError, match="without ED-318 zones .* igpath plan"):
+        read_zones(EXAMPLES / "heathrow-illustrative.geojson")
+    # ... unless asked: then its first feature is refused for what ED-318 needs.
+    with pytest.raises(InvalidInputError, match="feature 0 .*: type: None is not a restriction"):
+        read_zones(EXAMPLES / "heathrow-illustrative.geojson", format="ed318")
+    assert detect_format({"type": "FeatureCollection", "features": []}) is ZoneFormat.ED318

@@ -51,9 +51,14 @@ def detect_format(data: Any) -> ZoneFormat:
         return ZoneFormat.ED318
     if looks_like_ed269(data):
         return ZoneFormat.ED269
+    if isinstance(data, dict) and data.get("type") == "FeatureCollection":
+        raise InvalidInputError(
+            "not a geozone file: a GeoJSON FeatureCollection without ED-318 zones (no "
+            "feature has an identifier or a layer); hand-drawn no-fly zones are planned with "
+            "igpath plan, or pass format='ed318' (--format ed318) to read it as ED-318")
     raise InvalidInputError(
         "not a geozone file: expected ED-269 ({title, description, features[]} whose features "
-        "have a geometry list) or ED-318 (a GeoJSON FeatureCollection); pass format= "
+        "have a geometry list) or ED-318 (a GeoJSON FeatureCollection of zones); pass format= "
         "(--format) to read it as one of them")
 
 

@@ -42,8 +42,28 @@ _MAX_COLLECTION_DEPTH = 4
 
 
 def looks_like_ed318(data: Any) -> bool:
-    """Tell whether decoded JSON is a GeoJSON FeatureCollection."""
-    return isinstance(data, Mapping) and data.get("type") == "FeatureCollection"
+    """Tell whether decoded JSON is a FeatureCollection of ED-318 zones.
+
+    A plain GeoJSON FeatureCollection (hand-drawn no-fly zones) is not: among its first
+    features one must carry an ED-318 ``type`` or ``identifier`` property, or a ``layer``.
+    An empty collection is taken as ED-318 with no zones.
+    """
+    if not isinstance(data, Mapping) or data.get("type") != "FeatureCollection":
+        return False
+    features = data.get("features")
+    if not isinstance(features, list) or not features:
+        return True
+    return any(_has_ed318_marks(f) for f in features[:5])
+
+
+def _has_ed318_marks(feature: Any) -> bool:
+    if not isinstance(feature, Mapping):
+        return False
+    props, geometry = feature.get("properties"), feature.get("geometry")
+    if isinstance(props, Mapping) and ("layer" in props or "identifier" in props
+                                       or "limitedApplicability" in props):
+        return True
+    return isinstance(geometry, Mapping) and ("layer" in geometry or "geometries" in geometry)
 
 
 def parse_ed318(data: Any) -> ZoneFile:

@@ -1,0 +1,100 @@
+"""``igpath zones FILE``: which zones of an ED-269 / ED-318 file a flight avoids, and why.
+
+Reads the file (format told by content unless ``--format``), decides per volume for the
+flight described by ``--at``, ``--authorised``, ``--home-amsl`` and ``--altitude``, and
+prints one line per volume (avoided or ignored, and why) with the assumptions made. It writes
+no file. Bad input exits 2 with one line on stderr and nothing on stdout.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+from collections import Counter
+from datetime import datetime
+
+__all__ = ["add_zones_parser", "parse_at"]
+
+
+def parse_at(text: str) -> datetime:
+    """Read ``--at``: an ISO 8601 / RFC 3339 time with its offset (``Z`` for UTC).
+
+    Examples
+    --------
+    >>> parse_at("2022-06-18T20:00:00Z").isoformat()
+    '2022-06-18T20:00:00+00:00'
+    """
+    try:
+        value = datetime.fromisoformat(text.strip())
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected a time like 2022-06-18T20:00:00Z, got {text!r}") from None
+    if value.tzinfo is None:
+        raise argparse.ArgumentTypeError(
+            f"{text!r} has no timezone; add Z for UTC (2022-06-18T20:00:00Z)")
+    return value
+
+
+def _metres(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected metres, got {text!r}") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"must be a finite number of metres, got {text!r}")
+    return value
+
+
+def _cmd_zones(args: argparse.Namespace) -> int:
+    from . import read_zones, select_zones
+
+    if args.altitude is not None and args.altitude < 0:
+        from ..errors import InvalidInputError
+
+        raise InvalidInputError(f"--altitude: must be >= 0 metres above home, got "
+                                f"{args.altitude:g}")
+    zone_file = read_zones(args.file, format=args.format)
+    band = (0.0, math.inf if args.altitude is None else args.altitude)
+    selection = select_zones(zone_file.zones, at=args.at, authorised=args.authorised or (),
+                             home_amsl_m=args.home_amsl, band=band)
+    title = f" ({zone_file.title})" if zone_file.title else ""
+    print(f"{args.file}: {zone_file.format.upper()}, {len(zone_file.zones)} zones{title}")
+    if selection.decisions:
+        print(selection.table())
+    for zone in zone_file.zones:
+        for note in zone.notes:
+            print(f"read: {zone.label}: {note}")
+    ignored = Counter(d.why.value for d in selection.ignored)
+    why = ", ".join(f"{n} {w}" for w, n in sorted(ignored.items()))
+    zones = len({d.zone.key for d in selection.avoided})
+    print(f"avoided {len(selection.avoided)} of {len(selection.decisions)} volumes "
+          f"({zones} zones); ignored {len(selection.ignored)}" + (f" ({why})" if why else ""))
+    return 0
+
+
+def add_zones_parser(sub: argparse._SubParsersAction) -> None:
+    """Add the ``zones`` subcommand to the ``igpath`` parser.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The subparsers of the ``igpath`` parser.
+    """
+    z = sub.add_parser("zones", help="list which zones of an ED-269 / ED-318 file a flight "
+                                     "avoids, and why")
+    z.add_argument("file", help="ED-269 JSON or ED-318 GeoJSON geozone file")
+    z.add_argument("--format", choices=["ed269", "ed318"], default=None,
+                   help="read as this format (default: told by the content)")
+    z.add_argument("--at", type=parse_at, default=None, metavar="TIME",
+                   help="time of flight, e.g. 2022-06-18T20:00:00Z (default: every zone that "
+                        "could be active is avoided)")
+    z.add_argument("--authorised", "--authorized", dest="authorised", action="append",
+                   metavar="ID", help="a zone identifier the flight is authorised to enter "
+                                      "(repeatable)")
+    z.add_argument("--home-amsl", type=_metres, default=None, metavar="M",
+                   help="home's altitude above mean sea level, metres (without it AMSL floors "
+                        "are taken as the ground and AMSL ceilings as unlimited)")
+    z.add_argument("--altitude", type=_metres, default=None, metavar="M",
+                   help="highest altitude of the flight, metres above home (default: any); "
+                        "volumes entirely above it are ignored")
+    z.set_defaults(func=_cmd_zones)
