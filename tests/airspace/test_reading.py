@@ -89,3 +89,15 @@ def test_strict_geometry_is_not_tidied_away() -> None:
     shape = {"type": "Polygon", "coordinates": [ring]}
     with pytest.raises(InvalidInputError, match="fewer than 3 distinct positions"):
         parse_ed269(ed269_doc(ed269_feature(volumes=[ed269_volume(shape=shape)])))
+
+
+def test_names_and_identifiers_are_kept_on_one_line() -> None:
+    feature = ed269_feature("A\nB\x00C", name="two\n  lines\tand\x07 a bell")
+    (z,) = parse_ed269(ed269_doc(feature)).zones
+    assert (z.identifier, z.name) == ("A BC", "two lines and a bell")
+    feature = ed269_feature("X\n1", volumes=[ed269_volume(uom="KM")])
+    with pytest.raises(InvalidInputError) as info:
+        parse_ed269(ed269_doc(feature))
+    assert "\n" not in str(info.value) and "feature 0 (X 1)" in str(info.value)
+    blank = ed269_feature(" \n ")
+    assert parse_ed269(ed269_doc(blank)).zones[0].identifier == "#0"

@@ -203,3 +203,9 @@ def test_the_table_lists_every_volume_and_its_reason() -> None:
 def test_bad_flight_parameters_are_refused(kwargs: dict, message: str) -> None:
     with pytest.raises(InvalidInputError, match=message):
         select_zones(_zones(ed269_feature()), **kwargs)
+
+
+def test_an_out_of_range_time_is_refused() -> None:
+    far = datetime(9999, 12, 31, 23, 59, tzinfo=timezone(timedelta(hours=-14)))
+    with pytest.raises(InvalidInputError, match="out of range"):
+        select_zones(_zones(ed269_feature()), at=far)

@@ -11,7 +11,6 @@ told apart; each tidying is recorded in the zone's ``notes``.
 
 from __future__ import annotations
 
-import math
 from collections import Counter
 from collections.abc import Mapping
 from dataclasses import replace
@@ -26,12 +25,15 @@ from .circles import circle_polygon
 from .schedule import DAYS, Applicability, DailyPeriod, parse_datetime, parse_time_of_day
 from .zones import FEET_M, GeoZone, Limit, VerticalReference
 
-__all__ = ["check_limits", "kind", "feature_label", "number", "text_of", "read_ring",
+__all__ = ["check_limits", "one_line", "kind", "feature_label", "number", "text_of", "read_ring",
            "read_polygon", "read_circle", "read_limit", "read_applicability", "read_identifier",
-           "read_uspace_class", "finish_zones", "MAX_IDENTIFIER"]
+           "read_uspace_class", "finish_zones", "MAX_IDENTIFIER", "MAX_LIMIT_M"]
 
 #: The longest identifier both formats allow (longer ones are kept, with a note).
 MAX_IDENTIFIER = 7
+
+#: The largest vertical limit accepted, metres either way (airspace ends ~20 km up).
+MAX_LIMIT_M = 1e6
 
 _UNITS = {"M": 1.0, "FT": FEET_M}
 
@@ -59,7 +61,7 @@ def text_of(value: Any) -> str:
     English is preferred when several languages are given; anything else reads as "".
     """
     if isinstance(value, str):
-        return value
+        return one_line(value)
     if isinstance(value, int | float) and not isinstance(value, bool):
         return str(value)
     if isinstance(value, Mapping):
@@ -72,6 +74,14 @@ def text_of(value: Any) -> str:
                    .startswith("en")]
         return (english or [t for _, t in texts] or [""])[0]
     return ""
+
+
+def one_line(text: str) -> str:
+    """Return ``text`` on one line: whitespace runs become one space, control characters go.
+
+    Names and identifiers end up in one-line messages and tables.
+    """
+    return " ".join("".join(c for c in part if c.isprintable()) for part in text.split())
 
 
 def read_ring(coords: Any, what: str, notes: list[str]) -> np.ndarray:
@@ -142,8 +152,9 @@ def read_limit(value: Any, unit: Any, reference: Any, what: str, *,
     if value is None and missing is not None:
         return Limit(missing, ref, f"(none) {ref.value}")
     metres = number(value, what) * factor
-    if not math.isfinite(metres):
-        raise InvalidInputError(f"{what}: {value!r} is too large")
+    if not abs(metres) <= MAX_LIMIT_M:
+        raise InvalidInputError(f"{what}: {value:g} {unit} is beyond ±{MAX_LIMIT_M:g} m; not "
+                                "an airspace limit")
     return Limit(metres, ref, f"{value:g} {unit} {ref.value}")
 
 
@@ -228,7 +239,10 @@ def read_identifier(value: Any, index: int, notes: list[str]) -> str:
     if isinstance(value, bool) or not isinstance(value, str | int | float):
         raise InvalidInputError(f"feature {index}: identifier must be a string, got "
                                 f"{kind(value)}")
-    text = value if isinstance(value, str) else str(value)
+    text = one_line(value) if isinstance(value, str) else str(value)
+    if not text:
+        notes.append("blank identifier; named by its index")
+        return f"#{index}"
     if len(text) > MAX_IDENTIFIER:
         notes.append(f"identifier {text[:40]!r} is longer than {MAX_IDENTIFIER} characters")
     return text[:200]

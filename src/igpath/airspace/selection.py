@@ -309,7 +309,10 @@ def _check_at(at: datetime | None) -> datetime | None:
     if at.tzinfo is None or at.utcoffset() is None:
         raise InvalidInputError(f"at: {at.isoformat()} has no timezone; give it in UTC "
                                 "(e.g. 2022-06-18T20:00:00Z)")
-    return at.astimezone(UTC)
+    try:
+        return at.astimezone(UTC)
+    except OverflowError:
+        raise InvalidInputError(f"at: {at.isoformat()} is out of range") from None
 
 
 def _check_band(band: Sequence[float]) -> tuple[float, float]:

@@ -70,7 +70,7 @@ class Restriction(StrEnum):
             if text in cls.__members__:
                 return cls[text]
         listed = ", ".join(m.value for m in cls)
-        raise InvalidInputError(f"{what}: {value!r} is not a restriction; expected one of "
+        raise InvalidInputError(f"{what}: {value!r:.60} is not a restriction; expected one of "
                                 f"{listed} (REQ_AUTHORIZATION is accepted too)")
 
 
