@@ -179,8 +179,9 @@ def test_avoided_volumes_are_footprints_and_limits_ready_for_prisms() -> None:
     proj = LocalProjection.around(np.concatenate([r for a in avoided for r in a.rings]))
     for a in avoided:
         outer, *holes = (proj.forward(r) for r in a.rings)
-        footprint = shapely.Polygon(outer, holes)
-        assert footprint.is_valid and footprint.area > 0 and a.bottom_m < a.top_m
+        footprint = a.footprint_in(proj)  # the lon/lat edges, projected and contained
+        assert footprint.is_valid and a.bottom_m < a.top_m
+        assert footprint.covers(shapely.Polygon(outer, holes).buffer(-0.05))
     prison = next(a for a in avoided if "EXA0001" in a.label)
     centre = proj.forward(np.array([-0.485, 51.472]))
     ring_xy = proj.forward(prison.rings[0])

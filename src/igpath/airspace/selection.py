@@ -27,10 +27,13 @@ from datetime import UTC, datetime
 from enum import StrEnum
 
 import numpy as np
+import shapely
 
 from ..errors import InvalidInputError
 from ..io.geojson import _finite as _is_finite
+from ..io.projection import LocalProjection
 from .circles import DEFAULT_TOLERANCE_M
+from .footprints import project_footprint
 from .schedule import zone_active_at
 from .zones import GeoZone, Limit, Restriction, VerticalReference, ZoneVolume
 
@@ -118,6 +121,21 @@ class AvoidedVolume:
     bottom_m: float
     top_m: float
     decision: Decision
+
+    def footprint_in(self, projection: LocalProjection) -> shapely.Polygon:
+        """Return the footprint in ``projection``'s metres, grown to contain the true edges.
+
+        Parameters
+        ----------
+        projection : LocalProjection
+            The planning frame.
+
+        Returns
+        -------
+        shapely.Polygon
+            See :func:`~igpath.airspace.footprints.project_footprint`.
+        """
+        return project_footprint(self.rings, projection)
 
 
 @dataclass(frozen=True, eq=False)
