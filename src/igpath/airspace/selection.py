@@ -273,8 +273,7 @@ def select_zones(zones: Iterable[GeoZone], *, at: datetime | None = None,
             else:
                 when = ("active at " + at.strftime("%Y-%m-%dT%H:%M:%SZ") if at is not None
                         else "may be active (no time of flight given)")
-                why, reason = Why.AVOIDED, (f"{zone.restriction.value}, {when}, "
-                                            f"{_m(bottom)}–{_m(top)} m above home meets the "
+                why, reason = Why.AVOIDED, (f"{zone.restriction.value}, {when}, meets the "
                                             f"flight band {_m(lo)}–{_m(hi)} m")
             decisions.append(Decision(zone, k, why, reason, bottom, top))
     for name in sorted(wanted - used):
