@@ -99,7 +99,8 @@ def test_malformed_files_are_refused(tmp_path: Path, capsys, name: str) -> None:
     with pytest.raises(InvalidInputError) as info:
         read_zones(path)
     assert str(info.value).startswith(str(path))
-    assert_refused(*run_zones(path, capsys))
+    out = tmp_path / "zones.geojson"
+    assert_refused(*run_zones(path, capsys, "-o", str(out)), written=out)
 
 
 _numbers = st.one_of(st.floats(allow_nan=False, allow_infinity=False),
@@ -168,9 +169,12 @@ def test_the_cli_never_crashes_on_any_zone_file(tmp_path: Path, capsys, data: ob
         text = text[: int(len(text) * cut / 0.3)]
     path = tmp_path / "z.json"
     path.write_text(text, encoding="utf-8")
-    code, out, err = run_zones(path, capsys)
+    written = tmp_path / "zones.geojson"
+    written.unlink(missing_ok=True)
+    code, out, err = run_zones(path, capsys, "-o", str(written))
     assert code in (0, 2)
     if code == 2:
-        assert_refused(code, out, err)
+        assert_refused(code, out, err, written)
     else:
-        assert err == "" and out.splitlines()[-1].startswith("avoided ")
+        assert err == "" and out.splitlines()[-1] == f"wrote {written}"
+        assert json.loads(written.read_text())["type"] == "FeatureCollection"

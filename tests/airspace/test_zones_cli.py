@@ -40,6 +40,15 @@ def test_the_readme_example(capsys) -> None:
                                     "1 authorised, 1 no restriction, 1 not active)")
 
 
+def test_the_decisions_as_geojson(tmp_path: Path, capsys) -> None:
+    out_path = tmp_path / "zones.geojson"
+    code, out, _ = run_zones(EXAMPLE, capsys, "--altitude", "40", "-o", str(out_path))
+    assert code == 0 and out.splitlines()[-1] == f"wrote {out_path}"
+    data = json.loads(out_path.read_text())
+    assert len(data["features"]) == 8 and data["band_m"] == [0.0, 40.0]
+    assert [f["properties"]["avoided"] for f in data["features"]].count(False) == 2
+
+
 def test_without_options_everything_that_could_apply_is_avoided(capsys) -> None:
     code, out, _ = run_zones(EXAMPLE, capsys)
     assert code == 0
@@ -76,14 +85,22 @@ def test_bad_options_exit_2_with_one_line(capsys, options: tuple[str, ...]) -> N
     assert_refused(code, out, err)
 
 
-def test_bad_files_exit_2_with_one_line(tmp_path: Path, capsys) -> None:
+def test_bad_files_exit_2_with_one_line_and_write_nothing(tmp_path: Path, capsys) -> None:
     bad = ed269_doc(ed269_feature(volumes=[{"uomDimensions": "KM"}]))
     (tmp_path / "bad.json").write_text(json.dumps(bad))
+    written = tmp_path / "zones.geojson"
     for path in (tmp_path / "bad.json", tmp_path / "missing.json",
                  ROOT / "examples" / "heathrow-illustrative.geojson"):
-        code, out, err = run_zones(path, capsys)
-        assert_refused(code, out, err)
+        code, out, err = run_zones(path, capsys, "-o", str(written))
+        assert_refused(code, out, err, written)
         assert str(path) in err
+
+
+@pytest.mark.parametrize("target", ["zones.kml", "no-such-folder/zones.geojson"])
+def test_bad_outputs_are_refused_before_reading(tmp_path: Path, capsys, target: str) -> None:
+    code, out, err = run_zones(tmp_path / "missing.json", capsys, "-o", str(tmp_path / target))
+    assert_refused(code, out, err, tmp_path / target if "/" not in target else None)
+    assert target in err and "missing.json" not in err
 
 
 def test_the_at_option() -> None:

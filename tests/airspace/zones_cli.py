@@ -17,9 +17,14 @@ def run_zones(path: Path | str, capsys: pytest.CaptureFixture[str], *options: st
     return code, captured.out, captured.err
 
 
-def assert_refused(code: int, out: str, err: str) -> None:
-    """Exit 2, one ``igpath…: error: …`` line on stderr, nothing on stdout."""
+def assert_refused(code: int, out: str, err: str, written: Path | None = None) -> None:
+    """Exit 2, one ``igpath…: error: …`` line on stderr, nothing on stdout, no file left."""
     assert code == 2
     lines = err.splitlines()
     assert len(lines) == 1 and lines[0].startswith("igpath") and ": error: " in lines[0]
     assert out == ""
+    if written is not None:
+        assert not written.exists()
+        leftovers = [p.name for p in written.parent.iterdir()
+                     if p.name.startswith(f".{written.name}.")]
+        assert not leftovers, f"temporary output files left behind: {leftovers}"

@@ -2,16 +2,19 @@
 
 Reads the file (format told by content unless ``--format``), decides per volume for the
 flight described by ``--at``, ``--authorised``, ``--home-amsl`` and ``--altitude``, and
-prints one line per volume (avoided or ignored, and why) with the assumptions made. It writes
-no file. Bad input exits 2 with one line on stderr and nothing on stdout.
+prints one line per volume (avoided or ignored, and why) with the assumptions made; ``-o
+zones.geojson`` also writes them as GeoJSON for a map. Bad input exits 2 with one line on
+stderr, nothing on stdout and no file written.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import math
 from collections import Counter
 from datetime import datetime
+from pathlib import Path
 
 __all__ = ["add_zones_parser", "parse_at"]
 
@@ -53,6 +56,9 @@ def _cmd_zones(args: argparse.Namespace) -> int:
 
         raise InvalidInputError(f"--altitude: must be >= 0 metres above home, got "
                                 f"{args.altitude:g}")
+    outputs = list(args.out or [])
+    for path in outputs:
+        _check_output(path)
     zone_file = read_zones(args.file, format=args.format)
     band = (0.0, math.inf if args.altitude is None else args.altitude)
     selection = select_zones(zone_file.zones, at=args.at, authorised=args.authorised or (),
@@ -69,7 +75,25 @@ def _cmd_zones(args: argparse.Namespace) -> int:
     zones = len({d.zone.key for d in selection.avoided})
     print(f"avoided {len(selection.avoided)} of {len(selection.decisions)} volumes "
           f"({zones} zones); ignored {len(selection.ignored)}" + (f" ({why})" if why else ""))
+    if outputs:
+        from ..io.atomic import write_atomic
+        from .export import selection_to_geojson
+
+        text = json.dumps(selection_to_geojson(selection, title=zone_file.title), indent=1)
+        for path in outputs:
+            write_atomic(path, text + "\n")
+            print(f"wrote {path}")
     return 0
+
+
+def _check_output(path: str) -> None:
+    """Refuse an output igpath cannot write before reading anything, so nothing is half done."""
+    from ..errors import InvalidInputError
+
+    if Path(path).suffix.lower() not in (".geojson", ".json"):
+        raise InvalidInputError(f"{path}: igpath zones writes .geojson (or .json) only")
+    if not Path(path).resolve().parent.is_dir():
+        raise InvalidInputError(f"{path}: the folder does not exist")
 
 
 def add_zones_parser(sub: argparse._SubParsersAction) -> None:
@@ -97,4 +121,7 @@ def add_zones_parser(sub: argparse._SubParsersAction) -> None:
     z.add_argument("--altitude", type=_metres, default=None, metavar="M",
                    help="highest altitude of the flight, metres above home (default: any); "
                         "volumes entirely above it are ignored")
+    z.add_argument("-o", "--out", action="append", metavar="PATH.geojson",
+                   help="also write every volume's footprint and decision as GeoJSON "
+                        "(repeatable)")
     z.set_defaults(func=_cmd_zones)
