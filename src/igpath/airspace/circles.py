@@ -1,22 +1,26 @@
 """Circular zones as polygons that contain them, so a clearance kept from one is kept from both.
 
 A published circle is the set of points within ``radius`` metres (geodesic) of its centre.
-In an azimuthal equidistant projection centred on it (:class:`~igpath.io.projection.
-LocalProjection`) distances from the centre are exact, so the circle is a true circle there,
-and a regular polygon whose *edges* are tangent to a slightly larger circle contains it.
-The polygon is handed on in lon/lat with edges straight in lon/lat (RFC 7946), which bow a
-little in the projection; each edge is therefore sampled, and the polygon is grown until
-every sampled edge stays outside the circle by a margin.
+In an azimuthal equidistant projection centred on it distances from the centre are exact, so
+the circle is a true circle there, and a regular polygon whose *edges* are tangent to a
+slightly larger circle contains it. That projection is polar coordinates of the geodesic from
+the centre — (distance, azimuth) — so it is computed with :class:`pyproj.Geod` alone (``fwd``
+places a vertex, ``inv`` measures a point), without building a projection per circle. The
+polygon is handed on in lon/lat with edges straight in lon/lat (RFC 7946), which bow a little
+in the projection; each edge is therefore sampled, and the polygon is grown until every
+sampled edge stays outside the circle by a margin.
 """
 
 from __future__ import annotations
 
 import math
+from functools import cache
+from typing import Any
 
 import numpy as np
 
 from ..errors import InvalidInputError
-from ..io.projection import MAX_RADIUS_M, LocalProjection
+from ..io.projection import MAX_RADIUS_M
 
 __all__ = ["circle_polygon", "DEFAULT_TOLERANCE_M", "MIN_SIDES", "MAX_SIDES"]
 
@@ -55,6 +59,7 @@ def circle_polygon(center: np.ndarray, radius_m: float, *,
 
     Examples
     --------
+    >>> from igpath.io.projection import LocalProjection
     >>> ring = circle_polygon(np.array([-0.45, 51.47]), 500.0)
     >>> proj = LocalProjection(-0.45, 51.47)
     >>> d = np.hypot(*proj.forward(ring).T)
@@ -67,18 +72,19 @@ def circle_polygon(center: np.ndarray, radius_m: float, *,
     if not (math.isfinite(tolerance_m) and tolerance_m > 0.0):
         raise InvalidInputError(f"tolerance_m: must be > 0, got {tolerance_m!r}")
     lon, lat = float(center[0]), float(center[1])
-    proj = LocalProjection(lon, lat)
     sides = math.ceil(math.pi / math.acos(radius_m / (radius_m + tolerance_m)))
     sides = int(min(max(sides, MIN_SIDES), MAX_SIDES))
-    angles = 2.0 * math.pi * np.arange(sides) / sides
-    unit = np.column_stack([np.cos(angles), np.sin(angles)])  # counter-clockwise
+    # Azimuths clockwise from north, listed from 90° down, so the ring runs counter-clockwise.
+    azimuths = np.mod(90.0 - 360.0 * np.arange(sides) / sides, 360.0)
     need = radius_m + _MARGIN_M + 1e-9 * radius_m
-    pad = 0.0
+    pad = _MARGIN_M + 1e-9 * radius_m  # room for the edges' bow: usually one pass suffices
     for _ in range(6):
         # The edges of a regular polygon with vertices at R lie at R·cos(π/n) from the centre.
         vertex_r = (radius_m + _MARGIN_M + pad) / math.cos(math.pi / sides)
-        ring = proj.inverse(unit * vertex_r)
-        closest = _closest_edge_distance(proj, ring)
+        lons, lats, _ = _geod().fwd(np.full(sides, lon), np.full(sides, lat), azimuths,
+                                    np.full(sides, vertex_r))
+        ring = np.column_stack([lons, lats])
+        closest = _closest_edge_distance(lon, lat, ring)
         if closest >= need:
             return ring
         pad += 2.0 * (need - closest)
@@ -86,14 +92,30 @@ def circle_polygon(center: np.ndarray, radius_m: float, *,
         f"circle at ({lon:g}, {lat:g}) radius {radius_m:g} m: cannot be bounded by a polygon")
 
 
-def _closest_edge_distance(proj: LocalProjection, ring: np.ndarray) -> float:
-    """Smallest distance (metres) from the centre to the ring's lon/lat-straight edges, sampled."""
+def _closest_edge_distance(lon: float, lat: float, ring: np.ndarray) -> float:
+    """Smallest distance (metres) from the centre to the ring's lon/lat-straight edges, sampled.
+
+    Samples are placed in the centre's azimuthal equidistant frame by their geodesic distance
+    and azimuth, where the distance to each chord between samples is measured.
+    """
     nxt = np.roll(ring, -1, axis=0)
     t = np.arange(_EDGE_SAMPLES + 1)[:, None, None] / _EDGE_SAMPLES
-    pts = ring[None] + t * (nxt - ring)[None]  # (samples + 1, n, 2), lon/lat-straight edges
-    xy = proj.forward(pts.reshape(-1, 2)).reshape(pts.shape)
+    pts = (ring[None] + t * (nxt - ring)[None]).reshape(-1, 2)  # lon/lat-straight edges
+    n = len(pts)
+    az, _, dist = _geod().inv(np.full(n, lon), np.full(n, lat), pts[:, 0], pts[:, 1])
+    rad = np.radians(np.asarray(az))
+    dist = np.asarray(dist)
+    xy = np.column_stack([dist * np.sin(rad), dist * np.cos(rad)])
+    xy = xy.reshape(_EDGE_SAMPLES + 1, -1, 2)
     a, b = xy[:-1].reshape(-1, 2), xy[1:].reshape(-1, 2)
     ab = b - a
     t_min = np.clip(-np.einsum("ij,ij->i", a, ab) / np.einsum("ij,ij->i", ab, ab), 0.0, 1.0)
     nearest = a + t_min[:, None] * ab
     return float(np.hypot(nearest[:, 0], nearest[:, 1]).min())
+
+
+@cache
+def _geod() -> Any:
+    from pyproj import Geod
+
+    return Geod(ellps="WGS84")
