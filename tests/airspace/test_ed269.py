@@ -97,6 +97,7 @@ def _with_volume(**changes) -> dict:
     ({"lowerLimit": "10"}, "lowerLimit: expected a finite number"),
     ({"upperLimit": True}, "upperLimit: expected a finite number"),
     ({"lowerLimit": 200, "upperLimit": 100}, "lower limit 200 m AGL is above upper limit"),
+    ({"lowerLimit": 100, "upperLimit": 100}, "is equal to upper limit 100 m AGL (an empty"),
     ({"horizontalProjection": None}, "horizontalProjection: expected an object"),
     ({"horizontalProjection": {"type": "Ellipse"}}, "type must be 'Polygon' or 'Circle'"),
 ])

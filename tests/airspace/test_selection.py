@@ -136,12 +136,12 @@ _REFS = st.sampled_from(["AGL", "AMSL"])
 
 
 @settings(max_examples=200)
-@given(lower=st.integers(-50, 500), height=st.integers(0, 500), other=st.integers(-50, 900),
+@given(lower=st.integers(-50, 500), height=st.integers(1, 500), other=st.integers(-50, 900),
        lref=_REFS, uref=_REFS, home=st.one_of(st.none(), st.floats(-20, 800)),
        lo=st.floats(0, 200), span=st.floats(0, 300))
 def test_altitude_decisions_against_an_oracle(lower, height, other, lref, uref, home, lo,
                                               span) -> None:
-    # With one reference the file has lower <= upper; mixed ones may cross once placed.
+    # With one reference the file has lower < upper; mixed ones may cross once placed.
     upper = lower + height if lref == uref else other
     zones = _zones(ed269_feature(volumes=[ed269_volume(lower, upper, "M", lref, uref)]))
     d = _one(zones, home_amsl_m=home, band=(lo, lo + span))
@@ -155,7 +155,7 @@ def test_altitude_decisions_against_an_oracle(lower, height, other, lref, uref, 
 
     bottom, top = placed(lower, lref, True), placed(upper, uref, False)
     assert (d.bottom_m, d.top_m) == pytest.approx((bottom, top))
-    meets = bottom <= top and bottom <= lo + span and top >= lo
+    meets = bottom < top and bottom <= lo + span and top >= lo
     assert d.avoided == meets
     assert d.why is (Why.AVOIDED if meets else Why.ALTITUDE)
 
@@ -210,3 +210,20 @@ def test_an_out_of_range_time_is_refused() -> None:
     far = datetime(9999, 12, 31, 23, 59, tzinfo=timezone(timedelta(hours=-14)))
     with pytest.raises(InvalidInputError, match="out of range"):
         select_zones(_zones(ed269_feature()), at=far)
+
+
+def test_prism_args_reach_the_ground_from_a_floor_at_home() -> None:
+    zones = [z for z in read_zones(EXAMPLE).zones if z.identifier == "EXA0002"]
+    core, ring = select_zones(zones).avoided_volumes()
+    proj = LocalProjection(-0.462, 51.470)
+    footprint, bottom, top = core.prism_args(proj)
+    assert (bottom, top) == (-math.inf, 120.0) and footprint.geom_type == "Polygon"
+    footprint, bottom, top = ring.prism_args(proj)
+    assert (bottom, top) == (50.0, 120.0) and len(footprint.interiors) == 1
+
+
+def test_authorised_identifiers_are_stripped_and_must_be_strings() -> None:
+    zones = _zones(ed269_feature("ABC0001"))
+    assert _one(zones, authorised=[" ABC0001 "]).why is Why.AUTHORISED
+    with pytest.raises(InvalidInputError, match="authorised: expected zone identifiers"):
+        select_zones(zones, authorised=[3])

@@ -41,6 +41,7 @@ def decision_properties(decision: Decision) -> dict[str, Any]:
         "avoided": decision.avoided, "why": decision.why.value, "reason": decision.reason,
         "circle": ({"center": volume.center.tolist(), "radius_m": volume.radius_m}
                    if volume.center is not None else None),
+        "read_notes": list(zone.notes),
     }
 
 

@@ -280,6 +280,8 @@ def finish_zones(zones: list[GeoZone]) -> list[GeoZone]:
 
 
 def check_limits(lower: Limit, upper: Limit, what: str) -> None:
-    """Refuse a floor above its ceiling when both have the same reference."""
-    if lower.reference is upper.reference and lower.value_m > upper.value_m:
-        raise InvalidInputError(f"{what}: lower limit {lower} is above upper limit {upper}")
+    """Refuse a floor at or above its ceiling when both have the same reference."""
+    if lower.reference is upper.reference and lower.value_m >= upper.value_m:
+        word = "above" if lower.value_m > upper.value_m else "equal to"
+        raise InvalidInputError(f"{what}: lower limit {lower} is {word} upper limit {upper} "
+                                "(an empty volume)")

@@ -137,6 +137,25 @@ class AvoidedVolume:
         """
         return project_footprint(self.rings, projection)
 
+    def prism_args(self, projection: LocalProjection) -> tuple[shapely.Polygon, float, float]:
+        """Return ``(footprint, bottom, top)`` for a 3-D prism in ``projection``'s metres.
+
+        A floor at or below home's ground (``bottom_m <= 0``) becomes ``-inf``: the volume
+        reaches the ground, and nothing flies beneath it. ``top`` may be ``inf``.
+
+        Parameters
+        ----------
+        projection : LocalProjection
+            The planning frame.
+
+        Returns
+        -------
+        tuple
+            The footprint (:meth:`footprint_in`), the bottom and the top, metres.
+        """
+        bottom = -math.inf if self.bottom_m <= 0.0 else self.bottom_m
+        return self.footprint_in(projection), bottom, self.top_m
+
 
 @dataclass(frozen=True, eq=False)
 class Selection:
@@ -249,7 +268,7 @@ def select_zones(zones: Iterable[GeoZone], *, at: datetime | None = None,
     lo, hi = _check_band(band)
     home = None if home_amsl_m is None else _finite(home_amsl_m, "home AMSL")
     margin = _finite(vertical_margin_m, "vertical margin")
-    wanted = {authorised} if isinstance(authorised, str) else set(authorised)
+    wanted = _check_authorised(authorised)
     zones = list(zones)
     notes: dict[str, None] = {}
     decisions = []
@@ -263,7 +282,7 @@ def select_zones(zones: Iterable[GeoZone], *, at: datetime | None = None,
             top = _relative(volume.upper, home, floor=False, notes=notes)
             if common is not None:
                 why, reason = common
-            elif bottom > top:
+            elif bottom >= top:
                 why, reason = Why.ALTITUDE, (f"empty once placed above home (floor "
                                              f"{volume.lower}, ceiling {volume.upper})")
             elif bottom > hi + margin or top < lo - margin:
@@ -316,6 +335,15 @@ def _relative(limit: Limit, home: float | None, *, floor: bool, notes: dict[str,
               "(no geoid model)"] = None
         relative += -GEOID_ALLOWANCE_M if floor else GEOID_ALLOWANCE_M
     return relative
+
+
+def _check_authorised(authorised: Iterable[str]) -> set[str]:
+    names = [authorised] if isinstance(authorised, str) else list(authorised)
+    for name in names:
+        if not isinstance(name, str):
+            raise InvalidInputError(f"authorised: expected zone identifiers (strings), got "
+                                    f"{name!r:.40}")
+    return {n.strip() for n in names}
 
 
 def _check_at(at: datetime | None) -> datetime | None:
