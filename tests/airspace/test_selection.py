@@ -227,3 +227,12 @@ def test_authorised_identifiers_are_stripped_and_must_be_strings() -> None:
     assert _one(zones, authorised=[" ABC0001 "]).why is Why.AUTHORISED
     with pytest.raises(InvalidInputError, match="authorised: expected zone identifiers"):
         select_zones(zones, authorised=[3])
+
+
+def test_assumptions_are_noted_only_where_the_altitude_decides() -> None:
+    amsl = [ed269_volume(0, 500, "FT", "AGL", "AMSL")]
+    zones = _zones(ed269_feature("FREE001", "NO_RESTRICTION", volumes=amsl))
+    assert select_zones(zones).notes == ()
+    zones = _zones(ed269_feature("KEEP001", volumes=amsl))
+    assert select_zones(zones).notes == (
+        "AMSL ceilings taken as unlimited: no home AMSL given (--home-amsl)",)

@@ -278,8 +278,11 @@ def select_zones(zones: Iterable[GeoZone], *, at: datetime | None = None,
         used |= granted
         common = _zone_reason(zone, at, granted)
         for k, volume in enumerate(zone.volumes):
-            bottom = _relative(volume.lower, home, floor=True, notes=notes)
-            top = _relative(volume.upper, home, floor=False, notes=notes)
+            assumed: dict[str, None] = {}  # kept only where the altitude decides
+            bottom = _relative(volume.lower, home, floor=True, notes=assumed)
+            top = _relative(volume.upper, home, floor=False, notes=assumed)
+            if common is None:
+                notes.update(assumed)
             if common is not None:
                 why, reason = common
             elif bottom >= top:
