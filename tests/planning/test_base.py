@@ -164,3 +164,21 @@ def test_option_names_and_parse_options():
     assert opts == cls.Options(max_depth=4) and hash(opts) == hash(cls.Options(max_depth=4))
     with pytest.raises(InvalidInputError, match="^method 'igp': unknown option 'depth'"):
         cls.parse_options({"depth": 3})
+
+
+def test_the_recipe_in_the_docstring_builds_a_working_planner(monkeypatch):
+    import textwrap
+
+    text = base.__doc__.split("::\n", 1)[1].split("\nThe front converts", 1)[0]
+    monkeypatch.setattr("igpath.planning.registry.PLANNERS", dict(PLANNERS))
+    namespace: dict = {}
+    exec(compile(textwrap.dedent(text), "recipe", "exec"), namespace)  # noqa: S102
+    cls = namespace["StraightPlanner"]
+    env = igpath.Environment([BOX], clearance=0)
+    free = env.plan((0, 5), (10, 5), "straight", checks=np.int64(2))
+    assert free.success and free.stats["checks"] == 2 and free.length == pytest.approx(10)
+    blocked = env.plan((0, 0), (10, 0), "straight")
+    assert blocked.status is PlanStatus.FAILED and blocked.stats["checks"] == 1
+    with pytest.raises(InvalidInputError, match="^checks: expected a whole number >= 1"):
+        env.plan((0, 0), (10, 0), "straight", checks=True)
+    assert cls.option_names() == ["checks"]

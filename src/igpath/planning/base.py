@@ -8,14 +8,18 @@ unchecked path reaches a user.
 
 Adding a planner
 ----------------
-One module in ``igpath/planning/`` and one import line in :mod:`igpath.planning.builtin`::
+One module in ``igpath/planning/`` and one import line in :mod:`igpath.planning.builtin`
+(inside the package the imports are relative: ``from ..errors import ...``)::
 
     from dataclasses import dataclass
 
-    from ..errors import PlanningFailure
-    from ..options import OptionsBase, option
-    from .base import Capabilities, Deadline, Planner, PlannerOutput, PlanStatus
-    from .registry import register
+    import numpy as np
+
+    from igpath.errors import PlanningFailure
+    from igpath.options import OptionsBase, option
+    from igpath.planning.base import (
+        Capabilities, Deadline, Planner, PlannerOutput, PlanStatus)
+    from igpath.planning.registry import register
 
     @register
     class StraightPlanner(Planner):
@@ -26,9 +30,9 @@ One module in ``igpath/planning/`` and one import line in :mod:`igpath.planning.
 
         @dataclass(frozen=True)
         class Options(OptionsBase):                        # declared once: type, range, default
-            tolerance: float = option(0.0, "number", minimum=0.0, doc="what it does")
+            checks: int = option(1, "integer", minimum=1, doc="what it does")
 
-        def __init__(self, workspace, obstacle_model, options):
+        def __init__(self, workspace, obstacle_model, options=None):
             super().__init__(workspace, obstacle_model, options)
             # Prepare here, from self.workspace (bounds, clearance, to_local, ...),
             # self.obstacles (the ObstacleSet to avoid) and self.options. Raise
@@ -36,11 +40,12 @@ One module in ``igpath/planning/`` and one import line in :mod:`igpath.planning.
 
         def query(self, start, goal, deadline: Deadline) -> PlannerOutput:
             deadline.check()                               # raises PlanningTimeout
+            stats = {"checks": self.options.checks}
             if not self.obstacles.is_free(start, goal):
-                raise PlanningFailure("the straight line is blocked", {"checks": 1})
-            return PlannerOutput(PlanStatus.SUCCESS, np.vstack([start, goal]), "", {})
+                raise PlanningFailure("the straight line is blocked", stats)
+            return PlannerOutput(PlanStatus.SUCCESS, np.vstack([start, goal]), "", stats)
 
-The front converts the options (``env.plan(..., tolerance=0.1)``) with
+The front converts the options (``env.plan(..., checks=2)``) with
 :func:`igpath.options.convert` before the constructor runs, so the constructor trusts them.
 A query returns SUCCESS (a path, local frame) or NO_PATH (proved: none exists in its model);
 any other outcome is raised: :class:`PlanningFailure` (FAILED) or :class:`PlanningTimeout`
