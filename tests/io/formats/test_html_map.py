@@ -121,3 +121,35 @@ def test_a_route_without_zones_and_with_many_waypoints_draws(tmp_path):
     assert _attrs(dom, "igpath-zone", "data-name") == []
     assert len(_attrs(dom, "igpath-waypoint", "data-altitude")) == 60
     assert 'class="leaflet-tooltip igpath-label' not in dom  # labels on hover only
+
+
+def test_an_ed269_selection_from_the_file_to_the_map(tmp_path):
+    # The README's walk-through: ED-269 zones selected for one flight, a 2-D route at 40 m
+    # around the volumes that meet the flight band, the mission and the map.
+    from datetime import UTC, datetime
+    from pathlib import Path
+
+    from igpath.airspace import read_zones, select_zones
+    from igpath.io.geoenv import GeoEnvironment
+    from igpath.io.geojson import GeoScenario, NoFlyZone
+
+    example = Path(__file__).parents[3] / "examples" / "ed269-example.json"
+    sel = select_zones(read_zones(example).zones, at=datetime(2026, 6, 20, 12, tzinfo=UTC),
+                       authorised=["EXA0004"], home_amsl_m=25.0, band=(0, 40))
+    avoid = GeoScenario([NoFlyZone(k, [v.rings[0]], name=v.label)
+                         for k, v in enumerate(sel.avoided_volumes())])
+    res = GeoEnvironment(avoid, 30.0, start=(-0.505, 51.470), goal=(-0.420, 51.4705)).plan()
+    assert res.success
+    mission = GeoMission(res.lonlat, sel.decisions, altitude=40.0)
+    page = tmp_path / "ed269.html"
+    write_output(page, as_output(mission))
+    dom = dump_dom(page, tmp_path / "profile")
+    assert _errors(dom) == ""
+    tips = _attrs(dom, "igpath-zone", "data-tooltip")
+    assert len(tips) == len(sel.decisions)
+    assert any("REQ_AUTHORISATION" in t and "ignored: authorised (EXA0004)" in t for t in tips)
+    assert any("50 m to 120 m above home | ignored: 50–120 m above home is above" in t
+               for t in tips)
+    assert any("ignored: not active at 2026-06-20T12:00:00Z" in t for t in tips)
+    fenced = {z.name for z in mission.fenced_zones()}
+    assert fenced == {v.decision.zone.name for v in sel.avoided_volumes()}
