@@ -176,11 +176,18 @@ _PAGE_SCRIPT = """
   var route = L.polyline(data.route, {color: "#1f4fd1", weight: 4, className: "igpath-route"});
   route.addTo(map).bindTooltip(lines(data.summary), {sticky: true});
   route.getElement().setAttribute("data-waypoints", String(data.route.length));
+  // Labels stay on screen unless they would sit on the previous one (then: on hover).
+  var lastLabel = null;
   data.waypoints.forEach(function (wp, k) {
     var marker = L.circleMarker([wp.lat, wp.lon], {
       radius: 5, color: "#10307f", weight: 2, fillColor: "#ffffff", fillOpacity: 1,
       className: "igpath-waypoint"});
-    marker.addTo(map).bindTooltip(wp.label, {permanent: data.labels, direction: "right",
+    var here = map.latLngToContainerPoint([wp.lat, wp.lon]);
+    var last = k === data.waypoints.length - 1;
+    var permanent = data.labels && (last || lastLabel === null ||
+                                    here.distanceTo(lastLabel) >= 60);
+    if (permanent) { lastLabel = here; }
+    marker.addTo(map).bindTooltip(wp.label, {permanent: permanent, direction: "right",
                                              className: "igpath-label"});
     marker.getElement().setAttribute("data-altitude", String(wp.alt));
     marker.getElement().setAttribute("data-label", wp.label);
