@@ -66,6 +66,22 @@ def test_time_limit_reports_timeout_and_exits_1(tmp_path, capsys):
     assert main(["plan", str(scenario), "--time-limit", "0"]) == 2
     assert "time_limit" in capsys.readouterr().err
 
+
+def test_output_cut_short_by_the_reader_ends_quietly_and_writes_every_file(tmp_path):
+    # 300 goals print ~30 kB: more than the pipe holds, so the pipe breaks mid-run.
+    goals = [[10 + (k % 30) * 0.1, -3 + (k // 30) * 0.7] for k in range(300)]
+    scenario = _write(tmp_path, {**GOOD, "goals": goals})
+    out = tmp_path / "r.json"
+    proc = subprocess.Popen([sys.executable, "-m", "igpath", "plan", str(scenario), "-o",
+                             str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    first = proc.stdout.readline()  # like `| head -1`
+    proc.stdout.close()
+    _, err = proc.communicate(timeout=120)
+    assert first.startswith(b"goal (")
+    assert proc.returncode == 0 and err == b"", err.decode()
+    assert len(json.loads(out.read_text())["results"]) == 300
+
+
 @pytest.mark.parametrize(
     "content, args, pattern",
     [
@@ -198,3 +214,30 @@ def test_usage_errors_are_one_line(capsys):
     assert info.value.code == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "invalid float value" in err
+
+
+CONCAVE_SCENE = {"start": [5, 12], "goal": [5, 5], "clearance": 0,
+                 "obstacles": [[[0, 0], [10, 0], [10, 10], [6, 10], [6, 3], [4, 3], [4, 10],
+                                [0, 10]]]}
+
+
+def test_the_model_flag_and_its_deprecated_alias(tmp_path, capsys):
+    path = tmp_path / "u.json"
+    path.write_text(json.dumps(CONCAVE_SCENE))
+    assert main(["plan", str(path), "--method", "visgraph", "--model", "polygon"]) == 0
+    new = capsys.readouterr()
+    assert "success" in new.out and new.err == ""
+    assert main(["plan", str(path), "--method", "visgraph", "--obstacles", "polygon"]) == 0
+    old = capsys.readouterr()
+    assert old.out == new.out.replace(_ms(new.out), _ms(old.out))
+    assert old.err.count("\n") == 1 and "--obstacles is renamed --model" in old.err
+    assert main(["plan", str(path), "--method", "visgraph"]) == 2  # the hull holds the goal
+    assert "inside obstacle 0" in capsys.readouterr().err
+    assert main(["plan", str(path), "--model", "polygon", "--obstacles", "hull"]) == 2
+    assert "not both" in capsys.readouterr().err
+
+
+def _ms(text):
+    import re
+
+    return re.search(r"[0-9.]+ ms", text).group(0)
