@@ -18,8 +18,8 @@ import numpy as np
 from .environment import Environment, resolve_model
 from .errors import InvalidInputError
 from .options import DEFAULT_CLEARANCE, ObstacleModel, QueryOptions, Safety
-from .planning.base import PlanResult, optimal_length_of
-from .planning.registry import exact_method
+from .planning.base import PlanResult, PlanStatus, optimal_length_of
+from .planning.registry import exact_methods
 
 __all__ = ["compare", "ratio_summary"]
 
@@ -74,10 +74,13 @@ def compare(
         obstacles, clearance=clearance, safety=safety, bounds=bounds)
     chosen = resolve_model(model)
     time_limit = QueryOptions(time_limit=time_limit).time_limit
-    reference = exact_method(chosen)
-    if reference is None:
+    references = exact_methods(chosen)
+    if not references:
         raise InvalidInputError(f"model: no exact planner supports {chosen.value!r}")
-    exact = env.plan(start, goal, reference, model=chosen, time_limit=time_limit)
+    for reference in references:  # the next where one cannot be prepared (too big)
+        exact = env.plan(start, goal, reference, model=chosen, time_limit=time_limit)
+        if exact.status is not PlanStatus.FAILED:
+            break
     optimal = optimal_length_of(exact)
     out: dict[str, PlanResult] = {}
     for method in methods:

@@ -30,7 +30,7 @@ from .planning.base import (
     PlanStatus,
     optimal_length_of,
 )
-from .planning.registry import exact_method, planner_class
+from .planning.registry import exact_methods, planner_class
 from .planning.simplify import drop_repeated
 from .planning.validation import check_path
 from .workspace import Workspace, polygon_model
@@ -351,9 +351,11 @@ class Environment:
         if cls.capabilities.exact:
             exact: PlanResult | None = result
         else:
-            reference = exact_method(chosen)
-            exact = None if reference is None else self.plan(
-                s, g, reference, model=chosen, time_limit=query.time_limit)
+            exact = None
+            for reference in exact_methods(chosen):  # the next where one cannot be prepared
+                exact = self.plan(s, g, reference, model=chosen, time_limit=query.time_limit)
+                if exact.status is not PlanStatus.FAILED:
+                    break
         optimum = None if exact is None else optimal_length_of(exact)
         return dataclasses.replace(result, optimal_length=optimum)
 

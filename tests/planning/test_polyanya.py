@@ -24,11 +24,11 @@ models = st.sampled_from(["hull", "polygon"])
 
 def assert_exact(env, start, goal, model):
     """Polyanya's length equals brute force's and visgraph's (NO_PATH where they find none)."""
-    res = env.plan(start, goal, "polyanya", obstacles=model)
+    res = env.plan(start, goal, "polyanya", model=model)
     expected = brute_force_length(env.planning_obstacles(igpath.ObstacleModel(model)),
                                   env.to_local(np.asarray(start, float)),
                                   env.to_local(np.asarray(goal, float)))
-    vis = env.plan(start, goal, "visgraph", obstacles=model)
+    vis = env.plan(start, goal, "visgraph", model=model)
     if math.isinf(expected):
         event("no path")
         assert res.status is igpath.PlanStatus.NO_PATH, res.message
@@ -70,7 +70,7 @@ def test_reversed_query_has_the_same_length(case, clearance, model):
     env = igpath.Environment(polys, clearance=clearance)
     assume(valid_points(env, start, goal, model))
     there = assert_exact(env, start, goal, model)
-    back = env.plan(goal, start, "polyanya", obstacles=model)
+    back = env.plan(goal, start, "polyanya", model=model)
     assert back.status is there.status
     if there.success:
         assert back.length == pytest.approx(there.length, rel=REL)
@@ -107,7 +107,7 @@ def test_end_points_on_vertices_and_edges(case, pick, side, eighth, model):
             "right": (24.0, 8.0 + eighth)}[side]
     assume(valid_points(env, start, goal, model))
     there = assert_exact(env, start, goal, model)
-    back = env.plan(goal, start, "polyanya", obstacles=model)
+    back = env.plan(goal, start, "polyanya", model=model)
     assert back.status is there.status
     if there.success:
         assert back.length == pytest.approx(there.length, rel=REL)
@@ -145,10 +145,10 @@ def test_lattices_with_touching_and_collinear_edges(polys, a, b, clearance, mode
 def test_enclosed_goal_is_no_path():
     ring = shapely.box(0, 0, 10, 10).difference(shapely.box(3, 3, 7, 7))
     env = igpath.Environment([ring], clearance=0.0)
-    res = env.plan((-2, 5), (5, 5), "polyanya", obstacles="polygon")
+    res = env.plan((-2, 5), (5, 5), "polyanya", model="polygon")
     assert res.status is igpath.PlanStatus.NO_PATH
     assert res.stats["expanded"] == 0  # decided by the component labels, without a search
-    inside = env.plan((4, 4), (6, 5), "polyanya", obstacles="polygon")
+    inside = env.plan((4, 4), (6, 5), "polyanya", model="polygon")
     assert inside.success and inside.length == pytest.approx(math.hypot(2, 1))
 
 
@@ -157,7 +157,7 @@ def test_start_in_a_concave_notch():
     env = igpath.Environment([u_zone], clearance=0.0)
     with pytest.raises(igpath.InvalidInputError):
         env.plan((3, 4), (3, 8), "polyanya")  # the hull model fills the notch
-    res = env.plan((3, 4), (3, -2), "polyanya", obstacles="polygon")
+    res = env.plan((3, 4), (3, -2), "polyanya", model="polygon")
     assert res.success
     expected = 2 * math.hypot(1, 2) + 2 * math.hypot(1, 2)  # out of the notch, round a corner
     del expected

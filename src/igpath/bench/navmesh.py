@@ -96,7 +96,7 @@ def _epf(env: Any, model: Any, pairs: list, ours: list[float]) -> dict[str, Any]
     from ..planning.validation import check_path
 
     planning = env.planning_obstacles(model)
-    planner = env.planner("polyanya", obstacles=model)
+    planner = env.planner("polyanya", model=model)
     xmin, ymin, xmax, ymax = planner.mesh.box
     boundary = [(xmin, ymin), (xmax, ymin), (xmax, ymax), (xmin, ymax)]
     oriented = shapely.orient_polygons(planning.geoms, exterior_cw=True)
@@ -142,15 +142,15 @@ def measure_size(count: int, seed: int, queries: int, compare: bool) -> dict[str
     t1 = time.perf_counter()
     env.planning_obstacles(model)
     t2 = time.perf_counter()
-    planner = env.planner("polyanya", obstacles=model)
+    planner = env.planner("polyanya", model=model)
     t3 = time.perf_counter()
     # The first query loads numba's cached kernel (or compiles it): timed on its own.
-    env.plan(pairs[0][0], pairs[0][1], "polyanya", obstacles=model)
+    env.plan(pairs[0][0], pairs[0][1], "polyanya", model=model)
     first = time.perf_counter() - t3
     times, lengths, expanded = [], [], []
     for s, g in pairs:
         t0q = time.perf_counter()
-        res = env.plan(s, g, "polyanya", obstacles=model)
+        res = env.plan(s, g, "polyanya", model=model)
         times.append(time.perf_counter() - t0q)
         lengths.append(res.length if res.success else math.inf)
         expanded.append(res.stats.get("expanded", 0))
@@ -163,12 +163,12 @@ def measure_size(count: int, seed: int, queries: int, compare: bool) -> dict[str
     }
     if compare and count in VISGRAPH_SIZES:
         t0 = time.perf_counter()
-        env.planner("visgraph", obstacles=model)
+        env.planner("visgraph", model=model)
         row["visgraph_prepare_s"] = time.perf_counter() - t0
         vis_times, diffs = [], []
         for (s, g), ours in zip(pairs, lengths, strict=True):
             t0q = time.perf_counter()
-            res = env.plan(s, g, "visgraph", obstacles=model)
+            res = env.plan(s, g, "visgraph", model=model)
             vis_times.append(time.perf_counter() - t0q)
             if res.success and math.isfinite(ours):
                 diffs.append(abs(res.length - ours) / res.length)

@@ -36,6 +36,7 @@ from typing import Any
 
 import numpy as np
 
+from ..errors import PlanningError
 from .mesh import NavMesh
 
 __all__ = ["SearchMesh", "SearchResult", "polyanya", "JIT"]
@@ -400,28 +401,76 @@ def _goal_here(root: int, lox: float, loy: float, hix: float, hiy: float, lo_cor
 
 
 @_kernel
+def _expand_fan(root: int, rv: int, t: int, k: int, ms: tuple, st: tuple, q: np.ndarray,
+                goal_tris: np.ndarray) -> None:
+    """Queue a fan node's successors: its root ends the entry edge, so it sees the triangle."""
+    xy, tri, pinch = ms[0], ms[1], ms[6]
+    i0, i1, iv = tri[t, k], tri[t, (k + 1) % 3], tri[t, (k + 2) % 3]
+    if _in(t, goal_tris):
+        _push_goal(root, st, q)
+    if pinch[iv] >= 0:
+        _bend(root, iv, t, ms, st, q, goal_tris)
+    other = i1 if rv == i0 else i0
+    if pinch[other] >= 0:
+        _bend(root, other, t, ms, st, q, goal_tris)
+    _push(root, t, (k + 1) % 3, xy[iv, 0], xy[iv, 1], xy[i1, 0], xy[i1, 1], iv, i1, ms, st, q)
+    _push(root, t, (k + 2) % 3, xy[i0, 0], xy[i0, 1], xy[iv, 0], xy[iv, 1], i0, iv, ms, st, q)
+
+
+@_kernel
+def _observable(root: int, t: int, k: int, ca: float, cb: float, ms: tuple, st: tuple,
+                q: np.ndarray) -> None:
+    """Queue the far chain p0 → v → p1 between the rays (chain positions ca to cb)."""
+    xy, tri = ms[0], ms[1]
+    i0, i1, iv = tri[t, k], tri[t, (k + 1) % 3], tri[t, (k + 2) % 3]
+    p0x, p0y, p1x, p1y, vx, vy = xy[i0, 0], xy[i0, 1], xy[i1, 0], xy[i1, 1], xy[iv, 0], xy[iv, 1]
+    if ca < 1.0 or (ca == 1.0 and cb == 1.0):
+        end = min(cb, 1.0)
+        _push(root, t, (k + 2) % 3, _at_x(ca, p0x, p1x, vx), _at_x(ca, p0y, p1y, vy),
+              _at_x(end, p0x, p1x, vx), _at_x(end, p0y, p1y, vy),
+              i0 if ca == 0.0 else -1, iv if end == 1.0 else -1, ms, st, q)
+    first = max(ca, 1.0)
+    if cb > 1.0 and (first < cb or ca == cb):
+        _push(root, t, (k + 1) % 3, _at_x(first, p0x, p1x, vx), _at_x(first, p0y, p1y, vy),
+              _at_x(cb, p0x, p1x, vx), _at_x(cb, p0y, p1y, vy),
+              iv if first == 1.0 else -1, i1 if cb == 2.0 else -1, ms, st, q)
+
+
+@_kernel
+def _bent(new: int, t: int, k: int, c: float, side: int, ms: tuple, st: tuple, q: np.ndarray,
+          goal_tris: np.ndarray) -> None:
+    """Queue what a bend at p0 (``side`` 1, ray leaving at chain ``c``) or p1 (0) sees."""
+    xy, tri, pinch = ms[0], ms[1], ms[6]
+    i0, i1, iv = tri[t, k], tri[t, (k + 1) % 3], tri[t, (k + 2) % 3]
+    p0x, p0y, p1x, p1y, vx, vy = xy[i0, 0], xy[i0, 1], xy[i1, 0], xy[i1, 1], xy[iv, 0], xy[iv, 1]
+    e_left, e_right = (k + 2) % 3, (k + 1) % 3
+    if side == 1:
+        _push(new, t, e_left, p0x, p0y, vx, vy, i0, iv, ms, st, q)  # a fan round p0
+        if c > 1.0:
+            _push(new, t, e_right, vx, vy, _at_x(c, p0x, p1x, vx), _at_x(c, p0y, p1y, vy), iv,
+                  -1, ms, st, q)
+    else:
+        if c < 1.0:
+            _push(new, t, e_left, _at_x(c, p0x, p1x, vx), _at_x(c, p0y, p1y, vy), vx, vy, -1,
+                  iv, ms, st, q)
+        _push(new, t, e_right, vx, vy, p1x, p1y, iv, i1, ms, st, q)  # a fan round p1
+    if pinch[iv] >= 0 and ((side == 1 and c > 1.0) or (side == 0 and c < 1.0)):
+        _bend(new, iv, t, ms, st, q, goal_tris)  # v is seen from the bend only
+
+
+@_kernel
 def _expand(node: int, ms: tuple, st: tuple, q: np.ndarray, goal_tris: np.ndarray) -> None:
     """Queue the successors of an interval node (see the module docstring)."""
-    xy, tri, corner = ms[0], ms[1], ms[4]
+    xy, tri, corner, pinch = ms[0], ms[1], ms[4], ms[6]
     nodes_i, nodes_p, roots_f, roots_i = st[1], st[2], st[4], st[5]
     root, lo_v, hi_v, t, k = (nodes_i[node, 0], nodes_i[node, 1], nodes_i[node, 2],
                               nodes_i[node, 3], nodes_i[node, 4])
     lox, loy, hix, hiy = nodes_p[node, 0], nodes_p[node, 1], nodes_p[node, 2], nodes_p[node, 3]
     i0, i1, iv = tri[t, k], tri[t, (k + 1) % 3], tri[t, (k + 2) % 3]
-    e_left, e_right = (k + 2) % 3, (k + 1) % 3  # the edges v→p0 and p1→v
     p0x, p0y, p1x, p1y, vx, vy = xy[i0, 0], xy[i0, 1], xy[i1, 0], xy[i1, 1], xy[iv, 0], xy[iv, 1]
     rx, ry, rv = roots_f[root, 0], roots_f[root, 1], roots_i[root, 0]
-    pinch = ms[6]
-    if rv == i0 or rv == i1:  # fanning around the root: the whole triangle is visible
-        if _in(t, goal_tris):
-            _push_goal(root, st, q)
-        if pinch[iv] >= 0:
-            _bend(root, iv, t, ms, st, q, goal_tris)
-        other = i1 if rv == i0 else i0
-        if pinch[other] >= 0:
-            _bend(root, other, t, ms, st, q, goal_tris)
-        _push(root, t, e_right, vx, vy, p1x, p1y, iv, i1, ms, st, q)
-        _push(root, t, e_left, p0x, p0y, vx, vy, i0, iv, ms, st, q)
+    if rv == i0 or rv == i1:
+        _expand_fan(root, rv, t, k, ms, st, q, goal_tris)
         return
     ca = _chain(rx, ry, lox, loy, lo_v == i0, p0x, p0y, p1x, p1y, vx, vy)
     cb = _chain(rx, ry, hix, hiy, False, p0x, p0y, p1x, p1y, vx, vy)
@@ -444,39 +493,18 @@ def _expand(node: int, ms: tuple, st: tuple, q: np.ndarray, goal_tris: np.ndarra
         lo_root, hi_root = _goal_here(root, lox, loy, hix, hiy, i0 if lo_bend else -1,
                                       i1 if hi_bend else -1, lo_root, hi_root, t, ms, st, q,
                                       goal_tris)
-    # Observable: the far chain p0 → v → p1 between the rays.
-    if ca < 1.0 or (ca == 1.0 and cb == 1.0):
-        end = min(cb, 1.0)
-        _push(root, t, e_left, _at_x(ca, p0x, p1x, vx), _at_x(ca, p0y, p1y, vy),
-              _at_x(end, p0x, p1x, vx), _at_x(end, p0y, p1y, vy),
-              i0 if ca == 0.0 else -1, iv if end == 1.0 else -1, ms, st, q)
-    if cb > 1.0:
-        first = max(ca, 1.0)
-        if first < cb or ca == cb:
-            _push(root, t, e_right, _at_x(first, p0x, p1x, vx), _at_x(first, p0y, p1y, vy),
-                  _at_x(cb, p0x, p1x, vx), _at_x(cb, p0y, p1y, vy),
-                  iv if first == 1.0 else -1, i1 if cb == 2.0 else -1, ms, st, q)
+    _observable(root, t, k, ca, cb, ms, st, q)
     # Non-observable: bend at an interval end that is a corner.
     if lo_bend:
         if lo_root == -2:
             lo_root = _bend(root, i0, t, ms, st, q, goal_tris)
         if lo_root >= 0:
-            _push(lo_root, t, e_left, p0x, p0y, vx, vy, i0, iv, ms, st, q)  # a fan
-            if ca > 1.0:
-                _push(lo_root, t, e_right, vx, vy, _at_x(ca, p0x, p1x, vx),
-                      _at_x(ca, p0y, p1y, vy), iv, -1, ms, st, q)
-                if pinch[iv] >= 0:  # v is seen from the bend only: on to its other fans
-                    _bend(lo_root, iv, t, ms, st, q, goal_tris)
+            _bent(lo_root, t, k, ca, 1, ms, st, q, goal_tris)
     if hi_bend:
         if hi_root == -2:
             hi_root = _bend(root, i1, t, ms, st, q, goal_tris)
         if hi_root >= 0:
-            if cb < 1.0:
-                _push(hi_root, t, e_left, _at_x(cb, p0x, p1x, vx), _at_x(cb, p0y, p1y, vy),
-                      vx, vy, -1, iv, ms, st, q)
-                if pinch[iv] >= 0:
-                    _bend(hi_root, iv, t, ms, st, q, goal_tris)
-            _push(hi_root, t, e_right, vx, vy, p1x, p1y, iv, i1, ms, st, q)  # a fan
+            _bent(hi_root, t, k, cb, 0, ms, st, q, goal_tris)
 
 
 @_kernel
@@ -585,7 +613,10 @@ def polyanya(sm: SearchMesh, start: tuple, goal: tuple, start_tris: list, goal_t
     checked: dict[int, bool] = {0: True}
     rejected = 0
     while True:
-        deadline_check()
+        try:
+            deadline_check()
+        except PlanningError as exc:  # carry the counters so far
+            raise exc.with_stats(_stats(st, rejected)) from None
         status = _run(sm.mesh, st, q, g_tris, _POPS_PER_CALL, sm.margin)
         if status == _FULL:
             st = _grown(st)

@@ -14,14 +14,15 @@ from typing import TYPE_CHECKING
 import numpy as np
 import shapely
 
+from ..errors import PlanningFailure
 from ..navmesh import PointLocator, SearchMesh, build_navmesh, free_box, polyanya
-from ..options import ObstacleModel
-from .base import Deadline, Planner, PlannerOutput, PlanStatus
+from ..options import ObstacleModel, OptionsBase
+from .base import Capabilities, Deadline, Planner, PlannerOutput, PlanStatus
 from .registry import register
 
 if TYPE_CHECKING:
-    from ..environment import Environment
     from ..obstacles import ObstacleSet
+    from ..workspace import Workspace
 
 __all__ = ["PolyanyaPlanner", "mesh_box"]
 
@@ -61,10 +62,12 @@ class PolyanyaPlanner(Planner):
 
     Parameters
     ----------
-    env : Environment
-        The environment.
+    workspace : Workspace
+        The obstacles, frame, clearance and bounds.
     obstacle_model : ObstacleModel
         ``hull`` or ``polygon``.
+    options : OptionsBase, optional
+        None (polyanya has no options).
 
     Examples
     --------
@@ -76,14 +79,14 @@ class PolyanyaPlanner(Planner):
     """
 
     name = "polyanya"
-    obstacle_models = (ObstacleModel.HULL, ObstacleModel.POLYGON)
+    capabilities = Capabilities(exact=True,
+                                obstacle_models=(ObstacleModel.HULL, ObstacleModel.POLYGON))
 
-    def __init__(self, env: Environment, obstacle_model: ObstacleModel) -> None:
-        super().__init__(env, obstacle_model)
-        extra = []
-        if env.bounds is not None:
-            xmin, ymin, xmax, ymax = env.bounds
-            extra.append(np.array([[xmin, ymin], [xmax, ymax]]) - env.origin)
+    def __init__(self, workspace: Workspace, obstacle_model: ObstacleModel,
+                 options: OptionsBase | None = None) -> None:
+        super().__init__(workspace, obstacle_model, options)
+        bounds = self.workspace.local_bounds()
+        extra = [] if bounds is None else [np.vstack(bounds)]
         self._build(mesh_box(self.obstacles, extra))
 
     def _build(self, box: tuple[float, float, float, float]) -> None:
@@ -110,8 +113,7 @@ class PolyanyaPlanner(Planner):
         g_tris, _ = self.locator.locate(goal)
         for tris, what in ((s_tris, "start"), (g_tris, "goal")):
             if not tris:
-                return PlannerOutput(PlanStatus.FAILED, None,
-                                     f"polyanya: the {what} lies in no free triangle of the mesh")
+                raise PlanningFailure(f"polyanya: the {what} lies in no free triangle of the mesh")
         comp = self.mesh.component
         if not {int(comp[t]) for t in s_tris} & {int(comp[t]) for t in g_tris}:
             return PlannerOutput(
@@ -126,8 +128,7 @@ class PolyanyaPlanner(Planner):
                           (float(goal[0]), float(goal[1])), s_tris, g_tris, s_vertex,
                           leg_free, deadline.check)
         if result.path is None:
-            return PlannerOutput(
-                PlanStatus.FAILED, None,
+            raise PlanningFailure(
                 "polyanya: the search ended without a checked path to a reachable goal",
                 result.stats)
         path = np.array(result.path, dtype=np.float64)

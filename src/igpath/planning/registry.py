@@ -5,7 +5,8 @@ from __future__ import annotations
 from ..options import ObstacleModel
 from .base import Planner
 
-__all__ = ["PLANNERS", "register", "planner_class", "available_methods", "exact_method"]
+__all__ = ["PLANNERS", "register", "planner_class", "available_methods", "exact_method",
+           "exact_methods"]
 
 PLANNERS: dict[str, type[Planner]] = {}
 
@@ -55,6 +56,22 @@ def exact_method(model: ObstacleModel = ObstacleModel.HULL) -> str | None:
         if cls.capabilities.exact and model in cls.capabilities.obstacle_models:
             return name
     return None
+
+
+def exact_methods(model: ObstacleModel = ObstacleModel.HULL) -> list[str]:
+    """Return every registered exact method for ``model``, in registration order.
+
+    The first is the reference; the next stand in where it cannot be prepared (``visgraph``
+    refuses maps whose graph would not fit its memory limit, ``polyanya`` does not).
+
+    Examples
+    --------
+    >>> exact_methods()
+    ['visgraph', 'polyanya']
+    """
+    _load_builtin()
+    return [name for name, cls in PLANNERS.items()
+            if cls.capabilities.exact and model in cls.capabilities.obstacle_models]
 
 
 def _load_builtin() -> None:
