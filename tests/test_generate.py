@@ -103,3 +103,67 @@ def test_too_many_random_obstacles_is_refused():
 
     with pytest.raises(igpath.InvalidInputError, match="at most"):
         random_obstacles(100, MAX_RANDOM_OBSTACLES + 1, 0)
+
+
+# -- building-like maps (igpath generate --shape) ------------------------------------------
+from igpath.generate import BUILDING_SHAPES, building_obstacles, building_scenario  # noqa: E402
+
+
+@pytest.mark.parametrize("shape", BUILDING_SHAPES)
+def test_buildings_are_valid_apart_counter_clockwise_and_seeded(shape):
+    obstacles, width, height = building_obstacles(400, 7, shape=shape)
+    assert len(obstacles) == 400
+    polys = [shapely.Polygon(o) for o in obstacles]
+    assert all(p.is_valid for p in polys)
+    assert all(signed_area(o) > 0 for o in obstacles)
+    tree = shapely.STRtree(polys)
+    a, b = tree.query(polys, predicate="dwithin", distance=1.999)
+    assert (a == b).all()  # the streets keep them at least 2 apart
+    union = shapely.union_all(polys)
+    assert shapely.box(0, 0, width, height).contains(union)
+    again, _, _ = building_obstacles(400, 7, shape=shape)
+    assert all(np.array_equal(x, y) for x, y in zip(obstacles, again, strict=True))
+    kinds = {len(o) for o in obstacles}
+    assert kinds == {"lshape": {6}, "convex": {8}, "mixed": {6, 8}}[shape]
+
+
+def test_l_shapes_are_concave_and_convex_shapes_convex():
+    ls, _, _ = building_obstacles(50, 1, shape="lshape")
+    cs, _, _ = building_obstacles(50, 1, shape="convex")
+    assert all(shapely.Polygon(o).convex_hull.area > shapely.Polygon(o).area * 1.01 for o in ls)
+    assert all(shapely.Polygon(o).convex_hull.area == pytest.approx(shapely.Polygon(o).area)
+               for o in cs)
+
+
+def test_building_map_of_100000_is_fast_enough_to_generate():
+    obstacles, width, height = building_obstacles(100_000, 0)
+    assert len(obstacles) == 100_000 and (width, height) == (3170.0, 3160.0)
+
+
+def test_building_scenario_goals_are_free_and_plannable():
+    sc = building_scenario(100, 2, shape="mixed", goals=4, clearance=0.5)
+    env = igpath.Environment(sc.obstacles, clearance=0.5, bounds=sc.bounds)
+    for goal in sc.goals:
+        assert env.plan(sc.start, goal, "polyanya", model="polygon").success
+
+
+@pytest.mark.parametrize("kwargs, word", [
+    ({"count": -1, "seed": 0}, "obstacles"), ({"count": 10, "seed": -1}, "seed"),
+    ({"count": 10, "seed": 0, "shape": "round"}, "shape"),
+    ({"count": 10, "seed": 0, "street": 6.0}, "street"),
+])
+def test_building_obstacles_refuse_bad_input(kwargs, word):
+    with pytest.raises(InvalidInputError, match=word):
+        building_obstacles(**kwargs)
+
+
+def test_cli_generate_shape(tmp_path):
+    from igpath.cli import main
+    from igpath.io.scenario_json import read_scenario
+
+    out = tmp_path / "city.json"
+    assert main(["generate", "--shape", "lshape", "--obstacles", "50", "--goals", "3",
+                 "-o", str(out)]) == 0
+    sc = read_scenario(out)
+    assert len(sc.obstacles) == 50 and len(sc.goals) == 3
+    assert main(["plan", str(out), "--method", "polyanya", "--model", "polygon"]) == 0

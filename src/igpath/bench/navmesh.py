@@ -125,7 +125,9 @@ def _epf(env: Any, model: Any, pairs: list, ours: list[float]) -> dict[str, Any]
             "epf_max_rel_diff": max(diffs) if diffs else math.nan}
 
 
-def measure_size(count: int, seed: int, queries: int, compare: bool) -> dict[str, Any]:
+def measure_size(count: int, seed: int, queries: int, compare: bool, *,
+                 visgraph_sizes: Sequence[int] = VISGRAPH_SIZES, epf_max: int = EPF_MAX
+                 ) -> dict[str, Any]:
     """Measure one size (run in a child process); return a CSV row."""
     import resource
 
@@ -161,7 +163,7 @@ def measure_size(count: int, seed: int, queries: int, compare: bool) -> dict[str
         "queries": len(pairs), "solved": sum(math.isfinite(x) for x in lengths),
         "expanded_median": statistics.median(expanded), "jit": JIT,
     }
-    if compare and count in VISGRAPH_SIZES:
+    if compare and count in visgraph_sizes:
         t0 = time.perf_counter()
         env.planner("visgraph", model=model)
         row["visgraph_prepare_s"] = time.perf_counter() - t0
@@ -176,7 +178,7 @@ def measure_size(count: int, seed: int, queries: int, compare: bool) -> dict[str
                 diffs.append(math.inf)
         row["visgraph_query_ms"] = 1e3 * statistics.median(vis_times)
         row["visgraph_max_rel_diff"] = max(diffs) if diffs else math.nan
-    if compare and count <= EPF_MAX:
+    if compare and count <= epf_max:
         try:
             row.update(_epf(env, model, pairs, lengths))
         except ImportError:

@@ -30,6 +30,7 @@ import shapely
 
 from ..environment import Environment
 from ..generate import random_obstacles
+from ..planning.registry import available_methods
 from .paper import CLEARANCE, EnvSpec, pick_targets
 from .records import (
     MethodSpec,
@@ -98,6 +99,8 @@ def run_scale(out: str | Path, *, quick: bool = False, repeats: int | None = Non
     """
     out, repeats = prepare_run(out, repeats, 1 if quick else 3)
     methods, notes = benchmark_methods()
+    if "polyanya" in available_methods():  # the exact planner that scales
+        methods.append(MethodSpec("polyanya", "polyanya"))
     counts = QUICK_COUNTS if quick else FULL_COUNTS
     sides = QUICK_SIDES if quick else FULL_SIDES
     cases = [("count", _side_for(n), n) for n in counts]

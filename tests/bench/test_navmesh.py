@@ -1,0 +1,34 @@
+"""bench navmesh: bars, table and one small size measured in this process."""
+
+from __future__ import annotations
+
+import math
+
+from igpath.bench.navmesh import check_bars, measure_size, summary_table
+
+
+def row(n, prepare, query, peak, **extra):
+    return {"obstacles": n, "prepare_s": prepare, "query_ms": query, "peak_mb": peak,
+            "mesh_s": prepare, "queries": 3, "solved": 3, **extra}
+
+
+def test_bars_pass_and_fail_by_the_numbers():
+    good = [row(10_000, 2.0, 10.0, 500.0), row(100_000, 10.0, 100.0, 2000.0),
+            row(200, 0.01, 1.0, 100.0, visgraph_prepare_s=5.0, visgraph_max_rel_diff=0.0)]
+    assert all(v.startswith("ok") for v in check_bars(good))
+    assert len(check_bars(good)) == 7
+    bad = [row(10_000, 4.0, 10.0, 500.0), row(200, 0.1, 1.0, 100.0, visgraph_prepare_s=5.0,
+                                              visgraph_max_rel_diff=1e-6)]
+    verdicts = check_bars(bad)
+    assert any(v.startswith("MISSED") and "prepare" in v for v in verdicts)
+    assert any(v.startswith("MISSED") and "x (bar" in v for v in verdicts)  # only 50x
+    assert any(v.startswith("MISSED") and "differs from visgraph" in v for v in verdicts)
+
+
+def test_a_small_size_is_measured_and_agrees_with_visgraph():
+    r = measure_size(30, 0, 2, True, visgraph_sizes=(30,), epf_max=0)
+    assert r["solved"] == r["queries"] == 2
+    assert r["prepare_s"] > 0 and r["query_ms"] > 0 and r["peak_mb"] > 0
+    assert r["visgraph_max_rel_diff"] <= 1e-9
+    assert not math.isnan(r["visgraph_prepare_s"])
+    assert "| 30 |" in summary_table([r])

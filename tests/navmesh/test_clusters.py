@@ -1,0 +1,43 @@
+"""Unions and buffers per cluster equal one union and one buffer of everything."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import shapely
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from igpath.navmesh.clusters import boundary_distance, buffer_by_cluster, union_by_cluster
+
+boxes = st.lists(st.tuples(st.floats(0, 30), st.floats(0, 30), st.floats(0.1, 6),
+                           st.floats(0.1, 6)), min_size=0, max_size=12)
+
+
+def as_polys(spec):
+    return np.array([shapely.box(x, y, x + w, y + h) for x, y, w, h in spec], dtype=object)
+
+
+@settings(deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(boxes)
+def test_union_by_cluster_is_the_union(spec):
+    polys = as_polys(spec)
+    ours = union_by_cluster(polys)
+    assert ours.is_valid
+    if len(polys) == 0:
+        assert ours.is_empty
+        return
+    theirs = shapely.union_all(polys)
+    assert shapely.symmetric_difference(ours, theirs).area == pytest.approx(0, abs=1e-9)
+
+
+@settings(deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(boxes.filter(bool), st.sampled_from([0.3, 1.0]))
+def test_buffer_by_cluster_is_the_buffer_and_keeps_its_distance(spec, radius):
+    union = union_by_cluster(as_polys(spec))
+    ours = buffer_by_cluster(union, radius, 4)
+    theirs = shapely.buffer(shapely.union_all(as_polys(spec)), radius, quad_segs=4)
+    assert shapely.symmetric_difference(ours, theirs).area == pytest.approx(
+        0, abs=1e-6 * theirs.area)
+    assert boundary_distance(ours, union) == pytest.approx(
+        shapely.distance(ours.boundary, union), rel=1e-12)

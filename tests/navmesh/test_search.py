@@ -1,0 +1,64 @@
+"""The Polyanya kernel: plain Python and numba give identical answers; pools grow."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import igpath
+from igpath.generate import building_obstacles
+from igpath.navmesh import search
+
+SRC = str(Path(igpath.__file__).resolve().parents[1])
+
+_SCRIPT = """
+import json, sys
+import igpath
+from igpath.generate import building_obstacles
+from igpath.navmesh.search import JIT
+obstacles, w, h = building_obstacles(60, 3, shape="mixed")
+env = igpath.Environment(obstacles, clearance=0.3, bounds=(0, 0, w, h))
+out = {"jit": JIT, "paths": []}
+for model in ("hull", "polygon"):
+    for s, g in [((0.5, 0.5), (w - 0.5, h - 0.5)), ((0.5, h - 0.5), (w - 0.5, 0.5))]:
+        r = env.plan(s, g, "polyanya", model=model)
+        out["paths"].append([r.status.value, r.path.tolist(), r.stats.get("expanded")])
+print(json.dumps(out))
+"""
+
+
+def _run(no_numba: bool) -> dict:
+    env = {**os.environ, "PYTHONPATH": SRC}
+    if no_numba:
+        env["IGPATH_NO_NUMBA"] = "1"
+    else:
+        env.pop("IGPATH_NO_NUMBA", None)
+    out = subprocess.run([sys.executable, "-c", _SCRIPT], capture_output=True, text=True,
+                         env=env, timeout=600, check=True)
+    return json.loads(out.stdout)
+
+
+@pytest.mark.skipif(not search.JIT, reason="numba is not installed: only one kernel to test")
+def test_plain_python_and_numba_give_identical_paths():
+    plain, jitted = _run(True), _run(False)
+    assert plain["jit"] is False and jitted["jit"] is True
+    assert plain["paths"] == jitted["paths"]  # bit for bit, node counts included
+    assert all(p[0] == "success" for p in plain["paths"])
+
+
+def test_pools_grow_when_a_search_outgrows_them(monkeypatch):
+    obstacles, w, h = building_obstacles(40, 1)
+    env = igpath.Environment(obstacles, clearance=0.5, bounds=(0, 0, w, h))
+    first = env.plan((0.5, 0.5), (w - 0.5, h - 0.5), "polyanya", model="polygon")
+    real = search._new_state
+    # Just the room the start needs (the kernel asks for more before every expansion).
+    monkeypatch.setattr(search, "_new_state",
+                        lambda sm, nodes, roots: real(sm, nodes - 1000, roots - 1000))
+    again = env.plan((0.5, 0.5), (w - 0.5, h - 0.5), "polyanya", model="polygon")
+    assert again.success and np.array_equal(again.path, first.path)
