@@ -190,3 +190,25 @@ def test_deadline_passed_raises_timeout():
     with pytest.raises(PlanningTimeout):  # checked on the first pop of every kernel call
         for _ in range(200):
             planner.query(np.array([0.5, 0.5]), np.array([39.5, 39.0]), deadline)
+
+
+def test_compare_falls_back_to_polyanya_where_visgraph_is_refused(monkeypatch):
+    from igpath.planning import visgraph
+
+    box = [(4, -1), (6, -1), (6, 2), (4, 2)]
+    monkeypatch.setattr(visgraph, "estimated_prepare_mb", lambda obstacles: 1e9)
+    env = igpath.Environment([box], clearance=0)
+    assert env.plan((0, 0), (10, 0), "visgraph").status is igpath.PlanStatus.FAILED
+    out = igpath.compare((0, 0), (10, 0), [box], clearance=0)
+    assert list(out) == ["igp", "traditional", "polyanya"]  # the reference comes last
+    assert out["igp"].optimal_length == pytest.approx(10.246211251, rel=1e-9)
+    env = igpath.Environment([box], clearance=0)
+    res = env.plan((0, 0), (10, 0), "igp", compare=True)
+    assert res.ratio_to_optimal == pytest.approx(1.0)
+
+
+def test_polyanya_is_an_exact_reference():
+    from igpath.planning.registry import exact_methods
+
+    assert PolyanyaPlanner.capabilities.exact
+    assert exact_methods(igpath.ObstacleModel.POLYGON) == ["visgraph", "polyanya"]
