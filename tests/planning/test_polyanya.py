@@ -179,6 +179,11 @@ def test_no_obstacles_is_a_straight_line():
     env = igpath.Environment([], clearance=0.5)
     res = env.plan((0, 0), (3, 4), "polyanya")
     assert res.success and res.length == pytest.approx(5.0)
+    # The polygon model of no obstacles holds an empty polygon (NaN bounds), far from 0.
+    far = igpath.Environment([], clearance=5e-4, bounds=(5e5 - 2e-3, 4e6 - 2e-3, 5e5 + 0.022,
+                                                          4e6 + 0.022))
+    res = far.plan((5e5 + 0.008, 4e6), (5e5 + 0.0089, 4e6 + 0.01), "polyanya", model="polygon")
+    assert res.success
 
 
 def test_deadline_passed_raises_timeout():

@@ -48,9 +48,15 @@ def mesh_box(obstacles: ObstacleSet, extra: list[np.ndarray]
     pts = [np.asarray(p, dtype=np.float64).reshape(-1, 2) for p in extra]
     if len(obstacles):
         b = shapely.bounds(obstacles.geoms)
-        pts.append(np.vstack([b[:, :2].min(axis=0), b[:, 2:].max(axis=0)]))
+        b = b[np.isfinite(b).all(axis=1)]  # an empty polygon has NaN bounds
+        if len(b):
+            pts.append(np.vstack([b[:, :2].min(axis=0), b[:, 2:].max(axis=0)]))
     stacked = np.vstack(pts) if pts else np.zeros((1, 2))
-    return free_box(stacked.min(axis=0), stacked.max(axis=0))
+    box = free_box(stacked.min(axis=0), stacked.max(axis=0))
+    if not all(np.isfinite(box)):  # never hand the triangulation a NaN (it loops on one)
+        raise PlanningFailure(f"polyanya: no finite box around the obstacles and end points "
+                              f"({box})")
+    return box
 
 
 @register
