@@ -1,6 +1,9 @@
-"""``igpath bench paper | plot | scale``: the paper's simulation and the scaling study.
+"""``igpath bench …``: the paper's simulation, the scaling study and the other benchmarks.
 
-The heavy modules are imported when a subcommand runs, so ``igpath --help`` stays fast.
+``paper``, ``plot`` and ``scale`` reproduce and extend the paper's §IV; ``igp``, ``exact``,
+``fairness``, ``soak``, ``geo`` and ``large`` each measure one promise of the README and exit
+1 when they miss its bar (``--bar KEY=VALUE`` changes a limit). The heavy modules are imported
+when a subcommand runs, so ``igpath --help`` stays fast.
 """
 
 from __future__ import annotations
@@ -88,8 +91,145 @@ def _cmd_scale(args: argparse.Namespace) -> int:
     return 0
 
 
+def _finish(out: str, name: str, status: int) -> int:
+    """Print the summary a benchmark wrote and pass its exit status on."""
+    folder = Path(out)
+    print((folder / f"summary-{name}.md").read_text(encoding="utf-8").rstrip())
+    print(f"wrote {folder / (name + '.json')} and {folder / ('summary-' + name + '.md')}")
+    return status
+
+
+def _cmd_soak(args: argparse.Namespace) -> int:
+    from .soak import run_soak
+
+    return _finish(args.out, "soak", run_soak(
+        args.out, quick=args.quick, queries=args.queries, scenarios=args.scenarios,
+        seed=args.seed, time_limit=args.time_limit, oracle=args.oracle, bars=args.bar))
+
+
+def _cmd_igp(args: argparse.Namespace) -> int:
+    from .igp import run_igp
+
+    return _finish(args.out, "igp", run_igp(args.out, quick=args.quick, seeds=args.seeds,
+                                            targets=args.targets, repeats=args.repeats,
+                                            bars=args.bar))
+
+
+def _cmd_exact(args: argparse.Namespace) -> int:
+    from .exact import run_exact
+
+    return _finish(args.out, "exact", run_exact(args.out, quick=args.quick,
+                                                repeats=args.repeats, per_side=args.per_side,
+                                                others=args.others, bars=args.bar))
+
+
+def _cmd_fairness(args: argparse.Namespace) -> int:
+    from .fairness import run_fairness
+
+    return _finish(args.out, "fairness", run_fairness(args.out, quick=args.quick,
+                                                      seed=args.seed, repeats=args.repeats,
+                                                      bars=args.bar))
+
+
+def _cmd_geo(args: argparse.Namespace) -> int:
+    from .geo import run_geo
+
+    return _finish(args.out, "geo", run_geo(args.out, quick=args.quick, seed=args.seed,
+                                            repeats=args.repeats, bars=args.bar))
+
+
+def _cmd_large(args: argparse.Namespace) -> int:
+    from .large import run_large
+
+    return _finish(args.out, "large", run_large(
+        args.out, quick=args.quick, sizes=args.sizes, queries=args.queries,
+        other_queries=args.other_queries, seed=args.seed, time_limit=args.time_limit,
+        prepare_timeout=args.prepare_timeout, memory_cap_gb=args.memory_cap,
+        methods=args.methods, bars=args.bar))
+
+
+def _common(p: argparse.ArgumentParser, quick: str, seed: int) -> None:
+    """Add the options every judged benchmark has: output folder, size, seed, bars."""
+    p.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    p.add_argument("--quick", action="store_true", help=quick)
+    p.add_argument("--seed", type=int, default=seed, help=f"seed (default {seed})")
+    p.add_argument("--bar", action="append", metavar="KEY=VALUE",
+                   help="change a bar's limit (repeatable; the summary lists the keys)")
+
+
+def _add_judged(sub: argparse._SubParsersAction) -> None:
+    """Add the benchmarks that judge themselves against a bar (exit 1 when one is missed)."""
+    i = sub.add_parser("igp", help="igp on dense-40/sparse-100 maps; bars: median query <= 1 ms,"
+                                   " 100 %% SUCCESS, length ratio median <= 1.01, p95 <= 1.05")
+    _common(i, "one map per kind, 8 targets (seconds)", 0)
+    i.add_argument("--seeds", type=_positive_int, default=None,
+                   help="maps per kind, seeds 0..n-1 (default 5)")
+    i.add_argument("--targets", type=_positive_int, default=None,
+                   help="targets per map (default 50)")
+    i.add_argument("--repeats", type=_positive_int, default=None,
+                   help="timings per query, fastest kept (default 3)")
+    i.set_defaults(func=_cmd_igp)
+
+    e = sub.add_parser("exact", help="visgraph speed and memory, 10-500 obstacles, against "
+                                     "extremitypathfinder and pyvisgraph where installed")
+    _common(e, "two small maps (seconds)", 2024)
+    e.add_argument("--repeats", type=_positive_int, default=None,
+                   help="preparations per map, median kept (default 5)")
+    e.add_argument("--per-side", type=_positive_int, default=None,
+                   help="targets per side of the sweep (default 6)")
+    e.add_argument("--no-others", dest="others", action="store_false",
+                   help="do not run the other exact planners")
+    e.set_defaults(func=_cmd_exact)
+
+    f = sub.add_parser("fairness", help="grid A* against the pathfinding package on the same "
+                                        "grids; bars: within 2x, equal lengths")
+    _common(f, "one environment, two targets (seconds)", 11)
+    f.add_argument("--repeats", type=_positive_int, default=None,
+                   help="timings per query, median kept (default 9)")
+    f.set_defaults(func=_cmd_fairness)
+
+    g = sub.add_parser("geo", help="lon/lat zone fields 5-340 km across; bars: every route "
+                                   "planned, geodesic clearance kept")
+    _common(g, "two small fields (seconds)", 11)
+    g.add_argument("--repeats", type=_positive_int, default=None,
+                   help="repeats per case, median kept (default 3)")
+    g.set_defaults(func=_cmd_geo)
+
+    lg = sub.add_parser("large", help="10 to 10,000 obstacles; bars at the largest: prepare "
+                                      "<= 2 s, igp median <= 20 ms")
+    _common(lg, "10 and 100 obstacles (seconds)", 0)
+    lg.add_argument("--sizes", type=_positive_int, nargs="+", default=None,
+                    help="obstacle counts (default 10 100 1000 10000)")
+    lg.add_argument("--queries", type=_positive_int, default=None,
+                    help="igp queries per size (default 50)")
+    lg.add_argument("--other-queries", type=_positive_int, default=10,
+                    help="queries per size for the other methods (default 10)")
+    lg.add_argument("--time-limit", type=_positive_float, default=10.0,
+                    help="seconds per query (default 10)")
+    lg.add_argument("--prepare-timeout", type=_positive_float, default=300.0,
+                    help="seconds allowed to prepare another method in its child process")
+    lg.add_argument("--memory-cap", type=_positive_float, default=4.0,
+                    help="address-space cap of that child process, GiB (default 4)")
+    lg.add_argument("--methods", nargs="*", default=None,
+                    help="other methods timed beside igp (default: every registered one)")
+    lg.set_defaults(func=_cmd_large)
+
+    k = sub.add_parser("soak", help="100,000 checked queries of every method; bars: no invalid "
+                                    "path, no exception, igp/visgraph never FAILED if solvable")
+    _common(k, "1,000 queries on 10 scenarios (seconds)", 0)
+    k.add_argument("--queries", type=_positive_int, default=None,
+                   help="queries in total over all methods (default 100,000; 1,000 quick)")
+    k.add_argument("--scenarios", type=_positive_int, default=None,
+                   help="random scenarios (default 200; 10 quick)")
+    k.add_argument("--time-limit", type=_positive_float, default=5.0,
+                   help="seconds per query (default 5)")
+    k.add_argument("--no-oracle", dest="oracle", action="store_false",
+                   help="skip the brute-force solvability check")
+    k.set_defaults(func=_cmd_soak)
+
+
 def add_bench_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
-    """Add ``bench`` (with ``paper``, ``plot``, ``scale``) to the ``igpath`` subcommands.
+    """Add ``bench`` and its subcommands to the ``igpath`` subcommands.
 
     Parameters
     ----------
@@ -101,7 +241,8 @@ def add_bench_parser(subparsers: argparse._SubParsersAction) -> argparse.Argumen
     argparse.ArgumentParser
         The ``bench`` parser.
     """
-    bench = subparsers.add_parser("bench", help="reproduce the paper's simulation (Figs 7-9)")
+    bench = subparsers.add_parser("bench", help="reproduce the paper's simulation (Figs 7-9) "
+                                  "and run the benchmarks")
     sub = bench.add_subparsers(dest="bench_command", required=True)
 
     p = sub.add_parser("paper", help="run the §IV sweep: scenario JSONs, paper.csv, figures")
@@ -133,4 +274,5 @@ def add_bench_parser(subparsers: argparse._SubParsersAction) -> argparse.Argumen
     s.add_argument("--seed", type=int, default=1)
     s.add_argument("--no-plot", action="store_true", help="skip scale.png")
     s.set_defaults(func=_cmd_scale)
+    _add_judged(sub)
     return bench

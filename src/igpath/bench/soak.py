@@ -1,0 +1,282 @@
+"""``igpath bench soak``: many random scenarios × many queries per method, every answer checked.
+
+Each scenario is seeded: paper-like random convex obstacles, some replaced by star-shaped
+concave ones, sometimes packed closely (they merge), at a random clearance, placed near the
+origin or at UTM-sized coordinates and at a random scale. Every registered method answers the
+same queries (random free start/goal pairs) with a time limit. Every SUCCESS path is
+re-checked by :mod:`igpath.bench.oracle` (plain Shapely on the raw obstacles), and a
+brute-force visibility graph on the covers says which queries are solvable, so FAILED and
+NO_PATH answers on solvable queries are counted per method. (Among disjoint convex covers a
+path always exists in the plane, so "unsolvable" stays 0 in the hull model.)
+
+Bars: no invalid path, no exception, and no FAILED answer of ``igp`` or ``visgraph`` on a
+solvable query. ``soak.json`` holds the counts and the first invalid paths and exceptions.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+import traceback
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, TextIO
+
+import numpy as np
+
+from ..environment import Environment
+from ..errors import InvalidInputError
+from ..generate import random_obstacles
+from ..planning.base import PlanStatus
+from ..planning.registry import available_methods, planner_class
+from .oracle import Reference, VisibilityOracle, check_path
+from .records import Progress, prepare_run, provenance
+from .report import Bar, bar_limits, write_report
+
+__all__ = ["run_soak", "make_scenario", "BARS", "FULL_SIZE", "QUICK_SIZE"]
+
+#: Bar keys and limits (counts that must stay at or below the limit).
+BARS = {"invalid_paths": 0.0, "exceptions": 0.0, "igp_failed_on_solvable": 0.0,
+        "visgraph_failed_on_solvable": 0.0}
+#: (queries in total, scenarios) of a full and of a quick run.
+FULL_SIZE = (100_000, 200)
+QUICK_SIZE = (1_000, 10)
+#: Invalid paths and exceptions kept in the JSON record (all are counted).
+KEEP = 50
+
+
+def _star(centre: np.ndarray, radius: float, rng: np.random.Generator) -> np.ndarray:
+    """Draw a star-shaped concave polygon around ``centre``."""
+    points = int(rng.integers(3, 8))
+    k = np.arange(2 * points)
+    angles = (k + rng.uniform()) * math.pi / points
+    radii = np.where(k % 2 == 0, radius, radius * rng.uniform(0.25, 0.6))
+    return centre + np.column_stack([radii * np.cos(angles), radii * np.sin(angles)])
+
+
+def make_scenario(index: int, seed: int) -> dict[str, Any]:
+    """Scenario ``index`` of a run: obstacles, clearance and bounds, in world coordinates.
+
+    Parameters
+    ----------
+    index : int
+        The scenario's number in the run.
+    seed : int
+        The run's seed.
+
+    Returns
+    -------
+    dict
+        ``obstacles``, ``clearance``, ``bounds``, ``scale``, ``offset``, ``count``, ``area``.
+    """
+    rng = np.random.default_rng([seed, index])
+    area = float(rng.choice([20.0, 40.0, 100.0]))
+    count = int(rng.integers(5, 50))
+    clearance = float(rng.choice([0.0, 0.25, 0.5]))
+    gap = float(rng.choice([0.05, 0.6, 1.2]))  # 0.05: obstacles that merge once grown
+    unit = random_obstacles(area, count, int(rng.integers(2**31)), gap=gap, keep_free=())
+    obstacles = []
+    for ring in unit:
+        if rng.uniform() < 0.25:
+            centre = ring.mean(axis=0)
+            obstacles.append(_star(centre, float(np.abs(ring - centre).max()), rng))
+        else:
+            obstacles.append(ring)
+    scale = float(rng.choice([1e-3, 1.0, 1.0, 1e3]))
+    offset = np.array([5.0e5, 4.0e6]) if rng.uniform() < 0.3 else np.zeros(2)
+    world = [offset + scale * o for o in obstacles]
+    lo, hi = offset + scale * -1.0, offset + scale * (area + 1.0)
+    return {"index": index, "obstacles": world, "clearance": clearance * scale,
+            "bounds": (float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1])),
+            "scale": scale, "offset": offset.tolist(), "count": len(world), "area": area}
+
+
+def _free_pairs(env: Environment, bounds: tuple, count: int, rng: np.random.Generator
+                ) -> list[tuple[np.ndarray, np.ndarray]]:
+    """``count`` random start/goal pairs outside every obstacle's clearance zone."""
+    lo, hi = np.array(bounds[:2]), np.array(bounds[2:])
+    points: list[np.ndarray] = []
+    tries = 0
+    while len(points) < 2 * count and tries < 200 * count:
+        tries += 1
+        p = lo + rng.uniform(size=2) * (hi - lo)
+        try:
+            points.append(env.check_endpoint(p, "point"))
+        except InvalidInputError:
+            continue
+    return list(zip(points[::2], points[1::2], strict=False))
+
+
+@dataclass
+class _Tally:
+    """What the soak counted, per method where it differs by method."""
+
+    methods: Sequence[str]
+    statuses: dict[str, dict[str, int]] = field(default_factory=dict)
+    failed_solvable: dict[str, int] = field(default_factory=dict)
+    no_path_solvable: dict[str, int] = field(default_factory=dict)
+    seconds: dict[str, float] = field(default_factory=dict)
+    invalid: list[str] = field(default_factory=list)
+    crashes: list[str] = field(default_factory=list)
+    refused: list[str] = field(default_factory=list)
+    solvable: int = 0
+    unsolvable: int = 0
+    run: int = 0
+    slowest: tuple[float, str] = (0.0, "")
+
+    def __post_init__(self) -> None:
+        for m in self.methods:
+            self.statuses[m] = {}
+            self.failed_solvable[m] = self.no_path_solvable[m] = 0
+            self.seconds[m] = 0.0
+
+
+def _query(env: Environment, sc: dict, reference: Reference, method: str, options: dict,
+           s: np.ndarray, g: np.ndarray, exists: bool | None, time_limit: float,
+           tally: _Tally, where: str) -> None:
+    """Plan one query with one method and count what came back."""
+    tally.run += 1
+    t0 = time.perf_counter()
+    try:
+        res = env.plan(s, g, method, time_limit=time_limit, **options)
+    except Exception:  # noqa: BLE001 - counting every escape is the point
+        tally.crashes.append(f"{where}: {traceback.format_exc(limit=3)}")
+        return
+    dt = time.perf_counter() - t0
+    tally.seconds[method] += dt
+    if dt > tally.slowest[0]:
+        tally.slowest = (dt, f"{where}: {res.status.value}, {sc['count']} obstacles, "
+                             f"scale {sc['scale']:g}")
+    st = res.status.value
+    tally.statuses[method][st] = tally.statuses[method].get(st, 0) + 1
+    if res.status is PlanStatus.SUCCESS:
+        breach = check_path(res.path, s, g, reference, sc["clearance"])
+        if breach is not None:
+            tally.invalid.append(f"{where}: {breach}")
+        if exists is False:
+            tally.invalid.append(f"{where}: SUCCESS where the oracle finds no path")
+    elif res.status is PlanStatus.FAILED and exists:
+        tally.failed_solvable[method] += 1
+    elif res.status is PlanStatus.NO_PATH and exists:
+        tally.no_path_solvable[method] += 1
+
+
+def _scenario(index: int, seed: int, per: int, methods: Sequence[str], time_limit: float,
+              use_oracle: bool, tally: _Tally) -> None:
+    """Run every query of scenario ``index`` with every method."""
+    sc = make_scenario(index, seed)
+    try:
+        env = Environment(sc["obstacles"], clearance=sc["clearance"], bounds=sc["bounds"])
+    except InvalidInputError as exc:
+        tally.refused.append(f"scenario {index}: {exc}")
+        return
+    reference = Reference(sc["obstacles"], "hull")
+    # A grid planner's cell follows the scenario's scale (about 4 cells per unit).
+    options = {m: ({"resolution": 0.25 * sc["scale"]}
+                   if "resolution" in planner_class(m).option_names() else {})
+               for m in methods}
+    oracle = VisibilityOracle(env.planning_obstacles().vertices) if use_oracle else None
+    rng = np.random.default_rng([seed, index, 1])
+    for s, g in _free_pairs(env, sc["bounds"], per, rng):
+        exists = None
+        if oracle is not None:
+            exists = math.isfinite(oracle.shortest(env.to_local(s), env.to_local(g)))
+            tally.solvable += exists
+            tally.unsolvable += not exists
+        for method in methods:
+            where = f"scenario {index} (seed {seed}) {method} {s.tolist()} -> {g.tolist()}"
+            _query(env, sc, reference, method, options[method], s, g, exists, time_limit,
+                   tally, where)
+
+
+def run_soak(out: str | Path, *, quick: bool = False, queries: int | None = None,
+             scenarios: int | None = None, seed: int = 0, time_limit: float = 5.0,
+             oracle: bool = True, bars: Sequence[str] | None = None,
+             stream: TextIO | None = None) -> int:
+    """Run the soak; write ``soak.json`` and ``summary-soak.md`` into ``out``.
+
+    Parameters
+    ----------
+    out : path-like
+        Output folder (created).
+    quick : bool
+        1,000 queries on 10 scenarios instead of 100,000 on 200 (unless given below).
+    queries, scenarios : int, optional
+        Queries in total (over all methods) and scenarios.
+    seed : int
+        Seed of the scenarios and queries.
+    time_limit : float
+        Seconds per query.
+    oracle : bool
+        Count FAILED/NO_PATH on solvable queries (brute-force visibility graph).
+    bars : sequence of str, optional
+        ``KEY=VALUE`` changes to the bars (:data:`BARS`).
+    stream : file, optional
+        Where the progress bar goes (default stderr).
+
+    Returns
+    -------
+    int
+        0 when every bar is met, 1 otherwise.
+    """
+    limits = bar_limits(BARS, bars)
+    default_q, default_s = QUICK_SIZE if quick else FULL_SIZE
+    queries = default_q if queries is None else queries
+    folder, scenarios = prepare_run(out, scenarios, default_s)
+    if queries < 1:
+        raise InvalidInputError(f"queries: must be >= 1, got {queries!r}")
+    methods = list(available_methods())
+    per = max(1, math.ceil(queries / (scenarios * len(methods))))
+    tally = _Tally(methods)
+    progress = Progress(scenarios, stream)
+    t_start = time.perf_counter()
+    for index in range(scenarios):
+        _scenario(index, seed, per, methods, time_limit, oracle, tally)
+        progress.step(f"scenario {index}")
+    total = time.perf_counter() - t_start
+    header = provenance(benchmark="igpath bench soak", seed=seed, quick=quick,
+                        scenarios=scenarios, queries_per_scenario_and_method=per,
+                        time_limit_s=time_limit, oracle=oracle, methods=",".join(methods))
+    results = {"queries_run": tally.run, "seconds": total, "solvable": tally.solvable,
+               "unsolvable": tally.unsolvable, "statuses": tally.statuses,
+               "failed_on_solvable": tally.failed_solvable,
+               "no_path_on_solvable": tally.no_path_solvable,
+               "mean_ms": {m: 1e3 * tally.seconds[m] / max(sum(tally.statuses[m].values()), 1)
+                           for m in methods},
+               "invalid_count": len(tally.invalid), "invalid": tally.invalid[:KEEP],
+               "exception_count": len(tally.crashes), "exceptions": tally.crashes[:KEEP],
+               "refused_scenarios": tally.refused,
+               "slowest": {"seconds": tally.slowest[0], "query": tally.slowest[1]}}
+    judged = [Bar("invalid_paths", "SUCCESS paths the independent check rejects",
+                  float(len(tally.invalid)), limits["invalid_paths"]),
+              Bar("exceptions", "exceptions escaping env.plan", float(len(tally.crashes)),
+                  limits["exceptions"])]
+    for m in ("igp", "visgraph"):
+        key = f"{m}_failed_on_solvable"
+        value = float(tally.failed_solvable[m]) if m in methods and oracle else math.nan
+        judged.append(Bar(key, f"{m} FAILED on solvable queries", value, limits[key]))
+    return write_report(folder, "soak", header, results, judged,
+                        "Soak: every answer of every method checked", _summary(results, methods))
+
+
+def _summary(r: dict[str, Any], methods: Sequence[str]) -> str:
+    lines = [f"{r['queries_run']:,} queries in {r['seconds']:.1f} s; solvable (brute-force "
+             f"visibility graph) {r['solvable']:,}, unsolvable {r['unsolvable']:,}; invalid "
+             f"paths {r['invalid_count']}, exceptions {r['exception_count']}.", "",
+             "| method | statuses | mean ms | FAILED on solvable | NO_PATH on solvable |",
+             "|---|---|---|---|---|"]
+    for m in methods:
+        counts = ", ".join(f"{k} {v:,}" for k, v in sorted(r["statuses"][m].items()))
+        rate = 100 * r["failed_on_solvable"][m] / max(r["solvable"], 1)
+        lines.append(f"| {m} | {counts} | {r['mean_ms'][m]:.2f} | "
+                     f"{r['failed_on_solvable'][m]:,} ({rate:.2f} %) | "
+                     f"{r['no_path_on_solvable'][m]:,} |")
+    lines += ["", f"Slowest query: {1e3 * r['slowest']['seconds']:.1f} ms, "
+                  f"{r['slowest']['query']}."]
+    for what in ("invalid", "exceptions"):
+        if r[what]:
+            lines += ["", f"First {what}:", "", *(f"- `{x.splitlines()[0]}`" for x in r[what][:5])]
+    if r["refused_scenarios"]:
+        lines += ["", "Refused scenarios:", "", *(f"- {x}" for x in r["refused_scenarios"])]
+    return "\n".join(lines)

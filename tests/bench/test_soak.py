@@ -1,0 +1,35 @@
+import numpy as np
+
+from igpath.bench.soak import make_scenario
+
+from ._judged import check_record, impossible_bar_fails, run
+
+SMALL = ("--queries", "40", "--scenarios", "2")
+
+
+def test_soak_end_to_end(tmp_path, capsys):
+    code, record, summary = run("soak", tmp_path, *SMALL)
+    check_record(code, record, summary, "soak")
+    r = record["results"]
+    methods = record["provenance"]["methods"].split(",")
+    assert r["queries_run"] == sum(sum(s.values()) for s in r["statuses"].values())
+    assert r["queries_run"] >= 40
+    assert set(r["statuses"]) == set(methods)
+    assert r["solvable"] + r["unsolvable"] == r["queries_run"] // len(methods)
+    assert {b["key"] for b in record["bars"]} == {
+        "invalid_paths", "exceptions", "igp_failed_on_solvable", "visgraph_failed_on_solvable"}
+    assert code == 0, summary  # the library's promises hold on these seeded scenarios
+    assert "| igp |" in capsys.readouterr().out
+
+
+def test_soak_with_an_impossible_bar_exits_1(tmp_path):
+    # No run has fewer than zero exceptions.
+    impossible_bar_fails("soak", tmp_path, "exceptions", "-1", "--queries", "8", "--scenarios", "1")
+
+
+def test_scenarios_are_seeded():
+    a, b = make_scenario(4, 7), make_scenario(4, 7)
+    assert a["clearance"] == b["clearance"] and a["bounds"] == b["bounds"]
+    assert all(np.array_equal(p, q) for p, q in zip(a["obstacles"], b["obstacles"], strict=True))
+    other = make_scenario(5, 7)
+    assert (other["bounds"], other["count"]) != (a["bounds"], a["count"])
