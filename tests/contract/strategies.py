@@ -10,6 +10,12 @@ with collinear vertices along their edges, rows of boxes whose edges lie on one 
 that nearly touch (gaps of 1e-9 to 1e-3 of the scale) and pairs that share a vertex. Start
 and goal are random points, obstacle vertices or points on obstacle edges (pushed out by the
 clearance, so they sit on the boundary of the clearance zone).
+
+Enclosures (:func:`enclosures`, for the ``polygon`` model): a frame of two concave U-shaped
+halves (overlapping, touching, or with two slits between their tips) or one C-shaped polygon
+with a slit, and an end point inside it. Whether a path exists depends on the slit and the
+clearance: slits are either clearly narrower than twice the clearance (no path) or clearly
+wider, so :func:`enclosure_is_open` knows the answer by construction.
 """
 
 from __future__ import annotations
@@ -19,6 +25,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from hypothesis import strategies as st
+
+from igpath.bench.large import grid_obstacles  # one copy, shared with `igpath bench large`
 
 __all__ = [
     "Scene",
@@ -33,6 +41,11 @@ __all__ = [
     "obstacle_groups",
     "scenes",
     "grid_obstacles",
+    "enclosure_rings",
+    "enclosure_is_open",
+    "enclosure_scene",
+    "enclosures",
+    "ENCLOSURE_KINDS",
 ]
 
 #: The world scales a unit scene is mapped to.
@@ -258,29 +271,116 @@ def scenes(draw: st.DrawFn, max_groups: int = 6, clearances: tuple[float, ...] =
     )
 
 
-def grid_obstacles(count: int, seed: int, cell: float = 10.0, fill: float = 0.35
-                   ) -> list[np.ndarray]:
-    """``count`` seeded random convex obstacles, one per cell of a square grid (fast at any n).
+#: Enclosure kinds and the slit widths (in units of the clearance α, plus a constant) they use.
+ENCLOSURE_KINDS = ("two-u", "c-slit")
+#: Slits as (multiple of α, constant): -0.4 overlaps the halves, 0 makes them touch, 0.8 α
+#: (+ 1e-3 for the C, whose slit cannot be 0) is closed by any clearance above 0, 2 α + 1 is
+#: open at any clearance.
+SLITS = {"two-u": ((0.0, -0.4), (0.0, 0.0), (0.8, 0.0), (2.0, 1.0)),
+         "c-slit": ((0.8, 1e-3), (2.0, 1.0))}
+
+
+def enclosure_rings(kind: str, width: float, height: float, wall: float, slit: float,
+                    angle: float = 0.0, centre: tuple[float, float] = (10.0, 10.0)
+                    ) -> list[np.ndarray]:
+    """The concave obstacles of one enclosure, in the unit frame.
+
+    ``two-u``: two U-shaped halves of a rectangular frame (``width`` × ``height``, walls
+    ``wall`` thick) whose tips are ``slit`` apart at the top and bottom walls (negative:
+    they overlap; 0: they touch along the walls' cut). ``c-slit``: one C-shaped polygon, a
+    frame whose right wall has a gap ``slit`` wide. Both rotated by ``angle`` about
+    ``centre``.
+    """
+    w, h, t = width / 2, height / 2, wall
+    if kind == "two-u":
+        a = -slit / 2
+        left = np.array([[-w, -h], [a, -h], [a, -h + t], [-w + t, -h + t], [-w + t, h - t],
+                         [a, h - t], [a, h], [-w, h]])
+        rings = [left, left * np.array([-1.0, 1.0])]
+    elif kind == "c-slit":
+        g = slit / 2
+        rings = [np.array([[-w, -h], [w, -h], [w, -g], [w - t, -g], [w - t, -h + t],
+                           [-w + t, -h + t], [-w + t, h - t], [w - t, h - t], [w - t, g],
+                           [w, g], [w, h], [-w, h]])]
+    else:
+        raise ValueError(f"kind: {kind!r} is not one of {ENCLOSURE_KINDS}")
+    c, s = math.cos(angle), math.sin(angle)
+    rot = np.array([[c, -s], [s, c]])
+    return [np.asarray(centre) + r @ rot.T for r in rings]
+
+
+def enclosure_is_open(kind: str, slit: float, clearance: float) -> bool:
+    """Whether the inside of an enclosure is reachable from outside, by construction."""
+    del kind  # both kinds are open exactly when the slit is wider than twice the clearance
+    return slit > 2 * clearance
+
+
+def enclosure_scene(kind: str, slit_rule: tuple[float, float], clearance: float,
+                    inside: tuple[float, float], outside_angle: float, flip: bool,
+                    both_inside: bool, size: tuple[float, float, float], angle: float,
+                    scale: float, offset: tuple[float, float]) -> tuple[Scene, bool]:
+    """One enclosure scene in the world, and whether its query has a path (by construction).
 
     Parameters
     ----------
-    count : int
-        Obstacles wanted.
-    seed : int
-        Random seed.
-    cell : float
-        Side of a grid cell; the grid starts at (0, 0).
-    fill : float
-        Obstacle radius as a fraction of the cell (below 0.5 leaves free corridors).
+    kind : str
+        One of :data:`ENCLOSURE_KINDS`.
+    slit_rule : tuple of float
+        (k, c): the slit is ``k * clearance + c`` (unit frame).
+    clearance : float
+        Unit-frame clearance.
+    inside : tuple of float
+        Where the inner end point lies, as fractions (-1 … 1) of the free inner half-size.
+    outside_angle : float
+        Direction of the outer end point from the centre.
+    flip : bool
+        Swap start and goal.
+    both_inside : bool
+        Put both end points inside (a path always exists then).
+    size : tuple of float
+        (width, height, wall): width and height 5 … 8, wall 0.5 … 1 (so that the inside has
+        room for an end point and the C's slit fits in its wall).
+    angle : float
+        Rotation of the enclosure.
+    scale, offset
+        The world mapping.
     """
-    rng = np.random.default_rng(seed)
-    side = math.ceil(math.sqrt(count))
-    out = []
-    for k in range(count):
-        row, col = divmod(k, side)
-        centre = (np.array([col, row]) + 0.5 + rng.uniform(-0.1, 0.1, 2)) * cell
-        slots = np.sort(rng.choice(_SLOTS, size=int(rng.integers(4, 9)), replace=False))
-        angles = slots * (2 * math.pi / _SLOTS)
-        r = fill * cell * rng.uniform(0.7, 1.0, len(slots))
-        out.append(centre + np.column_stack([r * np.cos(angles), r * np.sin(angles)]))
-    return out
+    width, height, wall = size
+    slit = slit_rule[0] * clearance + slit_rule[1]
+    centre = np.array([10.0, 10.0])
+    rings = enclosure_rings(kind, width, height, wall, slit, angle, tuple(centre))
+    c, s = math.cos(angle), math.sin(angle)
+    rot = np.array([[c, -s], [s, c]])
+    # Inside: in the inner box shrunk by the clearance and a margin, so it is never rejected.
+    half = np.array([width / 2 - wall, height / 2 - wall]) - clearance - 0.2
+    inner = centre + rot @ (np.asarray(inside) * half)
+    if both_inside:
+        other = centre + rot @ (-np.asarray(inside) * half)
+    else:
+        reach = math.hypot(width, height) / 2 + clearance + 1.0
+        other = centre + reach * np.array([math.cos(outside_angle), math.sin(outside_angle)])
+    start, goal = (other, inner) if not flip else (inner, other)
+    exists = both_inside or enclosure_is_open(kind, slit, clearance)
+    off = np.asarray(offset, dtype=float)
+    lo, hi = off + scale * (centre - 12.0), off + scale * (centre + 12.0)
+    scene = Scene(obstacles=[off + scale * r for r in rings], start=off + scale * start,
+                  goal=off + scale * goal, clearance=clearance * scale,
+                  bounds=(float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1])), scale=scale,
+                  offset=off, kinds=[f"enclosure:{kind}", f"slit:{slit:g}",
+                                     "both-inside" if both_inside else "one-inside"])
+    return scene, exists
+
+
+@st.composite
+def enclosures(draw: st.DrawFn, clearances: tuple[float, ...] = (0.0, 0.1, 0.5),
+               scales: tuple[float, ...] = SCALES,
+               offsets: tuple[tuple[float, float], ...] = OFFSETS) -> tuple[Scene, bool]:
+    """An enclosure scene and whether its query has a path (see :func:`enclosure_scene`)."""
+    kind = draw(st.sampled_from(ENCLOSURE_KINDS))
+    return enclosure_scene(
+        kind, draw(st.sampled_from(SLITS[kind])), draw(st.sampled_from(clearances)),
+        (draw(_coord(-1.0, 1.0)), draw(_coord(-1.0, 1.0))), draw(_coord(0.0, 2 * math.pi)),
+        draw(st.booleans()), draw(st.integers(0, 4)) == 2,
+        (draw(_coord(5.0, 8.0)), draw(_coord(5.0, 8.0)), draw(_coord(0.5, 1.0))),
+        draw(st.sampled_from([0.0, 0.3, math.pi / 4, 2.0])), draw(st.sampled_from(scales)),
+        draw(st.sampled_from(offsets)))

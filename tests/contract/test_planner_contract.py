@@ -9,7 +9,14 @@ For every method in :func:`igpath.available_methods` and every obstacle model it
 * a start or goal is rejected (InvalidInputError) only when it really lies in an obstacle
   or its clearance zone, and no other exception escapes;
 * when ``visgraph`` is registered and answers NO_PATH, no method answers SUCCESS;
-* igp's FAILED rate on solvable queries is measured and printed in the session summary.
+* no method answers SUCCESS where the brute-force oracle finds no path: in the hull model
+  (where every query is solvable), and in the ``polygon`` model on enclosures — goals inside
+  rings and U's of concave obstacles, whose slits are open or closed by the clearance — where
+  the run must include unsolvable queries (counted, and asserted at the end);
+* ``visgraph``, the exact planner, returns the brute-force optimum (1e-9 relative) and
+  answers SUCCESS on every solvable enclosure;
+* igp and visgraph are never FAILED on a solvable query; the FAILED rates of the others
+  (traditional, astar) are measured and printed in the session summary.
 """
 
 from __future__ import annotations
@@ -29,10 +36,11 @@ from .oracle import (
     Reference,
     VisibilityOracle,
     check_path,
+    path_exists,
     rejection_is_justified,
     shortest_free_length,
 )
-from .strategies import Scene, scenes
+from .strategies import ENCLOSURE_KINDS, SLITS, Scene, enclosure_scene, enclosures, scenes
 
 #: Seconds allowed per query in these tests (TIMEOUT is an acceptable answer).
 TIME_LIMIT = 2.0
@@ -45,6 +53,15 @@ METHOD_MODELS = [
 
 #: Measured rates, printed by ``conftest.pytest_terminal_summary``.
 MEASURED: dict[str, str] = {}
+
+#: Methods that must solve every solvable query (exact, or the paper's planner in the hull
+#: model, whose free space is connected): FAILED on a solvable query is a bug for them.
+NEVER_FAILED = {"igp", "visgraph"}
+#: Exact planners: their length is the optimum.
+EXACT = {"visgraph"}
+POLYGON_METHODS = [m for m, model in METHOD_MODELS if model == "polygon"]
+#: What the polygon-model enclosure test planned: queries, and those with no path.
+ENCLOSED = {"queries": 0, "unsolvable": 0}
 
 
 def _options(method: str, scene: Scene) -> dict:
@@ -210,11 +227,13 @@ def test_no_method_succeeds_where_the_brute_force_oracle_finds_no_path(scene: Sc
             assert res.status is not PlanStatus.SUCCESS, f"{method} succeeded without a path"
 
 
-def test_igp_failed_rate_on_solvable_queries_is_measured() -> None:
-    """FAILED answers on queries the oracle (visgraph when registered) can solve, per method."""
+def test_failed_on_solvable_queries_is_zero_for_igp_and_visgraph() -> None:
+    """FAILED on queries the brute-force oracle solves: 0 for igp and visgraph, others measured.
+
+    visgraph's length on every solvable query equals the oracle's optimum (1e-9 relative).
+    """
     methods = [m for m, model in METHOD_MODELS if model == "hull"]
-    use_visgraph = "visgraph" in methods
-    solvable = disagree = 0
+    solvable = 0
     failed = dict.fromkeys(methods, 0)
     for area, count, gap in ((40.0, 25, 1.2), (20.0, 40, 0.1)):
         for seed in range(3):
@@ -227,22 +246,97 @@ def test_igp_failed_rate_on_solvable_queries_is_measured() -> None:
                     g = env.check_endpoint(goal, "goal")
                 except InvalidInputError:
                     continue
-                exists = math.isfinite(oracle.shortest(env.to_local(s), env.to_local(g)))
-                answers = {m: env.plan(s, g, m, time_limit=TIME_LIMIT).status for m in methods}
-                if use_visgraph:
-                    disagree += (answers["visgraph"] is PlanStatus.SUCCESS) != exists
-                    exists = answers["visgraph"] is PlanStatus.SUCCESS
-                if not exists:
+                best = oracle.shortest(env.to_local(s), env.to_local(g))
+                answers = {m: env.plan(s, g, m, time_limit=TIME_LIMIT) for m in methods}
+                if not math.isfinite(best):
                     continue
                 solvable += 1
-                for m, status in answers.items():
-                    failed[m] += status is PlanStatus.FAILED
-    assert solvable > 0
-    judge = "visgraph" if use_visgraph else "the brute-force visibility graph"
+                for m, res in answers.items():
+                    failed[m] += res.status is PlanStatus.FAILED
+                    if m in EXACT and res.success:
+                        assert res.length == pytest.approx(best, rel=1e-9, abs=_slack(res.path))
+    assert solvable >= 20
     for m in methods:
         MEASURED[f"{m} FAILED rate"] = (
             f"{failed[m]}/{solvable} solvable queries ({100 * failed[m] / solvable:.1f} %)")
-    MEASURED["solvable per"] = judge + (
-        f" (visgraph vs brute force disagreements: {disagree})" if use_visgraph else "")
-    # Measured and reported, not hidden; the bar: igp solves most solvable queries.
-    assert failed["igp"] <= solvable // 10
+    MEASURED["solvable per"] = "the brute-force visibility graph"
+    assert {m: failed[m] for m in methods if m in NEVER_FAILED} == dict.fromkeys(
+        NEVER_FAILED & set(methods), 0)
+
+
+def _slack(path: np.ndarray) -> float:
+    """Rounding of a length summed in world coordinates after the local→world shift."""
+    return 16 * float(np.finfo(float).eps) * max(1.0, float(np.abs(path).max())) * len(path)
+
+
+@pytest.mark.skipif("visgraph" not in igpath.available_methods(),
+                    reason="visgraph is not registered")
+@given(scene=scenes(max_groups=4))
+@example(scene=_EXAMPLES[0])
+@example(scene=_EXAMPLES[1])
+def test_visgraph_length_is_the_brute_force_optimum(scene: Scene) -> None:
+    env = _env(scene)
+    try:
+        s = env.check_endpoint(scene.start, "start")
+        g = env.check_endpoint(scene.goal, "goal")
+    except InvalidInputError:
+        return
+    best = VisibilityOracle(env.planning_obstacles().vertices).shortest(env.to_local(s),
+                                                                       env.to_local(g))
+    res = env.plan(s, g, "visgraph", time_limit=TIME_LIMIT)
+    assert math.isfinite(best), "the hull model's free space is connected"
+    assert res.status is PlanStatus.SUCCESS, res.message
+    assert res.length == pytest.approx(best, rel=1e-9, abs=_slack(res.path))
+
+
+def _enclosed_query(method: str, scene: Scene, exists: bool) -> None:
+    """Plan an enclosure query on the polygon model and hold the answer to the oracle."""
+    env = _env(scene)
+    res = _plan_and_check(env, scene, method, "polygon", Reference(scene.obstacles, "polygon"))
+    assert res is not None, "enclosure end points keep clear of the walls"
+    oracle = path_exists(scene.start, scene.goal, scene.obstacles, scene.clearance)
+    assert oracle == exists, f"the oracle says {oracle}, the construction {exists}: {scene}"
+    ENCLOSED["queries"] += 1
+    ENCLOSED["unsolvable"] += not exists
+    if not exists:
+        assert res.status is not PlanStatus.SUCCESS, f"{method} succeeded without a path"
+        assert res.status in (PlanStatus.NO_PATH, PlanStatus.TIMEOUT), res.message
+    elif method in NEVER_FAILED:
+        assert res.status is PlanStatus.SUCCESS, f"{method}: {res.status.value}: {res.message}"
+
+
+@pytest.mark.parametrize("method", POLYGON_METHODS)
+@given(case=enclosures())
+def test_no_success_without_a_path_among_polygons(method: str, case: tuple[Scene, bool]) -> None:
+    scene, exists = case
+    _enclosed_query(method, scene, exists)
+
+
+@pytest.mark.parametrize("method", POLYGON_METHODS)
+def test_enclosures_of_every_kind_and_slit(method: str) -> None:
+    # Deterministic: every kind x slit x clearance, at two world mappings.
+    rng = np.random.default_rng(9)
+    unsolvable = 0
+    for kind in ENCLOSURE_KINDS:
+        for rule in SLITS[kind]:
+            for clearance in (0.0, 0.1, 0.5):
+                for scale, offset in ((1.0, (0.0, 0.0)), (1e3, (5.0e5, 4.0e6))):
+                    scene, exists = enclosure_scene(
+                        kind, rule, clearance, tuple(rng.uniform(-1, 1, 2)),
+                        float(rng.uniform(0, 2 * math.pi)), bool(rng.integers(2)), False,
+                        (6.0, 5.5, 0.8), float(rng.uniform(0, math.pi)), scale, offset)
+                    _enclosed_query(method, scene, exists)
+                    unsolvable += not exists
+    assert unsolvable >= 10
+
+
+def test_the_enclosure_run_included_unsolvable_queries() -> None:
+    # Runs after the tests above (pytest keeps the file's order); a selection without them
+    # has nothing to count.
+    if not POLYGON_METHODS:
+        pytest.skip("no method supports the polygon model")
+    if ENCLOSED["queries"] == 0:
+        pytest.skip("the enclosure tests did not run in this session")
+    MEASURED["polygon-model enclosure queries"] = (
+        f"{ENCLOSED['queries']}, of which {ENCLOSED['unsolvable']} have no path")
+    assert ENCLOSED["unsolvable"] >= max(10, ENCLOSED["queries"] // 5)
