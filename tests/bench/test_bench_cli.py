@@ -45,7 +45,8 @@ def test_python_dash_m_reaches_bench():
     proc = subprocess.run([sys.executable, "-m", "igpath", "bench", "--help"],
                           capture_output=True, text=True, check=False)
     assert proc.returncode == 0
-    assert "paper" in proc.stdout and "scale" in proc.stdout
+    for name in ("paper", "plot", "scale", "igp", "exact", "fairness", "soak", "geo", "large"):
+        assert name in proc.stdout
 
 
 def test_bench_paper_gap_is_recorded(tmp_path, capsys):
