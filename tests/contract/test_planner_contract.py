@@ -54,11 +54,11 @@ METHOD_MODELS = [
 #: Measured rates, printed by ``conftest.pytest_terminal_summary``.
 MEASURED: dict[str, str] = {}
 
-#: Methods that must solve every solvable query (exact, or the paper's planner in the hull
-#: model, whose free space is connected): FAILED on a solvable query is a bug for them.
-NEVER_FAILED = {"igp", "visgraph"}
-#: Exact planners: their length is the optimum.
-EXACT = {"visgraph"}
+#: Exact planners (by capability): their length is the optimum.
+EXACT = {m for m in igpath.available_methods() if planner_class(m).capabilities.exact}
+#: Methods that must solve every solvable query (the exact ones, and the paper's planner in
+#: the hull model, whose free space is connected): FAILED on a solvable query is a bug.
+NEVER_FAILED = {"igp"} | EXACT
 POLYGON_METHODS = [m for m, model in METHOD_MODELS if model == "polygon"]
 #: What the polygon-model enclosure test planned: queries, and those with no path.
 ENCLOSED = {"queries": 0, "unsolvable": 0}
@@ -96,7 +96,7 @@ def _plan_and_check(env: Environment, scene: Scene, method: str, model: str,
                     reference: Reference) -> igpath.PlanResult | None:
     """Plan one query and check the answer independently; None when an endpoint is rejected."""
     try:
-        res = env.plan(scene.start, scene.goal, method, obstacles=model, time_limit=TIME_LIMIT,
+        res = env.plan(scene.start, scene.goal, method, model=model, time_limit=TIME_LIMIT,
                        **_options(method, scene))
     except InvalidInputError as exc:
         msg = str(exc)
@@ -195,7 +195,7 @@ def test_no_method_succeeds_where_visgraph_finds_no_path(scene: Scene) -> None:
     answers = {}
     for method, model in METHOD_MODELS:
         try:
-            answers[method, model] = env.plan(scene.start, scene.goal, method, obstacles=model,
+            answers[method, model] = env.plan(scene.start, scene.goal, method, model=model,
                                               time_limit=TIME_LIMIT,
                                               **_options(method, scene)).status
         except InvalidInputError:

@@ -3,9 +3,9 @@
 Seeded dense 40×40 (~30 obstacles) and sparse 100×100 (~15 large obstacles) maps; on each, a
 sweep of targets from the paper's start (1, 1), planned on a prepared ``Environment``
 (clearance 0.5, inflate), every query repeated and its fastest time kept. Methods: the exact
-planner ``visgraph`` first (its answer is the optimum the ratios refer to and says which
-queries are solvable), ``igp``, ``igp-noshort`` (``shortcut=False``: the paper's algorithm
-exactly) and ``traditional``.
+planner first (``visgraph``, found by its capability; its answer is the optimum the ratios
+refer to and says which queries are solvable), ``igp``, ``igp-noshort``
+(``shortcut=False``: the paper's algorithm exactly) and ``traditional``.
 
 Per map and method: the median query time (the whole ``env.plan`` call, and the planner alone
 from ``stats["seconds"]``), its p95, the share of solvable queries answered SUCCESS, and the
@@ -28,7 +28,7 @@ import numpy as np
 
 from ..environment import Environment
 from ..generate import random_scenario
-from ..planning.registry import available_methods
+from ..planning.registry import exact_method
 from .records import MethodSpec, Progress, prepare_run, provenance
 from .report import Bar, bar_limits, write_report
 
@@ -37,8 +37,7 @@ __all__ = ["run_igp", "summarise", "BARS", "MAPS"]
 #: Map kinds: (side, obstacle count).
 MAPS = {"dense-40": (40.0, 30), "sparse-100": (100.0, 15)}
 CLEARANCE = 0.5
-#: The reference first, then the methods measured against it.
-REFERENCE = MethodSpec("visgraph", "visgraph")
+#: The methods measured against the exact reference (found by capability, run first).
 VARIANTS = (MethodSpec("igp", "igp"), MethodSpec("igp-noshort", "igp", {"shortcut": False}),
             MethodSpec("traditional", "traditional"))
 BARS = {"igp_median_ms": 1.0, "igp_success_pct": 100.0, "igp_ratio_median": 1.01,
@@ -62,7 +61,8 @@ def _time(env: Environment, spec: MethodSpec, start: np.ndarray, goal: np.ndarra
 
 
 def _map_records(kind: str, side: float, count: int, seed: int, targets: int, repeats: int,
-                 methods: Sequence[MethodSpec]) -> tuple[list[dict], dict]:
+                 methods: Sequence[MethodSpec], reference: str | None
+                 ) -> tuple[list[dict], dict]:
     """Plan every target of one seeded map with every method."""
     sc = random_scenario(side, count, seed, goals=targets, clearance=CLEARANCE)
     t0 = time.perf_counter()
@@ -78,7 +78,7 @@ def _map_records(kind: str, side: float, count: int, seed: int, targets: int, re
         best = None
         for m in methods:
             res, wall, inner = _time(env, m, sc.start, goal, repeats)
-            best = best or (res if m.label == REFERENCE.label else None)
+            best = best or (res if m.label == reference else None)
             rec = {"map": kind, "seed": seed, "target": k, "goal": goal.tolist(),
                    "method": m.label, "status": res.status.value, "message": res.message,
                    "query_s": wall, "planner_s": inner,
@@ -180,13 +180,14 @@ def run_igp(out: str | Path, *, quick: bool = False, seeds: int | None = None,
     folder, repeats = prepare_run(out, repeats, d_repeats)
     _, seeds = prepare_run(folder, seeds, d_seeds)
     _, targets = prepare_run(folder, targets, d_targets)
-    have_reference = REFERENCE.method in available_methods()
-    methods = [*([REFERENCE] if have_reference else []), *VARIANTS]
+    reference = exact_method()
+    methods = [*([MethodSpec(reference, reference)] if reference else []), *VARIANTS]
     progress = Progress(len(MAPS) * seeds, stream)
     records, maps = [], []
     for kind, (side, count) in MAPS.items():
         for seed in range(seeds):
-            recs, prep = _map_records(kind, side, count, seed, targets, repeats, methods)
+            recs, prep = _map_records(kind, side, count, seed, targets, repeats, methods,
+                                      reference)
             records += recs
             maps.append(prep)
             progress.step(f"{kind} seed {seed}")
@@ -195,7 +196,7 @@ def run_igp(out: str | Path, *, quick: bool = False, seeds: int | None = None,
                         targets=targets, repeats=f"{repeats} (fastest kept)", quick=quick,
                         clearance=f"{CLEARANCE:g} (inflate)",
                         methods=",".join(m.label for m in methods),
-                        reference="visgraph" if have_reference else "none (not registered)")
+                        reference=reference or "none (no exact planner registered)")
     judged = []
     for r in (r for r in rows if r["method"] == "igp"):
         where = f"on {r['map']}"
@@ -210,7 +211,7 @@ def run_igp(out: str | Path, *, quick: bool = False, seeds: int | None = None,
     failures = _failures(records)
     body = "\n".join([
         f"{seeds} seeded maps per kind, {targets} targets each from (1, 1), clearance "
-        f"{CLEARANCE:g} inflate, fastest of {repeats}; `visgraph` is the exact optimum the "
+        f"{CLEARANCE:g} inflate, fastest of {repeats}; `{reference}` is the exact optimum the "
         "ratios refer to (ratios over the SUCCESS answers).", "", _table(rows), "",
         *(["igp queries that did not succeed:", "", *failures] if failures else [])])
     return write_report(folder, "igp", header, {"summary": rows, "maps": maps,
