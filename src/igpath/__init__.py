@@ -10,11 +10,14 @@ from .environment import Environment, plan
 from .errors import IgpathError, InvalidInputError
 from .options import ObstacleModel, Safety
 from .planning import PlanResult, PlanStatus, available_methods
+from .threed import Environment3D, Prism
 
 __version__ = "0.1.0"
 
 __all__ = [
     "Environment",
+    "Environment3D",
+    "Prism",
     "plan",
     "compare",
     "IgpathError",

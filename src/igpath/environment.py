@@ -339,6 +339,11 @@ class Environment:
         InvalidInputError
             On a bad start, goal, method, option or time limit.
         """
+        from .threed.front import plan_in_environment, wants_3d  # lazy: threed imports this
+
+        if wants_3d(start, goal, (), options):
+            return plan_in_environment(self, start, goal, method, obstacles=obstacles,
+                                       time_limit=time_limit, compare=compare, **options)
         model = parse_option("obstacles", obstacles, ObstacleModel)
         time_limit = _as_time_limit(time_limit)
         s = self.check_endpoint(start, "start", model)
@@ -549,5 +554,10 @@ def plan(
     >>> res.path.tolist()
     [[0.0, 0.0], [4.0, -1.0], [6.0, -1.0], [10.0, 0.0]]
     """
+    from .threed.front import plan_3d, wants_3d  # lazy: threed imports this module
+
+    if wants_3d(start, goal, obstacles, options):
+        return plan_3d(start, goal, obstacles, method, clearance=clearance, safety=safety,
+                       bounds=bounds, **options)
     env = Environment(obstacles, clearance=clearance, safety=safety, bounds=bounds)
     return env.plan(start, goal, method, **options)

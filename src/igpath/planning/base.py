@@ -73,6 +73,11 @@ class PlanResult:
         ``seconds`` and planner-specific counters (iterations, replans, ...).
     optimal_length : float or None
         The exact shortest length on the same obstacles, when asked for (``compare=True``).
+    cost : float
+        What the planner minimised: ``length`` in 2-D (the default); in 3-D the horizontal
+        length plus ``climb_cost`` x climb plus ``descent_cost`` x descent.
+    climb, descent : float
+        Total altitude gained and lost along the path (0 in 2-D).
     """
 
     status: PlanStatus
@@ -83,6 +88,13 @@ class PlanResult:
     message: str = ""
     stats: dict[str, Any] = field(default_factory=dict)
     optimal_length: float | None = None
+    cost: float = None  # type: ignore[assignment]  # None: the length (set below)
+    climb: float = 0.0
+    descent: float = 0.0
+
+    def __post_init__(self) -> None:
+        if self.cost is None:
+            object.__setattr__(self, "cost", self.length)
 
     @property
     def success(self) -> bool:

@@ -1,0 +1,367 @@
+"""The layered planner: the exact 2-D visibility graph of every level, joined by vertical edges.
+
+On each level (see :mod:`igpath.threed.model`) the 2-D problem is the footprints of the
+prisms that block it, grown by α: a 2-D :class:`~igpath.Environment`, whose reduced visibility
+graph (:func:`igpath.planning.visgraph.convex_graph`, the graph of the exact ``visgraph``
+planner) gives the level's nodes — the grown covers' convex vertices, where a shortest 2-D
+path turns — and its horizontal edges. The start's and the goal's (x, y) are nodes on every
+level where they are free, linked to the nodes they see (tangent and unobstructed, as
+``visgraph`` links them). Vertical edges join the same (x, y) on adjacent levels where the
+vertical leg between them is clear. Edge costs: horizontal length, ``climb_cost`` per unit
+climbed, ``descent_cost`` per unit descended; A* (heuristic: straight-line distance plus the
+cost of the net climb or descent still needed) finds the cheapest route.
+
+Optimality: with the exact 2-D graph on every level, the route is the cheapest **within this
+model** — routes that change altitude only at the start's, the goal's or a level's turning
+points, and only at the levels. It is not the exact 3-D shortest path among the prisms,
+which is NP-hard to compute (Canny and Reif, 1987).
+
+Levels' graphs are built on first use and kept (they depend only on the set of blocking
+prisms), so a prepared :class:`~igpath.threed.front.Environment3D` answers many queries.
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..planning.base import Deadline, PlanningFailure
+from ..planning.visgraph import (
+    DEFAULT_MEMORY_LIMIT_MB,
+    _as_limit,
+    convex_graph,
+    estimated_prepare_mb,
+    tangent_mask,
+)
+from .model import PrismModel
+
+__all__ = ["LevelGraph", "LayeredPlanner"]
+
+# A* iterations between deadline checks.
+_DEADLINE_EVERY = 512
+# Two levels' copies of one cover vertex, computed in their own local frames, agree to a few
+# ulps; anything further apart is not the same (x, y) (a merged cover that came out different).
+_SAME_POINT = 1e-9
+
+
+@dataclass
+class LevelGraph:
+    """The visibility graph of one set of blocking prisms, in its environment's local frame.
+
+    Attributes
+    ----------
+    env : Environment
+        The level's 2-D environment.
+    nodes : numpy.ndarray
+        Cover vertices (local frame), shape (n, 2); ``world`` is the same in world coordinates.
+    to_prev, to_next : numpy.ndarray
+        Unit vectors to each node's ring neighbours (for tangency of start and goal links).
+    indptr, neighbours, weights : numpy.ndarray
+        The undirected edges as compressed rows: node k's neighbours are
+        ``neighbours[indptr[k]:indptr[k + 1]]``.
+    keys : dict
+        ``(prism ids of the cover, vertex number) -> node``: the same key on two levels is the
+        same cover vertex.
+    """
+
+    env: object
+    nodes: np.ndarray
+    world: np.ndarray
+    to_prev: np.ndarray
+    to_next: np.ndarray
+    indptr: np.ndarray
+    neighbours: list[list[tuple[int, float]]]
+    keys: dict[tuple, int]
+
+
+def build_level_graph(model: PrismModel, blocking: tuple[int, ...],
+                      memory_limit_mb: float) -> LevelGraph:
+    """Build the visibility graph of the level whose blocking prisms are ``blocking``.
+
+    Raises
+    ------
+    PlanningFailure
+        When the estimated memory of the graph exceeds ``memory_limit_mb``.
+    """
+    env = model.level_environment(blocking)
+    obstacles = env.planning_obstacles()
+    estimate = estimated_prepare_mb(obstacles)
+    if estimate > memory_limit_mb:
+        raise PlanningFailure(
+            f"layered: the level graph of {len(blocking)} prisms needs about {estimate:,.0f} MB, "
+            f"over memory_limit_mb={memory_limit_mb:g}; use a 2-D method at one cruise level "
+            "(e.g. method='igp'), or raise the limit")
+    graph = convex_graph(obstacles)
+    n = len(graph.nodes)
+    src = np.concatenate([graph.left, graph.right])
+    dst = np.concatenate([graph.right, graph.left])
+    d = graph.nodes[dst] - graph.nodes[src]
+    weight = np.hypot(d[:, 0], d[:, 1])
+    order = np.argsort(src, kind="stable")
+    src, dst, weight = src[order], dst[order], weight[order]
+    indptr = np.searchsorted(src, np.arange(n + 1))
+    pairs = list(zip(dst.tolist(), weight.tolist(), strict=True))
+    bounds = indptr.tolist()
+    neighbours = [pairs[bounds[k]:bounds[k + 1]] for k in range(n)]
+    keys: dict[tuple, int] = {}
+    node = 0
+    assert obstacles.vertices is not None
+    for cover, verts in enumerate(obstacles.vertices):
+        ids = tuple(sorted(blocking[s] for s in obstacles.sources[cover]))
+        for j in range(len(verts)):
+            keys[(ids, j)] = node
+            node += 1
+    return LevelGraph(env, graph.nodes, env.to_world(graph.nodes), graph.to_prev, graph.to_next,
+                      indptr, neighbours, keys)
+
+
+class LayeredPlanner:
+    """Cheapest 3-D routes in the layered model; level graphs are built once and kept.
+
+    Parameters
+    ----------
+    model : PrismModel
+        The prisms, band and clearances.
+    memory_limit_mb : float
+        Refuse to build a level graph whose estimated memory exceeds this (the query is then
+        FAILED with the reason), as for ``visgraph``.
+    """
+
+    def __init__(self, model: PrismModel, *,
+                 memory_limit_mb: float = DEFAULT_MEMORY_LIMIT_MB) -> None:
+        self.model = model
+        self.memory_limit_mb = _as_limit(memory_limit_mb)
+        self._graphs: dict[tuple[int, ...], LevelGraph] = {}
+        self._vertical: dict[tuple[float, float], tuple[np.ndarray, np.ndarray]] = {}
+
+    def graph(self, blocking: tuple[int, ...]) -> LevelGraph:
+        """Return the level graph of ``blocking`` prisms (built on first use)."""
+        g = self._graphs.get(blocking)
+        if g is None:
+            g = build_level_graph(self.model, blocking, self.memory_limit_mb)
+            self._graphs[blocking] = g
+        return g
+
+    def _vertex_climbs(self, z_lo: float, z_hi: float, lower: LevelGraph, upper: LevelGraph
+                       ) -> tuple[np.ndarray, np.ndarray]:
+        """Cover vertices present on both levels whose vertical leg between them is clear."""
+        cached = self._vertical.get((z_lo, z_hi))
+        if cached is not None:
+            return cached
+        common = lower.keys.keys() & upper.keys.keys()
+        a = np.array([lower.keys[k] for k in common], dtype=np.intp)
+        b = np.array([upper.keys[k] for k in common], dtype=np.intp)
+        if len(a):
+            pa, pb = lower.world[a], upper.world[b]
+            scale = 1.0 + np.abs(pa).max(axis=1)
+            same = np.abs(pa - pb).max(axis=1) <= _SAME_POINT * scale
+            a, b = a[same], b[same]
+            clear = ~self.model.vertical_blocked(lower.world[a], z_lo, z_hi)
+            a, b = a[clear], b[clear]
+        self._vertical[(z_lo, z_hi)] = (a, b)
+        return a, b
+
+    def query(self, start: np.ndarray, goal: np.ndarray, climb_cost: float,
+              descent_cost: float, deadline: Deadline) -> tuple[np.ndarray | None, dict]:
+        """Return the cheapest path (world coordinates, (N, 3)) or None, and counters.
+
+        Parameters
+        ----------
+        start, goal : numpy.ndarray
+            Checked end points, shape (3,).
+        climb_cost, descent_cost : float
+            Cost per unit of climb and of descent.
+        deadline : Deadline
+            Checked during the search.
+
+        Returns
+        -------
+        path : numpy.ndarray or None
+            None when no route exists in the model.
+        stats : dict
+            ``levels``, ``nodes``, ``expanded``.
+        """
+        search = _Search(self, start, goal, climb_cost, descent_cost)
+        return search.run(deadline)
+
+
+class _Search:
+    """One query's graph over all levels: node ids are ``offset[level] + local index``.
+
+    A level's local indices are its graph's nodes, then ``n`` for the start's (x, y) and
+    ``n + 1`` for the goal's (x, y) on that level.
+    """
+
+    def __init__(self, planner: LayeredPlanner, start: np.ndarray, goal: np.ndarray,
+                 climb_cost: float, descent_cost: float) -> None:
+        model = planner.model
+        self.start, self.goal = start, goal
+        self.levels = model.levels(float(start[2]), float(goal[2])).tolist()
+        self.graphs = [planner.graph(model.blocking(z)) for z in self.levels]
+        sizes = [len(g.nodes) + 2 for g in self.graphs]
+        self.offset = np.concatenate([[0], np.cumsum(sizes)]).tolist()
+        self.level_of = np.repeat(np.arange(len(sizes)), sizes).tolist()
+        self.extra: dict[int, list[tuple[int, float]]] = {}
+        self.present: list[tuple[bool, bool]] = []
+        for i, g in enumerate(self.graphs):
+            self._link_ends(i, g)
+        for i in range(len(self.levels) - 1):
+            self._link_levels(planner, i, climb_cost, descent_cost)
+        self.h = self._heuristic(climb_cost, descent_cost)
+
+    # -- building the query's edges ----------------------------------------------------------
+    def _add(self, u: int, v: int, cost_uv: float, cost_vu: float) -> None:
+        self.extra.setdefault(u, []).append((v, cost_uv))
+        self.extra.setdefault(v, []).append((u, cost_vu))
+
+    def _link_ends(self, i: int, g: LevelGraph) -> None:
+        """Link the start's and goal's (x, y) on level ``i`` to the nodes they see."""
+        obstacles = g.env.planning_obstacles()
+        n, base = len(g.nodes), self.offset[i]
+        ends = [g.env.to_local(self.start[:2]), g.env.to_local(self.goal[:2])]
+        free = [len(obstacles.containing(p)) == 0 for p in ends]
+        self.present.append((free[0], free[1]))
+        for which, p in enumerate(ends):
+            if not free[which] or n == 0:
+                continue
+            d = g.nodes - p
+            cand = np.flatnonzero(tangent_mask(d[:, 0], d[:, 1], g.to_prev, g.to_next))
+            same = np.all(g.nodes[cand] == p, axis=1)
+            seen = np.zeros(len(cand), dtype=bool)
+            seen[same] = True
+            rest = np.flatnonzero(~same)
+            if len(rest):
+                a = np.broadcast_to(p, (len(rest), 2))
+                seen[rest] = ~obstacles.blocked_segments(a, g.nodes[cand[rest]])
+            cand = cand[seen]
+            lengths = np.hypot(d[cand, 0], d[cand, 1])
+            for k, w in zip(cand.tolist(), lengths.tolist(), strict=True):
+                self._add(base + n + which, base + k, w, w)
+        if all(free) and obstacles.is_free(ends[0], ends[1]):
+            w = float(np.hypot(*(self.goal[:2] - self.start[:2])))
+            self._add(base + n, base + n + 1, w, w)
+
+    def _link_levels(self, planner: LayeredPlanner, i: int, climb_cost: float,
+                     descent_cost: float) -> None:
+        """Vertical edges between level ``i`` and level ``i + 1``."""
+        z_lo, z_hi = self.levels[i], self.levels[i + 1]
+        lower, upper = self.graphs[i], self.graphs[i + 1]
+        up, down = climb_cost * (z_hi - z_lo), descent_cost * (z_hi - z_lo)
+        base_lo, base_hi = self.offset[i], self.offset[i + 1]
+        a, b = planner._vertex_climbs(z_lo, z_hi, lower, upper)
+        for u, v in zip(a.tolist(), b.tolist(), strict=True):
+            self._add(base_lo + u, base_hi + v, up, down)
+        for which, xy in enumerate((self.start[:2], self.goal[:2])):
+            if not (self.present[i][which] and self.present[i + 1][which]):
+                continue
+            if planner.model.vertical_blocked(xy[None, :], z_lo, z_hi)[0]:
+                continue
+            self._add(base_lo + len(lower.nodes) + which, base_hi + len(upper.nodes) + which,
+                      up, down)
+
+    def _heuristic(self, climb_cost: float, descent_cost: float) -> list[float]:
+        """Straight-line distance to the goal's (x, y) plus the net climb or descent left."""
+        parts = []
+        zg = float(self.goal[2])
+        for z, g in zip(self.levels, self.graphs, strict=True):
+            xy = np.vstack([g.world, self.start[None, :2], self.goal[None, :2]])
+            dist = np.hypot(xy[:, 0] - self.goal[0], xy[:, 1] - self.goal[1])
+            vertical = climb_cost * max(0.0, zg - z) + descent_cost * max(0.0, z - zg)
+            parts.append(dist + vertical)
+        return np.concatenate(parts).tolist()
+
+    # -- the search ------------------------------------------------------------------------
+    def node_xyz(self, u: int) -> np.ndarray:
+        """World coordinates of node ``u``."""
+        i = self.level_of[u]
+        k = u - self.offset[i]
+        g = self.graphs[i]
+        n = len(g.nodes)
+        xy = g.world[k] if k < n else (self.start[:2] if k == n else self.goal[:2])
+        return np.array([xy[0], xy[1], self.levels[i]])
+
+    def run(self, deadline: Deadline) -> tuple[np.ndarray | None, dict]:
+        """Run A* from the start node to the goal node."""
+        i_s = self.levels.index(float(self.start[2]))
+        i_g = self.levels.index(float(self.goal[2]))
+        source = self.offset[i_s] + len(self.graphs[i_s].nodes)
+        target = self.offset[i_g] + len(self.graphs[i_g].nodes) + 1
+        total = self.offset[-1]
+        stats = {"levels": len(self.levels), "nodes": total, "expanded": 0}
+        best = [math.inf] * total
+        parent = [-1] * total
+        closed = bytearray(total)
+        h = self.h
+        best[source] = 0.0
+        heap = [(h[source], 0.0, source)]
+        expanded = 0
+        empty: list[tuple[int, float]] = []
+        while heap:
+            _, g_u, u = heapq.heappop(heap)
+            if closed[u]:
+                continue
+            if u == target:
+                stats["expanded"] = expanded
+                return self._path(parent, target), stats
+            closed[u] = 1
+            expanded += 1
+            if expanded % _DEADLINE_EVERY == 0:
+                deadline.check()
+            i = self.level_of[u]
+            k = u - self.offset[i]
+            graph = self.graphs[i]
+            horizontal = graph.neighbours[k] if k < len(graph.nodes) else empty
+            base = self.offset[i]
+            for nb, w in horizontal:
+                v = base + nb
+                ng = g_u + w
+                if ng < best[v] and not closed[v]:
+                    best[v] = ng
+                    parent[v] = u
+                    heapq.heappush(heap, (ng + h[v], ng, v))
+            for v, w in self.extra.get(u, empty):
+                ng = g_u + w
+                if ng < best[v] and not closed[v]:
+                    best[v] = ng
+                    parent[v] = u
+                    heapq.heappush(heap, (ng + h[v], ng, v))
+        stats["expanded"] = expanded
+        return None, stats
+
+    def _path(self, parent: list[int], target: int) -> np.ndarray:
+        chain = [target]
+        while parent[chain[-1]] >= 0:
+            chain.append(parent[chain[-1]])
+        points = [self.node_xyz(u) for u in reversed(chain)]
+        points[0], points[-1] = self.start.copy(), self.goal.copy()
+        return vertical_exact(np.array(points))
+
+
+def vertical_exact(path: np.ndarray) -> np.ndarray:
+    """Make every altitude change exactly vertical and merge runs of one climb or descent.
+
+    Two levels' copies of a cover vertex may differ by an ulp (each level computes in its own
+    local frame), so each run of altitude changes takes one (x, y): the start's or the goal's
+    (exact) when it begins or ends there, else that of the waypoint where it begins.
+    """
+    path = path.copy()
+    last = len(path) - 1
+    k = 0
+    while k < last:
+        if path[k + 1, 2] == path[k, 2]:
+            k += 1
+            continue
+        end = k + 1
+        while end < last and path[end + 1, 2] != path[end, 2]:
+            end += 1
+        path[k:end + 1, :2] = path[last, :2] if end == last else path[k, :2]
+        k = end
+    keep = np.ones(len(path), dtype=bool)
+    for k in range(1, last):
+        before, after = path[k, 2] - path[k - 1, 2], path[k + 1, 2] - path[k, 2]
+        if before * after > 0:  # the same climb or descent continues
+            keep[k] = False
+    return path[keep]

@@ -1,0 +1,263 @@
+"""The 3-D model: prisms, a flight band, clearances, and the altitudes where anything changes.
+
+A prism **blocks altitude h** iff ``bottom - β < h < top + β``; at h it is its footprint's
+convex cover grown by α (the 2-D ``inflate`` model). The **levels** are the start and goal
+altitudes and every ``top + β`` and ``bottom - β`` inside the band: between two adjacent
+levels the set of blocking prisms does not change, and at a level it is no larger than on
+either side, so a route never needs any other altitude.
+
+:class:`PrismModel` holds that model once per 3-D environment and hands out, per set of
+blocking prisms, the 2-D :class:`~igpath.Environment` of their footprints (built on first use
+and kept) — the layered planner, the single-level planner and the start/goal checks all plan
+and test in those.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+import shapely
+
+from ..environment import Environment, _as_clearance
+from ..errors import InvalidInputError
+from ..geometry.coercion import _as_float_array, _check_magnitude
+from ..geometry.inflation import DEFAULT_ARC_SEGMENTS
+from ..obstacles import ObstacleSet, convex_covers
+from ..planning.validation import CLEARANCE_TOLERANCE
+from .prism import Prism, as_altitude
+
+__all__ = ["PrismModel", "as_band", "as_point3"]
+
+
+def as_band(value: Any) -> tuple[float, float]:
+    """Return the flight band ``(lo, hi)``; None means unlimited, ``(-inf, inf)``.
+
+    Parameters
+    ----------
+    value : sequence of 2 numbers or None
+        Lowest and highest altitude allowed (``±inf`` allowed).
+
+    Returns
+    -------
+    tuple of float
+
+    Raises
+    ------
+    InvalidInputError
+        If it is not two numbers, a number is NaN, or ``lo > hi``.
+    """
+    if value is None:
+        return -math.inf, math.inf
+    if isinstance(value, str | bytes) or not isinstance(value, Sequence | np.ndarray) or len(
+            value) != 2:
+        raise InvalidInputError(f"band: expected (lo, hi), got {value!r}")
+    lo = as_altitude(value[0], "band: lo", allow_inf=True)
+    hi = as_altitude(value[1], "band: hi", allow_inf=True)
+    if lo > hi:
+        raise InvalidInputError(f"band: lo ({lo:g}) must not be above hi ({hi:g})")
+    return lo, hi
+
+
+def as_point3(value: Any, what: str) -> np.ndarray:
+    """Return ``value`` as a finite float64 point of shape (3,), or raise naming ``what``.
+
+    Parameters
+    ----------
+    value : array_like
+        ``(x, y, z)``.
+    what : str
+        ``"start"`` or ``"goal"``.
+
+    Returns
+    -------
+    numpy.ndarray
+    """
+    arr = _as_float_array(value, what)
+    if arr.shape != (3,):
+        raise InvalidInputError(f"{what}: expected a 3-D point (x, y, z), got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise InvalidInputError(f"{what}: coordinates must be finite, got {arr.tolist()}")
+    _check_magnitude(arr, what)
+    return arr
+
+
+class PrismModel:
+    """Prisms with their clearances and band, and the 2-D environment of every level.
+
+    Parameters
+    ----------
+    prisms : list of Prism
+        Already checked (see :func:`igpath.threed.prism.as_prisms`).
+    band : tuple of float
+        ``(lo, hi)``, checked.
+    clearance : float
+        The horizontal clearance α.
+    vertical_clearance : float or None
+        The vertical clearance β; None means α.
+    bounds : sequence of 4 floats, optional
+        The flight area in plan view, as for :class:`igpath.Environment`.
+    arc_segments : int
+        Segments per quarter circle of a grown corner.
+    """
+
+    def __init__(self, prisms: list[Prism], band: tuple[float, float], clearance: float,
+                 vertical_clearance: float | None = None,
+                 bounds: Sequence[float] | None = None,
+                 arc_segments: int = DEFAULT_ARC_SEGMENTS) -> None:
+        self.prisms = prisms
+        self.band = band
+        self.alpha = _as_clearance(clearance)
+        beta = self.alpha if vertical_clearance is None else vertical_clearance
+        try:
+            self.beta = _as_clearance(beta)
+        except InvalidInputError as exc:
+            raise InvalidInputError("vertical_" + str(exc)) from None
+        self.bounds = bounds
+        self.arc_segments = arc_segments
+        bottom = np.array([p.bottom for p in prisms], dtype=np.float64)
+        top = np.array([p.top for p in prisms], dtype=np.float64)
+        #: The altitudes between which each prism blocks (open interval).
+        self.lower, self.upper = bottom - self.beta, top + self.beta
+        edges = np.concatenate([self.lower, self.upper])
+        inside = np.isfinite(edges) & (edges >= band[0]) & (edges <= band[1])
+        self.prism_levels = np.unique(edges[inside])
+        hulls, owners = [], []
+        for index, prism in enumerate(prisms):
+            parts, _ = convex_covers([prism.footprint])
+            hulls.extend(parts)
+            owners.extend([index] * len(parts))
+        #: One convex cover per footprint part, and the prism it belongs to.
+        self.hulls = ObstacleSet.from_convex(hulls, [(o,) for o in owners])
+        self.hull_owner = np.array(owners, dtype=np.intp)
+        self._envs: dict[tuple[int, ...], Environment] = {}
+        # An empty 2-D environment reuses the 2-D checks (bounds) for points.
+        self._bounds_env = Environment([], clearance=self.alpha, bounds=bounds)
+
+    # -- the model ---------------------------------------------------------------------------
+    def levels(self, z_start: float, z_goal: float) -> np.ndarray:
+        """Return the sorted levels of a query: the prisms' levels and both end altitudes."""
+        return np.unique(np.concatenate([self.prism_levels, [z_start, z_goal]]))
+
+    def blocking(self, h: float) -> tuple[int, ...]:
+        """Return the prisms that block altitude ``h`` (``bottom - β < h < top + β``)."""
+        return tuple(np.flatnonzero((self.lower < h) & (h < self.upper)).tolist())
+
+    def meeting(self, z1: float, z2: float) -> np.ndarray:
+        """Return which prisms' bands ``[bottom - β, top + β]`` meet the open interval (z1, z2).
+
+        Returns
+        -------
+        numpy.ndarray of bool
+            One entry per prism.
+        """
+        lo, hi = min(z1, z2), max(z1, z2)
+        return (self.lower < hi) & (self.upper > lo)
+
+    def vertical_blocked(self, xy: np.ndarray, z1: float, z2: float) -> np.ndarray:
+        """Return, per point, whether a vertical leg there from ``z1`` to ``z2`` is blocked.
+
+        It is blocked when the point lies within α of the footprint of a prism whose band
+        meets (z1, z2) — inside its grown footprint (the footprint's disc offset; with α = 0,
+        inside the footprint itself). Within the library's relative rounding slack on α
+        (:data:`~igpath.planning.validation.CLEARANCE_TOLERANCE`), as for 2-D paths.
+
+        Parameters
+        ----------
+        xy : numpy.ndarray
+            Points, shape (K, 2).
+        z1, z2 : float
+            The leg's end altitudes.
+
+        Returns
+        -------
+        numpy.ndarray of bool
+            Shape (K,).
+        """
+        return self.vertical_blockers(xy, z1, z2)[0] >= 0
+
+    def vertical_blockers(self, xy: np.ndarray, z1: float, z2: float
+                          ) -> tuple[np.ndarray, np.ndarray]:
+        """Per point, a prism blocking a vertical leg there (-1 if none), and the clearance.
+
+        The clearance is the smallest horizontal distance to the footprint of a prism whose
+        band meets (z1, z2) (inf if none is within α). See :meth:`vertical_blocked`.
+        """
+        xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
+        blocker = np.full(len(xy), -1, dtype=np.intp)
+        clearance = np.full(len(xy), np.inf)
+        if len(xy) == 0 or len(self.hulls) == 0 or z1 == z2:
+            return blocker, clearance
+        points = shapely.points(xy)
+        if self.alpha > 0:
+            pi, hi = self.hulls.tree.query(points, predicate="dwithin", distance=self.alpha)
+        else:
+            pi, hi = self.hulls.tree.query(points, predicate="intersects")
+        owner = self.hull_owner[hi]
+        keep = self.meeting(z1, z2)[owner]
+        pi, hi, owner = pi[keep], hi[keep], owner[keep]
+        if len(pi) == 0:
+            return blocker, clearance
+        dist = shapely.distance(points[pi], self.hulls.geoms[hi])
+        if self.alpha > 0:
+            bad = dist < self.alpha * (1 - CLEARANCE_TOLERANCE)
+        else:
+            bad = shapely.within(points[pi], self.hulls.geoms[hi])
+        np.minimum.at(clearance, pi, dist)
+        blocker[pi[bad]] = owner[bad]
+        return blocker, clearance
+
+    # -- the 2-D problem of each level -------------------------------------------------------
+    def level_environment(self, blocking: tuple[int, ...]) -> Environment:
+        """Return the 2-D environment of the footprints of ``blocking`` prisms (built once).
+
+        Its obstacle ``k`` is prism ``blocking[k]``; the clearance is α, ``inflate`` mode.
+        """
+        env = self._envs.get(blocking)
+        if env is None:
+            env = Environment([self.prisms[i].footprint for i in blocking], clearance=self.alpha,
+                              bounds=self.bounds, arc_segments=self.arc_segments)
+            self._envs[blocking] = env
+        return env
+
+    def prism_names(self, blocking: tuple[int, ...], sources: tuple[int, ...]) -> str:
+        """Name the prisms behind a level's obstacle (its ``sources``), for messages."""
+        ids = [blocking[s] for s in sources]
+        if len(ids) == 1:
+            return f"prism {ids[0]}"
+        return "prisms " + "+".join(str(i) for i in ids) + " (merged)"
+
+    def check_endpoint(self, point: Any, what: str) -> np.ndarray:
+        """Return a start or goal as a (3,) array, or raise if it cannot be one.
+
+        Raises
+        ------
+        InvalidInputError
+            If it is not a finite 3-D point, lies outside the band or the bounds, or lies
+            inside a prism or within its clearance (horizontal α, vertical β) at its altitude.
+        """
+        p = as_point3(point, what)
+        lo, hi = self.band
+        if not lo <= p[2] <= hi:
+            raise InvalidInputError(
+                f"{what}: altitude {p[2]:g} lies outside the band [{lo:g}, {hi:g}]")
+        self._bounds_env.check_endpoint(p[:2], what)
+        blocking = self.blocking(float(p[2]))
+        env = self.level_environment(blocking)
+        local = env.to_local(p[:2])
+        covers = env.planning_obstacles()
+        inside = covers.containing(local)
+        if len(inside):
+            sources = covers.sources[int(inside[0])]
+            solid = [s for s in sources if self.prisms[blocking[s]].bottom < p[2]
+                     < self.prisms[blocking[s]].top]
+            hits = env.reference_obstacles().containing(local)
+            if solid and len(hits):
+                name = self.prism_names(blocking, tuple(solid))
+                raise InvalidInputError(f"{what}: {p.tolist()} lies inside {name}")
+            raise InvalidInputError(
+                f"{what}: {p.tolist()} lies within the clearance (horizontal {self.alpha:g}, "
+                f"vertical {self.beta:g}) of {self.prism_names(blocking, sources)}")
+        return p

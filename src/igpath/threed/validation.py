@@ -1,0 +1,104 @@
+"""The 3-D path checker every 3-D planner's output passes before it reaches a user.
+
+It knows nothing of levels or graphs: it takes the path, the end points and the prisms, and
+checks each leg against each prism in 3-D. A horizontal leg at altitude z is a 2-D leg among
+the footprints of the prisms that block z (the 2-D checker,
+:func:`igpath.planning.validation.check_path`, decides it); a vertical leg at (x, y) is clear
+when (x, y) keeps the clearance α from every prism whose band meets the leg.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..obstacles import ObstacleSet
+from ..planning.validation import PathCheck, check_path
+from .model import PrismModel
+
+__all__ = ["check_path_3d"]
+
+
+def check_path_3d(path: np.ndarray, start: np.ndarray, goal: np.ndarray,
+                  model: PrismModel) -> PathCheck:
+    """Check a 3-D path: end points, band, leg directions, and every leg against every prism.
+
+    Parameters
+    ----------
+    path : numpy.ndarray
+        Waypoints, shape (N, 3).
+    start, goal : numpy.ndarray
+        Where it must begin and end, shape (3,).
+    model : PrismModel
+        The prisms, band and clearances.
+
+    Returns
+    -------
+    PathCheck
+        ``ok`` when the path begins at ``start``, ends at ``goal``, stays in the band, every
+        leg is horizontal (constant z) or vertical (constant x, y), no horizontal leg at z
+        comes closer than α to (or enters) the footprint of a prism that blocks z, and no
+        vertical leg from z1 to z2 stands within α of the footprint of a prism whose band
+        ``[bottom - β, top + β]`` meets (z1, z2). ``min_clearance`` is the smallest
+        horizontal distance to a prism met at the path's altitude.
+    """
+    path = np.asarray(path, dtype=np.float64)
+    if path.ndim != 2 or path.shape[1] != 3 or len(path) < 2:
+        return PathCheck(False, f"path has shape {path.shape}, expected (N >= 2, 3)", math.nan)
+    if not np.all(np.isfinite(path)):
+        return PathCheck(False, "path has non-finite waypoints", math.nan)
+    if not np.array_equal(path[0], start):
+        return PathCheck(False, "path does not begin at the start", math.nan)
+    if not np.array_equal(path[-1], goal):
+        return PathCheck(False, "path does not end at the goal", math.nan)
+    lo, hi = model.band
+    outside = np.flatnonzero((path[:, 2] < lo) | (path[:, 2] > hi))
+    if len(outside):
+        k = int(outside[0])
+        return PathCheck(False, f"waypoint {k} at altitude {path[k, 2]:g} lies outside the band "
+                                f"[{lo:g}, {hi:g}]", math.nan)
+    flat = path[1:, 2] == path[:-1, 2]
+    upright = np.all(path[1:, :2] == path[:-1, :2], axis=1)
+    slanted = np.flatnonzero(~flat & ~upright)
+    if len(slanted):
+        return PathCheck(False, f"leg {int(slanted[0])} is neither horizontal nor vertical",
+                         math.nan)
+    clearance = math.inf
+    leg = 0
+    while leg < len(path) - 1:
+        if flat[leg]:
+            end = leg
+            while end < len(path) - 1 and flat[end]:
+                end += 1
+            verdict = _check_horizontal(path[leg:end + 1], model)
+            if not verdict.ok:
+                return PathCheck(False, f"horizontal legs {leg}..{end - 1} at altitude "
+                                        f"{path[leg, 2]:g}: {verdict.reason}", math.nan)
+            clearance = min(clearance, verdict.min_clearance)
+            leg = end
+            continue
+        a, b = path[leg], path[leg + 1]
+        blocker, dist = model.vertical_blockers(a[None, :2], float(a[2]), float(b[2]))
+        if blocker[0] >= 0:
+            return PathCheck(False, f"vertical leg {leg} at ({a[0]:.6g}, {a[1]:.6g}) from "
+                                    f"{a[2]:g} to {b[2]:g} passes prism {int(blocker[0])} "
+                                    f"(horizontal distance {dist[0]:.6g} < {model.alpha:g})",
+                             math.nan)
+        clearance = min(clearance, float(dist[0]))
+        leg += 1
+    return PathCheck(True, "", clearance)
+
+
+def _check_horizontal(run: np.ndarray, model: PrismModel) -> PathCheck:
+    """Check legs at one altitude with the 2-D checker, among the prisms that block it."""
+    blocking = model.blocking(float(run[0, 2]))
+    mask = np.isin(model.hull_owner, blocking)
+    index = np.flatnonzero(mask)
+    assert model.hulls.vertices is not None
+    hulls = ObstacleSet.from_convex([model.hulls.vertices[i] for i in index],
+                                    [model.hulls.sources[i] for i in index])
+    xy = run[:, :2]
+    # Footprints may overlap (they are not merged here), which the 2-D checker allows: it
+    # tests every leg against every obstacle, entry and clearance alike.
+    return check_path(xy, xy[0], xy[-1], hulls, hulls, model.alpha)
