@@ -27,6 +27,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+import shapely
 
 from ..planning.base import Deadline, PlanningFailure
 from ..planning.visgraph import (
@@ -42,8 +43,8 @@ __all__ = ["LevelGraph", "LayeredPlanner"]
 
 # A* iterations between deadline checks.
 _DEADLINE_EVERY = 512
-# Two levels' copies of one cover vertex, computed in their own local frames, agree to a few
-# ulps; anything further apart is not the same (x, y) (a merged cover that came out different).
+# Two levels' copies of one point, computed in their own local frames, agree to a few ulps;
+# points further apart than this (relative to the map's coordinates) are not the same (x, y).
 _SAME_POINT = 1e-9
 
 
@@ -62,9 +63,6 @@ class LevelGraph:
     indptr, neighbours, weights : numpy.ndarray
         The undirected edges as compressed rows: node k's neighbours are
         ``neighbours[indptr[k]:indptr[k + 1]]``.
-    keys : dict
-        ``(prism ids of the cover, vertex number) -> node``: the same key on two levels is the
-        same cover vertex.
     """
 
     env: object
@@ -74,7 +72,6 @@ class LevelGraph:
     to_next: np.ndarray
     indptr: np.ndarray
     neighbours: list[list[tuple[int, float]]]
-    keys: dict[tuple, int]
 
 
 def build_level_graph(model: PrismModel, blocking: tuple[int, ...],
@@ -106,16 +103,8 @@ def build_level_graph(model: PrismModel, blocking: tuple[int, ...],
     pairs = list(zip(dst.tolist(), weight.tolist(), strict=True))
     bounds = indptr.tolist()
     neighbours = [pairs[bounds[k]:bounds[k + 1]] for k in range(n)]
-    keys: dict[tuple, int] = {}
-    node = 0
-    assert obstacles.vertices is not None
-    for cover, verts in enumerate(obstacles.vertices):
-        ids = tuple(sorted(blocking[s] for s in obstacles.sources[cover]))
-        for j in range(len(verts)):
-            keys[(ids, j)] = node
-            node += 1
     return LevelGraph(env, graph.nodes, env.to_world(graph.nodes), graph.to_prev, graph.to_next,
-                      indptr, neighbours, keys)
+                      indptr, neighbours)
 
 
 class LayeredPlanner:
@@ -147,18 +136,18 @@ class LayeredPlanner:
 
     def _vertex_climbs(self, z_lo: float, z_hi: float, lower: LevelGraph, upper: LevelGraph
                        ) -> tuple[np.ndarray, np.ndarray]:
-        """Cover vertices present on both levels whose vertical leg between them is clear."""
+        """Cover vertices at the same (x, y) on both levels whose vertical leg is clear."""
         cached = self._vertical.get((z_lo, z_hi))
         if cached is not None:
             return cached
-        common = lower.keys.keys() & upper.keys.keys()
-        a = np.array([lower.keys[k] for k in common], dtype=np.intp)
-        b = np.array([upper.keys[k] for k in common], dtype=np.intp)
-        if len(a):
-            pa, pb = lower.world[a], upper.world[b]
-            scale = 1.0 + np.abs(pa).max(axis=1)
-            same = np.abs(pa - pb).max(axis=1) <= _SAME_POINT * scale
-            a, b = a[same], b[same]
+        a = b = np.empty(0, dtype=np.intp)
+        if len(lower.world) and len(upper.world):
+            # Each level computes in its own local frame, so one point's two copies may
+            # differ by a few ulps: "the same (x, y)" is a match within _SAME_POINT.
+            scale = 1.0 + float(max(np.abs(lower.world).max(), np.abs(upper.world).max()))
+            tree = shapely.STRtree(shapely.points(upper.world))
+            a, b = tree.query(shapely.points(lower.world), predicate="dwithin",
+                              distance=_SAME_POINT * scale)
             clear = ~self.model.vertical_blocked(lower.world[a], z_lo, z_hi)
             a, b = a[clear], b[clear]
         self._vertical[(z_lo, z_hi)] = (a, b)
@@ -184,7 +173,7 @@ class LayeredPlanner:
         stats : dict
             ``levels``, ``nodes``, ``expanded``.
         """
-        search = _Search(self, start, goal, climb_cost, descent_cost)
+        search = _Search(self, start, goal, climb_cost, descent_cost, deadline)
         return search.run(deadline)
 
 
@@ -196,11 +185,14 @@ class _Search:
     """
 
     def __init__(self, planner: LayeredPlanner, start: np.ndarray, goal: np.ndarray,
-                 climb_cost: float, descent_cost: float) -> None:
+                 climb_cost: float, descent_cost: float, deadline: Deadline) -> None:
         model = planner.model
         self.start, self.goal = start, goal
         self.levels = model.levels(float(start[2]), float(goal[2])).tolist()
-        self.graphs = [planner.graph(model.blocking(z)) for z in self.levels]
+        self.graphs = []
+        for z in self.levels:  # a level graph can take seconds to build the first time
+            deadline.check()
+            self.graphs.append(planner.graph(model.blocking(z)))
         sizes = [len(g.nodes) + 2 for g in self.graphs]
         self.offset = np.concatenate([[0], np.cumsum(sizes)]).tolist()
         self.level_of = np.repeat(np.arange(len(sizes)), sizes).tolist()

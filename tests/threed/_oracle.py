@@ -1,0 +1,160 @@
+"""A brute-force layered model for the 3-D tests: all node pairs, plain Shapely, Dijkstra.
+
+Independent of igpath's planner: only the 2-D grown covers of each level come from
+``igpath.Environment`` (the 2-D model, tested on its own), everything else — levels,
+blocking, visibility, vertical legs, the search — is written here from the issue's text.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+import shapely
+
+import igpath
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "planning"))
+from _dijkstra import dijkstra  # noqa: E402
+
+#: The rounding slack on α the library allows (its CLEARANCE_TOLERANCE).
+SLACK = 1e-7
+
+
+def footprint_hull(footprint) -> shapely.Polygon:
+    geom = footprint if isinstance(footprint, shapely.Geometry) else shapely.Polygon(footprint)
+    return geom.convex_hull
+
+
+def oracle_levels(prisms, band, beta, zs, zg):
+    values = {zs, zg}
+    for p in prisms:
+        for v in (p.bottom - beta, p.top + beta):
+            if math.isfinite(v) and band[0] <= v <= band[1]:
+                values.add(v)
+    return sorted(values)
+
+
+def blocks(p, h, beta):
+    return p.bottom - beta < h < p.top + beta
+
+
+def vertical_clear(xy, z1, z2, prisms, alpha, beta):
+    lo, hi = min(z1, z2), max(z1, z2)
+    point = shapely.Point(xy)
+    for p in prisms:
+        if p.bottom - beta < hi and p.top + beta > lo:
+            hull = footprint_hull(p.footprint)
+            if alpha > 0 and hull.distance(point) < alpha * (1 - SLACK):
+                return False
+            if alpha == 0 and hull.contains_properly(point):
+                return False
+    return True
+
+
+def tangent(a, v, prev, nxt, tol=1e-9):
+    """True if the line through ``a`` and vertex ``v`` does not cut into v's corner."""
+    d = v - a
+    scale = tol * float(np.hypot(*d)) * max(float(np.hypot(*(prev - v))), float(np.hypot(*(nxt - v))))
+    s1 = d[0] * (prev - v)[1] - d[1] * (prev - v)[0]
+    s2 = d[0] * (nxt - v)[1] - d[1] * (nxt - v)[0]
+    return not ((s1 > scale and s2 < -scale) or (s1 < -scale and s2 > scale))
+
+
+def layered_oracle(start, goal, prisms, band, alpha, beta, climb_cost=1.0, descent_cost=1.0):
+    """Return the cheapest cost in the layered model (inf if no route)."""
+    nodes, adjacency, source, target = oracle_graph(start, goal, prisms, band, alpha, beta,
+                                                    climb_cost, descent_cost)
+    return dijkstra(len(nodes), lambda u: adjacency[u], source, target)
+
+
+def oracle_graph(start, goal, prisms, band, alpha, beta, climb_cost=1.0, descent_cost=1.0):
+    """Return the layered model's graph: nodes (level, xy, kind, ring), adjacency, ends."""
+    start, goal = np.asarray(start, float), np.asarray(goal, float)
+    levels = oracle_levels(prisms, band, beta, start[2], goal[2])
+    # (level, xy, kind, ring neighbours or None)
+    nodes: list[tuple[int, np.ndarray, str, tuple | None]] = []
+    covers_of = []
+    for li, z in enumerate(levels):
+        blocking = [p for p in prisms if blocks(p, z, beta)]
+        env = igpath.Environment([p.footprint for p in blocking], clearance=alpha)
+        covers = [shapely.Polygon(c) for c in env.covers]
+        covers_of.append(covers)
+        for xy, kind in ((start[:2], "S"), (goal[:2], "G")):
+            if not any(c.contains_properly(shapely.Point(xy)) for c in covers):
+                nodes.append((li, xy, kind, None))
+        for c in env.covers:
+            ring = np.asarray(c, float)
+            for j, v in enumerate(ring):
+                nodes.append((li, v, "V", (ring[j - 1], ring[(j + 1) % len(ring)])))
+    adjacency: list[list[tuple[int, float]]] = [[] for _ in nodes]
+    by_level: dict[int, list[int]] = {}
+    for k, (li, _, _, _) in enumerate(nodes):
+        by_level.setdefault(li, []).append(k)
+    for li, members in by_level.items():
+        covers = covers_of[li]
+        for x in range(len(members)):
+            for y in range(x + 1, len(members)):
+                (_, a, _, ra), (_, b, _, rb) = nodes[members[x]], nodes[members[y]]
+                # The level's reduced visibility graph: an edge must be tangent at every
+                # cover vertex it ends at (a shortest 2-D path turns there).
+                if ra is not None and not tangent(b, a, *ra):
+                    continue
+                if rb is not None and not tangent(a, b, *rb):
+                    continue
+                if np.array_equal(a, b):
+                    free = True
+                else:
+                    seg = shapely.LineString([a, b])
+                    free = not any(seg.relate_pattern(c, "T********") for c in covers)
+                if free:
+                    w = float(np.hypot(*(b - a)))
+                    adjacency[members[x]].append((members[y], w))
+                    adjacency[members[y]].append((members[x], w))
+    for li in range(len(levels) - 1):
+        z1, z2 = levels[li], levels[li + 1]
+        for u in by_level.get(li, []):
+            for v in by_level.get(li + 1, []):
+                (_, a, ka, _), (_, b, kb, _) = nodes[u], nodes[v]
+                if ka != kb or not np.allclose(a, b, rtol=1e-9, atol=1e-9):
+                    continue
+                if vertical_clear(a, z1, z2, prisms, alpha, beta):
+                    adjacency[u].append((v, climb_cost * (z2 - z1)))
+                    adjacency[v].append((u, descent_cost * (z2 - z1)))
+    ls, lg = levels.index(start[2]), levels.index(goal[2])
+    source = next(k for k, (li, _, kind, _) in enumerate(nodes) if li == ls and kind == "S")
+    target = next(k for k, (li, _, kind, _) in enumerate(nodes) if li == lg and kind == "G")
+    return nodes, adjacency, source, target
+
+
+def assert_valid_3d(res, start, goal, prisms, band, alpha, beta):
+    """Check a SUCCESS 3-D result with Shapely alone: ends, band, legs, prisms, totals."""
+    path = res.path
+    assert path.ndim == 2 and path.shape[1] == 3 and len(path) >= 2
+    assert np.array_equal(path[0], np.asarray(start, float))
+    assert np.array_equal(path[-1], np.asarray(goal, float))
+    assert np.all((path[:, 2] >= band[0]) & (path[:, 2] <= band[1]))
+    climb = descent = horizontal = 0.0
+    for a, b in zip(path[:-1], path[1:], strict=True):
+        if a[2] == b[2]:
+            horizontal += float(np.hypot(*(b[:2] - a[:2])))
+            if np.array_equal(a, b):
+                continue
+            seg = shapely.LineString([a[:2], b[:2]])
+            for k, p in enumerate(prisms):
+                if not blocks(p, a[2], beta):
+                    continue
+                hull = footprint_hull(p.footprint)
+                assert not hull.buffer(-1e-9 * 100).intersects(seg), f"leg enters prism {k}"
+                if alpha > 0:
+                    assert hull.distance(seg) >= alpha * (1 - SLACK), f"too close to prism {k}"
+        else:
+            assert np.array_equal(a[:2], b[:2]), "a leg is neither horizontal nor vertical"
+            assert vertical_clear(a[:2], a[2], b[2], prisms, alpha, beta)
+            climb += max(0.0, b[2] - a[2])
+            descent += max(0.0, a[2] - b[2])
+    assert math.isclose(res.climb, climb, rel_tol=1e-12, abs_tol=1e-12)
+    assert math.isclose(res.descent, descent, rel_tol=1e-12, abs_tol=1e-12)
+    assert math.isclose(res.length, horizontal + climb + descent, rel_tol=1e-12)

@@ -1,0 +1,79 @@
+"""Hypothesis strategies for small 3-D scenes: boxes with mixed heights between two ends."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import shapely
+from hypothesis import strategies as st
+
+from igpath import Prism
+
+BAND = (0.0, 30.0)
+
+
+@dataclass
+class Scene:
+    prisms: list
+    start: tuple
+    goal: tuple
+    alpha: float
+    beta: float
+    band: tuple = BAND
+
+
+@st.composite
+def boxes(draw, heights=True):
+    # Thin, long walls across the ends' x direction as often as small blocks: going over
+    # them is then often cheaper than going around.
+    x = draw(st.integers(0, 16))
+    y = draw(st.integers(-6, 16))
+    w = draw(st.integers(1, 4))
+    h = draw(st.sampled_from([1, 3, 5, 12, 24, 30]))
+    if not heights:
+        return Prism(shapely.box(x, y, x + w, y + h))
+    bottom = draw(st.sampled_from([-math.inf, -math.inf, 0.0, 6.0, 12.0]))
+    top = draw(st.sampled_from([2.0, 4.0, 8.0, 14.0, 20.0, math.inf]).filter(lambda t: t > bottom))
+    return Prism(shapely.box(x, y, x + w, y + h), bottom, top)
+
+
+@st.composite
+def scenes(draw, max_prisms=4, heights=True, same_altitude=False):
+    prisms = draw(st.lists(boxes(heights), min_size=1, max_size=max_prisms))
+    alpha = draw(st.sampled_from([0.0, 0.5]))
+    beta = draw(st.sampled_from([0.0, 0.5, 1.0]))
+    # Low ends more often than not, so that the prisms are in the way.
+    altitude = st.sampled_from([0.0, 0.0, 1.0, 3.0, 7.0, 15.0, 30.0])
+    zs = draw(altitude)
+    zg = zs if same_altitude else draw(altitude)
+    # The ends lie left and right of every footprint, so they are always valid.
+    start = (-3.0, float(draw(st.integers(-6, 21))), zs)
+    goal = (23.0, float(draw(st.integers(-6, 21))), zg)
+    return Scene(prisms, start, goal, alpha, beta)
+
+
+@st.composite
+def crossings(draw):
+    """Walls across the whole way (climb over them or not at all) and overhangs to fly under.
+
+    Each wall spans every y the ends can have, so its low top must be climbed; an overhang
+    (a prism from some altitude up) sits before or after it. The route must then change
+    altitude in the middle more often than in :func:`scenes`.
+    """
+    prisms = []
+    for _ in range(draw(st.integers(1, 3))):
+        x = draw(st.integers(0, 18))
+        top = draw(st.sampled_from([2.0, 4.0, 8.0]))
+        prisms.append(Prism(shapely.box(x, -12, x + 1, 30), top=top))
+    for _ in range(draw(st.integers(0, 2))):
+        x = draw(st.integers(-6, 16))  # over the start's column at times
+        y = draw(st.integers(-6, 16))
+        bottom = draw(st.sampled_from([3.0, 6.0]))
+        prisms.append(Prism(shapely.box(x, y, x + draw(st.integers(2, 6)), y + 6), bottom))
+    alpha = draw(st.sampled_from([0.0, 0.5]))
+    beta = draw(st.sampled_from([0.0, 0.5]))
+    zs, zg = draw(st.sampled_from([0.0, 1.0])), draw(st.sampled_from([0.0, 1.0, 9.0]))
+    start = (-3.0, float(draw(st.integers(-6, 21))), zs)
+    goal = (23.0, float(draw(st.integers(-6, 21))), zg)
+    return Scene(prisms, start, goal, alpha, beta)
