@@ -57,7 +57,8 @@ def vertical_clear(xy, z1, z2, prisms, alpha, beta):
 def tangent(a, v, prev, nxt, tol=1e-9):
     """True if the line through ``a`` and vertex ``v`` does not cut into v's corner."""
     d = v - a
-    scale = tol * float(np.hypot(*d)) * max(float(np.hypot(*(prev - v))), float(np.hypot(*(nxt - v))))
+    reach = max(float(np.hypot(*(prev - v))), float(np.hypot(*(nxt - v))))
+    scale = tol * float(np.hypot(*d)) * reach
     s1 = d[0] * (prev - v)[1] - d[1] * (prev - v)[0]
     s2 = d[0] * (nxt - v)[1] - d[1] * (nxt - v)[0]
     return not ((s1 > scale and s2 < -scale) or (s1 < -scale and s2 > scale))

@@ -30,14 +30,10 @@ import numpy as np
 import shapely
 
 from ..planning.base import Deadline, PlanningFailure
-from ..planning.visgraph import (
-    DEFAULT_MEMORY_LIMIT_MB,
-    _as_limit,
-    convex_graph,
-    estimated_prepare_mb,
-    tangent_mask,
-)
 from .model import PrismModel
+
+# planning.visgraph is imported where used: importing it registers the planner, and the
+# registry lists methods in the order their modules are first imported.
 
 __all__ = ["LevelGraph", "LayeredPlanner"]
 
@@ -83,6 +79,8 @@ def build_level_graph(model: PrismModel, blocking: tuple[int, ...],
     PlanningFailure
         When the estimated memory of the graph exceeds ``memory_limit_mb``.
     """
+    from ..planning.visgraph import convex_graph, estimated_prepare_mb
+
     env = model.level_environment(blocking)
     obstacles = env.planning_obstacles()
     estimate = estimated_prepare_mb(obstacles)
@@ -114,15 +112,17 @@ class LayeredPlanner:
     ----------
     model : PrismModel
         The prisms, band and clearances.
-    memory_limit_mb : float
+    memory_limit_mb : float, optional
         Refuse to build a level graph whose estimated memory exceeds this (the query is then
-        FAILED with the reason), as for ``visgraph``.
+        FAILED with the reason); default: ``visgraph``'s.
     """
 
-    def __init__(self, model: PrismModel, *,
-                 memory_limit_mb: float = DEFAULT_MEMORY_LIMIT_MB) -> None:
+    def __init__(self, model: PrismModel, *, memory_limit_mb: float | None = None) -> None:
+        from ..planning.visgraph import DEFAULT_MEMORY_LIMIT_MB, _as_limit
+
         self.model = model
-        self.memory_limit_mb = _as_limit(memory_limit_mb)
+        limit = DEFAULT_MEMORY_LIMIT_MB if memory_limit_mb is None else memory_limit_mb
+        self.memory_limit_mb = _as_limit(limit)
         self._graphs: dict[tuple[int, ...], LevelGraph] = {}
         self._vertical: dict[tuple[float, float], tuple[np.ndarray, np.ndarray]] = {}
 
@@ -211,6 +211,8 @@ class _Search:
 
     def _link_ends(self, i: int, g: LevelGraph) -> None:
         """Link the start's and goal's (x, y) on level ``i`` to the nodes they see."""
+        from ..planning.visgraph import tangent_mask
+
         obstacles = g.env.planning_obstacles()
         n, base = len(g.nodes), self.offset[i]
         ends = [g.env.to_local(self.start[:2]), g.env.to_local(self.goal[:2])]
@@ -351,6 +353,13 @@ def vertical_exact(path: np.ndarray) -> np.ndarray:
             end += 1
         path[k:end + 1, :2] = path[last, :2] if end == last else path[k, :2]
         k = end
+    # The start's or goal's (x, y) may also be a cover vertex, or the two may share an
+    # (x, y): a node may repeat the waypoint before it.
+    keep = np.ones(len(path), dtype=bool)
+    keep[1:] = np.any(path[1:] != path[:-1], axis=1)
+    keep[-1] = True
+    path = path[keep] if keep.sum() >= 2 else path[[0, -1]]
+    last = len(path) - 1
     keep = np.ones(len(path), dtype=bool)
     for k in range(1, last):
         before, after = path[k, 2] - path[k - 1, 2], path[k + 1, 2] - path[k, 2]

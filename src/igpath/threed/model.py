@@ -176,20 +176,17 @@ class PrismModel:
         numpy.ndarray of bool
             Shape (K,).
         """
-        return self.vertical_blockers(xy, z1, z2)[0] >= 0
+        return self.vertical_blockers(xy, z1, z2) >= 0
 
-    def vertical_blockers(self, xy: np.ndarray, z1: float, z2: float
-                          ) -> tuple[np.ndarray, np.ndarray]:
-        """Per point, a prism blocking a vertical leg there (-1 if none), and the clearance.
+    def vertical_blockers(self, xy: np.ndarray, z1: float, z2: float) -> np.ndarray:
+        """Return, per point, a prism that blocks a vertical leg there, or -1 if none does.
 
-        The clearance is the smallest horizontal distance to the footprint of a prism whose
-        band meets (z1, z2) (inf if none is within α). See :meth:`vertical_blocked`.
+        See :meth:`vertical_blocked`.
         """
         xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
         blocker = np.full(len(xy), -1, dtype=np.intp)
-        clearance = np.full(len(xy), np.inf)
         if len(xy) == 0 or len(self.hulls) == 0 or z1 == z2:
-            return blocker, clearance
+            return blocker
         points = shapely.points(xy)
         if self.alpha > 0:
             pi, hi = self.hulls.tree.query(points, predicate="dwithin", distance=self.alpha)
@@ -199,15 +196,14 @@ class PrismModel:
         keep = self.meeting(z1, z2)[owner]
         pi, hi, owner = pi[keep], hi[keep], owner[keep]
         if len(pi) == 0:
-            return blocker, clearance
-        dist = shapely.distance(points[pi], self.hulls.geoms[hi])
+            return blocker
         if self.alpha > 0:
+            dist = shapely.distance(points[pi], self.hulls.geoms[hi])
             bad = dist < self.alpha * (1 - CLEARANCE_TOLERANCE)
         else:
             bad = shapely.within(points[pi], self.hulls.geoms[hi])
-        np.minimum.at(clearance, pi, dist)
         blocker[pi[bad]] = owner[bad]
-        return blocker, clearance
+        return blocker
 
     # -- the 2-D problem of each level -------------------------------------------------------
     def level_environment(self, blocking: tuple[int, ...]) -> Environment:

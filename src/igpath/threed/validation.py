@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import shapely
 
 from ..obstacles import ObstacleSet
 from ..planning.validation import PathCheck, check_path
@@ -79,15 +80,23 @@ def check_path_3d(path: np.ndarray, start: np.ndarray, goal: np.ndarray,
             leg = end
             continue
         a, b = path[leg], path[leg + 1]
-        blocker, dist = model.vertical_blockers(a[None, :2], float(a[2]), float(b[2]))
-        if blocker[0] >= 0:
+        blocker = int(model.vertical_blockers(a[None, :2], float(a[2]), float(b[2]))[0])
+        dist = _vertical_clearance(a[:2], float(a[2]), float(b[2]), model)
+        if blocker >= 0:
             return PathCheck(False, f"vertical leg {leg} at ({a[0]:.6g}, {a[1]:.6g}) from "
-                                    f"{a[2]:g} to {b[2]:g} passes prism {int(blocker[0])} "
-                                    f"(horizontal distance {dist[0]:.6g} < {model.alpha:g})",
-                             math.nan)
-        clearance = min(clearance, float(dist[0]))
+                                    f"{a[2]:g} to {b[2]:g} passes prism {blocker} (horizontal "
+                                    f"distance {dist:.6g}, clearance {model.alpha:g})", math.nan)
+        clearance = min(clearance, dist)
         leg += 1
     return PathCheck(True, "", clearance)
+
+
+def _vertical_clearance(xy: np.ndarray, z1: float, z2: float, model: PrismModel) -> float:
+    """Return the horizontal distance from (x, y) to the prisms a vertical leg there meets."""
+    met = np.flatnonzero(model.meeting(z1, z2)[model.hull_owner])
+    if len(met) == 0:
+        return math.inf
+    return float(shapely.distance(shapely.points(xy), model.hulls.geoms[met]).min())
 
 
 def _check_horizontal(run: np.ndarray, model: PrismModel) -> PathCheck:

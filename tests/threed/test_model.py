@@ -1,0 +1,90 @@
+"""PrismModel: blocking, levels, vertical legs, the band; the level environments it keeps."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import shapely
+from hypothesis import given
+from hypothesis import strategies as st
+
+from igpath import InvalidInputError, Prism
+from igpath.threed.model import PrismModel, as_band
+
+A = Prism(shapely.box(0, 0, 2, 2), bottom=-math.inf, top=10)
+B = Prism(shapely.box(5, 0, 7, 2), bottom=20, top=30)
+C = Prism(shapely.box(10, 0, 12, 2))
+
+
+def model(band=(0, 50), alpha=0.5, beta=1.0):
+    return PrismModel([A, B, C], band, alpha, beta)
+
+
+def test_blocking_is_the_open_band_grown_by_beta():
+    m = model()
+    assert m.blocking(5) == (0, 2)
+    assert m.blocking(10.99) == (0, 2)
+    assert m.blocking(11) == (2,)       # top + β: on the boundary, not blocked
+    assert m.blocking(19) == (2,)       # bottom - β
+    assert m.blocking(19.01) == (1, 2)
+    assert m.blocking(31.5) == (2,)
+
+
+def test_levels_are_the_ends_and_every_edge_inside_the_band():
+    m = model(band=(0, 25))
+    assert m.levels(3, 3).tolist() == [3, 11, 19]      # 31 is above the band, ±inf are not
+    assert m.levels(0, 25).tolist() == [0, 11, 19, 25]
+    assert model(beta=0).levels(5, 5).tolist() == [5, 10, 20, 30]
+
+
+@given(st.floats(-100, 100), st.floats(-100, 100), st.floats(0, 3))
+def test_the_blocking_set_is_constant_between_adjacent_levels(z1, z2, beta):
+    m = model(band=(-100, 100), beta=beta)
+    levels = m.levels(z1, z2)
+    for lo, hi in zip(levels[:-1], levels[1:], strict=True):
+        inside = {m.blocking(lo + t * (hi - lo)) for t in (0.01, 0.5, 0.99)}
+        assert len(inside) == 1
+        (middle,) = inside
+        assert set(m.blocking(lo)) <= set(middle) and set(m.blocking(hi)) <= set(middle)
+
+
+def test_vertical_legs():
+    m = model()
+    beside = np.array([[1, 2.5], [1, 2.4], [6, 1]])
+    assert m.vertical_blocked(beside, 0, 5).tolist() == [False, True, False]
+    assert m.vertical_blocked(beside, 11, 18).tolist() == [False, False, False]
+    assert m.vertical_blocked(beside, 11, 19.5).tolist() == [False, False, True]
+    assert m.vertical_blocked(beside, 5, 5).tolist() == [False, False, False]
+    # With α = 0 the footprint itself, its boundary allowed.
+    flat = PrismModel([A], (0, 50), 0.0, 0.0)
+    assert flat.vertical_blocked(np.array([[2, 1], [1.9, 1]]), 0, 5).tolist() == [False, True]
+
+
+@pytest.mark.parametrize("band, reason", [
+    ((5, 1), r"band: lo \(5\) must not be above hi \(1\)"),
+    ((math.nan, 1), "band: lo: must be a number"),
+    ((0,), "band: expected"),
+    ("ab", "band: expected"),
+    ((0, "x"), "band: hi: expected a number"),
+])
+def test_bad_bands(band, reason):
+    with pytest.raises(InvalidInputError, match=reason):
+        as_band(band)
+
+
+def test_band_defaults_to_unlimited_and_may_be_flat():
+    assert as_band(None) == (-math.inf, math.inf)
+    assert as_band((10, 10)) == (10.0, 10.0)
+
+
+def test_bad_vertical_clearance():
+    with pytest.raises(InvalidInputError, match="vertical_clearance: must be finite and >= 0"):
+        PrismModel([A], (0, 1), 0.5, -1)
+
+
+def test_level_environments_are_built_once():
+    m = model()
+    assert m.level_environment((0, 2)) is m.level_environment((0, 2))
+    assert m.level_environment((0, 2)).input_count == 2
