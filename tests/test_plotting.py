@@ -58,3 +58,23 @@ def test_unknown_figure_format_is_an_input_error(tmp_path):
     with pytest.raises(igpath.InvalidInputError, match="fig.xyz.*png"):
         save_figure(ax, str(tmp_path / "fig.xyz"))
     assert list(tmp_path.iterdir()) == []
+
+
+def test_plot_3d_draws_a_plan_and_a_side_view(tmp_path):
+    import shapely
+
+    from igpath import Environment3D, Prism
+    from igpath.plotting import plot_3d, save_figure
+
+    wall = Prism(shapely.box(4, -30, 6, 30), top=10)
+    zone = Prism(shapely.box(10, -5, 14, 5), bottom=20, top=60)
+    env = Environment3D([wall, zone], band=(0, 80), clearance=0.5)
+    res = env.plan((0, 0, 2), (20, 0, 2), "layered")
+    ax = plot_3d(env, [res, env.plan((0, 0, 2), (20, 0, 2), "igp")], title="3-D")
+    plan, side = ax.figure.axes
+    assert len(plan.patches) == 2 and len(plan.lines) >= 2
+    assert side.patches and side.lines  # the wall under the track, the altitude profile
+    assert side.get_ylim() == (0.0, 80.0)
+    out = tmp_path / "threed.png"
+    save_figure(ax, str(out))
+    assert out.stat().st_size > 1000

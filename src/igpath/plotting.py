@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -13,13 +14,15 @@ if TYPE_CHECKING:
 
     from .environment import Environment
     from .planning.base import PlanResult
+    from .threed.front import Environment3D
 
-__all__ = ["plot", "save_figure", "figure_format"]
+__all__ = ["plot", "plot_3d", "save_figure", "figure_format"]
 
 # Colour, line style and width per method; the exact path is drawn thin and dashed so the
 # paths that coincide with it stay visible.
 _STYLES = {"igp": ("tab:red", "-", 2.4), "traditional": ("tab:orange", "-.", 1.4),
-           "astar": ("tab:blue", "-", 1.2), "visgraph": ("black", "--", 0.9)}
+           "astar": ("tab:blue", "-", 1.2), "visgraph": ("black", "--", 0.9),
+           "layered": ("tab:purple", "-", 1.8)}
 
 
 def plot(
@@ -88,6 +91,105 @@ def plot(
     if title:
         ax.set_title(title)
     return ax
+
+
+def plot_3d(env: Environment3D, result: PlanResult | Sequence[PlanResult] | None = None,
+            axes: Sequence[Axes] | None = None, *, title: str | None = None) -> Axes:
+    """Draw a 3-D plan: a plan view (footprints shaded by height) above a side view.
+
+    The side view unrolls the first successful path: distance flown horizontally against
+    altitude, with every prism the path's plan track crosses drawn between its bottom and top
+    where the track is over its footprint (the clearances dashed around it).
+
+    Parameters
+    ----------
+    env : Environment3D
+        The 3-D environment.
+    result : PlanResult or sequence of them, optional
+        3-D results to draw (failed ones are skipped).
+    axes : pair of matplotlib.axes.Axes, optional
+        ``(plan, side)``; a new figure when None.
+    title : str, optional
+        The plan view's title.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The plan view (pass it to :func:`save_figure`).
+    """
+    import matplotlib.pyplot as plt
+    import shapely
+    from matplotlib.patches import Polygon as Patch
+    from matplotlib.patches import Rectangle
+
+    model = env.model
+    if axes is None:
+        _, (top, side) = plt.subplots(2, 1, figsize=(7, 9), height_ratios=[2, 1])
+    else:
+        top, side = axes
+    finite = [p.top for p in model.prisms if math.isfinite(p.top)]
+    highest = max(finite) if finite else 1.0
+    cmap = plt.get_cmap("viridis")
+    assert model.hulls.vertices is not None
+    for ring, owner in zip(model.hulls.vertices, model.hull_owner.tolist(), strict=True):
+        prism = model.prisms[owner]
+        shade = cmap(min(prism.top, highest) / highest if highest > 0 else 1.0)
+        top.add_patch(Patch(ring, closed=True, facecolor=shade, edgecolor="0.3", linewidth=0.5,
+                            alpha=0.35 if math.isfinite(prism.bottom) else 0.8))
+    results = [] if result is None else [result] if hasattr(result, "status") else list(result)
+    drawn = [r for r in results if r.success]
+    for res in drawn:
+        colour, style, width = _STYLES.get(res.method, ("tab:red", "-", 1.6))
+        top.plot(res.path[:, 0], res.path[:, 1], linestyle=style, color=colour, linewidth=width,
+                 marker="o", markersize=2.5, label=f"{res.method} (cost {res.cost:.2f})")
+    if drawn:
+        _side_view(side, model, drawn, shapely, Rectangle)
+        top.plot(*drawn[0].path[0, :2], "ks", markersize=6)
+        top.plot(*drawn[0].path[-1, :2], "k*", markersize=9)
+        top.legend(loc="upper left", fontsize=8)
+    top.autoscale_view()
+    top.set_aspect("equal")
+    top.set_title(title or "plan view (footprints shaded by top altitude)")
+    side.set_xlabel("horizontal distance flown")
+    side.set_ylabel("altitude")
+    side.set_title("side view along the path")
+    return top
+
+
+def _side_view(ax: Axes, model: Any, results: Sequence[PlanResult], shapely: Any,
+               rectangle: Any) -> None:
+    """Unroll the first result's track; draw the prisms it passes over or beside."""
+    first = results[0].path
+    track = shapely.LineString(first[:, :2]) if len(np.unique(first[:, :2], axis=0)) > 1 else None
+    lo, hi = model.band
+    zs = np.concatenate([r.path[:, 2] for r in results])
+    floor = lo if math.isfinite(lo) else float(zs.min()) - 10.0
+    ceiling = hi if math.isfinite(hi) else float(zs.max()) + 10.0
+    if track is not None:
+        for ring, owner in zip(model.hulls.vertices, model.hull_owner.tolist(), strict=True):
+            prism = model.prisms[owner]
+            poly = shapely.Polygon(ring)
+            for grow, style in ((model.alpha, "--"), (0.0, "-")):
+                shape = poly.buffer(grow) if grow > 0 else poly
+                over = shapely.get_parts(track.intersection(shape))
+                for piece in over:
+                    if piece.is_empty or piece.length == 0:
+                        continue
+                    a, b = sorted(track.project(shapely.Point(c)) for c in piece.coords[::len(
+                        piece.coords) - 1])
+                    bottom = max(prism.bottom - (model.beta if grow else 0.0), floor)
+                    height = min(prism.top + (model.beta if grow else 0.0), ceiling) - bottom
+                    ax.add_patch(rectangle((a, bottom), b - a, height,
+                                           facecolor="0.75" if not grow else "none",
+                                           edgecolor="0.35", linestyle=style, linewidth=0.7))
+    for res in results:
+        legs = np.diff(res.path[:, :2], axis=0)
+        along = np.concatenate([[0.0], np.cumsum(np.hypot(legs[:, 0], legs[:, 1]))])
+        colour, style, width = _STYLES.get(res.method, ("tab:red", "-", 1.6))
+        ax.plot(along, res.path[:, 2], linestyle=style, color=colour, linewidth=width,
+                marker="o", markersize=2.5)
+    ax.set_ylim(floor, ceiling)
+    ax.autoscale_view(scaley=False)
 
 
 def figure_format(path: str) -> str:
