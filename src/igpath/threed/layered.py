@@ -135,8 +135,14 @@ class LayeredPlanner:
         return g
 
     def _vertex_climbs(self, z_lo: float, z_hi: float, lower: LevelGraph, upper: LevelGraph
-                       ) -> tuple[np.ndarray, np.ndarray]:
-        """Cover vertices at the same (x, y) on both levels whose vertical leg is clear."""
+                       ) -> tuple[dict[int, int], dict[int, int]]:
+        """Cover vertices at the same (x, y) on both levels whose vertical leg is clear.
+
+        Returns
+        -------
+        up, down : dict
+            ``lower node -> upper node`` and back.
+        """
         cached = self._vertical.get((z_lo, z_hi))
         if cached is not None:
             return cached
@@ -150,8 +156,10 @@ class LayeredPlanner:
                               distance=_SAME_POINT * scale)
             clear = ~self.model.vertical_blocked(lower.world[a], z_lo, z_hi)
             a, b = a[clear], b[clear]
-        self._vertical[(z_lo, z_hi)] = (a, b)
-        return a, b
+        up = dict(zip(a.tolist(), b.tolist(), strict=True))
+        down = dict(zip(b.tolist(), a.tolist(), strict=True))
+        self._vertical[(z_lo, z_hi)] = (up, down)
+        return up, down
 
     def query(self, start: np.ndarray, goal: np.ndarray, climb_cost: float,
               descent_cost: float, deadline: Deadline) -> tuple[np.ndarray | None, dict]:
@@ -181,13 +189,16 @@ class _Search:
     """One query's graph over all levels: node ids are ``offset[level] + local index``.
 
     A level's local indices are its graph's nodes, then ``n`` for the start's (x, y) and
-    ``n + 1`` for the goal's (x, y) on that level.
+    ``n + 1`` for the goal's (x, y) on that level. The ends' links to a level's nodes are
+    checked lazily, when A* pops them (as ``visgraph`` does on small maps): a long link
+    costs a full segment test, and A* pops few of them.
     """
 
     def __init__(self, planner: LayeredPlanner, start: np.ndarray, goal: np.ndarray,
                  climb_cost: float, descent_cost: float, deadline: Deadline) -> None:
         model = planner.model
         self.start, self.goal = start, goal
+        self.climb_cost, self.descent_cost = climb_cost, descent_cost
         self.levels = model.levels(float(start[2]), float(goal[2])).tolist()
         self.graphs = []
         for z in self.levels:  # a level graph can take seconds to build the first time
@@ -196,78 +207,70 @@ class _Search:
         sizes = [len(g.nodes) + 2 for g in self.graphs]
         self.offset = np.concatenate([[0], np.cumsum(sizes)]).tolist()
         self.level_of = np.repeat(np.arange(len(sizes)), sizes).tolist()
-        self.extra: dict[int, list[tuple[int, float]]] = {}
+        # Per level: each end's candidate nodes, and which ends each candidate may reach.
         self.present: list[tuple[bool, bool]] = []
-        for i, g in enumerate(self.graphs):
-            self._link_ends(i, g)
+        self.end_links: list[tuple[list[int], list[int]]] = []
+        self.ends_of: list[dict[int, list[int]]] = []
+        self.direct: list[bool] = []
+        for g in self.graphs:
+            self._link_ends(g)
+        self.climbs = []
+        self.end_climbs: list[tuple[bool, bool]] = []
         for i in range(len(self.levels) - 1):
-            self._link_levels(planner, i, climb_cost, descent_cost)
-        self.h = self._heuristic(climb_cost, descent_cost)
+            z_lo, z_hi = self.levels[i], self.levels[i + 1]
+            self.climbs.append(planner._vertex_climbs(z_lo, z_hi, self.graphs[i],
+                                                      self.graphs[i + 1]))
+            ends = []
+            for which, xy in enumerate((start[:2], goal[:2])):
+                ok = self.present[i][which] and self.present[i + 1][which]
+                ends.append(ok and not model.vertical_blocked(xy[None, :], z_lo, z_hi)[0])
+            self.end_climbs.append((ends[0], ends[1]))
+        self.h = self._heuristic()
+        self.checks = 0
 
-    # -- building the query's edges ----------------------------------------------------------
-    def _add(self, u: int, v: int, cost_uv: float, cost_vu: float) -> None:
-        self.extra.setdefault(u, []).append((v, cost_uv))
-        self.extra.setdefault(v, []).append((u, cost_vu))
-
-    def _link_ends(self, i: int, g: LevelGraph) -> None:
-        """Link the start's and goal's (x, y) on level ``i`` to the nodes they see."""
+    def _link_ends(self, g: LevelGraph) -> None:
+        """Find the nodes the start's and goal's (x, y) may link to on one level (tangent)."""
         from ..planning.visgraph import tangent_mask
 
         obstacles = g.env.planning_obstacles()
-        n, base = len(g.nodes), self.offset[i]
         ends = [g.env.to_local(self.start[:2]), g.env.to_local(self.goal[:2])]
         free = [len(obstacles.containing(p)) == 0 for p in ends]
         self.present.append((free[0], free[1]))
+        links: list[list[int]] = [[], []]
+        ends_of: dict[int, list[int]] = {}
+        n = len(g.nodes)
         for which, p in enumerate(ends):
             if not free[which] or n == 0:
                 continue
             d = g.nodes - p
-            cand = np.flatnonzero(tangent_mask(d[:, 0], d[:, 1], g.to_prev, g.to_next))
-            same = np.all(g.nodes[cand] == p, axis=1)
-            seen = np.zeros(len(cand), dtype=bool)
-            seen[same] = True
-            rest = np.flatnonzero(~same)
-            if len(rest):
-                a = np.broadcast_to(p, (len(rest), 2))
-                seen[rest] = ~obstacles.blocked_segments(a, g.nodes[cand[rest]])
-            cand = cand[seen]
-            lengths = np.hypot(d[cand, 0], d[cand, 1])
-            for k, w in zip(cand.tolist(), lengths.tolist(), strict=True):
-                self._add(base + n + which, base + k, w, w)
-        if all(free) and obstacles.is_free(ends[0], ends[1]):
-            w = float(np.hypot(*(self.goal[:2] - self.start[:2])))
-            self._add(base + n, base + n + 1, w, w)
+            links[which] = np.flatnonzero(
+                tangent_mask(d[:, 0], d[:, 1], g.to_prev, g.to_next)).tolist()
+            for k in links[which]:
+                ends_of.setdefault(k, []).append(n + which)
+        self.end_links.append((links[0], links[1]))
+        self.ends_of.append(ends_of)
+        self.direct.append(all(free))
 
-    def _link_levels(self, planner: LayeredPlanner, i: int, climb_cost: float,
-                     descent_cost: float) -> None:
-        """Vertical edges between level ``i`` and level ``i + 1``."""
-        z_lo, z_hi = self.levels[i], self.levels[i + 1]
-        lower, upper = self.graphs[i], self.graphs[i + 1]
-        up, down = climb_cost * (z_hi - z_lo), descent_cost * (z_hi - z_lo)
-        base_lo, base_hi = self.offset[i], self.offset[i + 1]
-        a, b = planner._vertex_climbs(z_lo, z_hi, lower, upper)
-        for u, v in zip(a.tolist(), b.tolist(), strict=True):
-            self._add(base_lo + u, base_hi + v, up, down)
-        for which, xy in enumerate((self.start[:2], self.goal[:2])):
-            if not (self.present[i][which] and self.present[i + 1][which]):
-                continue
-            if planner.model.vertical_blocked(xy[None, :], z_lo, z_hi)[0]:
-                continue
-            self._add(base_lo + len(lower.nodes) + which, base_hi + len(upper.nodes) + which,
-                      up, down)
-
-    def _heuristic(self, climb_cost: float, descent_cost: float) -> list[float]:
+    def _heuristic(self) -> list[float]:
         """Straight-line distance to the goal's (x, y) plus the net climb or descent left."""
         parts = []
         zg = float(self.goal[2])
         for z, g in zip(self.levels, self.graphs, strict=True):
             xy = np.vstack([g.world, self.start[None, :2], self.goal[None, :2]])
             dist = np.hypot(xy[:, 0] - self.goal[0], xy[:, 1] - self.goal[1])
-            vertical = climb_cost * max(0.0, zg - z) + descent_cost * max(0.0, z - zg)
+            vertical = self.climb_cost * max(0.0, zg - z) + self.descent_cost * max(0.0, z - zg)
             parts.append(dist + vertical)
         return np.concatenate(parts).tolist()
 
     # -- the search ------------------------------------------------------------------------
+    def _local(self, i: int, k: int) -> np.ndarray:
+        """Node ``k`` of level ``i`` in that level's local frame."""
+        g = self.graphs[i]
+        n = len(g.nodes)
+        if k < n:
+            return g.nodes[k]
+        return g.env.to_local(self.start[:2] if k == n else self.goal[:2])
+
     def node_xyz(self, u: int) -> np.ndarray:
         """World coordinates of node ``u``."""
         i = self.level_of[u]
@@ -276,6 +279,50 @@ class _Search:
         n = len(g.nodes)
         xy = g.world[k] if k < n else (self.start[:2] if k == n else self.goal[:2])
         return np.array([xy[0], xy[1], self.levels[i]])
+
+    def _edges(self, u: int) -> list[tuple[int, float, bool]]:
+        """Edges out of ``u``: ``(node, cost, checked later)``."""
+        i = self.level_of[u]
+        base = self.offset[i]
+        k = u - base
+        g = self.graphs[i]
+        n = len(g.nodes)
+        out: list[tuple[int, float, bool]] = []
+        here = self._local(i, k)
+        if k < n:
+            out.extend((base + nb, w, False) for nb, w in g.neighbours[k])
+            for e in self.ends_of[i].get(k, ()):
+                out.append((base + e, float(np.hypot(*(self._local(i, e) - here))), True))
+        else:
+            for nb in self.end_links[i][k - n]:
+                out.append((base + nb, float(np.hypot(*(g.nodes[nb] - here))), True))
+            if self.direct[i]:
+                other = 2 * n + 1 - k
+                w = float(np.hypot(*(self.goal[:2] - self.start[:2])))
+                out.append((base + other, w, True))
+        if i + 1 < len(self.levels):
+            rise = self.levels[i + 1] - self.levels[i]
+            v = self.climbs[i][0].get(k) if k < n else (
+                len(self.graphs[i + 1].nodes) + k - n if self.end_climbs[i][k - n] else None)
+            if v is not None:
+                out.append((self.offset[i + 1] + v, self.climb_cost * rise, False))
+        if i > 0:
+            drop = self.levels[i] - self.levels[i - 1]
+            v = self.climbs[i - 1][1].get(k) if k < n else (
+                len(self.graphs[i - 1].nodes) + k - n if self.end_climbs[i - 1][k - n] else None)
+            if v is not None:
+                out.append((self.offset[i - 1] + v, self.descent_cost * drop, False))
+        return out
+
+    def _link_free(self, u: int, v: int) -> bool:
+        """Check a lazy link between two nodes of one level."""
+        i = self.level_of[u]
+        base = self.offset[i]
+        a, b = self._local(i, u - base), self._local(i, v - base)
+        self.checks += 1
+        if np.array_equal(a, b):
+            return True
+        return self.graphs[i].env.planning_obstacles().is_free(a, b)
 
     def run(self, deadline: Deadline) -> tuple[np.ndarray | None, dict]:
         """Run A* from the start node to the goal node."""
@@ -290,39 +337,30 @@ class _Search:
         closed = bytearray(total)
         h = self.h
         best[source] = 0.0
-        heap = [(h[source], 0.0, source)]
+        # Entries: (f, g, node, parent, lazy). A lazy entry's last edge is checked when popped;
+        # it does not lower best[], so a blocked link never hides a dearer free one.
+        heap: list[tuple[float, float, int, int, bool]] = [(h[source], 0.0, source, -1, False)]
         expanded = 0
-        empty: list[tuple[int, float]] = []
         while heap:
-            _, g_u, u = heapq.heappop(heap)
-            if closed[u]:
+            _, g_u, u, via, lazy = heapq.heappop(heap)
+            if closed[u] or (lazy and not self._link_free(via, u)):
                 continue
-            if u == target:
-                stats["expanded"] = expanded
-                return self._path(parent, target), stats
             closed[u] = 1
+            parent[u] = via
+            if u == target:
+                stats.update(expanded=expanded, checks=self.checks)
+                return self._path(parent, target), stats
             expanded += 1
             if expanded % _DEADLINE_EVERY == 0:
                 deadline.check()
-            i = self.level_of[u]
-            k = u - self.offset[i]
-            graph = self.graphs[i]
-            horizontal = graph.neighbours[k] if k < len(graph.nodes) else empty
-            base = self.offset[i]
-            for nb, w in horizontal:
-                v = base + nb
+            for v, w, check in self._edges(u):
                 ng = g_u + w
-                if ng < best[v] and not closed[v]:
+                if closed[v] or ng >= best[v]:
+                    continue
+                if not check:
                     best[v] = ng
-                    parent[v] = u
-                    heapq.heappush(heap, (ng + h[v], ng, v))
-            for v, w in self.extra.get(u, empty):
-                ng = g_u + w
-                if ng < best[v] and not closed[v]:
-                    best[v] = ng
-                    parent[v] = u
-                    heapq.heappush(heap, (ng + h[v], ng, v))
-        stats["expanded"] = expanded
+                heapq.heappush(heap, (ng + h[v], ng, v, u, check))
+        stats.update(expanded=expanded, checks=self.checks)
         return None, stats
 
     def _path(self, parent: list[int], target: int) -> np.ndarray:

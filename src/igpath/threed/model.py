@@ -223,6 +223,9 @@ class PrismModel:
         ids = [blocking[s] for s in sources]
         if len(ids) == 1:
             return f"prism {ids[0]}"
+        if len(ids) > 8:  # keep a one-line message one line
+            shown = "+".join(str(i) for i in ids[:4]) + "+...+" + str(ids[-1])
+            return f"prisms {shown} ({len(ids)} merged)"
         return "prisms " + "+".join(str(i) for i in ids) + " (merged)"
 
     def check_endpoint(self, point: Any, what: str) -> np.ndarray:
