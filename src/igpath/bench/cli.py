@@ -1,4 +1,4 @@
-"""``igpath bench paper | plot | scale``: the paper's simulation and the scaling study.
+"""``igpath bench paper | plot | scale | threed``: the paper's simulation, scaling, 3-D.
 
 The heavy modules are imported when a subcommand runs, so ``igpath --help`` stays fast.
 """
@@ -88,6 +88,16 @@ def _cmd_scale(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_threed(args: argparse.Namespace) -> int:
+    from .threed import run_threed
+
+    csv_path, ok = run_threed(args.out, quick=args.quick, queries=args.queries,
+                              repeats=args.repeats, seed=args.seed)
+    print(f"wrote {csv_path}")
+    print((Path(args.out) / "threed.md").read_text(encoding="utf-8").rstrip())
+    return 0 if ok else 1
+
+
 def add_bench_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     """Add ``bench`` (with ``paper``, ``plot``, ``scale``) to the ``igpath`` subcommands.
 
@@ -133,4 +143,14 @@ def add_bench_parser(subparsers: argparse._SubParsersAction) -> argparse.Argumen
     s.add_argument("--seed", type=int, default=1)
     s.add_argument("--no-plot", action="store_true", help="skip scale.png")
     s.set_defaults(func=_cmd_scale)
+
+    t = sub.add_parser("threed", help="3-D: layered and single-level planners on a city map")
+    t.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    t.add_argument("--quick", action="store_true", help="120 buildings, 4 queries (seconds)")
+    t.add_argument("--queries", type=_positive_int, default=None,
+                   help="queries (default 30; 4 with --quick)")
+    t.add_argument("--repeats", type=_positive_int, default=None,
+                   help="repeats per query (default 3; 1 with --quick)")
+    t.add_argument("--seed", type=int, default=1)
+    t.set_defaults(func=_cmd_threed)
     return bench
