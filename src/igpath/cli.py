@@ -67,6 +67,10 @@ def _ratio_text(res: PlanResult) -> str:
 def _cmd_plan(args: argparse.Namespace) -> int:
     if Path(args.scenario).suffix.lower() == ".geojson":
         return _cmd_plan_geo(args)
+    from .threed.cli import plan_3d_scenario  # a 3-D scenario file is planned there
+
+    if (code := plan_3d_scenario(args)) is not None:
+        return code
     for option in ("start", "goal", "altitude", "speed", "acceptance_radius"):
         if getattr(args, option) is not None:
             raise InvalidInputError(f"--{option.replace('_', '-')}: only for .geojson scenarios")
@@ -211,7 +215,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("plan", help="plan paths for a scenario file")
     p.add_argument("scenario", help="scenario JSON file, or a .geojson of no-fly zones (lon/lat)")
-    p.add_argument("--method", default="igp", choices=available_methods())
+    p.add_argument("--method", default="igp", choices=[*available_methods(), "layered"])
     p.add_argument("--clearance", type=float, default=None,
                    help="safety threshold α (default: the scenario's, else 0.5); metres for "
                         ".geojson")
@@ -235,6 +239,8 @@ def build_parser() -> argparse.ArgumentParser:
     geo.add_argument("--speed", type=float, default=None, help="mission speed, m/s")
     geo.add_argument("--acceptance-radius", type=float, default=None,
                      help="waypoint acceptance radius, metres (default: the autopilot's)")
+    from .threed.cli import add_3d_arguments
+    add_3d_arguments(p)
     p.set_defaults(func=_cmd_plan)
 
     g = sub.add_parser("generate", help="write a seeded random scenario like the paper's")

@@ -28,7 +28,7 @@ def test_bench_threed_quick(tmp_path, capsys):
     header, rows = read_csv(tmp_path / "threed.csv")
     assert header["prisms"] == "120" and header["benchmark"] == "igpath bench threed"
     assert [r["label"] for r in rows] == list(LABELS) * 3
-    assert (tmp_path / "threed.md").read_text().startswith("igpath ")
+    assert (tmp_path / "threed.md").read_text().startswith("# igpath bench threed")
 
 
 def test_summary_reports_a_missed_bar():

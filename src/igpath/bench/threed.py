@@ -183,7 +183,9 @@ def summary(rows: Sequence[dict], header: dict[str, str]) -> tuple[str, bool]:
     by = {lab: [r for r in rows if r["label"] == lab] for lab in LABELS}
     med = {lab: statistics.median(float(r["median_query_s"]) for r in rs) * 1e3
            for lab, rs in by.items() if rs}
-    lines = [f"igpath {header['igpath']}, shapely {header['shapely']}, python "
+    lines = ["# igpath bench threed", "", f"`{header.get('command', 'igpath bench threed')}`",
+             "",
+             f"igpath {header['igpath']}, shapely {header['shapely']}, python "
              f"{header['python']}, {header['processor']}, {header['cpus']} cpus; revision "
              f"{header['revision']}; seed {header['seed']}, {header['prisms']} prisms "
              f"({header['lots']}), {len(by['layered'])} queries, {header['repeats']} repeats",

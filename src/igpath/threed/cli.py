@@ -1,0 +1,149 @@
+"""``igpath plan`` for a 3-D scenario file: plan, print, ``-o`` JSON, ``--plot`` both views.
+
+:func:`plan_3d_scenario` is what the ``plan`` command calls first: it answers for 3-D
+scenario files and returns None for any other file, which the 2-D path then reads.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import InvalidInputError
+from ..planning.base import PlanResult
+
+__all__ = ["plan_3d_scenario", "add_3d_arguments", "OPTIONS_3D"]
+
+#: The ``plan`` options only a 3-D scenario takes (argparse destinations).
+OPTIONS_3D = ("band", "vertical_clearance", "climb_cost", "descent_cost")
+
+
+def _band(text: str) -> tuple[float, float]:
+    parts = text.split(",")
+    try:
+        lo, hi = (float(p) for p in parts)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected LO,HI, got {text!r}") from None
+    return lo, hi
+
+
+def add_3d_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the 3-D options to the ``plan`` parser."""
+    g = parser.add_argument_group("3-D scenarios (JSON with prisms, a band or (x, y, z) ends)")
+    g.add_argument("--band", type=_band, default=None, metavar="LO,HI",
+                   help="flight band (default: the scenario's, else unlimited)")
+    g.add_argument("--vertical-clearance", type=float, default=None, metavar="M",
+                   help="vertical clearance β (default: the scenario's, else the clearance)")
+    g.add_argument("--climb-cost", type=float, default=1.0, help="cost per unit climbed")
+    g.add_argument("--descent-cost", type=float, default=1.0, help="cost per unit descended")
+
+
+def _fmt(p: np.ndarray) -> str:
+    return "(" + ", ".join(f"{v:.6g}" for v in p) + ")"
+
+
+def _defaults_only(args: argparse.Namespace) -> bool:
+    return (getattr(args, "band", None) is None and getattr(args, "vertical_clearance", None)
+            is None and getattr(args, "climb_cost", 1.0) == 1.0
+            and getattr(args, "descent_cost", 1.0) == 1.0)
+
+
+def plan_3d_scenario(args: argparse.Namespace) -> int | None:
+    """Plan a 3-D scenario file; None if the file is not one (then 3-D options are refused).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The ``plan`` command's arguments.
+
+    Returns
+    -------
+    int or None
+        The exit code (0 every goal reached, 1 not), or None for a 2-D file.
+    """
+    from ..io.scenario_json import parse_json, read_text
+    from .front import Environment3D
+    from .scenario import Scenario3D, is_3d_scenario
+
+    data = parse_json(read_text(args.scenario), str(args.scenario))
+    if not is_3d_scenario(data):
+        if not _defaults_only(args):
+            raise InvalidInputError("--band, --vertical-clearance, --climb-cost, --descent-cost: "
+                                    "only for 3-D scenarios")
+        return None
+    for option in ("start", "goal", "altitude", "speed", "acceptance_radius"):
+        if getattr(args, option, None) is not None:
+            raise InvalidInputError(f"--{option.replace('_', '-')}: only for .geojson scenarios")
+    if args.safety != "inflate" or args.obstacles != "hull" or args.compare:
+        raise InvalidInputError("3-D scenarios: only --safety inflate and --obstacles hull, "
+                                "and no --compare")
+    outputs = list(args.out or [])
+    for path in outputs:
+        if Path(path).suffix.lower() != ".json":
+            raise InvalidInputError(f"{path}: a 3-D plan is written as .json only")
+        if not Path(path).resolve().parent.is_dir():
+            raise InvalidInputError(f"{path}: the folder does not exist")
+    if args.plot:
+        from ..plotting import figure_format
+
+        figure_format(args.plot)
+    try:
+        scenario = Scenario3D.from_dict(data)
+    except InvalidInputError as exc:
+        raise InvalidInputError(f"{args.scenario}: {exc}") from None
+    clearance = next(c for c in (args.clearance, scenario.clearance, 0.5) if c is not None)
+    beta = args.vertical_clearance if args.vertical_clearance is not None else \
+        scenario.vertical_clearance
+    env = Environment3D(scenario.prisms, band=args.band or scenario.band, clearance=clearance,
+                        vertical_clearance=beta, bounds=scenario.bounds)
+    method = args.method
+    results = [env.plan(scenario.start, goal, method, climb_cost=args.climb_cost,
+                        descent_cost=args.descent_cost, time_limit=args.time_limit)
+               for goal in scenario.goals]
+    ok = _report(scenario.goals, results)
+    for path in outputs:
+        _write_json(path, scenario.start, scenario.goals, results)
+        print(f"wrote {path}")
+    if args.plot:
+        from ..plotting import plot_3d, save_figure
+
+        save_figure(plot_3d(env, results, title=f"{method}, clearance {clearance:g}"),
+                    args.plot)
+        print(f"wrote {args.plot}")
+    return 0 if ok else 1
+
+
+def _report(goals: list[np.ndarray], results: list[PlanResult]) -> bool:
+    ok = True
+    for goal, res in zip(goals, results, strict=True):
+        ms = res.stats.get("seconds", math.nan) * 1e3
+        if res.success:
+            print(f"goal {_fmt(goal)}: success, cost {res.cost:.6g}, length {res.length:.6g}, "
+                  f"climb {res.climb:.6g}, descent {res.descent:.6g}, clearance "
+                  f"{res.min_clearance:.4g}, {len(res.path)} waypoints, {ms:.3f} ms")
+            print("  waypoints: " + " ".join(_fmt(p) for p in res.path))
+        else:
+            ok = False
+            print(f"goal {_fmt(goal)}: {res.status.value} ({res.message}), {ms:.3f} ms")
+    return ok
+
+
+def _number(x: float) -> float | None:
+    return x if math.isfinite(x) else None
+
+
+def _write_json(path: str, start: np.ndarray, goals: list[np.ndarray],
+                results: list[PlanResult]) -> None:
+    from ..io.atomic import write_atomic
+
+    data = {"start": start.tolist(), "results": [
+        {"goal": g.tolist(), "status": r.status.value, "method": r.method,
+         "message": r.message, "path": r.path.tolist(), "length": _number(r.length),
+         "cost": _number(r.cost), "climb": r.climb, "descent": r.descent,
+         "min_clearance": _number(r.min_clearance), "seconds": r.stats.get("seconds")}
+        for g, r in zip(goals, results, strict=True)]}
+    write_atomic(path, json.dumps(data, indent=1) + "\n")
