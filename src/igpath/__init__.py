@@ -11,6 +11,7 @@ from .errors import IgpathError, InvalidInputError
 from .options import ObstacleModel, Safety
 from .planning import PlanResult, PlanStatus, available_methods
 from .threed import Environment3D, Prism
+from .workspace import Workspace
 
 __version__ = "0.1.0"
 
@@ -18,6 +19,7 @@ __all__ = [
     "Environment",
     "Environment3D",
     "Prism",
+    "Workspace",
     "plan",
     "compare",
     "IgpathError",

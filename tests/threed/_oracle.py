@@ -75,59 +75,69 @@ def oracle_graph(start, goal, prisms, band, alpha, beta, climb_cost=1.0, descent
     """Return the layered model's graph: nodes (level, xy, kind, ring), adjacency, ends."""
     start, goal = np.asarray(start, float), np.asarray(goal, float)
     levels = oracle_levels(prisms, band, beta, start[2], goal[2])
-    # (level, xy, kind, ring neighbours or None)
     nodes: list[tuple[int, np.ndarray, str, tuple | None]] = []
     covers_of = []
     for li, z in enumerate(levels):
-        blocking = [p for p in prisms if blocks(p, z, beta)]
-        env = igpath.Environment([p.footprint for p in blocking], clearance=alpha)
-        covers = [shapely.Polygon(c) for c in env.covers]
-        covers_of.append(covers)
-        for xy, kind in ((start[:2], "S"), (goal[:2], "G")):
-            if not any(c.contains_properly(shapely.Point(xy)) for c in covers):
-                nodes.append((li, xy, kind, None))
-        for c in env.covers:
-            ring = np.asarray(c, float)
-            for j, v in enumerate(ring):
-                nodes.append((li, v, "V", (ring[j - 1], ring[(j + 1) % len(ring)])))
+        covers_of.append(_level_nodes(li, z, start, goal, prisms, alpha, beta, nodes))
     adjacency: list[list[tuple[int, float]]] = [[] for _ in nodes]
     by_level: dict[int, list[int]] = {}
     for k, (li, _, _, _) in enumerate(nodes):
         by_level.setdefault(li, []).append(k)
     for li, members in by_level.items():
-        covers = covers_of[li]
-        for x in range(len(members)):
-            for y in range(x + 1, len(members)):
-                (_, a, _, ra), (_, b, _, rb) = nodes[members[x]], nodes[members[y]]
-                # The level's reduced visibility graph: an edge must be tangent at every
-                # cover vertex it ends at (a shortest 2-D path turns there).
-                if ra is not None and not tangent(b, a, *ra):
-                    continue
-                if rb is not None and not tangent(a, b, *rb):
-                    continue
-                if np.array_equal(a, b):
-                    free = True
-                else:
-                    seg = shapely.LineString([a, b])
-                    free = not any(seg.relate_pattern(c, "T********") for c in covers)
-                if free:
-                    w = float(np.hypot(*(b - a)))
-                    adjacency[members[x]].append((members[y], w))
-                    adjacency[members[y]].append((members[x], w))
+        _horizontal_edges(members, nodes, covers_of[li], adjacency)
     for li in range(len(levels) - 1):
-        z1, z2 = levels[li], levels[li + 1]
-        for u in by_level.get(li, []):
-            for v in by_level.get(li + 1, []):
-                (_, a, ka, _), (_, b, kb, _) = nodes[u], nodes[v]
-                if ka != kb or not np.allclose(a, b, rtol=1e-9, atol=1e-9):
-                    continue
-                if vertical_clear(a, z1, z2, prisms, alpha, beta):
-                    adjacency[u].append((v, climb_cost * (z2 - z1)))
-                    adjacency[v].append((u, descent_cost * (z2 - z1)))
+        _vertical_edges(levels[li], levels[li + 1], by_level.get(li, []),
+                        by_level.get(li + 1, []), nodes, prisms, alpha, beta,
+                        (climb_cost, descent_cost), adjacency)
     ls, lg = levels.index(start[2]), levels.index(goal[2])
     source = next(k for k, (li, _, kind, _) in enumerate(nodes) if li == ls and kind == "S")
     target = next(k for k, (li, _, kind, _) in enumerate(nodes) if li == lg and kind == "G")
     return nodes, adjacency, source, target
+
+
+def _level_nodes(li, z, start, goal, prisms, alpha, beta, nodes):
+    """Append level ``li``'s nodes (free ends, cover vertices); return its covers."""
+    blocking = [p for p in prisms if blocks(p, z, beta)]
+    env = igpath.Environment([p.footprint for p in blocking], clearance=alpha)
+    covers = [shapely.Polygon(c) for c in env.covers]
+    for xy, kind in ((start[:2], "S"), (goal[:2], "G")):
+        if not any(c.contains_properly(shapely.Point(xy)) for c in covers):
+            nodes.append((li, xy, kind, None))
+    for c in env.covers:
+        ring = np.asarray(c, float)
+        for j, v in enumerate(ring):
+            nodes.append((li, v, "V", (ring[j - 1], ring[(j + 1) % len(ring)])))
+    return covers
+
+
+def _horizontal_edges(members, nodes, covers, adjacency):
+    """All pairs of one level: the reduced visibility graph (tangent at cover vertices)."""
+    for x in range(len(members)):
+        for y in range(x + 1, len(members)):
+            (_, a, _, ra), (_, b, _, rb) = nodes[members[x]], nodes[members[y]]
+            if ra is not None and not tangent(b, a, *ra):
+                continue
+            if rb is not None and not tangent(a, b, *rb):
+                continue
+            if not np.array_equal(a, b):
+                seg = shapely.LineString([a, b])
+                if any(seg.relate_pattern(c, "T********") for c in covers):
+                    continue
+            w = float(np.hypot(*(b - a)))
+            adjacency[members[x]].append((members[y], w))
+            adjacency[members[y]].append((members[x], w))
+
+
+def _vertical_edges(z1, z2, lower, upper, nodes, prisms, alpha, beta, costs, adjacency):
+    """The same (x, y) and kind on adjacent levels, where the vertical leg is clear."""
+    for u in lower:
+        for v in upper:
+            (_, a, ka, _), (_, b, kb, _) = nodes[u], nodes[v]
+            if ka != kb or not np.allclose(a, b, rtol=1e-9, atol=1e-9):
+                continue
+            if vertical_clear(a, z1, z2, prisms, alpha, beta):
+                adjacency[u].append((v, costs[0] * (z2 - z1)))
+                adjacency[v].append((u, costs[1] * (z2 - z1)))
 
 
 def assert_valid_3d(res, start, goal, prisms, band, alpha, beta):

@@ -83,7 +83,9 @@ def test_environment_plans_3d_queries_among_its_obstacles_as_full_height_prisms(
     assert again.cost == pytest.approx(flat.length + 2)
     with pytest.raises(InvalidInputError, match="compare: not supported"):
         env.plan((0, 0, 7), (12, 3, 7), "layered", compare=True)
-    with pytest.raises(InvalidInputError, match="obstacles: 3-D planning supports only 'hull'"):
+    with pytest.raises(InvalidInputError, match="model: 3-D planning supports only 'hull'"):
+        env.plan((0, 0, 7), (12, 3, 7), "layered", model="polygon")
+    with pytest.warns(DeprecationWarning), pytest.raises(InvalidInputError, match="model: 3-D"):
         env.plan((0, 0, 7), (12, 3, 7), "layered", obstacles="polygon")
 
 

@@ -80,7 +80,7 @@ def test_band_defaults_to_unlimited_and_may_be_flat():
 
 
 def test_bad_vertical_clearance():
-    with pytest.raises(InvalidInputError, match="vertical_clearance: must be finite and >= 0"):
+    with pytest.raises(InvalidInputError, match=r"vertical_clearance: must be >= 0 .*, got -1"):
         PrismModel([A], (0, 1), 0.5, -1)
 
 

@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InvalidInputError
+from ..options import DEFAULT_CLEARANCE
 from ..planning.base import PlanResult
 
 __all__ = ["plan_3d_scenario", "add_3d_arguments", "OPTIONS_3D"]
@@ -78,8 +79,8 @@ def plan_3d_scenario(args: argparse.Namespace) -> int | None:
     for option in ("start", "goal", "altitude", "speed", "acceptance_radius"):
         if getattr(args, option, None) is not None:
             raise InvalidInputError(f"--{option.replace('_', '-')}: only for .geojson scenarios")
-    if args.safety != "inflate" or args.obstacles != "hull" or args.compare:
-        raise InvalidInputError("3-D scenarios: only --safety inflate and --obstacles hull, "
+    if args.safety != "inflate" or getattr(args, "model", "hull") != "hull" or args.compare:
+        raise InvalidInputError("3-D scenarios: only --safety inflate and --model hull, "
                                 "and no --compare")
     outputs = list(args.out or [])
     for path in outputs:
@@ -95,7 +96,8 @@ def plan_3d_scenario(args: argparse.Namespace) -> int | None:
         scenario = Scenario3D.from_dict(data)
     except InvalidInputError as exc:
         raise InvalidInputError(f"{args.scenario}: {exc}") from None
-    clearance = next(c for c in (args.clearance, scenario.clearance, 0.5) if c is not None)
+    clearance = next(c for c in (args.clearance, scenario.clearance, DEFAULT_CLEARANCE)
+                     if c is not None)
     beta = args.vertical_clearance if args.vertical_clearance is not None else \
         scenario.vertical_clearance
     env = Environment3D(scenario.prisms, band=args.band or scenario.band, clearance=clearance,

@@ -11,31 +11,38 @@ import math
 import time
 import weakref
 from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ..errors import InvalidInputError
+from ..errors import InvalidInputError, PlanningFailure, PlanningTimeout
 from ..geometry.inflation import DEFAULT_ARC_SEGMENTS
-from ..options import Safety, check_choice, parse_option
-from ..planning.base import (
-    Deadline,
-    PlanningFailure,
-    PlanningTimeout,
-    PlanResult,
-    PlanStatus,
+from ..options import (
+    DEFAULT_CLEARANCE,
+    ObstacleModel,
+    OptionsBase,
+    QueryOptions,
+    Safety,
+    check_choice,
+    convert_field,
+    option,
+    parse_option,
 )
+from ..planning.base import Deadline, PlanResult, PlanStatus
 from ..planning.registry import available_methods, planner_class
+from ..workspace import as_bounds
 from .cruise import plan_single_level
 from .layered import LayeredPlanner
 from .model import PrismModel, as_band
-from .prism import Prism, as_altitude, as_prisms
+from .prism import Prism, as_prisms
 from .validation import check_path_3d
 
 if TYPE_CHECKING:
     from ..environment import Environment
 
-__all__ = ["Environment3D", "plan_3d", "wants_3d", "plan_in_environment", "LAYERED"]
+__all__ = ["Environment3D", "CostOptions", "plan_3d", "wants_3d", "plan_in_environment",
+           "LAYERED"]
 
 #: The method name of the layered planner (every 2-D method name plans at one cruise level).
 LAYERED = "layered"
@@ -60,11 +67,12 @@ def wants_3d(start: Any, goal: Any, obstacles: Any, options: dict[str, Any]) -> 
     return isinstance(obstacles, list | tuple) and any(isinstance(o, Prism) for o in obstacles)
 
 
-def _as_cost(value: Any, what: str) -> float:
-    cost = as_altitude(value, what, allow_inf=False)
-    if cost < 0:
-        raise InvalidInputError(f"{what}: must be >= 0, got {value!r}")
-    return cost
+@dataclass(frozen=True)
+class CostOptions(OptionsBase):
+    """What a unit of altitude change costs, against a unit of horizontal distance."""
+
+    climb_cost: float = option(1.0, "number", minimum=0.0, doc="cost per unit climbed")
+    descent_cost: float = option(1.0, "number", minimum=0.0, doc="cost per unit descended")
 
 
 def _check_dimensions(start: Any, goal: Any) -> None:
@@ -116,13 +124,12 @@ class Environment3D:
     """
 
     def __init__(self, prisms: Iterable[Any] = (), *, band: Sequence[float] | None = None,
-                 clearance: float = 0.5, vertical_clearance: float | None = None,
+                 clearance: float = DEFAULT_CLEARANCE,
+                 vertical_clearance: float | None = None,
                  bounds: Sequence[float] | None = None,
                  arc_segments: int = DEFAULT_ARC_SEGMENTS) -> None:
-        from ..environment import _as_bounds
-
         self.model = PrismModel(as_prisms(prisms), as_band(band), clearance, vertical_clearance,
-                                _as_bounds(bounds), arc_segments)
+                                as_bounds(bounds), arc_segments)
         self._layered: dict[tuple, LayeredPlanner] = {}
 
     @property
@@ -136,11 +143,16 @@ class Environment3D:
         return self.model.band
 
     def layered_planner(self, **options: Any) -> LayeredPlanner:
-        """Return the layered planner for these options (its level graphs are kept)."""
-        key = tuple(sorted(options.items()))
-        if key not in self._layered:
-            self._layered[key] = LayeredPlanner(self.model, **options)
-        return self._layered[key]
+        """Return the layered planner for these options (its level graphs are kept).
+
+        It takes ``visgraph``'s options (``memory_limit_mb``).
+        """
+        from ..planning.visgraph import VisibilityGraphPlanner
+
+        parsed = VisibilityGraphPlanner.Options.from_mapping(options, owner=f"method {LAYERED!r}")
+        if parsed not in self._layered:
+            self._layered[parsed] = LayeredPlanner(self.model, parsed)
+        return self._layered[parsed]
 
     def plan(self, start: Any, goal: Any, method: str = LAYERED, *, climb_cost: float = 1.0,
              descent_cost: float = 1.0, time_limit: float | None = None,
@@ -168,22 +180,17 @@ class Environment3D:
             ``path`` is (N, 3); ``length`` the 3-D length; ``cost``, ``climb``, ``descent``.
             Every SUCCESS path has passed :func:`~igpath.threed.validation.check_path_3d`.
         """
-        from ..environment import _as_time_limit
-
         _check_dimensions(start, goal)
         check_choice("method", method, [LAYERED, *available_methods()])
-        climb_cost = _as_cost(climb_cost, "climb_cost")
-        descent_cost = _as_cost(descent_cost, "descent_cost")
-        time_limit = _as_time_limit(time_limit)
+        costs = CostOptions(climb_cost=climb_cost, descent_cost=descent_cost)
+        climb_cost, descent_cost = costs.climb_cost, costs.descent_cost
+        time_limit = convert_field(QueryOptions, "time_limit", time_limit)
         s = self.model.check_endpoint(start, "start")
         g = self.model.check_endpoint(goal, "goal")
         if method == LAYERED:
-            unknown = [k for k in options if k != "memory_limit_mb"]
-            if unknown:
-                raise InvalidInputError(f"method 'layered': unknown option {unknown[0]!r}; "
-                                        "valid options: memory_limit_mb")
+            planner = self.layered_planner(**options)
         else:
-            planner_class(method).check_options(options)
+            planner_class(method).parse_options(options)
         t0 = time.perf_counter()
         deadline = Deadline(time_limit)
         status, path, message, stats = PlanStatus.SUCCESS, None, "", {}
@@ -191,17 +198,16 @@ class Environment3D:
             if np.array_equal(s, g):
                 path = np.vstack([s, g])
             elif method == LAYERED:
-                path, stats = self.layered_planner(**options).query(
-                    s, g, climb_cost, descent_cost, deadline)
+                path, stats = planner.query(s, g, climb_cost, descent_cost, deadline)
                 if path is None:
                     status, message = PlanStatus.NO_PATH, "no route in the layered model"
             else:
                 path, status, message, stats = plan_single_level(
                     self.model, s, g, method, climb_cost, descent_cost, deadline, options)
         except PlanningTimeout as exc:
-            status, path, message = PlanStatus.TIMEOUT, None, str(exc)
+            status, path, message, stats = PlanStatus.TIMEOUT, None, str(exc), exc.stats
         except PlanningFailure as exc:
-            status, path, message = PlanStatus.FAILED, None, str(exc)
+            status, path, message, stats = PlanStatus.FAILED, None, str(exc), exc.stats
         stats = dict(stats, seconds=time.perf_counter() - t0)
         return self._finish(path, status, message, stats, s, g, method, climb_cost, descent_cost)
 
@@ -236,6 +242,13 @@ def _check_safety(safety: Any) -> None:
                                 "only 'inflate' is supported")
 
 
+def _check_model(model: Any) -> None:
+    chosen = convert_field(QueryOptions, "model", model)
+    if chosen is not ObstacleModel.HULL:
+        raise InvalidInputError(f"model: 3-D planning supports only 'hull', not "
+                                f"{chosen.value!r}")
+
+
 def plan_3d(start: Any, goal: Any, obstacles: Iterable[Any], method: str, *, clearance: float,
             safety: Any, bounds: Sequence[float] | None, **options: Any) -> PlanResult:
     """Plan one 3-D query (what ``igpath.plan`` calls for a 3-D query).
@@ -263,6 +276,7 @@ def plan_3d(start: Any, goal: Any, obstacles: Iterable[Any], method: str, *, cle
     PlanResult
     """
     _check_safety(safety)
+    _check_model(options.pop("model", ObstacleModel.HULL))
     prepare = {k: options.pop(k) for k in ("band", "vertical_clearance", "arc_segments")
                if k in options}
     env = Environment3D(obstacles, clearance=clearance, bounds=bounds, **prepare)
@@ -290,16 +304,18 @@ def plan_in_environment(env: Environment, start: Any, goal: Any, method: str,
         As for :meth:`Environment3D.plan`.
     **options
         ``band``, ``vertical_clearance``, then as for :meth:`Environment3D.plan`
-        (``obstacles`` must be ``"hull"``; ``compare`` is not supported).
+        (``model`` must be ``"hull"``; ``compare`` is not supported).
 
     Returns
     -------
     PlanResult
     """
+    from ..environment import _UNSET, resolve_model
+
     _check_safety(env.safety)
-    model = options.pop("obstacles", "hull")
-    if str(model) != "hull":
-        raise InvalidInputError(f"obstacles: 3-D planning supports only 'hull', not {model!r}")
+    model = options.pop("model", _UNSET)
+    obstacles = options.pop("obstacles", _UNSET)  # the deprecated name warns, as in 2-D
+    _check_model(resolve_model(model, obstacles, stacklevel=4))
     if options.pop("compare", False):
         raise InvalidInputError("compare: not supported for 3-D plans")
     band = options.pop("band", None)
@@ -307,7 +323,7 @@ def plan_in_environment(env: Environment, start: Any, goal: Any, method: str,
     key = (as_band(band), repr(beta))
     cache = _FROM_2D.setdefault(env, {})
     if key not in cache:
-        cache[key] = Environment3D(env._raw_obstacles, band=band, clearance=env.clearance,
+        cache[key] = Environment3D(env.input_polygons, band=band, clearance=env.clearance,
                                    vertical_clearance=beta, bounds=env.bounds,
-                                   arc_segments=env._arc_segments)
+                                   arc_segments=env.workspace.arc_segments)
     return cache[key].plan(start, goal, method, **options)

@@ -25,11 +25,14 @@ from __future__ import annotations
 import heapq
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import shapely
 
-from ..planning.base import Deadline, PlanningFailure
+from ..errors import PlanningFailure
+from ..planning.base import Deadline
+from ..planning.visibility import convex_graph, tangent_mask
 from .model import PrismModel
 
 # planning.visgraph is imported where used: importing it registers the planner, and the
@@ -79,7 +82,7 @@ def build_level_graph(model: PrismModel, blocking: tuple[int, ...],
     PlanningFailure
         When the estimated memory of the graph exceeds ``memory_limit_mb``.
     """
-    from ..planning.visgraph import convex_graph, estimated_prepare_mb
+    from ..planning.visgraph import estimated_prepare_mb
 
     env = model.level_environment(blocking)
     obstacles = env.planning_obstacles()
@@ -112,17 +115,18 @@ class LayeredPlanner:
     ----------
     model : PrismModel
         The prisms, band and clearances.
-    memory_limit_mb : float, optional
-        Refuse to build a level graph whose estimated memory exceeds this (the query is then
-        FAILED with the reason); default: ``visgraph``'s.
+    options : VisibilityGraphPlanner.Options, optional
+        ``visgraph``'s options, which the layered planner shares: ``memory_limit_mb``
+        refuses to build a level graph whose estimated memory exceeds it (the query is then
+        FAILED with the reason).
     """
 
-    def __init__(self, model: PrismModel, *, memory_limit_mb: float | None = None) -> None:
-        from ..planning.visgraph import DEFAULT_MEMORY_LIMIT_MB, _as_limit
+    def __init__(self, model: PrismModel, options: Any = None) -> None:
+        from ..planning.visgraph import VisibilityGraphPlanner
 
         self.model = model
-        limit = DEFAULT_MEMORY_LIMIT_MB if memory_limit_mb is None else memory_limit_mb
-        self.memory_limit_mb = _as_limit(limit)
+        self.options = options if options is not None else VisibilityGraphPlanner.Options()
+        self.memory_limit_mb = self.options.memory_limit_mb
         self._graphs: dict[tuple[int, ...], LevelGraph] = {}
         self._vertical: dict[tuple[float, float], tuple[np.ndarray, np.ndarray]] = {}
 
@@ -230,8 +234,6 @@ class _Search:
 
     def _link_ends(self, g: LevelGraph) -> None:
         """Find the nodes the start's and goal's (x, y) may link to on one level (tangent)."""
-        from ..planning.visgraph import tangent_mask
-
         obstacles = g.env.planning_obstacles()
         ends = [g.env.to_local(self.start[:2]), g.env.to_local(self.goal[:2])]
         free = [len(obstacles.containing(p)) == 0 for p in ends]

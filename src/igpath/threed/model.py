@@ -16,20 +16,31 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 import shapely
 
-from ..environment import Environment, _as_clearance
+from ..environment import Environment
 from ..errors import InvalidInputError
-from ..geometry.coercion import _as_float_array, _check_magnitude
+from ..geometry.coercion import MAX_COORDINATE, _as_float_array, _check_magnitude
 from ..geometry.inflation import DEFAULT_ARC_SEGMENTS
 from ..obstacles import ObstacleSet, convex_covers
+from ..options import OptionsBase, WorkspaceOptions, convert_field, option
 from ..planning.validation import CLEARANCE_TOLERANCE
 from .prism import Prism, as_altitude
 
-__all__ = ["PrismModel", "as_band", "as_point3"]
+__all__ = ["PrismModel", "SpaceOptions", "as_band", "as_point3"]
+
+
+@dataclass(frozen=True)
+class SpaceOptions(OptionsBase):
+    """What 3-D adds to the workspace's options: the vertical clearance."""
+
+    vertical_clearance: float | None = option(
+        None, "number", minimum=0.0, maximum=MAX_COORDINATE,
+        doc="the vertical clearance β above and below every prism (None: the clearance α)")
 
 
 def as_band(value: Any) -> tuple[float, float]:
@@ -109,12 +120,9 @@ class PrismModel:
                  arc_segments: int = DEFAULT_ARC_SEGMENTS) -> None:
         self.prisms = prisms
         self.band = band
-        self.alpha = _as_clearance(clearance)
-        beta = self.alpha if vertical_clearance is None else vertical_clearance
-        try:
-            self.beta = _as_clearance(beta)
-        except InvalidInputError as exc:
-            raise InvalidInputError("vertical_" + str(exc)) from None
+        self.alpha = convert_field(WorkspaceOptions, "clearance", clearance)
+        beta = SpaceOptions(vertical_clearance=vertical_clearance).vertical_clearance
+        self.beta = self.alpha if beta is None else beta
         self.bounds = bounds
         self.arc_segments = arc_segments
         bottom = np.array([p.bottom for p in prisms], dtype=np.float64)
