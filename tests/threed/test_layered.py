@@ -169,8 +169,9 @@ def test_known_limit_altitude_changes_only_at_turning_points_of_both_levels():
 
 def test_time_limit_is_a_timeout_with_the_reason():
     prisms = [Prism(shapely.box(x, y, x + 1, y + 1), top=float(1 + (x * 7 + y) % 9))
-              for x in range(0, 30, 3) for y in range(0, 30, 3)]
+              for x in range(0, 15, 3) for y in range(0, 15, 3)]
     env = Environment3D(prisms, band=(0, 20), clearance=0.2)
-    res = env.plan((-2, -2, 0), (32, 32, 0), time_limit=1e-9)
+    res = env.plan((-2, -2, 0), (17, 17, 0), time_limit=1e-9)
     assert res.status is igpath.PlanStatus.TIMEOUT and "time limit" in res.message
-    assert env.plan((-2, -2, 0), (32, 32, 0)).success
+    assert res.path.shape == (0, 3)
+    assert env.plan((-2, -2, 0), (17, 17, 0)).success
