@@ -1,0 +1,99 @@
+"""GeoEnvironment3D: zones between their limits, buildings with heights, geodesic clearance."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from pyproj import Geod
+
+from igpath import InvalidInputError
+from igpath.io.geojson import parse_geojson
+from igpath.threed.geo import GeoEnvironment3D, zone_limits
+
+GEOD = Geod(ellps="WGS84")
+# About 450 m east-west by 4.4 km north-south at the equator: a long wall across the way.
+WALL = [[[0.002, -0.02], [0.006, -0.02], [0.006, 0.02], [0.002, 0.02], [0.002, -0.02]]]
+START, GOAL = (-0.002, 0.0), (0.010, 0.0)
+
+
+def scenario(props):
+    return parse_geojson({"type": "FeatureCollection", "features": [
+        {"type": "Feature", "properties": props,
+         "geometry": {"type": "Polygon", "coordinates": WALL}}]})
+
+
+@pytest.mark.parametrize("props, limits", [
+    ({}, (-math.inf, math.inf)),
+    ({"height_m": 40}, (-math.inf, 40.0)),
+    ({"lower_m": 50, "upper_m": 120}, (50.0, 120.0)),
+    ({"lower_m": 50}, (50.0, math.inf)),
+    ({"upper_m": 90, "name": "CTR"}, (-math.inf, 90.0)),
+])
+def test_zone_limits(props, limits):
+    assert zone_limits(scenario(props).zones[0]) == limits
+
+
+@pytest.mark.parametrize("props, message", [
+    ({"height_m": 40, "upper_m": 50}, "feature 0: give height_m .* not both"),
+    ({"lower_m": 90, "upper_m": 50}, r"feature 0: lower_m \(90\) must be below upper_m \(50\)"),
+    ({"height_m": "tall"}, "feature 0: height_m: expected a number"),
+    ({"height_m": 0}, "feature 0: height_m must be > 0"),
+    ({"lower_m": 1e400}, "feature 0: lower_m"),
+])
+def test_bad_zone_limits_name_the_feature(props, message):
+    with pytest.raises(InvalidInputError, match=message):
+        GeoEnvironment3D(scenario(props), 10.0, start=START, goal=GOAL)
+
+
+def geodesic_gap(lonlat_a, lonlat_b, ring, n=60):
+    """Smallest geodesic distance from the geodesic a-b (sampled) to the ring's edges."""
+    leg = np.array([lonlat_a, *GEOD.npts(*lonlat_a, *lonlat_b, n), lonlat_b])
+    closed = np.vstack([ring, ring[:1]])
+    edge = np.concatenate([p + np.linspace(0, 1, 400)[:, None] * (q - p)
+                           for p, q in zip(closed[:-1], closed[1:], strict=True)])
+    best = math.inf
+    for lon, lat in leg:
+        _, _, d = GEOD.inv(np.full(len(edge), lon), np.full(len(edge), lat), edge[:, 0],
+                           edge[:, 1])
+        best = min(best, float(d.min()))
+    return best
+
+
+@pytest.mark.parametrize("climb_cost, over", [(0.5, True), (100.0, False)])
+def test_a_building_is_climbed_over_or_flown_around(climb_cost, over):
+    genv = GeoEnvironment3D(scenario({"height_m": 40, "name": "tower"}), 10.0, start=START,
+                            goal=GOAL, altitude=20, band=(0, 150), vertical_clearance=5)
+    res = genv.plan("layered", climb_cost=climb_cost, descent_cost=climb_cost)
+    assert res.success, res.result.message
+    assert len(res.lonlat) == len(res.altitudes_m) == len(res.result.path)
+    assert np.array_equal(res.lonlat[0], START) and np.array_equal(res.lonlat[-1], GOAL)
+    assert (res.altitudes_m.max() >= 45) == over
+    ring = np.array(WALL[0][:-1], float)
+    for k in range(len(res.lonlat) - 1):
+        z = res.altitudes_m[k]
+        if z == res.altitudes_m[k + 1] and z < 45:  # a leg the building is met at
+            assert geodesic_gap(res.lonlat[k], res.lonlat[k + 1], ring) >= 10.0 * (1 - 1e-6)
+    if not over:
+        assert res.clearance_m >= 10.0
+
+
+def test_ends_under_a_zone_are_fine_inside_it_are_refused():
+    sc = scenario({"lower_m": 100, "upper_m": 300, "name": "TMA"})
+    under = GeoEnvironment3D(sc, 10.0, start=(0.004, 0.0), goal=GOAL, altitude=60)
+    assert under.plan().success
+    with pytest.raises(InvalidInputError, match=r"start \(0.004, 0\) at 150 m lies inside "
+                                                r"no-fly zone feature 0 \('TMA'\)"):
+        GeoEnvironment3D(sc, 10.0, start=(0.004, 0.0), goal=GOAL, altitude=150)
+    with pytest.raises(InvalidInputError, match="within the clearance of no-fly zone"):
+        GeoEnvironment3D(sc, 10.0, start=(0.004, 0.0), goal=GOAL, altitude=95)
+    with pytest.raises(InvalidInputError, match="start: altitude 60 lies outside the band"):
+        GeoEnvironment3D(sc, 10.0, start=START, goal=GOAL, altitude=60, band=(100, 200))
+
+
+def test_single_level_with_igp():
+    genv = GeoEnvironment3D(scenario({"height_m": 40}), 10.0, start=START, goal=GOAL,
+                            altitude=20, band=(0, 150))
+    res = genv.plan("igp", climb_cost=0.1, descent_cost=0.1)
+    assert res.success and res.result.stats["cruise"] == pytest.approx(50.0)  # 40 + β (10)
