@@ -77,10 +77,11 @@ def _model(args: argparse.Namespace) -> str:
 
 def _cmd_plan(args: argparse.Namespace) -> int:
     args.model = _model(args)
-    if Path(args.scenario).suffix.lower() == ".geojson":
-        return _cmd_plan_geo(args)
-    from .threed.cli import plan_3d_scenario  # a 3-D scenario file is planned there
+    from .threed.cli import plan_3d_geojson, plan_3d_scenario  # 3-D files are planned there
 
+    if Path(args.scenario).suffix.lower() == ".geojson":
+        code = plan_3d_geojson(args)
+        return _cmd_plan_geo(args) if code is None else code
     if (code := plan_3d_scenario(args)) is not None:
         return code
     for option in ("start", "goal", "altitude", "speed", "acceptance_radius"):

@@ -88,3 +88,38 @@ def test_python_dash_m(tmp_path):
                           capture_output=True, text=True, env=env, cwd=tmp_path, timeout=120)
     assert done.returncode == 0, done.stderr
     assert "waypoints: (0, 0, 5) (0, 0, 11)" in done.stdout
+
+
+GEO = {"type": "FeatureCollection", "features": [
+    {"type": "Feature", "properties": {"name": "tower", "height_m": 40},
+     "geometry": {"type": "Polygon", "coordinates": [[[0.002, -0.02], [0.006, -0.02],
+                                                      [0.006, 0.02], [0.002, 0.02],
+                                                      [0.002, -0.02]]]}},
+    {"type": "Feature", "properties": {"role": "start"},
+     "geometry": {"type": "Point", "coordinates": [-0.002, 0.0]}},
+    {"type": "Feature", "properties": {"role": "goal"},
+     "geometry": {"type": "Point", "coordinates": [0.010, 0.0]}}]}
+
+
+def test_plan_a_geojson_with_heights_in_3d(tmp_path, capsys):
+    path = write(tmp_path, GEO, "zones.geojson")
+    out, fig = tmp_path / "route.json", tmp_path / "route.png"
+    assert main(["plan", path, "--method", "layered", "--altitude", "20", "--band", "0,150",
+                 "--clearance", "10", "-o", str(out), "--plot", str(fig)]) == 0
+    printed = capsys.readouterr().out
+    assert "success: " in printed and "climb 30.0 m" in printed  # over the tower: 40 + β 10
+    waypoints = json.loads(out.read_text())["waypoints"]
+    assert waypoints[0] == [-0.002, 0.0, 20.0] and waypoints[-1] == [0.01, 0.0, 20.0]
+    assert max(w[2] for w in waypoints) == pytest.approx(50.0)
+    assert fig.stat().st_size > 10_000
+    assert main(["plan", path, "-o", str(tmp_path / "m.plan")]) == 2
+    assert "a 3-D plan is written as .json only" in capsys.readouterr().err
+    assert not (tmp_path / "m.plan").exists()
+
+
+def test_a_2d_geojson_still_plans_in_2d(tmp_path, capsys):
+    flat = json.loads(json.dumps(GEO))
+    del flat["features"][0]["properties"]["height_m"]
+    path = write(tmp_path, flat, "flat.geojson")
+    assert main(["plan", path, "--clearance", "10"]) == 0
+    assert "waypoints (lon, lat): " in capsys.readouterr().out

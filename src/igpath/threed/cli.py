@@ -17,7 +17,7 @@ from ..errors import InvalidInputError
 from ..options import DEFAULT_CLEARANCE
 from ..planning.base import PlanResult
 
-__all__ = ["plan_3d_scenario", "add_3d_arguments", "OPTIONS_3D"]
+__all__ = ["plan_3d_scenario", "plan_3d_geojson", "add_3d_arguments", "OPTIONS_3D"]
 
 #: The ``plan`` options only a 3-D scenario takes (argparse destinations).
 OPTIONS_3D = ("band", "vertical_clearance", "climb_cost", "descent_cost")
@@ -82,16 +82,7 @@ def plan_3d_scenario(args: argparse.Namespace) -> int | None:
     if args.safety != "inflate" or getattr(args, "model", "hull") != "hull" or args.compare:
         raise InvalidInputError("3-D scenarios: only --safety inflate and --model hull, "
                                 "and no --compare")
-    outputs = list(args.out or [])
-    for path in outputs:
-        if Path(path).suffix.lower() != ".json":
-            raise InvalidInputError(f"{path}: a 3-D plan is written as .json only")
-        if not Path(path).resolve().parent.is_dir():
-            raise InvalidInputError(f"{path}: the folder does not exist")
-    if args.plot:
-        from ..plotting import figure_format
-
-        figure_format(args.plot)
+    outputs = _check_json_outputs(args)
     try:
         scenario = Scenario3D.from_dict(data)
     except InvalidInputError as exc:
@@ -149,3 +140,86 @@ def _write_json(path: str, start: np.ndarray, goals: list[np.ndarray],
          "min_clearance": _number(r.min_clearance), "seconds": r.stats.get("seconds")}
         for g, r in zip(goals, results, strict=True)]}
     write_atomic(path, json.dumps(data, indent=1) + "\n")
+
+
+def _check_json_outputs(args: argparse.Namespace) -> list[str]:
+    outputs = list(args.out or [])
+    for path in outputs:
+        if Path(path).suffix.lower() != ".json":
+            raise InvalidInputError(f"{path}: a 3-D plan is written as .json only")
+        if not Path(path).resolve().parent.is_dir():
+            raise InvalidInputError(f"{path}: the folder does not exist")
+    if args.plot:
+        from ..plotting import figure_format
+
+        figure_format(args.plot)
+    return outputs
+
+
+def plan_3d_geojson(args: argparse.Namespace) -> int | None:
+    """Plan a .geojson scenario in 3-D when it is one; None when it is a 2-D one.
+
+    It is 3-D when a zone has ``lower_m``, ``upper_m`` or ``height_m``, or a 3-D option
+    (``--band``, ``--vertical-clearance``, ``--climb-cost``, ``--descent-cost``) is given.
+    ``--altitude`` is then both ends' altitude above home (default 60 m).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The ``plan`` command's arguments.
+
+    Returns
+    -------
+    int or None
+    """
+    from ..io.geojson import parse_lonlat, read_geojson
+    from .geo import DEFAULT_ALTITUDE_M, GeoEnvironment3D
+
+    scenario = read_geojson(args.scenario)
+    limits = ("lower_m", "upper_m", "height_m")
+    if _defaults_only(args) and not any(z.properties.get(k) is not None
+                                        for z in scenario.zones for k in limits):
+        return None
+    if args.safety != "inflate" or getattr(args, "model", "hull") != "hull" or args.compare:
+        raise InvalidInputError("3-D scenarios: only --safety inflate and --model hull, "
+                                "and no --compare")
+    outputs = _check_json_outputs(args)
+    start = parse_lonlat(args.start, "--start") if args.start is not None else None
+    goal = parse_lonlat(args.goal, "--goal") if args.goal is not None else None
+    clearance = DEFAULT_CLEARANCE if args.clearance is None else args.clearance
+    altitude = DEFAULT_ALTITUDE_M if args.altitude is None else args.altitude
+    genv = GeoEnvironment3D(scenario, clearance, start=start, goal=goal, altitude=altitude,
+                            band=args.band, vertical_clearance=args.vertical_clearance)
+    res = genv.plan(args.method, climb_cost=args.climb_cost, descent_cost=args.descent_cost,
+                    time_limit=args.time_limit)
+    r = res.result
+    ms = r.stats.get("seconds", math.nan) * 1e3
+    if not res.success:
+        print(f"{r.status.value}: {r.message} ({ms:.3f} ms); no files written")
+        return 1
+    kept = f"clearance >= {res.clearance_m:.2f} m" if math.isfinite(res.clearance_m) else \
+        "no zone met"
+    print(f"{r.status.value}: {r.length:.1f} m, cost {r.cost:.1f}, climb {r.climb:.1f} m, "
+          f"descent {r.descent:.1f} m, {len(res.lonlat)} waypoints, {kept} (geodesic), "
+          f"{ms:.3f} ms")
+    print("  waypoints (lon, lat, m above home): " + " ".join(
+        f"({lon:.7f}, {lat:.7f}, {z:.1f})"
+        for (lon, lat), z in zip(res.lonlat, res.altitudes_m, strict=True)))
+    for path in outputs:
+        from ..io.atomic import write_atomic
+
+        data = {"status": r.status.value, "method": r.method, "length_m": r.length,
+                "cost": r.cost, "climb_m": r.climb, "descent_m": r.descent,
+                "clearance_m": _number(res.clearance_m),
+                "waypoints": [[lon, lat, z] for (lon, lat), z in
+                              zip(res.lonlat.tolist(), res.altitudes_m.tolist(), strict=True)]}
+        write_atomic(path, json.dumps(data, indent=1) + "\n")
+        print(f"wrote {path}")
+    if args.plot:
+        from ..plotting import plot_3d, save_figure
+
+        save_figure(plot_3d(genv.env3d, r, title=f"{args.method}, clearance {clearance:g} m "
+                                                 "(metres from the scenario's centre)"),
+                    args.plot)
+        print(f"wrote {args.plot}")
+    return 0
