@@ -13,6 +13,7 @@ from hypothesis import strategies as st
 import igpath
 from igpath import Environment3D, Prism
 from igpath.threed import check_path_3d
+from igpath.threed.layered import vertical_exact
 
 from ._oracle import assert_valid_3d, layered_oracle
 from ._scenes import BAND, crossings, scenes
@@ -175,3 +176,13 @@ def test_time_limit_is_a_timeout_with_the_reason():
     assert res.status is igpath.PlanStatus.TIMEOUT and "time limit" in res.message
     assert res.path.shape == (0, 3)
     assert env.plan((-2, -2, 0), (17, 17, 0)).success
+
+
+def test_vertical_exact_makes_climbs_vertical_and_merges_them():
+    path = np.array([[0, 0, 0], [0, 0, 5], [1e-15, 0, 9], [7, 0, 9], [7, 0, 9],
+                     [7, 1e-15, 3], [8, 0, 3]], dtype=float)
+    out = vertical_exact(path)
+    assert out.tolist() == [[0, 0, 0], [0, 0, 9], [7, 0, 9], [7, 0, 3], [8, 0, 3]]
+    # A run of altitude changes that ends at the goal takes the goal's exact (x, y).
+    end = vertical_exact(np.array([[0, 0, 0], [5, 5, 0], [5 + 1e-15, 5, 4]]))
+    assert end.tolist() == [[0, 0, 0], [5 + 1e-15, 5, 0], [5 + 1e-15, 5, 4]]
