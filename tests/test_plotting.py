@@ -78,3 +78,24 @@ def test_plot_3d_draws_a_plan_and_a_side_view(tmp_path):
     out = tmp_path / "threed.png"
     save_figure(ax, str(out))
     assert out.stat().st_size > 1000
+
+
+def test_geographic_figures_come_from_the_same_module():
+    from pathlib import Path
+
+    from igpath.io.geoenv import GeoEnvironment
+    from igpath.io.geojson import read_geojson
+    from igpath.plotting import plot_geo
+
+    example = Path(__file__).resolve().parents[1] / "examples" / "heathrow-illustrative.geojson"
+    genv = GeoEnvironment(read_geojson(example), 30.0)
+    res = genv.plan()
+    ax = plot_geo(genv, res, title="zones")
+    zone_rings = sum(len(z.rings) for z in genv.zones)
+    assert len(ax.patches) == zone_rings + len(genv.env.grown_covers)
+    assert [line.get_label() for line in ax.get_lines()][0].startswith(res.result.method)
+    assert ax.get_title() == "zones"
+    again = genv.plot(res)  # the method is this function
+    assert len(again.patches) == len(ax.patches)
+    plt.close(ax.figure)
+    plt.close(again.figure)
