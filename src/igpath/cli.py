@@ -79,9 +79,14 @@ def _model(args: argparse.Namespace) -> str:
 
 
 def _cmd_plan(args: argparse.Namespace) -> int:
+    from .threed.cli import plan_3d_geojson, plan_3d_scenario  # 3-D files are planned there
+
     args.model = _model(args)
     if reader_for(args.scenario).geographic:
-        return _cmd_plan_geo(args)
+        code = plan_3d_geojson(args)
+        return _cmd_plan_geo(args) if code is None else code
+    if (code := plan_3d_scenario(args)) is not None:
+        return code
     for option in ("start", "goal", *_MISSION_OPTIONS):
         if getattr(args, option) is not None:
             raise InvalidInputError(f"--{option.replace('_', '-')}: only for .geojson scenarios")
@@ -304,7 +309,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("plan", help="plan paths for a scenario file")
     p.add_argument("scenario", help="scenario JSON file, or a .geojson of no-fly zones (lon/lat)")
-    p.add_argument("--method", default="igp", choices=available_methods())
+    p.add_argument("--method", default="igp", choices=[*available_methods(), "layered"])
     p.add_argument("--clearance", type=float, default=None,
                    help=f"safety threshold α (default: the scenario's, else "
                         f"{DEFAULT_CLEARANCE:g}); metres for .geojson")
@@ -336,6 +341,8 @@ def build_parser() -> argparse.ArgumentParser:
                      help=f"what the aircraft does at the goal (default "
                           f"{_mission_default('end')}; rtl flies home by the autopilot's "
                           "straight route, not around the zones)")
+    from .threed.cli import add_3d_arguments
+    add_3d_arguments(p)
     p.set_defaults(func=_cmd_plan)
 
     g = sub.add_parser("generate", help="write a seeded random scenario like the paper's")

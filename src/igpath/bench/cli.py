@@ -1,6 +1,7 @@
-"""``igpath bench …``: the paper's simulation, the scaling study and the other benchmarks.
+"""``igpath bench …``: the paper's simulation, the scaling study, 3-D and the other benchmarks.
 
-``paper``, ``plot`` and ``scale`` reproduce and extend the paper's §IV; ``igp``, ``exact``,
+``paper``, ``plot`` and ``scale`` reproduce and extend the paper's §IV; ``threed`` measures the
+3-D planners; ``igp``, ``exact``,
 ``fairness``, ``soak``, ``geo`` and ``large`` each measure one promise of the README and exit
 1 when they miss its bar (``--bar KEY=VALUE`` changes a limit). The heavy modules are imported
 when a subcommand runs, so ``igpath --help`` stays fast.
@@ -228,6 +229,16 @@ def _add_judged(sub: argparse._SubParsersAction) -> None:
     k.set_defaults(func=_cmd_soak)
 
 
+def _cmd_threed(args: argparse.Namespace) -> int:
+    from .threed import run_threed
+
+    csv_path, ok = run_threed(args.out, quick=args.quick, queries=args.queries,
+                              repeats=args.repeats, seed=args.seed)
+    print(f"wrote {csv_path}")
+    print((Path(args.out) / "threed.md").read_text(encoding="utf-8").rstrip())
+    return 0 if ok else 1
+
+
 def add_bench_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     """Add ``bench`` and its subcommands to the ``igpath`` subcommands.
 
@@ -275,4 +286,14 @@ def add_bench_parser(subparsers: argparse._SubParsersAction) -> argparse.Argumen
     s.add_argument("--no-plot", action="store_true", help="skip scale.png")
     s.set_defaults(func=_cmd_scale)
     _add_judged(sub)
+
+    t = sub.add_parser("threed", help="3-D: layered and single-level planners on a city map")
+    t.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    t.add_argument("--quick", action="store_true", help="120 buildings, 4 queries (seconds)")
+    t.add_argument("--queries", type=_positive_int, default=None,
+                   help="queries (default 30; 4 with --quick)")
+    t.add_argument("--repeats", type=_positive_int, default=None,
+                   help="repeats per query (default 3; 1 with --quick)")
+    t.add_argument("--seed", type=int, default=1)
+    t.set_defaults(func=_cmd_threed)
     return bench
