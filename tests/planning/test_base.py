@@ -20,10 +20,11 @@ BOX = shapely.box(4, -1, 6, 1)
 
 def test_built_in_capabilities():
     caps = {m: PLANNERS[m].capabilities for m in available_methods()}
-    assert [m for m, c in caps.items() if c.exact] == ["visgraph"]
-    assert caps["visgraph"].obstacle_models == (ObstacleModel.HULL, ObstacleModel.POLYGON)
+    assert [m for m, c in caps.items() if c.exact] == ["visgraph", "polyanya"]
+    for exact in ("visgraph", "polyanya"):
+        assert caps[exact].obstacle_models == (ObstacleModel.HULL, ObstacleModel.POLYGON)
     assert all(c.obstacle_models == (ObstacleModel.HULL,) for m, c in caps.items()
-               if m != "visgraph")
+               if m not in ("visgraph", "polyanya"))
     assert not any(c.three_d or c.needs_bounds for c in caps.values())
     for m in available_methods():  # the older attribute reads the capability
         assert PLANNERS[m].obstacle_models == caps[m].obstacle_models
@@ -35,10 +36,15 @@ class _ExactCopy(VisibilityGraphPlanner):
     capabilities = Capabilities(exact=True)
 
 
+def _no_exact_builtins(monkeypatch):
+    for cls in (VisibilityGraphPlanner, PLANNERS["polyanya"]):
+        monkeypatch.setattr(cls, "capabilities",
+                            Capabilities(exact=False, obstacle_models=(ObstacleModel.HULL,)))
+
+
 def test_compare_finds_the_reference_by_capability_not_by_name(monkeypatch):
     monkeypatch.setitem(PLANNERS, _ExactCopy.name, _ExactCopy)
-    monkeypatch.setattr(VisibilityGraphPlanner, "capabilities",
-                        Capabilities(exact=False, obstacle_models=(ObstacleModel.HULL,)))
+    _no_exact_builtins(monkeypatch)
     assert exact_method() == "exact-copy"
     out = igpath.compare((0, 0), (10, 0.5), [BOX], clearance=0)
     assert list(out) == ["igp", "traditional", "exact-copy"]
@@ -52,8 +58,7 @@ def test_compare_finds_the_reference_by_capability_not_by_name(monkeypatch):
 
 
 def test_without_an_exact_planner_the_optimum_is_unknown(monkeypatch):
-    monkeypatch.setattr(VisibilityGraphPlanner, "capabilities",
-                        Capabilities(exact=False, obstacle_models=(ObstacleModel.HULL,)))
+    _no_exact_builtins(monkeypatch)
     res = igpath.Environment([BOX], clearance=0).plan((0, 0), (10, 0), compare=True)
     assert res.success and res.optimal_length is None and res.ratio_to_optimal is None
     with pytest.raises(InvalidInputError, match="no exact planner"):
