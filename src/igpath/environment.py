@@ -17,8 +17,8 @@ from typing import Any
 
 import numpy as np
 
+from .endpoints import Endpoint, join_ways, margin_note, resolve_endpoint
 from .errors import InvalidInputError, PlanningFailure, PlanningTimeout
-from .geometry.coercion import as_point
 from .geometry.inflation import DEFAULT_ARC_SEGMENTS
 from .obstacles import ObstacleSet
 from .options import DEFAULT_CLEARANCE, ObstacleModel, QueryOptions, Safety, convert_field
@@ -189,7 +189,7 @@ class Environment:
     # -- queries -------------------------------------------------------------------------------
     def check_endpoint(self, point: Any, what: str,
                        model: ObstacleModel = ObstacleModel.HULL) -> np.ndarray:
-        """Return ``point`` as an array, or raise if it is not a valid start or goal.
+        """Return ``point`` as an array, or raise unless it is free: a start needing no way out.
 
         Parameters
         ----------
@@ -209,29 +209,37 @@ class Environment:
         ------
         InvalidInputError
             If it is not a finite 2-D point, lies outside the bounds, or lies inside an
-            obstacle or its clearance zone (on the boundary is allowed).
+            obstacle or its clearance zone (on the boundary is allowed). :meth:`plan` accepts
+            a point in a clearance zone and leaves it by the shortest way (:meth:`endpoint`).
         """
-        p = as_point(point, what)
-        ws = self.workspace
-        if ws.bounds is not None:
-            xmin, ymin, xmax, ymax = ws.bounds
-            if not (xmin <= p[0] <= xmax and ymin <= p[1] <= ymax):
-                raise InvalidInputError(
-                    f"{what}: {p.tolist()} lies outside the bounds {list(ws.bounds)}")
-        local = ws.to_local(p)
-        covers = ws.covers(model)
-        inside = covers.containing(local)
-        if len(inside):
-            raise InvalidInputError(f"{what}: {p.tolist()} lies inside "
-                                    f"{covers.name(int(inside[0]))}")
-        grown = ws.grown_covers(model)
-        inside = grown.containing(local)
-        if len(inside):
-            raise InvalidInputError(
-                f"{what}: {p.tolist()} lies within the clearance {ws.clearance:g} of "
-                f"{grown.name(int(inside[0]))}"
-            )
-        return p
+        return resolve_endpoint(self.workspace, point, what, model, margin=False).point
+
+    def endpoint(self, point: Any, what: str,
+                 model: ObstacleModel = ObstacleModel.HULL) -> Endpoint:
+        """Return a start or goal as :meth:`plan` takes it: checked, with its way out of a margin.
+
+        Parameters
+        ----------
+        point : array_like
+            The point, world coordinates.
+        what : str
+            ``"start"`` or ``"goal"``, for messages.
+        model : ObstacleModel
+            The obstacle model.
+
+        Returns
+        -------
+        Endpoint
+            ``way`` (local frame) leads from the point to just outside every grown cover: the
+            shortest way that enters no obstacle; a single row when the point is free.
+
+        Raises
+        ------
+        InvalidInputError
+            If it is not a finite 2-D point, lies outside the bounds or inside an obstacle
+            (named), or no way out of its margin avoids the obstacles.
+        """
+        return resolve_endpoint(self.workspace, point, what, model)
 
     def planner(self, method: str = "igp", *, model: str | ObstacleModel = _UNSET,
                 obstacles: str | ObstacleModel = _UNSET, **options: Any) -> Planner:
@@ -311,7 +319,10 @@ class Environment:
         Parameters
         ----------
         start, goal : array_like
-            (x, y) points outside every obstacle and its clearance zone.
+            (x, y) points outside every obstacle. One inside an obstacle's clearance zone
+            (in ``inflate`` mode) is left by the shortest way that enters no obstacle (the
+            goal reached by it): those legs keep less than the clearance, which is measured
+            and noted in ``message`` and ``stats`` (``reduced_clearance_start``/``_goal``).
         method : str
             ``"igp"`` (the paper's planner), ``"traditional"``, or another registered method.
         model : {"hull", "polygon"}
@@ -341,8 +352,8 @@ class Environment:
         """
         chosen = resolve_model(model, obstacles)
         query = QueryOptions(model=chosen, time_limit=time_limit, compare=compare)
-        s = self.check_endpoint(start, "start", chosen)
-        g = self.check_endpoint(goal, "goal", chosen)
+        s = self.endpoint(start, "start", chosen)
+        g = self.endpoint(goal, "goal", chosen)
         # Checked before preparing, which can take seconds (a visibility graph, a grid).
         cls, parsed = self._planner_spec(method, chosen, options)
         result = self._run(cls, method, parsed, s, g, query)
@@ -353,23 +364,25 @@ class Environment:
         else:
             reference = exact_method(chosen)
             exact = None if reference is None else self.plan(
-                s, g, reference, model=chosen, time_limit=query.time_limit)
+                s.point, g.point, reference, model=chosen, time_limit=query.time_limit)
         optimum = None if exact is None else optimal_length_of(exact)
         return dataclasses.replace(result, optimal_length=optimum)
 
-    def _run(self, cls: type[Planner], method: str, options: Any, start: np.ndarray,
-             goal: np.ndarray, query: QueryOptions) -> PlanResult:
-        """Prepare (or reuse) the planner, run the query under its deadline, check the answer."""
-        ws = self.workspace
+    def _run(self, cls: type[Planner], method: str, options: Any, start: Endpoint,
+             goal: Endpoint, query: QueryOptions) -> PlanResult:
+        """Prepare (or reuse) the planner, run the query under its deadline, check the answer.
+
+        The planner goes from the start's free point to the goal's (the end points
+        themselves, unless they lie in a clearance margin).
+        """
         t0 = time.perf_counter()
         try:
             planner = self._prepared(cls, method, query.model, options)
             t0 = time.perf_counter()  # preparing is not part of the query's time
-            if np.array_equal(start, goal):
-                out = PlannerOutput(PlanStatus.SUCCESS, np.vstack([start, goal]) - ws.origin)
+            if np.array_equal(start.free, goal.free):
+                out = PlannerOutput(PlanStatus.SUCCESS, np.vstack([start.free, goal.free]))
             else:
-                out = planner.query(ws.to_local(start), ws.to_local(goal),
-                                    Deadline(query.time_limit))
+                out = planner.query(start.free, goal.free, Deadline(query.time_limit))
         except PlanningTimeout as exc:
             return _empty_result(PlanStatus.TIMEOUT, method, str(exc),
                                  {**exc.stats, "seconds": time.perf_counter() - t0})
@@ -378,7 +391,7 @@ class Environment:
                                  {**exc.stats, "seconds": time.perf_counter() - t0})
         return self._finish(out, start, goal, method, query.model, time.perf_counter() - t0)
 
-    def _finish(self, out: PlannerOutput, start: np.ndarray, goal: np.ndarray, method: str,
+    def _finish(self, out: PlannerOutput, start: Endpoint, goal: Endpoint, method: str,
                 model: ObstacleModel, seconds: float) -> PlanResult:
         """Check a planner's output and turn it into a PlanResult (world coordinates)."""
         ws = self.workspace
@@ -388,24 +401,33 @@ class Environment:
         if out.path is None:
             return _empty_result(PlanStatus.FAILED, method, "planner returned no path", stats)
         local = np.array(out.path, dtype=np.float64)
-        local_start, local_goal = ws.to_local(start), ws.to_local(goal)
         if local.ndim == 2 and local.shape[1] == 2 and len(local) >= 2:
             # Repeated waypoints are dropped; the end points are checked, not patched.
             local = drop_repeated(local)
+        local, legs = join_ways(start, local, goal)
         verdict = check_path(
-            local, local_start, local_goal, ws.grown_covers(model), ws.covers(model),
-            ws.promised_clearance, ws.origin,
+            local, start.local, goal.local, ws.grown_covers(model), ws.covers(model),
+            ws.promised_clearance, ws.origin, margin_legs=legs,
         )
         if not verdict.ok:
             return _empty_result(
                 PlanStatus.FAILED, method, f"invalid path rejected: {verdict.reason}", stats
             )
         world = ws.to_world(local)
-        world[0], world[-1] = start, goal
-        legs = np.diff(local, axis=0)
-        length = float(np.hypot(legs[:, 0], legs[:, 1]).sum())
+        world[0], world[-1] = start.point, goal.point
+        legs_xy = np.diff(local, axis=0)
+        length = float(np.hypot(legs_xy[:, 0], legs_xy[:, 1]).sum())
+        notes = [out.message] if out.message else []
+        same = np.array_equal(start.local, goal.local)  # one note, one measurement
+        for end, measured in ((start, verdict.start_clearance), (goal, verdict.goal_clearance)):
+            if end.in_margin:
+                measured = verdict.start_clearance if same else measured
+                if not (same and end is goal):
+                    notes.append(margin_note(end, ws.clearance, measured, same=same))
+                stats[f"reduced_clearance_{end.role}"] = measured
+                stats[f"margin_legs_{end.role}"] = 0 if same else len(end.way) - 1
         return PlanResult(PlanStatus.SUCCESS, world, length, verdict.min_clearance, method,
-                          out.message, stats)
+                          "; ".join(notes), stats)
 
 
 # Distinct option sets remembered per environment (a sweep may try many).

@@ -78,7 +78,7 @@ class Reference:
 
 
 def check_path(path: np.ndarray, start: np.ndarray, goal: np.ndarray, reference: Reference,
-               clearance: float) -> str | None:
+               clearance: float, excused: tuple[int, int] = (0, 0)) -> str | None:
     """Return None if ``path`` keeps every promise, else a description of the first breach.
 
     Parameters
@@ -91,6 +91,9 @@ def check_path(path: np.ndarray, start: np.ndarray, goal: np.ndarray, reference:
         What the path must avoid.
     clearance : float
         The clearance promised (0 for none).
+    excused : (int, int)
+        How many legs at the start and at the goal lead out of a clearance margin: they must
+        enter no obstacle but need not keep the clearance.
     """
     path = np.asarray(path, dtype=np.float64)
     if path.ndim != 2 or path.shape[1] != 2 or len(path) < 2:
@@ -110,8 +113,10 @@ def check_path(path: np.ndarray, start: np.ndarray, goal: np.ndarray, reference:
     # still right, so the floating-point flag is not an error here.
     with np.errstate(divide="ignore", invalid="ignore"):
         dist = shapely.distance(legs[:, None], reference.polys[None, :])
-    for leg, k in zip(*np.nonzero(dist < max(clearance - tol - 1e-9 * clearance, 0.0)),
-                      strict=True):
+    short = dist < max(clearance - tol - 1e-9 * clearance, 0.0)
+    short[:excused[0]] = False
+    short[len(short) - excused[1]:] = False
+    for leg, k in zip(*np.nonzero(short), strict=True):
         a, b = path[leg], path[leg + 1]
         return (f"leg {leg} {a.tolist()} -> {b.tolist()} is {dist[leg, k]!r} from obstacle "
                 f"{k}, below the clearance {clearance!r}")

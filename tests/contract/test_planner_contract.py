@@ -7,7 +7,9 @@ For every method in :func:`igpath.available_methods` and every obstacle model it
   obstacles, not by igpath's checker;
 * any other status carries no path and says why;
 * a start or goal is rejected (InvalidInputError) only when it really lies in an obstacle
-  or its clearance zone, and no other exception escapes;
+  or its clearance zone, and no other exception escapes; one in a clearance zone is
+  usually accepted and left by legs that must enter no obstacle (their clearance is
+  measured, not promised);
 * when ``visgraph`` is registered and answers NO_PATH, no method answers SUCCESS;
 * igp's FAILED rate on solvable queries is measured and printed in the session summary.
 """
@@ -91,7 +93,15 @@ def _plan_and_check(env: Environment, scene: Scene, method: str, model: str,
     assert isinstance(res.status, PlanStatus)
     assert res.method == method
     if res.status is PlanStatus.SUCCESS:
-        breach = check_path(res.path, scene.start, scene.goal, reference, scene.clearance)
+        # An end point in a clearance margin is left by legs that keep less than the
+        # clearance: fair only where a rejection used to be (within the zone or a merger).
+        excused = (res.stats.get("margin_legs_start", 0), res.stats.get("margin_legs_goal", 0))
+        for count, point in zip(excused, (scene.start, scene.goal), strict=True):
+            assert not count or rejection_is_justified(
+                point, reference, scene.clearance, _merged_covers(env)), (
+                f"{method}: legs excused at a free end point {point}")
+        breach = check_path(res.path, scene.start, scene.goal, reference, scene.clearance,
+                            excused)
         assert breach is None, f"{method}/{model}: invalid SUCCESS path: {breach}"
         legs = np.diff(res.path, axis=0)
         assert res.length == pytest.approx(float(np.hypot(*legs.T).sum()), rel=1e-9, abs=1e-9)

@@ -55,10 +55,21 @@ def test_goal_inside_an_obstacle_is_rejected(method: str) -> None:
 
 
 @pytest.mark.parametrize("method", METHODS)
-def test_goal_in_the_clearance_zone_is_rejected(method: str) -> None:
+def test_goal_in_the_clearance_zone_is_reached_by_the_shortest_way(method: str) -> None:
     env = Environment([SQUARE], clearance=0.5)
-    with pytest.raises(InvalidInputError, match="goal: .* within the clearance 0.5 of obstacle 0"):
-        env.plan((0, 0), (3, 1.25), method)
+    res = env.plan((0, 0), (3, 1.25), method, time_limit=10.0)
+    if not res.success:
+        assert method not in MUST_SOLVE and res.message
+        return
+    # The last leg comes straight down from the cover's top edge (y = 1.5); only it is
+    # excused from the clearance, which is measured: 0.25.
+    assert res.stats["margin_legs_goal"] == 1
+    assert res.path[-2][0] == 3.0 and res.path[-2][1] == pytest.approx(1.5, abs=1e-9)
+    assert res.min_clearance == pytest.approx(0.25)
+    assert "goal lay within the clearance 0.5 of obstacle 0 (0.25 from obstacle 0)" in res.message
+    breach = check_path(res.path, np.zeros(2), np.array([3, 1.25]), Reference([SQUARE]), 0.5,
+                        (0, 1))
+    assert breach is None, breach
 
 
 @pytest.mark.parametrize("method", METHODS)
@@ -144,9 +155,11 @@ def test_a_tie_around_a_wall(method: str) -> None:
         assert first.length == pytest.approx(_optimal(env, (0, 0), (9, 0)), rel=1e-9)
 
 
-def test_goal_enclosed_by_a_ring_of_obstacles_is_rejected_in_the_convex_model() -> None:
+def test_goal_enclosed_by_a_ring_of_obstacles_in_the_convex_model() -> None:
     # Eight boxes in a ring around (0, 0): their gaps are below 2α, so they merge into one
-    # convex cover and the goal in the middle lies inside it (the polygon model is visgraph's).
+    # convex cover and the goal in the middle lies inside it: not a free point, but outside
+    # every obstacle, so a plan reaches it by the shortest way in, through a gap, bending at
+    # the boxes' corners (clearance 0, reported). The polygon model has it in a closed pocket.
     ring = []
     for k in range(8):
         c = 4.0 * np.array([math.cos(k * math.pi / 4), math.sin(k * math.pi / 4)])
@@ -156,7 +169,19 @@ def test_goal_enclosed_by_a_ring_of_obstacles_is_rejected_in_the_convex_model() 
     for method in METHODS:
         with pytest.raises(InvalidInputError, match=r"goal: \[0\.0, 0\.0\] lies within the "
                            r"clearance 0\.5 of obstacles 0\+1\+2\+3\+4\+5\+6\+7 \(merged\)"):
-            env.plan((10, 10), (0, 0), method)
+            env.check_endpoint((0, 0), "goal")
+        # The planner reaches it through a gap narrower than 2α, and says so.
+        res = env.plan((10, 10), (0, 0), method, time_limit=10.0)
+        if not res.success:
+            assert method not in MUST_SOLVE and res.message
+            continue
+        legs = res.stats["margin_legs_goal"]
+        breach = check_path(res.path, np.array([10.0, 10.0]), np.zeros(2), Reference(ring), 0.5,
+                            (0, legs))
+        assert breach is None, breach
+        gap_clearance = Reference(ring).clearance_of(res.path[-1 - legs:])
+        assert res.min_clearance == pytest.approx(gap_clearance) and gap_clearance < 0.5
+        assert "reached by the shortest way in" in res.message
 
 
 @pytest.mark.parametrize("method", METHODS)

@@ -1,4 +1,5 @@
 import math
+import re
 from pathlib import Path
 
 import matplotlib
@@ -186,9 +187,9 @@ def test_endpoint_errors_name_the_zone():
     with pytest.raises(InvalidInputError, match=r"start \(0, 0\) lies inside no-fly zone "
                                                 r"feature 0 \('A'\)"):
         GeoEnvironment(sc, 10.0, start=(0.0, 0.0))
-    with pytest.raises(InvalidInputError, match=r"goal .* lies within the 50 m clearance of "
-                                                r"no-fly zone feature 0 \('A'\)"):
-        GeoEnvironment(sc, 10.0, goal=(0.0103, 0.0))
+    with pytest.raises(InvalidInputError, match=r"goal \(0.01, 0.005\) lies inside no-fly "
+                                                r"zone feature 0 \('A'\)"):
+        GeoEnvironment(sc, 10.0, goal=(0.01, 0.005))  # on the edge is inside: not a margin
     sc.start = None
     with pytest.raises(InvalidInputError, match="no start: give a Point feature with property "
                                                 "role 'start', or --start LON,LAT"):
@@ -199,6 +200,46 @@ def test_endpoint_errors_name_the_zone():
         GeoEnvironment(sc, -1.0, start=(-0.02, 0.0))
     with pytest.raises(InvalidInputError, match="start: latitude 100"):
         GeoEnvironment(sc, 1.0, start=(0.0, 100.0))
+
+
+def test_goal_within_a_zones_clearance_is_reached_by_the_shortest_way():
+    # 0.0103° east of a 0.01° square: ~33 m outside zone 'A', whose clearance is 50 m.
+    sc = _collection([(_square(0.0, 0.0, 0.01), {"name": "A", "clearance_m": 50})],
+                     (-0.02, 0.0), (0.02, 0.0))
+    genv = GeoEnvironment(sc, 10.0, goal=(0.0103, 0.0))
+    res = genv.plan()
+    assert res.success, res.result.message
+    legs = res.result.stats["margin_legs_goal"]
+    assert legs >= 1 and "margin_legs_start" not in res.result.stats
+    measured, enters = geodesic_clearance(genv, res.lonlat, 0)
+    assert not enters
+    # The reported clearance is a true lower bound, and the way in is what sets it.
+    assert res.clearance_m <= measured + 0.05
+    assert 30.0 < measured < 35.0
+    assert res.result.stats["reduced_clearance_goal"] == pytest.approx(res.clearance_m)
+    assert re.search(r"goal lay within the clearance 50 m of no-fly zone feature 0 \('A'\) "
+                     r"\(3\d\.\d m from no-fly zone feature 0 \('A'\)\); reached by the "
+                     r"shortest way in \(1\d\.\d m\); clearance reduced to 3\d\.\d m",
+                     res.result.message), res.result.message
+    # The rest of the route keeps the full 50 m: only the last legs come closer.
+    rest, _ = geodesic_clearance(genv, res.lonlat[:len(res.lonlat) - legs], 0)
+    assert rest >= 50.0 - 0.01
+    # The way in is straight east-west: the goal is due east of the zone's east edge.
+    way = genv.projection.forward(res.lonlat[-1 - legs:])
+    assert np.ptp(way[:, 1]) < 1e-6
+    assert len(res.lonlat) == len(res.result.path)
+
+
+def test_start_and_goal_in_one_zones_clearance():
+    sc = _collection([(_square(0.0, 0.0, 0.01), {"name": "A", "clearance_m": 50})],
+                     (0.0103, 0.0), (0.0103, 0.002))
+    genv = GeoEnvironment(sc, 10.0)
+    res = genv.plan()
+    assert res.success and "start lay within" in res.result.message
+    assert "goal lay within" in res.result.message
+    same = GeoEnvironment(sc, 10.0, goal=(0.0103, 0.0)).plan()
+    assert same.success and len(same.lonlat) == 2
+    assert "start and goal (one point)" in same.result.message
 
 
 def test_no_zones_flies_straight():

@@ -32,12 +32,21 @@ def assert_valid_path(res, start, goal, raw_obstacles, clearance, *, scale=100.0
     assert math.isclose(res.length, float(np.hypot(legs[:, 0], legs[:, 1]).sum()), rel_tol=1e-12)
     hulls = hulls_of(raw_obstacles)
     cores = [h.buffer(-INTERIOR_TOLERANCE * scale) for h in hulls]
+    # Legs leaving (reaching) an end point that lies in a clearance margin keep less than the
+    # clearance; only when the end point really lies within it (or in a merged cover).
+    head = res.stats.get("margin_legs_start", 0)
+    tail = res.stats.get("margin_legs_goal", 0)
+    for role, end in (("start", start), ("goal", goal)):
+        if f"reduced_clearance_{role}" in res.stats:
+            near = min((h.distance(shapely.Point(end)) for h in hulls), default=math.inf)
+            assert merged or near < 1.09 * clearance, f"{role} excused, {near} from obstacles"
+    excused = set(range(head)) | set(range(len(path) - 1 - tail, len(path) - 1))
     for i in range(len(path) - 1):
         leg = (shapely.LineString(path[i : i + 2]) if not np.array_equal(path[i], path[i + 1])
                else shapely.Point(path[i]))
         for k, core in enumerate(cores):
             assert not core.intersects(leg), f"leg {i} enters obstacle {k}"
-        if clearance > 0 and hulls:
+        if clearance > 0 and hulls and i not in excused:
             nearest = min(h.distance(leg) for h in hulls)
             assert nearest >= clearance * (1 - 1e-6), f"leg {i} is {nearest} from an obstacle"
     if hulls:

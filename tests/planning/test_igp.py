@@ -237,12 +237,20 @@ def test_replanning_from_any_waypoint_is_accepted():
                 assert_valid_path(again, waypoint, goal, sc.obstacles, 0.5)
 
 
-@pytest.mark.xfail(strict=True, reason="far from zero the local frame rounds waypoints by an "
-                   "ulp into their cover, so some are refused as starts (known limitation)")
 def test_replanning_from_waypoints_far_from_zero():
+    # Far from zero the local frame rounds a returned waypoint (on its cover's boundary) by
+    # an ulp, sometimes into the cover: it is then left by a tiny way out, not refused.
     shift = np.array([500_000.0, 4_100_000.0])
     sc = random_scenario(40, 30, 4, goals=15)
     env = igpath.Environment([o + shift for o in sc.obstacles], clearance=0.5)
+    replanned = 0
     for goal in sc.goals:
         for waypoint in env.plan(sc.start + shift, goal + shift).path[1:-1]:
-            env.plan(waypoint, goal + shift)
+            res = env.plan(waypoint, goal + shift)
+            assert res.success, res.message
+            assert res.min_clearance >= 0.5 * (1 - 1e-6)
+            if "reduced_clearance_start" in res.stats:
+                replanned += 1
+                assert res.stats["margin_legs_start"] == 1
+                assert np.hypot(*(res.path[1] - res.path[0])) < 1e-6
+    assert replanned > 0  # the rounding case this test is about does occur

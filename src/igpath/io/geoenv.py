@@ -35,11 +35,13 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import shapely
 
+from ..endpoints import Endpoint, margin_note, way_out
 from ..environment import Environment
 from ..errors import InvalidInputError
 from ..geometry.hull import convex_hull
 from ..geometry.inflation import inflate_convex
-from ..geometry.predicates import vector_cross
+from ..geometry.predicates import INTERIORS_MEET, vector_cross
+from ..obstacles import ObstacleSet
 from ..options import Safety, WorkspaceOptions, convert_field, parse_option
 from ..planning.base import PlanResult, PlanStatus
 from .geojson import GeoScenario, NoFlyZone, as_lonlat, check_extent
@@ -105,7 +107,9 @@ class GeoEnvironment:
     ------
     InvalidInputError
         On a missing end point, a scenario too large or across the antimeridian, a degenerate
-        zone, or an end point inside a zone or its clearance (naming the feature).
+        zone, or an end point inside a zone (naming the feature). An end point within a
+        zone's clearance is left (reached) by the shortest way that enters no zone, and the
+        reduced clearance is reported (``result.message``, ``result.stats``).
 
     Examples
     --------
@@ -169,8 +173,12 @@ class GeoEnvironment:
                             for hulls in self.zone_hulls]
         self.start_m = self.projection.forward(self.start)
         self.goal_m = self.projection.forward(self.goal)
-        self._check_endpoint(self.start, self.start_m, "start")
-        self._check_endpoint(self.goal, self.goal_m, "goal")
+        ws = self.env.workspace
+        self._zone_set = ObstacleSet.from_convex(
+            [h - ws.origin for hulls in self.zone_hulls for h in hulls],
+            [(z,) for z in self._part_zone])
+        self._ends = {"start": self._check_endpoint(self.start, self.start_m, "start"),
+                      "goal": self._check_endpoint(self.goal, self.goal_m, "goal")}
 
     def _densified(self, ring: np.ndarray) -> tuple[np.ndarray, float]:
         """Project a lon/lat ring, splitting edges whose curved image bows off its chord.
@@ -219,7 +227,13 @@ class GeoEnvironment:
         """Return the zones (indices) behind a prepared obstacle's sources (several if merged)."""
         return sorted({self._part_zone[i] for i in obstacle_sources})
 
-    def _check_endpoint(self, lonlat: np.ndarray, xy: np.ndarray, role: str) -> None:
+    def _check_endpoint(self, lonlat: np.ndarray, xy: np.ndarray, role: str) -> Endpoint:
+        """Refuse an end point inside a zone (naming it); find the way out of a clearance.
+
+        A point within a zone's clearance is left by the shortest way that enters no zone
+        (see :func:`igpath.endpoints.way_out`); the returned ``way`` is in the environment's
+        local frame, a single row when the point is free.
+        """
         point = shapely.points(xy)
         text = f"{role} ({lonlat[0]:.7g}, {lonlat[1]:.7g})"
         for z, geom in enumerate(self._zone_geoms):
@@ -231,13 +245,29 @@ class GeoEnvironment:
                 raise InvalidInputError(f"{text} lies inside no-fly zone {zone.label}")
             raise InvalidInputError(f"{text} lies inside the convex cover of no-fly zone "
                                     f"{zone.label} (igpath flies around each zone's convex hull)")
-        covers = self.env.workspace.grown_covers()
-        inside = covers.containing(self.env.workspace.to_local(xy))
-        if len(inside):
-            zones = self.zone_of(covers.sources[int(inside[0])])
-            z = min(zones, key=lambda i: float(shapely.distance(point, self._zone_geoms[i])))
-            raise InvalidInputError(f"{text} lies within the {self.zone_clearance[z]:g} m "
-                                    f"clearance of no-fly zone {self.zones[z].label}")
+        ws = self.env.workspace
+        local = ws.to_local(xy)
+        covers = ws.grown_covers()
+        inside = covers.containing(local)
+        if not len(inside):
+            return Endpoint(role, xy, local[None, :].copy())
+        distances = [float(shapely.distance(point, g)) for g in self._zone_geoms]
+        z = int(np.argmin(distances))
+        label = f"no-fly zone {self.zones[z].label}"
+        way = way_out(local, covers, self._zone_set, origin=ws.origin,
+                      what=f"{text} lies within the {self.zone_clearance[z]:g} m clearance of "
+                           f"{label}")
+        return Endpoint(role, xy, way, label, label, self._geodesic_bound(distances[z], z))
+
+    def _geodesic_bound(self, map_distance: float, zone: int) -> float:
+        """Return a lower bound on the geodesic distance (m) behind a map distance to a zone.
+
+        Legs are split until their geodesics stay within ε/2 of the map segments, zone edges
+        lie within ``zone_bulge`` of their hulls, and map distances overstate true ones by at
+        most the scale ``k``.
+        """
+        return max(0.0, (map_distance - EDGE_ALLOWANCE_M / 2 - self.zone_bulge[zone])
+                   / self.scale)
 
     # -- planning ------------------------------------------------------------------------------
     def plan(self, method: str = "igp", *, time_limit: float | None = None,
@@ -259,15 +289,24 @@ class GeoEnvironment:
             SUCCESS only when the route keeps every zone's clearance (see the module
             docstring for how that is checked).
         """
-        res = self.env.plan(self.start_m, self.goal_m, method, time_limit=time_limit, **options)
+        ws = self.env.workspace
+        start, goal = self._ends["start"], self._ends["goal"]
+        res = self.env.plan(ws.to_world(start.free), ws.to_world(goal.free), method,
+                            time_limit=time_limit, **options)
         if not res.success:
             return GeoPlanResult(res, np.empty((0, 2)), math.nan, [math.inf] * len(self.zones))
-        path = self._split_legs(res.path)
+        path, ways = self._joined(res.path)
         lonlat = self.projection.inverse(path)
         lonlat[0], lonlat[-1] = self.start, self.goal
-        line = shapely.linestrings(path) if len(np.unique(path, axis=0)) > 1 else \
-            shapely.points(path[0])
+        body = path[len(ways["start"]) - 1:len(path) - len(ways["goal"]) + 1]
+        line = shapely.linestrings(body) if len(np.unique(body, axis=0)) > 1 else \
+            shapely.points(body[0])
         per_zone = [float(shapely.distance(line, g)) for g in self._zone_geoms]
+        if len(ways["start"]) == len(path):  # no move from a margin: nothing else to check
+            per_zone = [math.inf] * len(self.zones)
+        failed_way = self._check_ways(ways, res)
+        if failed_way is not None:
+            return GeoPlanResult(failed_way, np.empty((0, 2)), math.nan, per_zone)
         for z, d in enumerate(per_zone):
             need = self.zone_clearance[z] * self.scale + EDGE_ALLOWANCE_M / 2 + self.zone_bulge[z]
             if d < need:
@@ -286,9 +325,73 @@ class GeoEnvironment:
         # their hulls, and map distances overstate true ones by at most the scale k.
         bound = [(d - EDGE_ALLOWANCE_M / 2 - b) / self.scale
                  for d, b in zip(per_zone, self.zone_bulge, strict=True)]
-        res = dataclasses.replace(res, path=path,
-                                  min_clearance=min(per_zone, default=math.inf))
+        res, bound = self._with_ways(res, path, ways, per_zone, bound)
         return GeoPlanResult(res, lonlat, min(bound, default=math.inf), bound)
+
+    def _joined(self, body: np.ndarray) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+        """Join the ways out of the end points' margins to the planned path, legs split.
+
+        Returns the whole path (map metres) and each way as it appears in it (a single point
+        when its end point is free): the start's from the start, the goal's to the goal.
+        """
+        ws = self.env.workspace
+        start, goal = self._ends["start"], self._ends["goal"]
+        head = ws.to_world(start.way)
+        head[0] = self.start_m
+        tail = ws.to_world(goal.way[::-1])
+        tail[-1] = self.goal_m
+        if np.array_equal(self.start_m, self.goal_m):  # no move: nothing but the point itself
+            path = np.vstack([self.start_m, self.goal_m])
+            return path, {"start": path if start.in_margin else head[:1], "goal": tail[-1:]}
+        head, tail = self._split_legs(head), self._split_legs(tail)
+        body = self._split_legs(body)
+        if len(body) == 2 and np.array_equal(body[0], body[1]):
+            body = body[:1]
+        return np.vstack([head[:-1], body, tail[1:]]), {"start": head, "goal": tail}
+
+    def _check_ways(self, ways: dict[str, np.ndarray], res: PlanResult) -> PlanResult | None:
+        """Return a FAILED result if a way out of a margin enters a zone, else None."""
+        for role, way in ways.items():
+            if len(np.unique(way, axis=0)) < 2:
+                continue
+            line = shapely.linestrings(way)
+            for z, geom in enumerate(self._zone_geoms):
+                if shapely.relate_pattern(line, geom, INTERIORS_MEET):
+                    return dataclasses.replace(
+                        res, status=PlanStatus.FAILED, path=np.empty((0, 2)), length=math.inf,
+                        min_clearance=math.nan,
+                        message=f"the way out of the {role}'s margin enters "
+                                f"{self.zones[z].label}")
+        return None
+
+    def _with_ways(self, res: PlanResult, path: np.ndarray, ways: dict[str, np.ndarray],
+                   per_zone: list[float], bound: list[float]) -> tuple[PlanResult, list[float]]:
+        """Return the result for the joined path: length, clearance measured on the ways, notes."""
+        notes = [res.message] if res.message else []
+        stats = dict(res.stats)
+        per_zone, bound = list(per_zone), list(bound)
+        same = np.array_equal(self.start_m, self.goal_m)
+        for role, way in ways.items():
+            end = self._ends[role]
+            if not end.in_margin:
+                continue
+            line = shapely.linestrings(way) if len(np.unique(way, axis=0)) > 1 else \
+                shapely.points(way[0])
+            d = [float(shapely.distance(line, g)) for g in self._zone_geoms]
+            measured = [self._geodesic_bound(dz, z) for z, dz in enumerate(d)]
+            per_zone = [min(a, b) for a, b in zip(per_zone, d, strict=True)]
+            bound = [min(a, b) for a, b in zip(bound, measured, strict=True)]
+            stats[f"reduced_clearance_{role}"] = min(measured)
+            stats[f"margin_legs_{role}"] = len(way) - 1
+            z = int(np.argmin(d))
+            if not (same and role == "goal"):
+                notes.append(margin_note(end, self.zone_clearance[z], min(measured), " m",
+                                         same=same))
+        legs = np.diff(path, axis=0)
+        res = dataclasses.replace(res, path=path, length=float(np.hypot(*legs.T).sum()),
+                                  min_clearance=min(per_zone, default=math.inf),
+                                  message="; ".join(notes), stats=stats)
+        return res, bound
 
     def _split_legs(self, path: np.ndarray) -> np.ndarray:
         """Split legs until each one's geodesic stays within ε/2 of its map segment."""

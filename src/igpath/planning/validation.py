@@ -10,7 +10,7 @@ import shapely
 
 from ..obstacles import ObstacleSet
 
-__all__ = ["PathCheck", "check_path", "CLEARANCE_TOLERANCE"]
+__all__ = ["PathCheck", "MarginLegs", "check_path", "CLEARANCE_TOLERANCE"]
 
 #: Relative slack on the promised clearance, for the rounding of distances.
 CLEARANCE_TOLERANCE = 1e-7
@@ -18,11 +18,38 @@ CLEARANCE_TOLERANCE = 1e-7
 
 @dataclass(frozen=True)
 class PathCheck:
-    """The verdict on one path: ``ok``, the reason if not, and the clearance measured."""
+    """The verdict on one path: ``ok``, the reason if not, and the clearance measured.
+
+    ``start_clearance`` and ``goal_clearance`` are the clearances measured along the ways
+    out of and into a clearance margin (see :class:`MarginLegs`), nan without one.
+    """
 
     ok: bool
     reason: str
     min_clearance: float
+    start_clearance: float = math.nan
+    goal_clearance: float = math.nan
+
+
+@dataclass(frozen=True)
+class MarginLegs:
+    """The only legs of a path allowed inside the grown covers: the ways out of a margin.
+
+    Attributes
+    ----------
+    start : numpy.ndarray or None
+        The polyline the path must begin with, from a start inside a clearance margin to a
+        point outside every grown cover (or to the goal, when the path is that short).
+    goal : numpy.ndarray or None
+        The polyline the path must end with, from a point outside every grown cover to a
+        goal inside a clearance margin.
+
+    These legs may not enter an obstacle (the reference set); their clearance is measured and
+    reported, not required. Every other leg is checked in full.
+    """
+
+    start: np.ndarray | None = None
+    goal: np.ndarray | None = None
 
 
 def check_path(
@@ -33,6 +60,7 @@ def check_path(
     reference: ObstacleSet,
     required_clearance: float,
     origin: np.ndarray | None = None,
+    margin_legs: MarginLegs | None = None,
 ) -> PathCheck:
     """Check a path: its end points, every leg against the obstacles, and its clearance.
 
@@ -51,11 +79,18 @@ def check_path(
     origin : numpy.ndarray, optional
         Added to coordinates in messages, so they are named in world coordinates when the
         path is in a local frame.
+    margin_legs : MarginLegs, optional
+        The ways out of (into) a clearance margin at the start (goal): the only legs
+        excused from the grown covers and the promised clearance.
 
     Returns
     -------
     PathCheck
     """
+    if margin_legs is not None and (margin_legs.start is not None
+                                    or margin_legs.goal is not None):
+        return _check_with_margin_legs(path, start, goal, obstacles, reference,
+                                       required_clearance, origin, margin_legs)
     path = np.asarray(path, dtype=np.float64)
     if path.ndim != 2 or path.shape[1] != 2 or len(path) < 2:
         return PathCheck(False, f"path has shape {path.shape}, expected (N >= 2, 2)", math.nan)
@@ -87,3 +122,80 @@ def check_path(
             clearance,
         )
     return PathCheck(True, "", clearance)
+
+
+def _leg_text(a: np.ndarray, b: np.ndarray, origin: np.ndarray | None) -> str:
+    if origin is not None:
+        a, b = a + origin, b + origin
+    return f"({a[0]:.6g}, {a[1]:.6g}) -> ({b[0]:.6g}, {b[1]:.6g})"
+
+
+def _check_way(way: np.ndarray, which: str, whole: bool, obstacles: ObstacleSet,
+               reference: ObstacleSet, origin: np.ndarray | None) -> PathCheck:
+    """Check a way out of a margin (from the end point outward): enters no obstacle, ends free.
+
+    ``whole``: the way is the whole path (start == goal), so it need not end free.
+    """
+    if not whole and len(obstacles.containing(way[-1])):
+        return PathCheck(False, f"the way {which} ends inside a grown cover", math.nan)
+    flagged = np.flatnonzero(reference.blocked_segments(way[:-1], way[1:]))
+    if len(flagged):
+        a, b = way[int(flagged[0])], way[int(flagged[0]) + 1]
+        blockers = reference.blocking(a, b)
+        what = reference.name(int(blockers[0])) if len(blockers) else "an obstacle"
+        return PathCheck(False, f"the way {which}, leg {_leg_text(a, b, origin)}, enters {what}",
+                         math.nan)
+    line = shapely.linestrings(way) if len(np.unique(way, axis=0)) > 1 else shapely.points(way[0])
+    return PathCheck(True, "", reference.distance(line))
+
+
+def _check_with_margin_legs(path: np.ndarray, start: np.ndarray, goal: np.ndarray,
+                            obstacles: ObstacleSet, reference: ObstacleSet,
+                            required_clearance: float, origin: np.ndarray | None,
+                            legs: MarginLegs) -> PathCheck:
+    """:func:`check_path` for a path whose first and/or last legs leave a clearance margin.
+
+    The path must begin (end) with exactly the given way; those legs must enter no obstacle
+    and end outside every grown cover, and their clearance is measured; the rest of the path
+    (between the two free points) gets the full check.
+    """
+    path = np.asarray(path, dtype=np.float64)
+    if path.ndim != 2 or path.shape[1] != 2 or len(path) < 2 or not np.all(np.isfinite(path)):
+        return check_path(path, start, goal, obstacles, reference, required_clearance, origin)
+    if not np.array_equal(path[0], start):
+        return PathCheck(False, "path does not begin at the start", math.nan)
+    if not np.array_equal(path[-1], goal):
+        return PathCheck(False, "path does not end at the goal", math.nan)
+    n = len(path)
+    head = None if legs.start is None else np.asarray(legs.start, dtype=np.float64)
+    tail = None if legs.goal is None else np.asarray(legs.goal, dtype=np.float64)
+    first = 0 if head is None else len(head) - 1
+    last = n - 1 if tail is None else n - len(tail)
+    if head is not None and (len(head) < 2 or first >= n
+                             or not np.array_equal(path[:len(head)], head)):
+        return PathCheck(False, "path does not begin with the way out of the start's margin",
+                         math.nan)
+    if tail is not None and (len(tail) < 2 or last < 0 or not np.array_equal(path[last:], tail)):
+        return PathCheck(False, "path does not end with the way into the goal's margin",
+                         math.nan)
+    if first > last:
+        return PathCheck(False, "the ways out of and into the margins overlap", math.nan)
+    found: dict[str, float] = {}
+    for name, way, which in (("start", head, "out of the start's margin"),
+                             ("goal", tail, "into the goal's margin")):
+        if way is None:
+            continue
+        verdict = _check_way(way if name == "start" else way[::-1], which, len(way) == n,
+                             obstacles, reference, origin)
+        if not verdict.ok:
+            return verdict
+        found[name] = verdict.min_clearance
+    clearance = min(found.values())
+    if last > first:  # the rest, between the two free points: the full check
+        rest = check_path(path[first:last + 1], path[first], path[last], obstacles, reference,
+                          required_clearance, origin)
+        if not rest.ok:
+            return rest
+        clearance = min(clearance, rest.min_clearance)
+    return PathCheck(True, "", clearance, found.get("start", math.nan),
+                     found.get("goal", math.nan))
