@@ -59,6 +59,15 @@ def test_plan_failure_exits_1(tmp_path, capsys):
     assert main(["plan", str(scenario)]) == 0  # igp gets through
 
 
+def test_a_goal_in_a_clearance_zone_is_planned_and_noted(tmp_path, capsys):
+    scenario = _write(tmp_path, {**GOOD, "goals": [[6.2, 0]]})
+    assert main(["plan", str(scenario)]) == 0
+    out = capsys.readouterr().out
+    assert "goal (6.2, 0): success" in out and "clearance 0.2," in out
+    assert ("  note: goal lay within the clearance 0.5 of obstacle 0 (0.2 from obstacle 0); "
+            "reached by the shortest way in (0.3); clearance reduced to 0.2\n") in out
+
+
 def test_time_limit_reports_timeout_and_exits_1(tmp_path, capsys):
     scenario = _write(tmp_path, FIG5)
     assert main(["plan", str(scenario), "--time-limit", "1e-9"]) == 1
@@ -73,8 +82,6 @@ def test_time_limit_reports_timeout_and_exits_1(tmp_path, capsys):
         ("{not json", [], "not valid JSON"),
         ({"start": [5, 0], "goal": [10, 0], "obstacles": GOOD["obstacles"]}, [],
          "start: .*inside obstacle 0"),
-        ({"start": [0, 0], "goal": [6.2, 0], "obstacles": GOOD["obstacles"]}, [],
-         "goal: .*clearance 0.5 of obstacle 0"),
         ({"start": [0, 0], "goal": [1, 1], "obstacles": [[[0, 0], [1, 1]]]}, [],
          "obstacle 0: fewer than 3 distinct vertices"),
         (GOOD, ["--clearance", "-1"], "clearance"),

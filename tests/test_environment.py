@@ -34,11 +34,27 @@ def test_endpoint_inside_the_inflated_cover(which):
     env = igpath.Environment([BOX], clearance=0.5)
     near = (6.3, 0.0)  # 0.3 from the obstacle: outside it, inside its cover
     args = (near, (0.0, 0.0)) if which == "start" else ((0.0, 0.0), near)
+    # Not a free point ...
     with pytest.raises(InvalidInputError, match=rf"^{which}: .*clearance 0.5 of obstacle 0"):
-        env.plan(*args)
-    # The same point is fine with clearance 0, or in paper mode (nothing is grown).
-    assert igpath.Environment([BOX], clearance=0).plan(*args).success
-    assert igpath.Environment([BOX], clearance=0.5, safety="paper").plan(*args).success
+        env.check_endpoint(near, which)
+    # ... but a plan leaves it by the shortest way (0.2 east) and reports the clearance.
+    res = env.plan(*args)
+    assert res.success
+    way = res.path[:2] if which == "start" else res.path[:-3:-1]
+    assert way[0].tolist() == [6.3, 0.0]
+    assert way[1][1] == 0.0 and way[1][0] == pytest.approx(6.5, abs=1e-8)
+    assert res.min_clearance == pytest.approx(0.3)
+    assert res.stats[f"reduced_clearance_{which}"] == pytest.approx(0.3)
+    assert res.stats[f"margin_legs_{which}"] == 1
+    verb = "left by the shortest way" if which == "start" else "reached by the shortest way in"
+    assert res.message == (f"{which} lay within the clearance 0.5 of obstacle 0 (0.3 from "
+                           f"obstacle 0); {verb} (0.2); clearance reduced to 0.3")
+    # The same point is free with clearance 0, or in paper mode (nothing is grown).
+    for free_env in (igpath.Environment([BOX], clearance=0),
+                     igpath.Environment([BOX], clearance=0.5, safety="paper")):
+        res = free_env.plan(*args)
+        assert res.success and not res.message
+        assert not any(k.startswith(("reduced", "margin")) for k in res.stats)
 
 
 def test_endpoint_inside_a_merged_obstacle_names_the_inputs():

@@ -101,6 +101,8 @@ def _cmd_plan(args: argparse.Namespace) -> int:
             print(f"goal {_fmt_point(goal)}: {res.status.value}, length {res.length:.6g}, "
                   f"clearance {res.min_clearance:.4g}, {len(res.path)} waypoints, "
                   f"{seconds * 1e3:.3f} ms")
+            if res.message:  # e.g. an end point left by the shortest way out of a margin
+                print(f"  note: {res.message}")
             if args.compare:
                 print("  " + _ratio_text(res))
             print("  waypoints: " + " ".join(_fmt_point(p) for p in res.path))
@@ -151,6 +153,8 @@ def _cmd_plan_geo(args: argparse.Namespace) -> int:
     kept = f"clearance >= {res.clearance_m:.2f} m" if np.isfinite(res.clearance_m) else "no zones"
     print(f"{res.result.status.value}: {res.result.length:.1f} m, {len(res.lonlat)} waypoints, "
           f"{kept} (geodesic; asked {clearance:g} m), {seconds * 1e3:.3f} ms")
+    if res.result.message:
+        print(f"  note: {res.result.message}")
     if args.compare:
         print("  " + _ratio_text(res.result))
     print("  waypoints (lon, lat): "

@@ -170,8 +170,9 @@ def way_out(point: np.ndarray, covers: ObstacleSet, reference: ObstacleSet, *,
     Returns
     -------
     numpy.ndarray
-        The polyline, shape (K >= 2, 2): ``point``, then obstacle vertices it bends
-        around (usually none), then a point just outside the covers.
+        The polyline, shape (K, 2): ``point``, then obstacle vertices it bends around
+        (usually none), then a point just outside the covers; only ``point`` (K = 1) when
+        it lies outside them already.
 
     Raises
     ------
@@ -180,6 +181,8 @@ def way_out(point: np.ndarray, covers: ObstacleSet, reference: ObstacleSet, *,
     """
     point = np.asarray(point, dtype=np.float64)
     members = {int(i) for i in covers.containing(point)}
+    if not members:
+        return point[None, :].copy()
     for _ in range(_MAX_REGIONS):
         region = shapely.union_all(covers.geoms[sorted(members)])
         way = _shortest_exit(point, region, covers, reference, origin)

@@ -8,7 +8,7 @@ import shapely
 
 from igpath.geometry.inflation import inflate_convex
 from igpath.obstacles import ObstacleSet, convex_covers
-from igpath.planning.validation import check_path
+from igpath.planning.validation import MarginLegs, check_path
 
 S, T = np.array([0.0, 0.0]), np.array([10.0, 0.0])
 
@@ -72,3 +72,68 @@ def test_point_path_and_no_obstacles():
     empty = ObstacleSet.from_convex([], [])
     verdict = check_path(np.array([S, S]), S, S, empty, empty, 0.5)
     assert verdict.ok and verdict.min_clearance == math.inf
+
+
+# -- the ways out of a clearance margin: the only legs excused from the clearance ----------
+NEAR = np.array([6.25, 0.0])  # 0.25 east of the box: inside the grown cover (to x = 6.5)
+OUT = np.array([6.6, 0.0])    # just outside it
+
+
+def _out_and_around():
+    return np.array([NEAR, OUT, [6.6, 1.6], T])
+
+
+def test_a_way_out_of_the_margin_is_excused_and_measured(box, grown):
+    path = _out_and_around()
+    verdict = check_path(path, NEAR, T, grown, box, 0.5, margin_legs=MarginLegs(start=path[:2]))
+    assert verdict.ok, verdict.reason
+    assert verdict.start_clearance == pytest.approx(0.25)
+    assert verdict.min_clearance == pytest.approx(0.25)
+    assert math.isnan(verdict.goal_clearance)
+    # Without the excuse the same path is refused: the relaxation is explicit.
+    assert not check_path(path, NEAR, T, grown, box, 0.5).ok
+
+
+def test_a_way_into_the_goals_margin_is_excused(box, grown):
+    path = _out_and_around()[::-1].copy()
+    verdict = check_path(path, T, NEAR, grown, box, 0.5, margin_legs=MarginLegs(goal=path[-2:]))
+    assert verdict.ok and verdict.goal_clearance == pytest.approx(0.25)
+
+
+def test_only_the_given_legs_are_excused(box, grown):
+    # The second leg also runs inside the cover (along x = 6.3): not part of the way out.
+    path = np.array([NEAR, [6.3, 0.0], [6.3, 1.6], T])
+    verdict = check_path(path, NEAR, T, grown, box, 0.5, margin_legs=MarginLegs(start=path[:2]))
+    assert not verdict.ok and "ends inside a grown cover" in verdict.reason
+    # Given as the way, both legs are excused (the checker guarantees safety and measures the
+    # clearance; that the front's way is the shortest is tested in tests/test_endpoints.py).
+    verdict = check_path(path, NEAR, T, grown, box, 0.5, margin_legs=MarginLegs(start=path[:3]))
+    assert verdict.ok and verdict.start_clearance == pytest.approx(0.25)
+
+
+def test_a_way_out_may_not_enter_the_obstacle(box, grown):
+    path = np.array([NEAR, [3.4, 0.0], [3.4, 1.6], T])  # straight through the box
+    way = np.array([NEAR, [3.4, 0.0]])
+    verdict = check_path(path, NEAR, T, grown, box, 0.5, margin_legs=MarginLegs(start=way))
+    assert not verdict.ok
+    assert verdict.reason.startswith("the way out of the start's margin, leg (6.25, 0) -> "
+                                     "(3.4, 0), enters obstacle 0")
+
+
+def test_the_path_must_begin_with_the_way_given(box, grown):
+    path = _out_and_around()
+    other = np.array([NEAR, [6.7, 0.0]])
+    verdict = check_path(path, NEAR, T, grown, box, 0.5, margin_legs=MarginLegs(start=other))
+    assert not verdict.ok and "does not begin with the way out" in verdict.reason
+
+
+def test_the_rest_keeps_the_full_check(box, grown):
+    path = np.array([NEAR, OUT, [6.6, 0.3], [3, 0.3], [0, 0]])  # back through the cover
+    verdict = check_path(path, NEAR, S, grown, box, 0.5, margin_legs=MarginLegs(start=path[:2]))
+    assert not verdict.ok and "enters obstacle 0" in verdict.reason
+
+
+def test_no_move_in_a_margin(box, grown):
+    path = np.array([NEAR, NEAR])
+    verdict = check_path(path, NEAR, NEAR, grown, box, 0.5, margin_legs=MarginLegs(start=path))
+    assert verdict.ok and verdict.min_clearance == pytest.approx(0.25)
