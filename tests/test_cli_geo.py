@@ -152,3 +152,22 @@ def test_no_path_exits_1_and_writes_nothing(tmp_path, capsys, monkeypatch):
     assert _plan(tmp_path, "-o", str(out), "--plot", str(tmp_path / "r.png")) == 1
     assert "no_path: goal enclosed" in capsys.readouterr().out
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_goal_within_a_zones_clearance_is_flown_and_noted(tmp_path, capsys):
+    square = [[0, 0], [0.01, 0], [0.01, 0.01], [0, 0.01], [0, 0]]
+    scenario = tmp_path / "zone.geojson"
+    scenario.write_text(json.dumps({"type": "FeatureCollection", "features": [
+        {"type": "Feature", "properties": {"name": "A"},
+         "geometry": {"type": "Polygon", "coordinates": [square]}}]}))
+    out = tmp_path / "m.plan"
+    # 0.0003° (~33 m) east of zone A, whose clearance is 50 m.
+    assert main(["plan", str(scenario), "--start=-0.01,0.005", "--goal=0.0103,0.005",
+                 "--clearance", "50", "-o", str(out)]) == 0
+    stdout = capsys.readouterr().out
+    assert "  note: goal lay within the clearance 50 m of no-fly zone feature 0 ('A')" in stdout
+    assert "clearance reduced to 3" in stdout and out.exists()
+    # Inside the zone: exit 2, naming it.
+    assert main(["plan", str(scenario), "--start=0.005,0.005", "--goal=0.02,0.005"]) == 2
+    assert ("start (0.005, 0.005) lies inside no-fly zone feature 0 ('A')"
+            in capsys.readouterr().err)

@@ -218,26 +218,9 @@ class Environment:
                  model: ObstacleModel = ObstacleModel.HULL) -> Endpoint:
         """Return a start or goal as :meth:`plan` takes it: checked, with its way out of a margin.
 
-        Parameters
-        ----------
-        point : array_like
-            The point, world coordinates.
-        what : str
-            ``"start"`` or ``"goal"``, for messages.
-        model : ObstacleModel
-            The obstacle model.
-
-        Returns
-        -------
-        Endpoint
-            ``way`` (local frame) leads from the point to just outside every grown cover: the
-            shortest way that enters no obstacle; a single row when the point is free.
-
-        Raises
-        ------
-        InvalidInputError
-            If it is not a finite 2-D point, lies outside the bounds or inside an obstacle
-            (named), or no way out of its margin avoids the obstacles.
+        See :func:`igpath.endpoints.resolve_endpoint` (parameters as :meth:`check_endpoint`).
+        ``way`` (local frame) is the shortest way to just outside every grown cover that
+        enters no obstacle; a single row when the point is free.
         """
         return resolve_endpoint(self.workspace, point, what, model)
 
