@@ -152,6 +152,8 @@ def test_start_equal_to_goal_in_a_margin():
     assert res.min_clearance == pytest.approx(0.3)
     assert res.message.startswith("start and goal (one point) lay within the clearance 0.5")
     assert res.stats["reduced_clearance_start"] == res.stats["reduced_clearance_goal"]
+    # The one (zero-length) leg is both ways: out of the start's margin and into the goal's.
+    assert res.stats["margin_legs_start"] == res.stats["margin_legs_goal"] == 1
 
 
 def test_both_end_points_in_margins():

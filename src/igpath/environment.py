@@ -408,7 +408,7 @@ class Environment:
                 if not (same and end is goal):
                     notes.append(margin_note(end, ws.clearance, measured, same=same))
                 stats[f"reduced_clearance_{end.role}"] = measured
-                stats[f"margin_legs_{end.role}"] = 0 if same else len(end.way) - 1
+                stats[f"margin_legs_{end.role}"] = 1 if same else len(end.way) - 1
         return PlanResult(PlanStatus.SUCCESS, world, length, verdict.min_clearance, method,
                           "; ".join(notes), stats)
 

@@ -382,7 +382,7 @@ class GeoEnvironment:
             per_zone = [min(a, b) for a, b in zip(per_zone, d, strict=True)]
             bound = [min(a, b) for a, b in zip(bound, measured, strict=True)]
             stats[f"reduced_clearance_{role}"] = min(measured)
-            stats[f"margin_legs_{role}"] = len(way) - 1
+            stats[f"margin_legs_{role}"] = 1 if same else len(way) - 1
             z = int(np.argmin(d))
             if not (same and role == "goal"):
                 notes.append(margin_note(end, self.zone_clearance[z], min(measured), " m",
