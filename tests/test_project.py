@@ -13,9 +13,9 @@ ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = ROOT / "src" / "igpath"
 MAX_LINES = 500
 
-# Cycles another branch removes (issue 9, part 5: writers as a registry). Delete an entry once
-# that work has landed; the test then holds the line for good.
-KNOWN_CYCLES = {frozenset({"igpath.io.results", "igpath.io.mission"})}
+# No known cycles left (io.results <-> io.mission went with the format registry, issue 9 part 5);
+# the test holds the line for good.
+KNOWN_CYCLES: set[frozenset[str]] = set()
 
 
 def _module_name(path: Path) -> str:
