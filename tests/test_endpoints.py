@@ -224,3 +224,25 @@ def test_way_out_directly():
     assert not len(ws.grown_covers().containing(way[1]))
     # A free point needs no way out.
     assert way_out(way[1], ws.grown_covers(), ws.covers()).tolist() == [way[1].tolist()]
+
+
+@pytest.mark.parametrize("point", [(3.2, 0.0), (3.25, 0.1), (3.3, -0.15), (3.2, 0.3)])
+def test_a_bent_way_is_the_shortest_against_brute_force(point):
+    # Brute force: the shortest obstacle-avoiding path (visibility graph) from the point to
+    # each of many points on the merged cover's boundary; the way out must match the best.
+    from contract.oracle import VisibilityOracle
+
+    big, small = shapely.box(-3, -3, 3, 3), shapely.box(3.4, -0.2, 3.6, 0.2)
+    env = igpath.Environment([big, small], clearance=0.5)
+    point = np.array(point)
+    res = env.plan(point, FAR)
+    assert res.success, res.message
+    way = res.path[:res.stats["margin_legs_start"] + 1]
+    length = float(np.hypot(*np.diff(way, axis=0).T).sum())
+    oracle = VisibilityOracle([np.asarray(b.exterior.coords)[:-1] for b in (big, small)])
+    boundary = env.workspace.grown_covers().geoms[0].exterior  # local = world here
+    assert np.array_equal(env.origin, [0, 0])
+    samples = shapely.get_coordinates(shapely.segmentize(boundary, 0.005))
+    near = samples[np.hypot(*(samples - point).T) < 1.2]
+    brute = min(oracle.shortest(point, q) for q in near)
+    assert brute - 0.005 <= length <= brute + 1e-6

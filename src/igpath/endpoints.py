@@ -34,7 +34,7 @@ _MAX_STEPS = 64
 # Covers met one after another while stepping out (touching polygon-model parts).
 _MAX_REGIONS = 16
 # Nodes settled in the search around obstacles inside a cover before giving up.
-_MAX_SETTLED = 4096
+_MAX_SETTLED = 1024
 
 
 @dataclass(frozen=True)
@@ -274,57 +274,74 @@ def _shortest_exit(point: np.ndarray, region: shapely.Geometry, covers: Obstacle
     """Shortest way from ``point`` out of ``region``, bending only at obstacle vertices.
 
     The straight exit to the nearest boundary point is optimal whenever it is free (the
-    distance to the boundary is 1-Lipschitz, so no detour is shorter). Otherwise a Dijkstra
-    search over the obstacle vertices inside the region, each with its best straight exit,
-    finds the taut way around the obstacles in the way.
+    distance to the boundary is 1-Lipschitz, so no detour is shorter). Otherwise an A*
+    search over the obstacle vertices inside the region, each with its best straight exit
+    and the distance to the boundary as the (admissible) estimate, finds the taut way around
+    the obstacles in the way. None when there is none (the margin is enclosed).
     """
     edges = _boundary_edges(region)
     direct = _straight_exit(point, region, edges, covers, reference, origin)
     if direct is not None and direct[2]:
         return np.vstack([point, direct[1]])
     hits = reference.tree.query(region, predicate="intersects")
-    if len(hits):
-        nodes = np.unique(np.concatenate([shapely.get_coordinates(g)
-                                          for g in reference.geoms[hits]]), axis=0)
-    else:
-        nodes = np.empty((0, 2))
+    corners = [shapely.get_coordinates(g) for g in reference.geoms[hits]]
+    nodes = np.unique(np.concatenate(corners), axis=0) if corners else np.empty((0, 2))
     nodes = np.vstack([point, nodes])
+    estimate = shapely.distance(shapely.points(nodes), region.boundary)
     best = (math.inf, -1, None) if direct is None else (direct[0], 0, direct[1])
     settled = np.zeros(len(nodes), dtype=bool)
     cost = np.full(len(nodes), math.inf)
     parent = np.full(len(nodes), -1)
     cost[0] = 0.0
-    heap = [(0.0, 0)]
-    while heap and int(settled.sum()) < _MAX_SETTLED:
-        c, i = heapq.heappop(heap)
-        if settled[i] or c > cost[i]:
-            continue
-        if c >= best[0]:
+    heap = [(float(estimate[0]), 0)]
+    for _ in range(_MAX_SETTLED):
+        i = _next_node(heap, settled, cost, estimate, best[0])
+        if i is None:
             break
         settled[i] = True
         if i > 0:
             found = _straight_exit(nodes[i], region, edges, covers, reference, origin)
-            if found is not None and c + found[0] < best[0]:
-                best = (c + found[0], i, found[1])
-        todo = np.flatnonzero(~settled)
-        if not len(todo):
-            continue
-        step = np.hypot(*(nodes[todo] - nodes[i]).T)
-        cand = c + step < cost[todo]
-        todo, step = todo[cand], step[cand]
-        visible = ~reference.blocked_segments(np.broadcast_to(nodes[i], nodes[todo].shape),
-                                              nodes[todo])
-        for j, s in zip(todo[visible].tolist(), step[visible].tolist(), strict=True):
-            cost[j], parent[j] = c + s, i
-            heapq.heappush(heap, (c + s, j))
+            if found is not None and cost[i] + found[0] < best[0]:
+                best = (cost[i] + found[0], i, found[1])
+        _relax(i, nodes, settled, cost, parent, estimate, best[0], reference, heap)
+    else:
+        raise InvalidInputError(f"no way out found within {_MAX_SETTLED} obstacle corners")
     if best[2] is None:
         return None
-    chain = [best[2]]
-    i = best[1]
+    chain, i = [best[2]], best[1]
     while i >= 0:
         chain.append(nodes[i])
         i = int(parent[i])
     return np.array(chain[::-1])
+
+
+def _next_node(heap: list, settled: np.ndarray, cost: np.ndarray, estimate: np.ndarray,
+               bound: float) -> int | None:
+    """Pop the next node to settle, or None when none can beat ``bound``."""
+    while heap:
+        key, i = heapq.heappop(heap)
+        if settled[i] or key > cost[i] + estimate[i]:
+            continue  # settled, or a stale entry
+        return i if key < bound else None
+    return None
+
+
+def _relax(i: int, nodes: np.ndarray, settled: np.ndarray, cost: np.ndarray,
+           parent: np.ndarray, estimate: np.ndarray, bound: float, reference: ObstacleSet,
+           heap: list) -> None:
+    """Push the nodes visible from node ``i`` that it reaches more cheaply than before."""
+    todo = np.flatnonzero(~settled)
+    step = np.hypot(*(nodes[todo] - nodes[i]).T)
+    reach = cost[i] + step
+    useful = (reach < cost[todo]) & (reach + estimate[todo] < bound)
+    todo, reach = todo[useful], reach[useful]
+    if not len(todo):
+        return
+    visible = ~reference.blocked_segments(np.broadcast_to(nodes[i], nodes[todo].shape),
+                                          nodes[todo])
+    for j, c in zip(todo[visible].tolist(), reach[visible].tolist(), strict=True):
+        cost[j], parent[j] = c, i
+        heapq.heappush(heap, (c + float(estimate[j]), j))
 
 
 def margin_note(end: Endpoint, clearance: float, measured: float, unit: str = "", *,
