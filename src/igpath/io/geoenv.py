@@ -22,6 +22,12 @@ zone. How it is kept:
    map segment is split at its midpoint (the new waypoints lie on the segment, which is free),
    and the path is checked against every zone's own hull: map distance >= ``c_i·k + ε/2 +
    b_i``, hence geodesic distance >= ``c_i``.
+5. An end point within a zone's clearance (outside the zone) is the one exception: it is
+   left (reached) by the shortest way that enters no zone's hull, to just outside every
+   grown cover (:func:`igpath.endpoints.way_out`); those legs are checked not to enter a
+   zone, their clearance is measured with the same bound and reported (``result.message``,
+   ``result.stats["reduced_clearance_start"]``, ``clearance_m``), and everything after
+   them keeps the full guarantee.
 """
 
 from __future__ import annotations
