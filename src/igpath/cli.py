@@ -252,6 +252,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     from .bench.cli import add_bench_parser
     add_bench_parser(sub)
+    from .batch.cli import _add_batch_parser
+    _add_batch_parser(sub)
     return parser
 
 

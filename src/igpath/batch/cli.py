@@ -1,0 +1,122 @@
+"""``igpath batch SCENARIO QUERIES -o RESULTS``: many queries on every core, or on Dask.
+
+Exit codes: 0 when every query has a successful row, 1 when every query has a row but some
+did not succeed (no path, failed, timeout, invalid), 2 on bad input (nothing planned), 130
+when interrupted (the results file holds the rows done; run again with ``--resume``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+__all__ = ["_add_batch_parser"]
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be >= 1, got {text!r}")
+    return value
+
+
+def _load(args: argparse.Namespace):
+    """Return the environment (or geographic zones) and the clearance asked for."""
+    from ..environment import Environment
+
+    if Path(args.scenario).suffix.lower() == ".geojson":
+        from ..errors import InvalidInputError
+        from ..io.geojson import read_geojson
+
+        if args.safety != "inflate":
+            raise InvalidInputError("--safety: geographic scenarios use 'inflate' (the "
+                                    "clearance is a guarantee)")
+        return read_geojson(args.scenario), (0.5 if args.clearance is None else args.clearance)
+    from ..io.scenario_json import read_scenario
+
+    scenario = read_scenario(args.scenario)
+    clearance = args.clearance if args.clearance is not None else (
+        scenario.clearance if scenario.clearance is not None else 0.5)
+    return Environment(scenario.obstacles, clearance=clearance, safety=args.safety,
+                       bounds=scenario.bounds), None
+
+
+def _cmd_batch(args: argparse.Namespace) -> int:
+    from .progress import BatchProgress
+    from .results import check_results_path
+    from .runner import plan_to_file
+
+    env, geo_clearance = _load(args)
+    check_results_path(args.out, geo_clearance is not None)
+    progress = BatchProgress(0)
+    try:
+        summary = plan_to_file(env, args.queries, args.out, args.method, workers=args.workers,
+                               scheduler=args.scheduler, resume=args.resume,
+                               progress=progress, model=args.model,
+                               time_limit=args.time_limit, clearance=geo_clearance)
+    except KeyboardInterrupt as exc:
+        done = getattr(exc, "summary", None)
+        rows = f"{done.written:,} rows" if done is not None else "the rows done"
+        print(f"igpath: interrupted; {args.out} holds {rows} of this run (run again with "
+              "--resume to add the rest)", file=sys.stderr)
+        return 130
+    statuses = ", ".join(f"{k} {v:,}" for k, v in sorted(summary.statuses.items())) or "none"
+    skipped = f" ({summary.skipped:,} already there, skipped)" if summary.skipped else ""
+    print(f"wrote {summary.written:,} rows to {args.out}{skipped} in {summary.seconds:.1f} s "
+          f"({summary.rows_per_second:,.0f} rows/s): {statuses}")
+    # Rows of earlier runs (--resume) that belong to ids of this table count too.
+    failed = sum(v for k, v in (summary.statuses + summary.earlier).items() if k != "success")
+    return 0 if failed == 0 else 1
+
+
+def _add_batch_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    """Add ``batch`` to the ``igpath`` subcommands.
+
+    Parameters
+    ----------
+    subparsers : argparse._SubParsersAction
+        What ``parser.add_subparsers()`` returned in :func:`igpath.cli.build_parser`.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The ``batch`` parser.
+    """
+    from ..options import ObstacleModel, Safety
+    from ..planning.registry import available_methods
+
+    p = subparsers.add_parser(
+        "batch", help="plan a table of queries on every core (or a Dask cluster)",
+        description="Plan every query of QUERIES (CSV or Parquet: id,start_x,start_y,goal_x,"
+                    "goal_y, or id,start_lon,start_lat,goal_lon,goal_lat for a .geojson "
+                    "scenario) and stream one row per query to RESULTS (.csv, .parquet, or "
+                    ".geojson for geographic scenarios).")
+    p.add_argument("scenario", help="scenario JSON file, or a .geojson of no-fly zones (lon/lat)")
+    p.add_argument("queries", help="query table: .csv or .parquet")
+    p.add_argument("-o", "--out", required=True, metavar="RESULTS",
+                   help="results file; the suffix picks the format")
+    p.add_argument("--method", default="igp", choices=available_methods())
+    p.add_argument("--workers", type=_positive_int, default=None, metavar="N",
+                   help="worker processes (default: every core); with --scheduler local, the "
+                        "cluster's workers")
+    p.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                   help="run on Dask: 'local' starts a LocalCluster, tcp://HOST:PORT uses a "
+                        "running dask.distributed scheduler (pip install 'igpath[dask]')")
+    p.add_argument("--resume", action="store_true",
+                   help="keep the rows already in RESULTS, skip their ids, add the rest")
+    p.add_argument("--clearance", type=float, default=None,
+                   help="safety threshold α (default: the scenario's, else 0.5); metres for "
+                        ".geojson")
+    p.add_argument("--safety", default=Safety.INFLATE.value, choices=[s.value for s in Safety])
+    p.add_argument("--model", "--obstacles", dest="model", default=None,
+                   choices=[m.value for m in ObstacleModel],
+                   help="obstacle model: convex covers (hull, default) or the polygons "
+                        "themselves (polygon; visgraph only)")
+    p.add_argument("--time-limit", type=float, default=None, metavar="SECONDS",
+                   help="give up on a query after this long (status timeout)")
+    p.set_defaults(func=_cmd_batch)
+    return p

@@ -1,0 +1,226 @@
+"""What a worker needs to plan: a small picklable recipe, built into a prepared planner once.
+
+A recipe holds the inputs an environment is built from (the raw obstacles, clearance, safety,
+bounds) and the query settings (method, obstacle model, options, time limit), not the built
+environment: it is sent once to each worker (a pool initializer, or a Dask scatter), and each
+worker builds the same environment from it exactly as the caller did, once. Building is
+deterministic, so a worker's answers equal the caller's own ``env.plan`` calls bit for bit.
+"""
+
+from __future__ import annotations
+
+import inspect
+import time
+import uuid
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from ..errors import InvalidInputError
+from .queries import QueryChunk
+from .rows import ERROR, INVALID, BatchRow, failed_row, row_from_result
+
+if TYPE_CHECKING:
+    from ..environment import Environment
+    from ..io.geojson import GeoScenario
+
+__all__ = ["PlanSettings", "PlaneRecipe", "GeoRecipe", "Prepared", "prepared_for",
+           "plan_chunk"]
+
+
+@dataclass(frozen=True)
+class PlanSettings:
+    """How every query of a batch is planned: the method, its options, the time limit."""
+
+    method: str = "igp"
+    model: str | None = None  # the obstacle model; None: the method's default
+    time_limit: float | None = None
+    options: tuple[tuple[str, Any], ...] = ()
+
+    def plan_kwargs(self) -> dict[str, Any]:
+        """Return the keyword arguments of ``Environment.plan`` (besides start and goal)."""
+        kwargs: dict[str, Any] = dict(self.options)
+        if self.model is not None:
+            kwargs[_model_keyword()] = self.model
+        if self.time_limit is not None:
+            kwargs["time_limit"] = self.time_limit
+        return kwargs
+
+
+def _model_keyword() -> str:
+    """Return the name ``Environment.plan`` gives the obstacle model (``model``/``obstacles``)."""
+    from ..environment import Environment
+
+    params = inspect.signature(Environment.plan).parameters
+    return "model" if "model" in params else "obstacles"
+
+
+def _new_key() -> str:
+    return uuid.uuid4().hex
+
+
+@dataclass(frozen=True)
+class PlaneRecipe:
+    """The inputs of an :class:`~igpath.Environment` and the batch's plan settings."""
+
+    obstacles: tuple[Any, ...]
+    clearance: float
+    safety: str
+    bounds: tuple[float, float, float, float] | None
+    arc_segments: int
+    settings: PlanSettings
+    key: str = field(default_factory=_new_key)
+    geo = False
+
+    @classmethod
+    def from_environment(cls, env: Environment, settings: PlanSettings) -> PlaneRecipe:
+        """Return the recipe an environment was built from.
+
+        Parameters
+        ----------
+        env : Environment
+            The environment (its constructor's inputs are kept, not its prepared state).
+        settings : PlanSettings
+            How the queries are planned.
+
+        Returns
+        -------
+        PlaneRecipe
+        """
+        # Environment keeps its inputs; the batch rebuilds from them in each worker.
+        raw = env._raw_obstacles  # noqa: SLF001 - the constructor's own input, kept as given
+        return cls(tuple(raw), env.clearance, str(env.safety.value), env.bounds,
+                   env._arc_segments, settings)  # noqa: SLF001
+
+    def build(self) -> Prepared:
+        """Build the environment (and prepare the method's planner) in this process."""
+        from ..environment import Environment
+
+        env = Environment(list(self.obstacles), clearance=self.clearance, safety=self.safety,
+                          bounds=self.bounds, arc_segments=self.arc_segments)
+        return Prepared(self, env)
+
+
+@dataclass(frozen=True)
+class GeoRecipe:
+    """A geographic scenario (no-fly zones in lon/lat), its clearance and the plan settings.
+
+    Each query is planned as ``igpath plan`` plans one: a
+    :class:`~igpath.io.geoenv.GeoEnvironment` for that start and goal (its local projection
+    is centred on the zones and the query's end points), so the rows equal single plans.
+    """
+
+    scenario: GeoScenario
+    clearance: float
+    settings: PlanSettings
+    key: str = field(default_factory=_new_key)
+    geo = True
+
+    def build(self) -> Prepared:
+        """Return the planner of this recipe (nothing to prepare ahead for lon/lat queries)."""
+        return Prepared(self, None)
+
+
+class Prepared:
+    """A recipe built in this process: answers chunks of queries as rows.
+
+    Parameters
+    ----------
+    recipe : PlaneRecipe or GeoRecipe
+        What was built.
+    env : Environment or None
+        The environment (planar recipes).
+    """
+
+    def __init__(self, recipe: PlaneRecipe | GeoRecipe, env: Environment | None) -> None:
+        self.recipe = recipe
+        self.env = env
+        self._kwargs = recipe.settings.plan_kwargs()
+        if env is not None:
+            self._prepare_planner(env)
+
+    def _prepare_planner(self, env: Environment) -> None:
+        """Prepare the method's planner now, once, rather than on the first query."""
+        from ..planning.base import PlanningFailure
+
+        settings = self.recipe.settings
+        model = {_model_keyword(): settings.model} if settings.model is not None else {}
+        try:
+            env.planner(settings.method, **model, **dict(settings.options))
+        except (PlanningFailure, InvalidInputError):
+            pass  # every query reports it as its row, exactly as env.plan does
+
+    def plan(self, qid: str, start: np.ndarray, goal: np.ndarray) -> BatchRow:
+        """Plan one query; every failure, even an unexpected one, becomes a row."""
+        t0 = time.perf_counter()
+        try:
+            if self.env is not None:
+                res = self.env.plan(start, goal, self.recipe.settings.method, **self._kwargs)
+                return row_from_result(qid, res, time.perf_counter() - t0)
+            return self._plan_geo(qid, start, goal, t0)
+        except InvalidInputError as exc:
+            return failed_row(qid, INVALID, str(exc), time.perf_counter() - t0)
+        except Exception as exc:  # noqa: BLE001 - a batch reports a planner's bug as a row
+            return failed_row(qid, ERROR, f"{type(exc).__name__}: {exc}",
+                              time.perf_counter() - t0)
+
+    def _plan_geo(self, qid: str, start: np.ndarray, goal: np.ndarray, t0: float) -> BatchRow:
+        from ..io.geoenv import GeoEnvironment
+
+        recipe = self.recipe
+        assert isinstance(recipe, GeoRecipe)
+        kwargs = {k: v for k, v in self._kwargs.items() if k not in ("model", "obstacles")}
+        genv = GeoEnvironment(recipe.scenario, recipe.clearance, start=start, goal=goal)
+        res = genv.plan(recipe.settings.method, **kwargs)
+        return row_from_result(qid, res.result, time.perf_counter() - t0,
+                               path=res.lonlat if res.success else None)
+
+    def plan_chunk(self, chunk: QueryChunk) -> list[BatchRow]:
+        """Plan every query of a chunk, in order."""
+        d = chunk.dim
+        return [self.plan(qid, row[:d], row[d:])
+                for qid, row in zip(chunk.ids, chunk.coords, strict=True)]
+
+
+# One prepared recipe per worker process, found by the recipe's key (a pool initializer or the
+# first Dask task on a worker builds it; later chunks reuse it).
+_PREPARED: dict[str, Prepared] = {}
+
+
+def prepared_for(recipe: PlaneRecipe | GeoRecipe) -> Prepared:
+    """Return this process's prepared planner for ``recipe``, building it on first use."""
+    found = _PREPARED.get(recipe.key)
+    if found is None:
+        _PREPARED.clear()  # one batch at a time per worker: drop the previous one
+        found = _PREPARED[recipe.key] = recipe.build()
+    return found
+
+
+def plan_chunk(recipe: PlaneRecipe | GeoRecipe, chunk: QueryChunk,
+               encoding: str | None = None) -> tuple[list[str], list[str], Any]:
+    """Plan a chunk in this process; return its ids, statuses and rows (or encoded rows).
+
+    Parameters
+    ----------
+    recipe : PlaneRecipe or GeoRecipe
+        The batch's recipe (built here once, then reused).
+    chunk : QueryChunk
+        The queries.
+    encoding : str, optional
+        A results-file suffix (``.csv``, ...): encode the rows for that file here, in the
+        worker, so the process writing the file only writes. None: return the rows.
+
+    Returns
+    -------
+    ids, statuses : list of str
+    payload : list of BatchRow, or the encoded rows
+    """
+    rows = prepared_for(recipe).plan_chunk(chunk)
+    ids = [r.id for r in rows]
+    statuses = [r.status for r in rows]
+    if encoding is None:
+        return ids, statuses, rows
+    from .results import encoder_for
+
+    return ids, statuses, encoder_for(encoding)(rows)

@@ -1,0 +1,308 @@
+"""Plan many queries: ``plan_many`` (rows, in Python) and ``plan_to_file`` (a results file).
+
+Both check everything first (the method, its options, every query), then hand chunks of
+queries to a back-end — a local process pool by default, a Dask cluster with ``scheduler=``
+— and take rows back in the order they finish.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import signal
+import threading
+import time
+from collections import Counter
+from collections.abc import Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+from ..errors import InvalidInputError
+from .queries import QueryTable, as_query_table
+from .recipe import GeoRecipe, PlaneRecipe, PlanSettings
+from .rows import BatchRow
+
+if TYPE_CHECKING:
+    pass
+
+__all__ = ["plan_many", "plan_to_file", "BatchSummary", "make_recipe", "make_backend"]
+
+#: Largest chunk of queries sent to a worker at once.
+MAX_CHUNK = 64
+
+
+@dataclass
+class BatchSummary:
+    """What a batch to a file did.
+
+    Attributes
+    ----------
+    total : int
+        Queries in the table.
+    skipped : int
+        Queries whose id was already in the results file (``resume``).
+    written : int
+        Rows written by this run.
+    statuses : collections.Counter
+        Rows written per status.
+    earlier : collections.Counter
+        Rows per status that were already in the file (``resume``).
+    seconds : float
+        Wall time of this run.
+    interrupted : bool
+        True if the run was stopped (Ctrl-C) before the end; the file holds the rows done.
+    """
+
+    total: int
+    skipped: int = 0
+    written: int = 0
+    statuses: Counter = field(default_factory=Counter)
+    earlier: Counter = field(default_factory=Counter)
+    seconds: float = 0.0
+    interrupted: bool = False
+
+    @property
+    def rows_per_second(self) -> float:
+        """Rows written per second of wall time."""
+        return self.written / self.seconds if self.seconds > 0 else math.nan
+
+
+def make_recipe(env: Any, method: str = "igp", *, model: str | None = None,
+                time_limit: float | None = None, clearance: float | None = None,
+                **options: Any) -> PlaneRecipe | GeoRecipe:
+    """Check the plan settings against ``env`` and return the recipe workers build from.
+
+    Parameters
+    ----------
+    env : Environment or GeoScenario
+        A planar environment, or geographic no-fly zones (then ``clearance`` in metres,
+        default 0.5).
+    method, model, time_limit, **options
+        As for :meth:`igpath.Environment.plan`.
+    clearance : float, optional
+        Geographic scenarios only.
+
+    Returns
+    -------
+    PlaneRecipe or GeoRecipe
+
+    Raises
+    ------
+    InvalidInputError
+        On an unknown method, option or model, or a bad time limit.
+    """
+    from ..environment import Environment
+    from ..io.geojson import GeoScenario
+    from ..planning.base import PlanningFailure
+    from ..planning.registry import planner_class
+    from .recipe import _model_keyword
+
+    settings = PlanSettings(method, None if model is None else str(getattr(model, "value", model)),
+                            _time_limit(time_limit), tuple(sorted(options.items())))
+    if isinstance(env, Environment):
+        if clearance is not None:
+            raise InvalidInputError("clearance: set it on the Environment, not the batch")
+        extra = {_model_keyword(): settings.model} if settings.model is not None else {}
+        try:  # checks the method, model and every option exactly as env.plan would
+            env.planner(method, **extra, **options)
+        except PlanningFailure:
+            pass  # the planner cannot be built here: every row will say so (FAILED)
+        return PlaneRecipe.from_environment(env, settings)
+    if isinstance(env, GeoScenario):
+        if settings.model not in (None, "hull"):
+            raise InvalidInputError("model: geographic zones are flown around as convex "
+                                    "covers; only 'hull' is supported there")
+        planner_class(method).check_options(options)
+        value = 0.5 if clearance is None else clearance
+        if isinstance(value, bool) or not isinstance(value, int | float) or \
+                not math.isfinite(value) or value < 0:
+            raise InvalidInputError(f"clearance: must be a finite number >= 0 metres, got "
+                                    f"{value!r}")
+        return GeoRecipe(env, float(value), settings)
+    raise InvalidInputError(f"env: expected an igpath.Environment or a GeoScenario, got "
+                            f"{type(env).__name__}")
+
+
+def _time_limit(value: Any) -> float | None:
+    if value is None:
+        return None
+    if isinstance(value, bool) or not isinstance(value, int | float) or not value > 0 \
+            or not math.isfinite(value):
+        raise InvalidInputError(f"time_limit: must be > 0 seconds, got {value!r}")
+    return float(value)
+
+
+def make_backend(workers: int | None = None, scheduler: str | None = None) -> Any:
+    """Return the back-end: a local process pool, or Dask when ``scheduler`` is given.
+
+    Parameters
+    ----------
+    workers : int, optional
+        Local worker processes (default: every core), or the workers of ``scheduler="local"``.
+    scheduler : str, optional
+        ``"local"`` or a ``dask.distributed`` scheduler address.
+
+    Returns
+    -------
+    LocalBackend or DaskBackend
+    """
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)
+                                or workers < 1):
+        raise InvalidInputError(f"workers: must be a whole number >= 1, got {workers!r}")
+    if scheduler is not None:
+        from .dask_backend import DaskBackend
+
+        return DaskBackend(scheduler, workers)
+    from .local import LocalBackend
+
+    return LocalBackend(workers)
+
+
+def _chunk_size(count: int, workers: int) -> int:
+    # Small batches are spread over every worker; big ones go in chunks of MAX_CHUNK.
+    return max(1, min(MAX_CHUNK, math.ceil(count / (max(workers, 1) * 4))))
+
+
+def plan_many(env: Any, queries: Any, method: str = "igp", *, workers: int | None = None,
+              scheduler: str | None = None, model: str | None = None,
+              time_limit: float | None = None, clearance: float | None = None,
+              **options: Any) -> Iterator[BatchRow]:
+    """Plan many queries on every core (or a Dask cluster); yield a row as each finishes.
+
+    Parameters
+    ----------
+    env : Environment or GeoScenario
+        The obstacles (each worker rebuilds the environment once from its inputs), or
+        geographic no-fly zones (queries in lon/lat; ``clearance`` in metres).
+    queries : path-like, QueryTable or iterable
+        A ``.csv``/``.parquet`` query file, or :class:`~igpath.batch.Query` objects, or
+        ``(id, start, goal)`` tuples. Ids must be unique.
+    method : str
+        The planner.
+    workers : int, optional
+        Worker processes (default: every core).
+    scheduler : str, optional
+        ``"local"`` (a Dask LocalCluster) or a ``dask.distributed`` scheduler address.
+    model, time_limit, **options
+        As for :meth:`igpath.Environment.plan`.
+    clearance : float, optional
+        Geographic scenarios only (metres, default 0.5).
+
+    Yields
+    ------
+    BatchRow
+        One per query, in the order they finish (not the input order). A query that fails
+        is a row with its status and message.
+
+    Raises
+    ------
+    InvalidInputError
+        Before anything is planned, on a bad setting or query.
+
+    Examples
+    --------
+    >>> import igpath
+    >>> from igpath.batch import plan_many
+    >>> env = igpath.Environment([[(2, -1), (4, -1), (4, 1), (2, 1)]], clearance=0.0)
+    >>> rows = plan_many(env, [("a", (0, 0), (6, 0)), ("b", (3, 0), (6, 0))], workers=1)
+    >>> sorted((r.id, r.status) for r in rows)
+    [('a', 'success'), ('b', 'invalid')]
+    """
+    recipe = make_recipe(env, method, model=model, time_limit=time_limit, clearance=clearance,
+                         **options)
+    table = as_query_table(queries, geo=recipe.geo)
+    backend = make_backend(workers, scheduler)
+    return _rows(backend, recipe, table)
+
+
+def _rows(backend: Any, recipe: PlaneRecipe | GeoRecipe, table: QueryTable
+          ) -> Iterator[BatchRow]:
+    size = _chunk_size(table.count, backend.workers or 1)
+    for _, _, rows in backend.run(recipe, table.chunks(size), None):
+        yield from rows
+
+
+@contextmanager
+def _sigint_deferred() -> Iterator[None]:
+    """Hold Ctrl-C while a chunk is written, so a file never holds half a chunk."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    received: list[int] = []
+    previous = signal.signal(signal.SIGINT, lambda signum, frame: received.append(signum))
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+        if received and previous is not signal.SIG_IGN:
+            raise KeyboardInterrupt
+
+
+def plan_to_file(env: Any, queries: Any, out: str | os.PathLike[str], method: str = "igp", *,
+                 workers: int | None = None, scheduler: str | None = None,
+                 resume: bool = False, progress: Any = None, model: str | None = None,
+                 time_limit: float | None = None, clearance: float | None = None,
+                 **options: Any) -> BatchSummary:
+    """Plan many queries and stream the rows to a results file as they finish.
+
+    Parameters
+    ----------
+    env, queries, method, workers, scheduler, model, time_limit, clearance, **options
+        As for :func:`plan_many`.
+    out : path-like
+        The results file: ``.csv``, ``.parquet`` or (geographic scenarios) ``.geojson``.
+    resume : bool
+        Keep the rows already in ``out``, skip their ids, and add the rest.
+    progress : BatchProgress, optional
+        Told of every chunk written (:class:`~igpath.batch.progress.BatchProgress`); the
+        CLI passes one that draws only on a terminal.
+
+    Returns
+    -------
+    BatchSummary
+        What was written. When interrupted (Ctrl-C), ``KeyboardInterrupt`` propagates after
+        the file has been closed with the rows done; the summary is then attached to it as
+        ``exc.summary``.
+    """
+    from .results import check_results_path, open_results
+
+    recipe = make_recipe(env, method, model=model, time_limit=time_limit, clearance=clearance,
+                         **options)
+    suffix = check_results_path(out, recipe.geo)
+    table = as_query_table(queries, geo=recipe.geo)
+    backend = make_backend(workers, scheduler)
+    t0 = time.perf_counter()
+    writer = open_results(out, resume)
+    done = writer.done
+    summary = BatchSummary(table.count, earlier=writer.earlier)
+    try:
+        summary.skipped = sum(1 for _ in _ids_in(table, done)) if done else 0
+        todo = table.count - summary.skipped
+        if progress is not None:
+            progress.total = todo
+        chunks = table.chunks(_chunk_size(todo, backend.workers or 1), skip=done)
+        for ids, statuses, payload in backend.run(recipe, chunks, suffix):
+            with _sigint_deferred():
+                writer.append(payload)
+                summary.written += len(ids)
+                summary.statuses.update(statuses)
+            if progress is not None:
+                progress.update(len(ids))
+    except KeyboardInterrupt as exc:
+        summary.interrupted = True
+        exc.summary = summary  # type: ignore[attr-defined]
+        raise
+    finally:
+        with _sigint_deferred():
+            writer.close()
+        summary.seconds = time.perf_counter() - t0
+        if progress is not None:
+            progress.close()
+    return summary
+
+
+def _ids_in(table: QueryTable, done: set[str]) -> Iterator[str]:
+    """Yield the ids of the table that are already done."""
+    for chunk in table.chunks(4096):
+        yield from (q for q in chunk.ids if q in done)

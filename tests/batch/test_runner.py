@@ -1,0 +1,114 @@
+"""plan_many and plan_to_file: rows equal direct env.plan calls, failures are rows."""
+
+import numpy as np
+import pytest
+import shapely
+
+import igpath
+from igpath.batch import plan_many, plan_to_file, read_results
+from igpath.batch.runner import BatchSummary, make_backend, make_recipe
+
+from .helpers import direct_row, random_queries, write_queries_csv
+
+
+def _check_equal_to_direct(env, rows, queries, method="igp", **kwargs):
+    by_id = {r.id: r for r in rows}
+    assert len(by_id) == len(rows) == len(queries)  # every id exactly once
+    for qid, start, goal in queries:
+        status, length, path, message = direct_row(env, start, goal, method, **kwargs)
+        row = by_id[qid]
+        assert row.status == status, qid
+        assert row.length == length, qid  # bit for bit, not approximately
+        assert row.message == " ".join(message.split())
+        np.testing.assert_array_equal(row.path if status == "success" else path[:0],
+                                      path if status == "success" else path[:0])
+
+
+@pytest.mark.parametrize("method", ["igp", "traditional"])
+def test_rows_equal_direct_plan_calls_bit_for_bit(dense_env, method):
+    queries = random_queries(240, seed=3)
+    rows = list(plan_many(dense_env, queries, method, workers=2))
+    _check_equal_to_direct(dense_env, rows, queries, method)
+    statuses = {r.status for r in rows}
+    assert {"success", "invalid"} <= statuses  # random points land inside obstacles too
+    if method == "traditional":
+        assert "failed" in statuses
+
+
+def test_options_reach_the_workers(dense_env):
+    queries = random_queries(40, seed=4)
+    rows = list(plan_many(dense_env, queries, "astar", workers=2, resolution=0.5))
+    _check_equal_to_direct(dense_env, rows, queries, "astar", resolution=0.5)
+
+
+def test_no_path_in_the_polygon_model_is_a_row():
+    ring = shapely.Polygon([(0, 0), (10, 0), (10, 10), (0, 10)],
+                           [[(3, 3), (7, 3), (7, 7), (3, 7)]])
+    env = igpath.Environment([ring], clearance=0.2)
+    queries = [("in", (-2, -2), (5, 5)), ("out", (-2, -2), (12, 12))]
+    rows = {r.id: r for r in plan_many(env, queries, "visgraph", model="polygon", workers=1)}
+    assert rows["in"].status == "no_path" and rows["in"].message
+    assert rows["out"].status == "success"
+    _check_equal_to_direct(env, list(rows.values()), queries, "visgraph", obstacles="polygon")
+
+
+def test_timeout_is_a_row(dense_env):
+    queries = random_queries(30, seed=5)
+    rows = list(plan_many(dense_env, queries, "astar", workers=2, resolution=0.25,
+                          time_limit=1e-6))
+    assert len(rows) == 30
+    timed_out = [r for r in rows if r.status == "timeout"]
+    assert timed_out and all(r.message and r.waypoints == 0 for r in timed_out)
+
+
+def test_a_planner_that_raises_is_an_error_row(dense_env, monkeypatch):
+    recipe = make_recipe(dense_env)
+    prepared = recipe.build()
+
+    def broken(*args, **kwargs):
+        raise ZeroDivisionError("a bug")
+
+    monkeypatch.setattr(prepared.env, "plan", broken)
+    row = prepared.plan("x", np.array([1.0, 1.0]), np.array([2.0, 2.0]))
+    assert row.status == "error" and row.message == "ZeroDivisionError: a bug"
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    ({"method": "nope"}, "method"),
+    ({"resolution": -1.0, "method": "astar"}, "resolution"),
+    ({"shortcut": True, "method": "astar"}, "unknown option 'shortcut'"),
+    ({"time_limit": 0}, "time_limit"),
+    ({"model": "polygon"}, "obstacles|model"),
+    ({"workers": 0}, "workers"),
+    ({"clearance": 1.0}, "clearance"),
+])
+def test_bad_settings_raise_before_planning(dense_env, kwargs, match):
+    with pytest.raises(igpath.InvalidInputError, match=match):
+        list(plan_many(dense_env, random_queries(3), **kwargs))
+
+
+def test_plan_many_refuses_a_non_environment():
+    with pytest.raises(igpath.InvalidInputError, match="expected an igpath.Environment"):
+        plan_many([[(0, 0), (1, 0), (1, 1)]], random_queries(2))
+
+
+def test_plan_to_file_then_resume_gives_every_id_once(dense_env, tmp_path):
+    queries = random_queries(120, seed=6)
+    qfile = write_queries_csv(tmp_path / "q.csv", queries)
+    out = tmp_path / "r.csv"
+    first = plan_to_file(dense_env, write_queries_csv(tmp_path / "half.csv", queries[:50]),
+                         out, workers=2)
+    assert isinstance(first, BatchSummary) and first.written == 50 and first.skipped == 0
+    again = plan_to_file(dense_env, qfile, out, workers=2, resume=True)
+    assert again.skipped == 50 and again.written == 70
+    assert sum(again.earlier.values()) == 50
+    rows = read_results(out)
+    _check_equal_to_direct(dense_env, rows, queries)
+    nothing = plan_to_file(dense_env, qfile, out, workers=1, resume=True)
+    assert nothing.written == 0 and nothing.skipped == 120
+    assert len(read_results(out)) == 120
+
+
+def test_make_backend_defaults_to_the_local_pool():
+    backend = make_backend()
+    assert backend.name == "local" and backend.workers >= 1
