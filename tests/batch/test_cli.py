@@ -1,0 +1,202 @@
+"""``igpath batch`` end to end: through cli.main and ``python -m igpath`` subprocesses."""
+
+import csv
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from igpath.batch import read_results
+from igpath.cli import main
+from igpath.io.geoenv import GeoEnvironment
+from igpath.io.geojson import read_geojson
+
+from .helpers import direct_row, random_queries, write_queries_csv, write_scenario_json
+
+EXAMPLE = Path(__file__).parents[2] / "examples" / "heathrow-illustrative.geojson"
+SRC = str(Path(__file__).parents[2] / "src")
+
+
+def _env():
+    env = dict(os.environ)
+    env["PYTHONPATH"] = SRC + os.pathsep + env.get("PYTHONPATH", "")
+    return env
+
+
+@pytest.fixture()
+def files(tmp_path, dense_scenario):
+    scenario = write_scenario_json(tmp_path / "scenario.json", dense_scenario)
+    queries = random_queries(150, seed=11)
+    return scenario, write_queries_csv(tmp_path / "q.csv", queries), queries
+
+
+def test_batch_writes_every_row_equal_to_direct_plans(files, tmp_path, dense_env, capsys):
+    scenario, qfile, queries = files
+    out = tmp_path / "r.csv"
+    code = main(["batch", str(scenario), str(qfile), "-o", str(out), "--workers", "2"])
+    text = capsys.readouterr()
+    assert code == 1  # some random end points lie inside obstacles: invalid rows
+    assert "wrote 150 rows" in text.out and "invalid" in text.out and "success" in text.out
+    assert text.err == ""  # no progress bar when stderr is not a terminal
+    with out.open() as fh:
+        assert next(csv.reader(fh)) == ["id", "status", "length", "cost", "waypoints",
+                                        "seconds", "message", "path"]
+    rows = {r.id: r for r in read_results(out)}
+    assert len(rows) == 150
+    for qid, start, goal in queries:
+        status, length, path, _ = direct_row(dense_env, start, goal)
+        assert rows[qid].status == status and rows[qid].length == length
+        if status == "success":
+            np.testing.assert_array_equal(rows[qid].path, path)
+
+
+def test_all_successful_exits_0_and_method_options(tmp_path, capsys):
+    scenario = tmp_path / "s.json"
+    scenario.write_text(json.dumps({"start": [0, 0], "goal": [1, 1], "clearance": 0.5,
+                                    "obstacles": [[[4, -1], [6, -1], [6, 1], [4, 1]]]}))
+    qfile = write_queries_csv(tmp_path / "q.csv", [("a", (0, 0), (10, 0)),
+                                                   ("b", (0, 3), (10, -3))])
+    out = tmp_path / "r.csv"
+    assert main(["batch", str(scenario), str(qfile), "-o", str(out), "--method", "visgraph",
+                 "--clearance", "0.25", "--workers", "1"]) == 0
+    assert {r.status for r in read_results(out)} == {"success"}
+
+
+@pytest.mark.parametrize("extra, match", [
+    (["--method", "nope"], "invalid choice"),
+    (["--workers", "0"], "must be >= 1"),
+    (["--model", "polygon"], "supports only"),
+    (["--time-limit", "-1"], "time_limit"),
+])
+def test_bad_options_exit_2_and_write_nothing(files, tmp_path, capsys, extra, match):
+    scenario, qfile, _ = files
+    out = tmp_path / "r.csv"
+    with pytest.raises(SystemExit) if "choice" in match or ">=" in match else _nothing() as e:
+        code = main(["batch", str(scenario), str(qfile), "-o", str(out), *extra])
+    if e is None:
+        assert code == 2
+    assert match in capsys.readouterr().err
+    assert not out.exists()
+
+
+class _nothing:
+    def __enter__(self):
+        return None
+
+    def __exit__(self, *exc):
+        return False
+
+
+def test_bad_query_file_exits_2_naming_row_and_column(files, tmp_path, capsys):
+    scenario, qfile, _ = files
+    lines = qfile.read_text().splitlines()
+    lines[37] = lines[37].replace(",", ",x", 1)
+    qfile.write_text("\n".join(lines) + "\n")
+    out = tmp_path / "r.csv"
+    assert main(["batch", str(scenario), str(qfile), "-o", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "row 37 (line 38), column start_x" in err and err.count("\n") == 1
+    assert not out.exists()
+
+
+def test_geojson_results_need_a_geographic_scenario(files, tmp_path, capsys):
+    scenario, qfile, _ = files
+    assert main(["batch", str(scenario), str(qfile), "-o", str(tmp_path / "r.geojson")]) == 2
+    assert "need a geographic scenario" in capsys.readouterr().err
+
+
+def test_geographic_batch_equals_single_plans(tmp_path, capsys):
+    qfile = tmp_path / "q.csv"
+    qfile.write_text("id,start_lon,start_lat,goal_lon,goal_lat\n"
+                     "west-east,-0.5060,51.4720,-0.4180,51.4715\n"
+                     "east-west,-0.4180,51.4715,-0.5060,51.4720\n"
+                     "short,-0.5060,51.4720,-0.5050,51.4725\n")
+    out = tmp_path / "r.geojson"
+    assert main(["batch", str(EXAMPLE), str(qfile), "-o", str(out), "--clearance", "30",
+                 "--workers", "2"]) == 0
+    data = json.loads(out.read_text())
+    assert data["type"] == "FeatureCollection" and len(data["features"]) == 3
+    rows = {r.id: r for r in read_results(out)}
+    scenario = read_geojson(EXAMPLE)
+    for qid, s, g in (("west-east", (-0.5060, 51.4720), (-0.4180, 51.4715)),
+                      ("east-west", (-0.4180, 51.4715), (-0.5060, 51.4720))):
+        direct = GeoEnvironment(scenario, 30.0, start=s, goal=g).plan()
+        assert rows[qid].status == "success" and rows[qid].length == direct.result.length
+        np.testing.assert_array_equal(rows[qid].path, direct.lonlat)
+    assert main(["batch", str(EXAMPLE), str(qfile), "-o", str(tmp_path / "r.csv")]) == 0
+
+
+def _wait_for_rows(path, n, proc, timeout=60.0):
+    t0 = time.monotonic()
+    while time.monotonic() - t0 < timeout:
+        if path.exists() and path.read_text().count("\n") > n:
+            return
+        if proc.poll() is not None:
+            pytest.fail(f"batch ended early: {proc.communicate()}")
+        time.sleep(0.05)
+    pytest.fail("no rows appeared")
+
+
+def test_ctrl_c_leaves_a_valid_file_and_resume_adds_the_rest(tmp_path, dense_scenario):
+    scenario = write_scenario_json(tmp_path / "scenario.json", dense_scenario)
+    queries = random_queries(2500, seed=12)
+    qfile = write_queries_csv(tmp_path / "q.csv", queries)
+    out = tmp_path / "r.csv"
+    cmd = [sys.executable, "-m", "igpath", "batch", str(scenario), str(qfile), "-o", str(out),
+           "--workers", "2"]
+    proc = subprocess.Popen(cmd, env=_env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True, cwd=tmp_path)
+    try:
+        _wait_for_rows(out, 100, proc)
+        proc.send_signal(signal.SIGINT)
+        stdout, stderr = proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    assert proc.returncode == 130, stderr
+    assert "interrupted" in stderr and "--resume" in stderr and "Traceback" not in stderr
+    partial = read_results(out)  # a valid file of complete rows
+    assert 100 <= len(partial) < 2500
+    assert len({r.id for r in partial}) == len(partial)
+    done = subprocess.run(cmd + ["--resume"], env=_env(), capture_output=True, text=True,
+                          timeout=120, cwd=tmp_path)
+    assert done.returncode in (0, 1), done.stderr
+    assert f"{len(partial):,} already there, skipped" in done.stdout
+    ids = [r.id for r in read_results(out)]
+    assert sorted(ids) == sorted(q[0] for q in queries)  # every id exactly once
+
+
+def test_progress_bar_on_a_terminal(files, tmp_path):
+    pty = pytest.importorskip("pty")
+    scenario, qfile, _ = files
+    leader, follower = pty.openpty()
+    try:
+        proc = subprocess.run(
+            [sys.executable, "-m", "igpath", "batch", str(scenario), str(qfile), "-o",
+             str(tmp_path / "r.csv"), "--workers", "1"],
+            env=_env(), stdout=subprocess.PIPE, stderr=follower, timeout=120)
+        os.close(follower)
+        follower = None
+        seen = b""
+        while True:
+            try:
+                chunk = os.read(leader, 4096)
+            except OSError:
+                break
+            if not chunk:
+                break
+            seen += chunk
+    finally:
+        if follower is not None:
+            os.close(follower)
+        os.close(leader)
+    assert proc.returncode == 1
+    text = seen.decode()
+    assert "150/150 rows" in text and "rows/s" in text
