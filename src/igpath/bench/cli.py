@@ -133,4 +133,7 @@ def add_bench_parser(subparsers: argparse._SubParsersAction) -> argparse.Argumen
     s.add_argument("--seed", type=int, default=1)
     s.add_argument("--no-plot", action="store_true", help="skip scale.png")
     s.set_defaults(func=_cmd_scale)
+
+    from .batch import add_batch_bench_parser
+    add_batch_bench_parser(sub)
     return bench
