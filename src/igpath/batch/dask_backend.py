@@ -12,7 +12,7 @@ Dask is an optional dependency (``pip install 'igpath[dask]'``), imported only h
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Callable, Iterable, Iterator
 from typing import Any
 
 from ..errors import InvalidInputError
@@ -85,6 +85,22 @@ class DaskBackend:
     def run(self, recipe: PlaneRecipe | GeoRecipe, chunks: Iterator[QueryChunk],
             encoding: str | None) -> Iterator[tuple[list[str], list[str], Any]]:
         """Yield ``(ids, statuses, payload)`` per chunk, in the order chunks finish."""
+        yield from self.map(_dask_chunk, ((chunk, encoding) for chunk in chunks),
+                            shared=recipe)
+
+    def map(self, fn: Callable[..., Any], items: Iterable[tuple], *, shared: Any = None
+            ) -> Iterator[Any]:
+        """Yield ``fn(shared, *item)`` (or ``fn(*item)``) per item, in the order they finish.
+
+        Parameters
+        ----------
+        fn : callable
+            A function importable on the workers.
+        items : iterable of tuple
+            Argument tuples, submitted a few per worker thread at a time.
+        shared : object, optional
+            Scattered once to every worker and passed first to every call.
+        """
         distributed = _distributed()
         client, cluster = self._client()
         futures: set[Any] = set()
@@ -93,21 +109,21 @@ class DaskBackend:
             if threads == 0:
                 client.wait_for_workers(1, timeout=self.timeout)
                 threads = sum(client.nthreads().values())
-            shared = client.scatter(recipe, broadcast=True, hash=False)
+            head = () if shared is None else (client.scatter(shared, broadcast=True,
+                                                             hash=False),)
             limit = max(1, threads) * self.in_flight
             queue = distributed.as_completed()
-            source = iter(chunks)
+            source = iter(items)
             exhausted = False
             while True:
                 while not exhausted and len(futures) < limit:
-                    chunk = next(source, None)
-                    if chunk is None:
+                    item = next(source, None)
+                    if item is None:
                         exhausted = True
                         break
-                    # pure=False: every chunk is its own task, re-run elsewhere if its worker
+                    # pure=False: every item is its own task, re-run elsewhere if its worker
                     # dies; retries cover a worker lost while sending the result back.
-                    future = client.submit(_dask_chunk, shared, chunk, encoding, pure=False,
-                                           retries=3)
+                    future = client.submit(fn, *head, *item, pure=False, retries=3)
                     futures.add(future)
                     queue.add(future)
                 if not futures:

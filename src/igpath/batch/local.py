@@ -12,7 +12,7 @@ import multiprocessing
 import os
 import signal
 import threading
-from collections.abc import Iterator
+from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from typing import Any
 
@@ -45,10 +45,14 @@ def _start_method() -> str:
     return "spawn"
 
 
-def _init_worker(recipe: PlaneRecipe | GeoRecipe) -> None:
+def _ignore_sigint() -> None:
     # Ctrl-C goes to the whole process group; the parent decides what to do, workers carry
     # on with their chunk until the parent shuts them down.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _init_worker(recipe: PlaneRecipe | GeoRecipe) -> None:
+    _ignore_sigint()
     global _RECIPE
     _RECIPE = recipe
     prepared_for(recipe)  # build the environment now, once
@@ -89,21 +93,39 @@ class LocalBackend:
         encoding : str or None
             Results suffix to encode rows for, or None for rows.
         """
+        items = ((chunk, encoding) for chunk in chunks)
+        yield from self.map(_run_chunk, items, initializer=_init_worker, initargs=(recipe,))
+
+    def map(self, fn: Callable[..., Any], items: Iterable[tuple], *,
+            initializer: Callable[..., None] | None = None, initargs: tuple = ()
+            ) -> Iterator[Any]:
+        """Yield ``fn(*item)`` for every item, computed in the pool, in the order they finish.
+
+        Parameters
+        ----------
+        fn : callable
+            A picklable (module-level) function.
+        items : iterable of tuple
+            Argument tuples, read as workers free up (a few per worker in flight).
+        initializer, initargs
+            Run once in each worker before its first item.
+        """
         context = multiprocessing.get_context(_start_method())
-        pool = ProcessPoolExecutor(self.workers, mp_context=context, initializer=_init_worker,
-                                   initargs=(recipe,))
+        pool = ProcessPoolExecutor(self.workers, mp_context=context,
+                                   initializer=initializer or _ignore_sigint,
+                                   initargs=initargs)
         pending: set[Future] = set()
         try:
             limit = self.workers * self.in_flight
-            source = iter(chunks)
+            source = iter(items)
             exhausted = False
             while True:
                 while not exhausted and len(pending) < limit:
-                    chunk = next(source, None)
-                    if chunk is None:
+                    item = next(source, None)
+                    if item is None:
                         exhausted = True
                         break
-                    pending.add(pool.submit(_run_chunk, chunk, encoding))
+                    pending.add(pool.submit(fn, *item))
                 if not pending:
                     return
                 done, pending = wait(pending, return_when=FIRST_COMPLETED)
