@@ -45,11 +45,13 @@ def _positive_int(text: str) -> int:
 
 def _cmd_paper(args: argparse.Namespace) -> int:
     from .figures import plot_paper
-    from .paper import DEFAULT_COVERAGES, run_paper
+    from .paper import DEFAULT_COVERAGES, DEFAULT_GAPS, run_paper
 
     coverages = tuple(args.coverage) if args.coverage else DEFAULT_COVERAGES
+    gaps = tuple(args.gap) if args.gap else DEFAULT_GAPS
     csv_path = run_paper(args.out, quick=args.quick, coverages=coverages, repeats=args.repeats,
-                         seed=args.seed, n_targets=args.targets, gap=args.gap)
+                         seed=args.seed, n_targets=args.targets, gaps=gaps, seeds=args.seeds,
+                         workers=args.workers, scheduler=args.scheduler)
     print(f"wrote {csv_path} and the scenario JSONs beside it")
     print((Path(args.out) / "summary.md").read_text(encoding="utf-8").rstrip())
     if not args.no_plot:
@@ -115,9 +117,16 @@ def add_bench_parser(subparsers: argparse._SubParsersAction) -> argparse.Argumen
     p.add_argument("--targets", type=_positive_int, default=None,
                    help="targets per environment (default 12; 3 with --quick)")
     p.add_argument("--seed", type=int, default=1)
-    p.add_argument("--gap", type=_positive_float, default=1.05,
-                   help="smallest distance between obstacles (default 1.05, just above twice "
-                        "the clearance 0.5)")
+    p.add_argument("--gap", type=_positive_float, action="append", metavar="G",
+                   help="smallest distance between obstacles (repeatable; default 3.0, the "
+                        "paper's setup where the unit-grid A* reaches every target, and 1.05, "
+                        "the 'tight' variant just above twice the clearance 0.5)")
+    p.add_argument("--seeds", type=_positive_int, default=1, metavar="N",
+                   help="run seeds SEED..SEED+N-1 (in parallel) and summarise over them")
+    p.add_argument("--workers", type=_positive_int, default=None, metavar="N",
+                   help="local worker processes for the seeds (default: every core)")
+    p.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                   help="run the seeds on Dask: 'local' or tcp://HOST:PORT")
     p.add_argument("--no-plot", action="store_true", help="skip the figures")
     p.set_defaults(func=_cmd_paper)
 

@@ -8,11 +8,18 @@ Environments (seeded, written to the output folder as scenario JSON):
 each at every requested coverage (share of the area inside an obstacle, before the clearance
 is added; default 20 % — our reading of the paper's figures — and a denser 30 %). Obstacles
 come from :func:`igpath.generate.random_obstacles` with radius ranges chosen per area; the
-count is the smallest prefix of the seeded sequence that reaches the coverage (the generator
-packs at most about 25 % into 40×40 with the default 1.05 gap, so the dense 40×40 variant
-reports the coverage it reached). ``gap`` (default 1.05, just above 2α) is the smallest
-distance between two obstacles: grown by α they never touch, but may leave channels far
-narrower than a grid cell.
+count is the smallest prefix of the seeded sequence that reaches the coverage (the area may
+fill up first: the 40×40 variants report the coverage they reached). ``gap`` is the smallest
+distance between two obstacles. The default, :data:`GAP` (3.0), is the setup the paper
+evidently had: its unit-grid A* found paths in its 40×40 area (Fig. 7), and at this gap ours
+reaches every target there (measured: 240 of 240 over seeds 1–10 at 20 % and 30 % asked,
+against 219 of 240 at 2.5). The tight gap, :data:`TIGHT_GAP` (1.05, just above 2α: grown
+obstacles never touch but leave channels 5 cm wide), runs too, as the variant named
+``-tight`` in the summary and figures.
+
+``seeds=N`` runs the study on N seeded sets of maps, each (environment, seed) a task on a
+local process pool or a Dask cluster (:mod:`igpath.batch`), and the summary gives the
+medians and spreads over seeds.
 
 Start (1, 1); targets along the diagonal at increasing distance, each moved to the nearest
 point at least 1.5 from every grown obstacle (so no method is failed by its endpoint alone).
@@ -37,6 +44,7 @@ import shapely
 
 from ..environment import Environment
 from ..generate import PAPER_START, random_obstacles
+from ..io.atomic import write_atomic
 from ..io.scenario_json import write_scenario
 from ..scenario import Scenario
 from .records import (
@@ -56,22 +64,33 @@ __all__ = [
     "make_environment",
     "pick_targets",
     "run_paper",
+    "run_environment",
     "PAPER_COLUMNS",
     "DEFAULT_COVERAGES",
     "CLEARANCE",
+    "GAP",
+    "TIGHT_GAP",
+    "DEFAULT_GAPS",
+    "seeds_summary_table",
 ]
 
 #: The paper's safety threshold α.
 CLEARANCE = 0.5
 #: Coverages run by default: our reading of the paper's environments, and a denser variant.
 DEFAULT_COVERAGES = (0.2, 0.3)
-#: Smallest gap between generated obstacles: above 2α, so grown obstacles stay apart.
-GAP = 1.05
+#: Smallest gap between generated obstacles: the paper's setup, where the unit-grid A* reaches
+#: every target (grown by α the channels are 2 wide, two grid cells).
+GAP = 3.0
+#: The tight variant: just above 2α, so grown obstacles stay apart by 5 cm.
+TIGHT_GAP = 1.05
+#: Gaps run by default: the paper's setup, and the tight variant.
+DEFAULT_GAPS = (GAP, TIGHT_GAP)
 #: Targets keep at least this distance from every grown obstacle.
 TARGET_MARGIN = 1.5
 
 PAPER_COLUMNS = [
-    "environment", "area", "coverage_target", "coverage", "obstacles", "env_seed", "scenario",
+    "environment", "area", "coverage_target", "coverage", "obstacles", "seed", "env_seed",
+    "gap", "scenario",
     "target_index", "target_x", "target_y", "distance", "label", "method", "options",
     "status", "length", "optimal_length", "ratio_to_optimum", "median_query_s", "min_query_s",
     "max_query_s", "repeats", "prepare_s", "waypoints", "min_clearance", "message", "path",
@@ -91,8 +110,11 @@ class EnvSpec:
 
     @property
     def name(self) -> str:
-        """E.g. ``40x40-c20``."""
-        return f"{self.area:g}x{self.area:g}-c{round(self.coverage * 100):d}"
+        """E.g. ``40x40-c20``; ``40x40-c20-tight`` at the tight gap, ``-gap2.5`` at others."""
+        base = f"{self.area:g}x{self.area:g}-c{round(self.coverage * 100):d}"
+        if self.gap == GAP:
+            return base
+        return base + ("-tight" if self.gap == TIGHT_GAP else f"-gap{self.gap:g}")
 
 
 def environment_specs(coverages: Sequence[float] = DEFAULT_COVERAGES,
@@ -104,8 +126,8 @@ def environment_specs(coverages: Sequence[float] = DEFAULT_COVERAGES,
     coverages : sequence of float
         Shares of the area to cover, each in (0, 0.6].
     gap : float
-        Smallest distance between two obstacles (default :data:`GAP`: just above 2α, so
-        grown obstacles never touch but can leave channels far narrower than a grid cell).
+        Smallest distance between two obstacles (default :data:`GAP`, the paper's setup;
+        :data:`TIGHT_GAP` leaves channels far narrower than a grid cell).
 
     Returns
     -------
@@ -231,7 +253,9 @@ def pick_targets(env: Environment, spec: EnvSpec, n_targets: int) -> list[np.nda
 
 def run_paper(out: str | Path, *, quick: bool = False,
               coverages: Sequence[float] = DEFAULT_COVERAGES, repeats: int | None = None,
-              seed: int = 1, n_targets: int | None = None, gap: float = GAP,
+              seed: int = 1, n_targets: int | None = None,
+              gaps: Sequence[float] = DEFAULT_GAPS, seeds: int = 1,
+              workers: int | None = None, scheduler: str | None = None,
               stream: TextIO | None = None) -> Path:
     """Run the sweep and write scenario JSONs, ``paper.csv`` and ``summary.md`` to ``out``.
 
@@ -246,11 +270,21 @@ def run_paper(out: str | Path, *, quick: bool = False,
     repeats : int, optional
         Repeats per query (default 7, or 2 when quick); the CSV keeps the median.
     seed : int
-        The run's seed (the maps and targets follow from it).
+        The run's (first) seed (the maps and targets follow from it).
     n_targets : int, optional
         Targets per environment (default 12, or 3 when quick).
-    gap : float
-        Smallest distance between generated obstacles (see :func:`environment_specs`).
+    gaps : sequence of float
+        Smallest distances between generated obstacles, one set of environments each
+        (default: the paper's setup :data:`GAP` and the tight variant :data:`TIGHT_GAP`).
+    seeds : int
+        Seeds ``seed, seed + 1, ...`` to run. With more than one (or with ``workers`` or
+        ``scheduler``) every (environment, seed) is a task on :mod:`igpath.batch`'s
+        back-ends, ``paper.csv`` keeps the first seed (for the figures), ``seeds.csv``
+        every seed, and ``summary.md`` adds medians and spreads over seeds.
+    workers : int, optional
+        Local worker processes (default: every core when run in parallel).
+    scheduler : str, optional
+        ``"local"`` or a ``dask.distributed`` scheduler address.
     stream : file, optional
         Where the progress bar goes (default stderr).
 
@@ -259,43 +293,104 @@ def run_paper(out: str | Path, *, quick: bool = False,
     pathlib.Path
         The CSV written.
     """
+    from ..errors import InvalidInputError
+
     out, repeats = prepare_run(out, repeats, 2 if quick else 7)
     n_targets = n_targets if n_targets is not None else (3 if quick else 12)
+    if isinstance(seeds, bool) or not isinstance(seeds, int) or seeds < 1:
+        raise InvalidInputError(f"seeds: must be a whole number >= 1, got {seeds!r}")
     methods, notes = benchmark_methods()
-    specs = environment_specs(coverages, gap)
-    built = []
-    for spec in specs:
-        env, scenario, targets = make_environment(spec, seed, n_targets)
-        file = f"scenario-{spec.name}.json"
+    specs = [spec for gap in gaps for spec in environment_specs(coverages, gap)]
+    tasks = [(spec, s, n_targets, repeats) for s in range(seed, seed + seeds) for spec in specs]
+    parallel = seeds > 1 or workers is not None or scheduler is not None
+    rows: list[dict] = []
+    if not parallel:
+        progress = Progress(len(specs) * n_targets * len(methods), stream)
+        outcomes = (run_environment(*task, progress=progress) for task in tasks)
+        timing = "query only (planner prepared once per environment, see prepare_s); " \
+                 "median over repeats"
+    else:
+        from ..batch.runner import make_backend
+
+        backend = make_backend(workers, scheduler)
+        progress = Progress(len(tasks), stream)
+        outcomes = backend.map(run_environment, tasks)
+        timing = (f"query only (planner prepared once per environment, see prepare_s); "
+                  f"median over repeats; environments run in parallel on {backend.name} "
+                  f"workers ({backend.workers or 'cluster'}), so times include their "
+                  "contention")
+    for spec, s, scenario, env_rows in outcomes:
+        file = f"scenario-{spec.name}.json" if s == seed else f"scenario-{spec.name}-s{s}.json"
         write_scenario(scenario, out / file)
-        built.append((spec, env, scenario, targets, file))
-    progress = Progress(sum(len(b[3]) for b in built) * len(methods), stream)
-    rows = []
-    for spec, env, scenario, targets, file in built:
-        prepare = _prepare_all(env, methods)
-        for index, target in enumerate(targets):
-            results = {}
-            for m in methods:
-                results[m.label] = time_method(env, m, scenario.start, target, repeats,
-                                               time_limit=120.0)
-                progress.step(f"{spec.name} target {index + 1} {m.label}")
-            opt = results.get("visgraph")
-            optimum = opt.result.length if opt is not None and opt.result.success else math.nan
-            for m in methods:
-                rows.append(_row(spec, scenario, file, index, target, m, results[m.label],
-                                 prepare[m.label], optimum, repeats))
-    header = provenance(benchmark="igpath bench paper", seed=seed, repeats=repeats,
+        for r in env_rows:
+            r["scenario"] = file
+        rows.extend(env_rows)
+        if parallel:
+            progress.step(f"{spec.name} seed {s}")
+    order = {(spec.name, s): k for k, (spec, s, _, _) in enumerate(tasks)}
+    rows.sort(key=lambda r: (order[(r["environment"], r["seed"])], r["target_index"]))
+    header = provenance(benchmark="igpath bench paper", seed=seed, seeds=seeds, repeats=repeats,
                         quick=quick, coverages=",".join(f"{c:g}" for c in coverages),
-                        gap=f"{gap:g}",
+                        gap=",".join(f"{g:g}" for g in gaps),
                         clearance=f"{CLEARANCE:g} (inflate)", targets=n_targets,
-                        methods=",".join(m.label for m in methods),
-                        timing="query only (planner prepared once per environment, "
-                               "see prepare_s); median over repeats",
+                        methods=",".join(m.label for m in methods), timing=timing,
                         notes=" | ".join(notes) if notes else "none")
     csv_path = out / "paper.csv"
-    write_csv(csv_path, header, rows, PAPER_COLUMNS)
-    (out / "summary.md").write_text(summary_table(rows) + "\n", encoding="utf-8")
+    first = [r for r in rows if r["seed"] == seed]
+    write_csv(csv_path, header, first, PAPER_COLUMNS)
+    summary = summary_table(first)
+    if parallel and seeds > 1:
+        from .paper_seeds import seeds_summary_table
+
+        write_csv(out / "seeds.csv", header, rows, PAPER_COLUMNS)
+        summary = (f"Seed {seed} (paper.csv, the figures):\n\n{summary}\n\n"
+                   f"Over seeds {seed}..{seed + seeds - 1} (seeds.csv):\n\n"
+                   f"{seeds_summary_table(rows)}")
+    write_atomic(out / "summary.md", summary + "\n")
     return csv_path
+
+
+def run_environment(spec: EnvSpec, seed: int, n_targets: int, repeats: int,
+                    progress: Progress | None = None) -> tuple[EnvSpec, int, Scenario, list]:
+    """Build one seeded environment and time every method on its targets.
+
+    Parameters
+    ----------
+    spec : EnvSpec
+        The environment.
+    seed : int
+        The seed its map and targets follow from.
+    n_targets : int
+        Targets.
+    repeats : int
+        Repeats per query.
+    progress : Progress, optional
+        Told of every query timed.
+
+    Returns
+    -------
+    spec, seed, scenario, rows
+        The rows (one per target and method; ``scenario`` is filled in by the caller).
+    """
+    methods, _ = benchmark_methods()
+    env, scenario, targets = make_environment(spec, seed, n_targets)
+    prepare = _prepare_all(env, methods)
+    rows = []
+    for index, target in enumerate(targets):
+        results = {}
+        for m in methods:
+            results[m.label] = time_method(env, m, scenario.start, target, repeats,
+                                           time_limit=120.0)
+            if progress is not None:
+                progress.step(f"{spec.name} target {index + 1} {m.label}")
+        opt = results.get("visgraph")
+        optimum = opt.result.length if opt is not None and opt.result.success else math.nan
+        for m in methods:
+            row = _row(spec, scenario, "", index, target, m, results[m.label],
+                       prepare[m.label], optimum, repeats)
+            row["seed"] = seed
+            rows.append(row)
+    return spec, seed, scenario, rows
 
 
 def _prepare_all(env: Environment, methods: Sequence[MethodSpec]) -> dict[str, float]:
@@ -316,7 +411,7 @@ def _row(spec: EnvSpec, scenario: Scenario, file: str, index: int, target: np.nd
     return {
         "environment": spec.name, "area": spec.area, "coverage_target": spec.coverage,
         "coverage": float(scenario.extra["coverage"]), "obstacles": len(scenario.obstacles),
-        "env_seed": scenario.extra["seed"], "scenario": file, "target_index": index,
+        "env_seed": scenario.extra["seed"], "gap": spec.gap, "scenario": file, "target_index": index,
         "target_x": float(target[0]), "target_y": float(target[1]),
         "distance": float(np.hypot(*(target - scenario.start))),
         "label": m.label, "method": m.method, "options": json.dumps(m.options, sort_keys=True),
