@@ -71,7 +71,6 @@ __all__ = [
     "GAP",
     "TIGHT_GAP",
     "DEFAULT_GAPS",
-    "seeds_summary_table",
 ]
 
 #: The paper's safety threshold α.
@@ -411,7 +410,8 @@ def _row(spec: EnvSpec, scenario: Scenario, file: str, index: int, target: np.nd
     return {
         "environment": spec.name, "area": spec.area, "coverage_target": spec.coverage,
         "coverage": float(scenario.extra["coverage"]), "obstacles": len(scenario.obstacles),
-        "env_seed": scenario.extra["seed"], "gap": spec.gap, "scenario": file, "target_index": index,
+        "env_seed": scenario.extra["seed"], "gap": spec.gap, "scenario": file,
+        "target_index": index,
         "target_x": float(target[0]), "target_y": float(target[1]),
         "distance": float(np.hypot(*(target - scenario.start))),
         "label": m.label, "method": m.method, "options": json.dumps(m.options, sort_keys=True),
