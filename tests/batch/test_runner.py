@@ -49,7 +49,7 @@ def test_no_path_in_the_polygon_model_is_a_row():
     rows = {r.id: r for r in plan_many(env, queries, "visgraph", model="polygon", workers=1)}
     assert rows["in"].status == "no_path" and rows["in"].message
     assert rows["out"].status == "success"
-    _check_equal_to_direct(env, list(rows.values()), queries, "visgraph", obstacles="polygon")
+    _check_equal_to_direct(env, list(rows.values()), queries, "visgraph", model="polygon")
 
 
 def test_timeout_is_a_row(dense_env):

@@ -9,7 +9,6 @@ deterministic, so a worker's answers equal the caller's own ``env.plan`` calls b
 
 from __future__ import annotations
 
-import inspect
 import time
 import uuid
 from dataclasses import dataclass, field
@@ -42,18 +41,10 @@ class PlanSettings:
         """Return the keyword arguments of ``Environment.plan`` (besides start and goal)."""
         kwargs: dict[str, Any] = dict(self.options)
         if self.model is not None:
-            kwargs[_model_keyword()] = self.model
+            kwargs["model"] = self.model
         if self.time_limit is not None:
             kwargs["time_limit"] = self.time_limit
         return kwargs
-
-
-def _model_keyword() -> str:
-    """Return the name ``Environment.plan`` gives the obstacle model (``model``/``obstacles``)."""
-    from ..environment import Environment
-
-    params = inspect.signature(Environment.plan).parameters
-    return "model" if "model" in params else "obstacles"
 
 
 def _new_key() -> str:
@@ -88,10 +79,9 @@ class PlaneRecipe:
         -------
         PlaneRecipe
         """
-        # Environment keeps its inputs; the batch rebuilds from them in each worker.
-        raw = env._raw_obstacles  # noqa: SLF001 - the constructor's own input, kept as given
-        return cls(tuple(raw), env.clearance, str(env.safety.value), env.bounds,
-                   env._arc_segments, settings)  # noqa: SLF001
+        ws = env.workspace  # immutable, and it keeps its inputs as given
+        return cls(tuple(ws.input_polygons), ws.clearance, str(ws.safety.value), ws.bounds,
+                   ws.arc_segments, settings)
 
     def build(self) -> Prepared:
         """Build the environment (and prepare the method's planner) in this process."""
@@ -142,10 +132,10 @@ class Prepared:
 
     def _prepare_planner(self, env: Environment) -> None:
         """Prepare the method's planner now, once, rather than on the first query."""
-        from ..planning.base import PlanningFailure
+        from ..errors import PlanningFailure
 
         settings = self.recipe.settings
-        model = {_model_keyword(): settings.model} if settings.model is not None else {}
+        model = {"model": settings.model} if settings.model is not None else {}
         try:
             env.planner(settings.method, **model, **dict(settings.options))
         except (PlanningFailure, InvalidInputError):
@@ -170,7 +160,7 @@ class Prepared:
 
         recipe = self.recipe
         assert isinstance(recipe, GeoRecipe)
-        kwargs = {k: v for k, v in self._kwargs.items() if k not in ("model", "obstacles")}
+        kwargs = {k: v for k, v in self._kwargs.items() if k != "model"}
         genv = GeoEnvironment(recipe.scenario, recipe.clearance, start=start, goal=goal)
         res = genv.plan(recipe.settings.method, **kwargs)
         return row_from_result(qid, res.result, time.perf_counter() - t0,

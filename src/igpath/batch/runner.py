@@ -93,17 +93,19 @@ def make_recipe(env: Any, method: str = "igp", *, model: str | None = None,
         On an unknown method, option or model, or a bad time limit.
     """
     from ..environment import Environment
+    from ..errors import PlanningFailure
     from ..io.geojson import GeoScenario
-    from ..planning.base import PlanningFailure
+    from ..options import QueryOptions
     from ..planning.registry import planner_class
-    from .recipe import _model_keyword
 
-    settings = PlanSettings(method, None if model is None else str(getattr(model, "value", model)),
-                            _time_limit(time_limit), tuple(sorted(options.items())))
+    given = {"time_limit": time_limit} | ({} if model is None else {"model": model})
+    query = QueryOptions.from_mapping(given)  # the one conversion every entry point uses
+    settings = PlanSettings(method, None if model is None else query.model.value,
+                            query.time_limit, tuple(sorted(options.items())))
     if isinstance(env, Environment):
         if clearance is not None:
             raise InvalidInputError("clearance: set it on the Environment, not the batch")
-        extra = {_model_keyword(): settings.model} if settings.model is not None else {}
+        extra = {"model": settings.model} if settings.model is not None else {}
         try:  # checks the method, model and every option exactly as env.plan would
             env.planner(method, **extra, **options)
         except PlanningFailure:
@@ -113,7 +115,7 @@ def make_recipe(env: Any, method: str = "igp", *, model: str | None = None,
         if settings.model not in (None, "hull"):
             raise InvalidInputError("model: geographic zones are flown around as convex "
                                     "covers; only 'hull' is supported there")
-        planner_class(method).check_options(options)
+        planner_class(method).parse_options(options)
         value = 0.5 if clearance is None else clearance
         if isinstance(value, bool) or not isinstance(value, int | float) or \
                 not math.isfinite(value) or value < 0:
@@ -122,15 +124,6 @@ def make_recipe(env: Any, method: str = "igp", *, model: str | None = None,
         return GeoRecipe(env, float(value), settings)
     raise InvalidInputError(f"env: expected an igpath.Environment or a GeoScenario, got "
                             f"{type(env).__name__}")
-
-
-def _time_limit(value: Any) -> float | None:
-    if value is None:
-        return None
-    if isinstance(value, bool) or not isinstance(value, int | float) or not value > 0 \
-            or not math.isfinite(value):
-        raise InvalidInputError(f"time_limit: must be > 0 seconds, got {value!r}")
-    return float(value)
 
 
 def make_backend(workers: int | None = None, scheduler: str | None = None) -> Any:
