@@ -17,7 +17,13 @@ from igpath.cli import main
 from igpath.io.geoenv import GeoEnvironment
 from igpath.io.geojson import read_geojson
 
-from .helpers import direct_row, random_queries, write_queries_csv, write_scenario_json
+from .helpers import (
+    direct_row,
+    pyarrow_or_skip,
+    random_queries,
+    write_queries_csv,
+    write_scenario_json,
+)
 
 EXAMPLE = Path(__file__).parents[2] / "examples" / "heathrow-illustrative.geojson"
 SRC = str(Path(__file__).parents[2] / "src")
@@ -200,3 +206,29 @@ def test_progress_bar_on_a_terminal(files, tmp_path):
     assert proc.returncode == 1
     text = seen.decode()
     assert "150/150 rows" in text and "rows/s" in text
+
+
+def test_parquet_queries_to_parquet_results_then_resume(tmp_path, dense_scenario, dense_env,
+                                                        capsys):
+    pa, pq = pyarrow_or_skip()
+    scenario = write_scenario_json(tmp_path / "scenario.json", dense_scenario)
+    queries = random_queries(60, seed=13)
+    columns = {"id": [q for q, _, _ in queries],
+               "start_x": [s[0] for _, s, _ in queries], "start_y": [s[1] for _, s, _ in queries],
+               "goal_x": [g[0] for _, _, g in queries], "goal_y": [g[1] for _, _, g in queries]}
+    half = tmp_path / "half.parquet"
+    pq.write_table(pa.table({k: v[:25] for k, v in columns.items()}), half)
+    full = tmp_path / "q.parquet"
+    pq.write_table(pa.table(columns), full)
+    out = tmp_path / "r.parquet"
+    assert main(["batch", str(scenario), str(half), "-o", str(out), "--workers", "2"]) in (0, 1)
+    assert main(["batch", str(scenario), str(full), "-o", str(out), "--workers", "2",
+                 "--resume"]) in (0, 1)
+    assert "25 already there, skipped" in capsys.readouterr().out
+    rows = {r.id: r for r in read_results(out)}
+    assert len(rows) == len(read_results(out)) == 60
+    for qid, start, goal in queries:
+        status, length, path, _ = direct_row(dense_env, start, goal)
+        assert rows[qid].status == status and rows[qid].length == length
+        if status == "success":
+            np.testing.assert_array_equal(rows[qid].path, path)
