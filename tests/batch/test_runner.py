@@ -112,3 +112,15 @@ def test_plan_to_file_then_resume_gives_every_id_once(dense_env, tmp_path):
 def test_make_backend_defaults_to_the_local_pool():
     backend = make_backend()
     assert backend.name == "local" and backend.workers >= 1
+
+
+def test_altitudes_go_to_env_plan_as_given():
+    # 3-D queries reach env.plan as 3-D points: planned where 3-D planning exists, else a
+    # row that says why; either way the row equals the direct call.
+    env = igpath.Environment([[(2, -1), (4, -1), (4, 1), (2, 1)]], clearance=0.0)
+    queries = [("a", (0, 0, 5), (6, 0, 5))]
+    rows = list(plan_many(env, queries, workers=1))
+    status, length, _, message = direct_row(env, (0, 0, 5), (6, 0, 5))
+    assert (rows[0].status, rows[0].length) == (status, length)
+    if status == "invalid":
+        assert "2-D" in rows[0].message
