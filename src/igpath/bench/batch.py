@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import statistics
 import time
 from pathlib import Path
@@ -121,6 +122,8 @@ def run_batch_bench(out: str | Path, *, quick: bool = False, queries: int | None
     from .paper import environment_specs, make_environment
 
     folder, rounds = prepare_run(out, rounds, 2 if quick else 5)
+    load_at_start = " ".join(f"{v:.2f}" for v in os.getloadavg()) \
+        if hasattr(os, "getloadavg") else "n/a"
     total = queries if queries is not None else (1200 if quick else 100_000)
     cores = default_workers()
     counts = workers or tuple(sorted({1, 2, *range(3, min(cores, 8) + 1)}))
@@ -151,6 +154,7 @@ def run_batch_bench(out: str | Path, *, quick: bool = False, queries: int | None
                         rounds=rounds, workers=",".join(map(str, counts)),
                         environment=f"{spec.name} ({len(scenario.obstacles)} obstacles, "
                                     f"gap {spec.gap:g}, clearance 0.5 inflate)",
+                        load_average_start=load_at_start,
                         method="igp", bars=f"2 workers >= {SPEEDUP_BAR}x 1 worker; overhead "
                                            f"<= {OVERHEAD_BAR:.0%}")
     csv_path = folder / "batch.csv"
@@ -159,8 +163,9 @@ def run_batch_bench(out: str | Path, *, quick: bool = False, queries: int | None
              f"{total:,} queries (igp, all end points free) on {spec.name}, "
              f"{len(scenario.obstacles)} obstacles; {rounds} rounds, each planned every way "
              f"side by side; medians over rounds. {header['cpus']} CPUs, load average "
-             f"{header['load_average']} at the end; igpath {header['igpath']} "
-             f"({header['revision']}), {header['date_utc']}.", "", summary, ""]
+             f"{load_at_start} at the start and {header['load_average']} at the end; "
+             f"igpath {header['igpath']} ({header['revision']}), {header['date_utc']}.", "",
+             summary, ""]
     (folder / "summary-batch.md").write_text("\n".join(lines), encoding="utf-8")
     return csv_path, met
 
