@@ -37,7 +37,13 @@ SPEEDUP_BAR = 1.7
 OVERHEAD_BAR = 0.10
 
 BATCH_COLUMNS = ["round", "config", "workers", "queries", "seconds", "rows_per_second",
-                 "per_query_ms", "successes"]
+                 "per_query_ms", "cpu_ms_per_query", "successes"]
+
+
+def _cpu() -> float:
+    """CPU seconds of this process and of its finished children (the pool's workers)."""
+    t = os.times()
+    return t.user + t.system + t.children_user + t.children_system
 
 
 def random_free_queries(env: Environment, n: int, seed: int, area: float = 40.0
@@ -73,22 +79,23 @@ def random_free_queries(env: Environment, n: int, seed: int, area: float = 40.0
             for i in range(n)]
 
 
-def _loop(env: Environment, queries: list) -> tuple[float, int]:
-    t0 = time.perf_counter()
+def _loop(env: Environment, queries: list) -> tuple[float, float, int]:
+    t0, c0 = time.perf_counter(), _cpu()
     ok = 0
     for _, start, goal in queries:
         ok += env.plan(start, goal).success
-    return time.perf_counter() - t0, ok
+    return time.perf_counter() - t0, _cpu() - c0, ok
 
 
-def _batch(env: Environment, queries: list, workers: int, out: Path) -> tuple[float, int]:
+def _batch(env: Environment, queries: list, workers: int, out: Path
+           ) -> tuple[float, float, int]:
     from ..batch import plan_to_file
     from ..batch.queries import QueryList
 
     table = QueryList(queries)  # in memory: the file reading is not what is measured
-    t0 = time.perf_counter()
-    summary = plan_to_file(env, table, out, workers=workers)
-    return time.perf_counter() - t0, summary.statuses.get("success", 0)
+    t0, c0 = time.perf_counter(), _cpu()
+    summary = plan_to_file(env, table, out, workers=workers)  # joins its workers
+    return time.perf_counter() - t0, _cpu() - c0, summary.statuses.get("success", 0)
 
 
 def run_batch_bench(out: str | Path, *, quick: bool = False, queries: int | None = None,
@@ -139,12 +146,13 @@ def run_batch_bench(out: str | Path, *, quick: bool = False, queries: int | None
         configs = [("loop", 0)] + [(f"batch-{w}", w) for w in counts]
         for name, w in configs:
             if name == "loop":
-                seconds, ok = _loop(env, part)
+                seconds, cpu, ok = _loop(env, part)
             else:
-                seconds, ok = _batch(env, part, w, folder / "batch-rows.csv")
+                seconds, cpu, ok = _batch(env, part, w, folder / "batch-rows.csv")
             rows.append({"round": r, "config": name, "workers": w, "queries": len(part),
                          "seconds": seconds, "rows_per_second": len(part) / seconds,
-                         "per_query_ms": seconds / len(part) * 1e3, "successes": ok})
+                         "per_query_ms": seconds / len(part) * 1e3,
+                         "cpu_ms_per_query": cpu / len(part) * 1e3, "successes": ok})
             if stream is not None:
                 print(f"round {r + 1}/{rounds} {name}: {len(part) / seconds:,.0f} rows/s",
                       file=stream, flush=True)
@@ -170,6 +178,13 @@ def run_batch_bench(out: str | Path, *, quick: bool = False, queries: int | None
     return csv_path, met
 
 
+def _num(value: object) -> float:
+    try:
+        return float(value)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        return math.nan
+
+
 def summary_table(rows: list[dict], cores: int) -> tuple[str, bool]:
     """Return the Markdown table of medians over rounds, and whether the bars were met.
 
@@ -191,6 +206,8 @@ def summary_table(rows: list[dict], cores: int) -> tuple[str, bool]:
             for c, rs in configs.items()}
     per_query = {c: statistics.median(float(x["per_query_ms"]) for x in rs)
                  for c, rs in configs.items()}
+    cpu = {c: statistics.median(_num(x.get("cpu_ms_per_query")) for x in rs)
+           for c, rs in configs.items()}
     one = rate.get("batch-1", math.nan)
     # Overhead per round (same queries, one after the other), then the median.
     rounds = {int(r["round"]) for r in rows}
@@ -200,8 +217,9 @@ def summary_table(rows: list[dict], cores: int) -> tuple[str, bool]:
         if "loop" in by and "batch-1" in by:
             overheads.append(by["batch-1"] / by["loop"] - 1.0)
     overhead = statistics.median(overheads) if overheads else math.nan
-    lines = ["| run | workers | rows/s | ms per query | speed-up vs 1 worker | note |",
-             "|---|---|---|---|---|---|"]
+    lines = ["| run | workers | rows/s | ms per query (wall) | CPU ms per query (all "
+             "processes) | speed-up vs 1 worker | note |",
+             "|---|---|---|---|---|---|---|"]
     for c in configs:
         w = int(configs[c][0]["workers"])
         note = ""
@@ -215,7 +233,8 @@ def summary_table(rows: list[dict], cores: int) -> tuple[str, bool]:
             note = f"more workers than the {cores} cores"
         speedup = rate[c] / one if c != "loop" else math.nan
         lines.append(f"| {c} | {w or '–'} | {rate[c]:,.0f} | {per_query[c]:.3f} | "
-                     f"{'–' if math.isnan(speedup) else f'{speedup:.2f}x'} | {note} |")
+                     f"{cpu[c]:.3f} | {'–' if math.isnan(speedup) else f'{speedup:.2f}x'} | "
+                     f"{note} |")
     two = rate.get("batch-2", math.nan) / one
     met = bool(two >= SPEEDUP_BAR and overhead <= OVERHEAD_BAR)
     verdict = (f"2 workers: {two:.2f}x one worker ({'ok' if two >= SPEEDUP_BAR else 'MISSED'}, "
