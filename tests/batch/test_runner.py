@@ -124,3 +124,18 @@ def test_altitudes_go_to_env_plan_as_given():
     assert (rows[0].status, rows[0].length) == (status, length)
     if status == "invalid":
         assert "2-D" in rows[0].message
+
+
+def test_a_batch_that_cannot_start_leaves_an_existing_file_untouched(dense_env, tmp_path,
+                                                                      monkeypatch):
+    from igpath.batch import runner
+    from igpath.batch.dask_backend import DaskBackend
+
+    # A scheduler nobody answers at (a short timeout: the real default is 30 s).
+    monkeypatch.setattr(runner, "make_backend",
+                        lambda workers, scheduler: DaskBackend(scheduler, timeout=1))
+    out = tmp_path / "r.csv"
+    out.write_text("precious\n")
+    with pytest.raises(igpath.InvalidInputError, match="cannot connect"):
+        plan_to_file(dense_env, random_queries(5), out, scheduler="tcp://127.0.0.1:9")
+    assert out.read_text() == "precious\n"

@@ -50,10 +50,10 @@ def _cmd_batch(args: argparse.Namespace) -> int:
     from .results import check_results_path
     from .runner import plan_to_file
 
-    env, geo_clearance = _load(args)
-    check_results_path(args.out, geo_clearance is not None)
     progress = BatchProgress(0)
     try:
+        env, geo_clearance = _load(args)
+        check_results_path(args.out, geo_clearance is not None)
         summary = plan_to_file(env, args.queries, args.out, args.method, workers=args.workers,
                                scheduler=args.scheduler, resume=args.resume,
                                progress=progress, model=args.model,

@@ -266,9 +266,13 @@ def plan_to_file(env: Any, queries: Any, out: str | os.PathLike[str], method: st
     table = as_query_table(queries, geo=recipe.geo)
     backend = make_backend(workers, scheduler)
     t0 = time.perf_counter()
-    writer = open_results(out, resume)
-    done = writer.done
-    summary = BatchSummary(table.count, earlier=writer.earlier)
+    # A fresh results file is opened when the first rows arrive, so a batch that cannot start
+    # (a scheduler that does not answer) leaves an existing file untouched.
+    writer = open_results(out, resume=True) if resume else None
+    done = writer.done if writer is not None else set()
+    summary = BatchSummary(table.count,
+                           earlier=writer.earlier if writer is not None else Counter())
+    finished = False
     try:
         summary.skipped = sum(1 for _ in _ids_in(table, done)) if done else 0
         todo = table.count - summary.skipped
@@ -277,18 +281,24 @@ def plan_to_file(env: Any, queries: Any, out: str | os.PathLike[str], method: st
         chunks = table.chunks(_chunk_size(todo, backend.workers or 1), skip=done)
         for ids, statuses, payload in backend.run(recipe, chunks, suffix):
             with _sigint_deferred():
+                if writer is None:
+                    writer = open_results(out)
                 writer.append(payload)
                 summary.written += len(ids)
                 summary.statuses.update(statuses)
             if progress is not None:
                 progress.update(len(ids))
+        finished = True
     except KeyboardInterrupt as exc:
         summary.interrupted = True
         exc.summary = summary  # type: ignore[attr-defined]
         raise
     finally:
         with _sigint_deferred():
-            writer.close()
+            if writer is None and finished:
+                writer = open_results(out)  # nothing to plan: still a valid (empty) file
+            if writer is not None:
+                writer.close()
         summary.seconds = time.perf_counter() - t0
         if progress is not None:
             progress.close()
