@@ -10,12 +10,15 @@ from .environment import Environment, plan
 from .errors import IgpathError, InvalidInputError
 from .options import ObstacleModel, Safety
 from .planning import PlanResult, PlanStatus, available_methods
+from .threed import Environment3D, Prism
 from .workspace import Workspace
 
 __version__ = "0.1.0"
 
 __all__ = [
     "Environment",
+    "Environment3D",
+    "Prism",
     "Workspace",
     "plan",
     "compare",

@@ -339,6 +339,12 @@ class Environment:
         InvalidInputError
             On a bad start, goal, method, option or time limit.
         """
+        from .threed.front import plan_in_environment, wants_3d  # lazy: threed imports this
+
+        if wants_3d(start, goal, (), options):
+            return plan_in_environment(self, start, goal, method, model=model,
+                                       obstacles=obstacles, time_limit=time_limit,
+                                       compare=compare, **options)
         chosen = resolve_model(model, obstacles)
         query = QueryOptions(model=chosen, time_limit=time_limit, compare=compare)
         s = self.check_endpoint(start, "start", chosen)
@@ -471,5 +477,10 @@ def plan(
     >>> res.path.tolist()
     [[0.0, 0.0], [4.0, -1.0], [6.0, -1.0], [10.0, 0.0]]
     """
+    from .threed.front import plan_3d, wants_3d  # lazy: threed imports this module
+
+    if wants_3d(start, goal, obstacles, options):
+        return plan_3d(start, goal, obstacles, method, clearance=clearance, safety=safety,
+                       bounds=bounds, model=model, **options)
     env = Environment(obstacles, clearance=clearance, safety=safety, bounds=bounds)
     return env.plan(start, goal, method, model=model, **options)
