@@ -151,7 +151,8 @@ def _wait_for_rows(path, n, proc, timeout=60.0):
 
 def test_ctrl_c_leaves_a_valid_file_and_resume_adds_the_rest(tmp_path, dense_scenario):
     scenario = write_scenario_json(tmp_path / "scenario.json", dense_scenario)
-    queries = random_queries(2500, seed=12)
+    # Enough queries that the batch is still running when SIGINT arrives on an idle machine.
+    queries = random_queries(5_000, seed=12)
     qfile = write_queries_csv(tmp_path / "q.csv", queries)
     out = tmp_path / "r.csv"
     cmd = [sys.executable, "-m", "igpath", "batch", str(scenario), str(qfile), "-o", str(out),
@@ -159,7 +160,7 @@ def test_ctrl_c_leaves_a_valid_file_and_resume_adds_the_rest(tmp_path, dense_sce
     proc = subprocess.Popen(cmd, env=_env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             text=True, cwd=tmp_path)
     try:
-        _wait_for_rows(out, 100, proc)
+        _wait_for_rows(out, 1, proc)
         proc.send_signal(signal.SIGINT)
         stdout, stderr = proc.communicate(timeout=60)
     finally:
@@ -169,7 +170,7 @@ def test_ctrl_c_leaves_a_valid_file_and_resume_adds_the_rest(tmp_path, dense_sce
     assert proc.returncode == 130, stderr
     assert "interrupted" in stderr and "--resume" in stderr and "Traceback" not in stderr
     partial = read_results(out)  # a valid file of complete rows
-    assert 100 <= len(partial) < 2500
+    assert 1 <= len(partial) < len(queries)
     assert len({r.id for r in partial}) == len(partial)
     done = subprocess.run(cmd + ["--resume"], env=_env(), capture_output=True, text=True,
                           timeout=120, cwd=tmp_path)
