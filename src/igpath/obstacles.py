@@ -24,6 +24,7 @@ from .geometry.coercion import as_vertices
 from .geometry.hull import convex_hull
 from .geometry.inflation import inflate_all  # noqa: F401  (kept importable from here)
 from .geometry.predicates import INTERIORS_MEET, segment_geometry, vector_cross
+from .kernels import switch as kernel_switch  # light: numba is imported only when used
 
 __all__ = [
     "ObstacleSet",
@@ -159,6 +160,15 @@ def merge_touching(
     return hulls, sources
 
 
+def _pack(vertices: Sequence[np.ndarray] | None) -> Any:
+    """Pack convex polygons for the compiled kernels; None without vertices or numba."""
+    if vertices is None or not kernel_switch.available():
+        return None
+    from .kernels.segments import pack_convex  # imports numba: only when it is there
+
+    return pack_convex(vertices)
+
+
 def _polygon_array(rings: Sequence[np.ndarray]) -> np.ndarray:
     """Return a 1-D object array of Shapely polygons (rings may differ in length)."""
     if len(rings) == 0:
@@ -213,6 +223,9 @@ class ObstacleSet:
     tree: STRtree = field(init=False, repr=False)
     #: Segments longer than this are looked up in the tree piece by piece (see _candidates).
     piece_length: float = field(init=False, repr=False)
+    #: The convex polygons packed for the compiled kernels (None: general polygons, or no
+    #: numba); see :mod:`igpath.kernels.segments`.
+    pack: Any = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         init = object.__setattr__  # frozen: the fields are set once, here
@@ -229,6 +242,11 @@ class ObstacleSet:
             length = 2.0 * float(np.nanmedian(diagonal)) if np.isfinite(diagonal).any() else 0.0
             piece_length = length if length > 0 else np.inf
         init(self, "piece_length", piece_length)
+        init(self, "pack", _pack(self.vertices))
+
+    def kernel_pack(self) -> Any:
+        """Return the packed polygons when the kernels are on, else None (GEOS decides)."""
+        return self.pack if self.pack is not None and kernel_switch.enabled() else None
 
     def _piece_boxes(self, a: np.ndarray, b: np.ndarray) -> np.ndarray | None:
         """Boxes around pieces of a long segment a–b, in order from a; None for a short one.
@@ -300,6 +318,12 @@ class ObstacleSet:
         """
         if len(self.geoms) == 0:
             return np.empty(0, dtype=np.intp)
+        pack = self.kernel_pack()
+        hits = None if pack is None else pack.blocking(a, b)
+        return self.exact_blocking(a, b) if hits is None else hits
+
+    def exact_blocking(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """:meth:`blocking` by GEOS's exact predicate alone (indices in ascending order)."""
         seg = segment_geometry(a, b)
         # The tree's bounding-box query is the paper's Formula 1; the exact test follows.
         hits = self._candidates(a, b)
@@ -307,7 +331,7 @@ class ObstacleSet:
             hits = self.tree.query(seg, predicate="intersects")
         if len(hits) == 0:
             return hits
-        return hits[shapely.relate_pattern(seg, self.geoms[hits], INTERIORS_MEET)]
+        return np.sort(hits[shapely.relate_pattern(seg, self.geoms[hits], INTERIORS_MEET)])
 
     def blocked_segments(self, a: np.ndarray, b: np.ndarray, *, split_long: bool = True
                          ) -> np.ndarray:
@@ -336,11 +360,15 @@ class ObstacleSet:
         if len(a) == 0 or len(self.geoms) == 0:
             return out
         batch = np.arange(len(a))
+        pack = self.kernel_pack()
+        if pack is not None:  # the kernel decides what it can; GEOS the segments it cannot
+            out, unsure = pack.blocked(a, b)
+            batch = np.flatnonzero(unsure)
         if split_long:
-            d = b - a
+            d = b[batch] - a[batch]
             long = np.hypot(d[:, 0], d[:, 1]) > 4 * self.piece_length
-            for i in np.flatnonzero(long):
-                out[i] = len(self.blocking(a[i], b[i])) > 0
+            for i in batch[long]:
+                out[i] = len(self.exact_blocking(a[i], b[i])) > 0
             batch = batch[~long]
         for lo in range(0, len(batch), _CHECK_BATCH):
             short = batch[lo:lo + _CHECK_BATCH]
@@ -371,9 +399,13 @@ class ObstacleSet:
         int or None
             Index of the blocking obstacle whose crossing with a–b starts nearest to ``a``.
         """
+        pack = self.kernel_pack()
+        found = -2 if pack is None or len(self.geoms) == 0 else pack.first(a, b)
+        if found != -2:  # -2: some obstacle is too close to call; GEOS decides below
+            return None if found < 0 else found
         boxes = self._piece_boxes(a, b) if len(self.geoms) else None
         if boxes is None:
-            hits = self.blocking(a, b)
+            hits = self.exact_blocking(a, b)
             if len(hits) == 0:
                 return None
             if len(hits) == 1:

@@ -88,6 +88,18 @@ def _cmd_scale(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_speed(args: argparse.Namespace) -> int:
+    from .speed import profile_queries, run_speed
+
+    csv_path, missed = run_speed(args.out, quick=args.quick, repeats=args.repeats,
+                                 seeds=args.seeds, targets=args.targets, sizes=args.sizes)
+    print(f"wrote {csv_path}")
+    print((Path(args.out) / "summary-speed.md").read_text(encoding="utf-8").rstrip())
+    if args.profile:
+        print(profile_queries())
+    return 1 if missed else 0
+
+
 def add_bench_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     """Add ``bench`` (with ``paper``, ``plot``, ``scale``) to the ``igpath`` subcommands.
 
@@ -133,4 +145,18 @@ def add_bench_parser(subparsers: argparse._SubParsersAction) -> argparse.Argumen
     s.add_argument("--seed", type=int, default=1)
     s.add_argument("--no-plot", action="store_true", help="skip scale.png")
     s.set_defaults(func=_cmd_scale)
+
+    v = sub.add_parser("speed", help="query and path-check times vs grid planners, with and "
+                                     "without the compiled kernels (issue 14's bars)")
+    v.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    v.add_argument("--quick", action="store_true", help="small maps only (seconds)")
+    v.add_argument("--repeats", type=_positive_int, default=None,
+                   help="timings per query (default 5; 1 with --quick)")
+    v.add_argument("--seeds", type=_positive_int, default=None, help="maps per kind (3)")
+    v.add_argument("--targets", type=_positive_int, default=None, help="queries per map (20)")
+    v.add_argument("--sizes", type=_positive_int, nargs="*", default=None,
+                   help="obstacle counts of the large maps (default 500 10000)")
+    v.add_argument("--profile", action="store_true",
+                   help="also print cProfile's top functions of one igp and visgraph query")
+    v.set_defaults(func=_cmd_speed)
     return bench

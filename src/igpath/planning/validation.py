@@ -69,7 +69,7 @@ def check_path(
     if len(flagged):  # the batched test decides; blocking() only names the obstacle
         leg = int(flagged[0])
         a, b = path[leg], path[leg + 1]
-        blockers = obstacles.blocking(a, b)
+        blockers = obstacles.exact_blocking(a, b)  # the failure path: GEOS names it
         what = obstacles.name(int(blockers[0])) if len(blockers) else "an obstacle"
         if origin is not None:
             a, b = a + origin, b + origin
@@ -78,8 +78,9 @@ def check_path(
             f"leg {leg} ({a[0]:.6g}, {a[1]:.6g}) -> ({b[0]:.6g}, {b[1]:.6g}) enters {what}",
             math.nan,
         )
-    line = shapely.linestrings(path) if len(np.unique(path, axis=0)) > 1 else shapely.points(start)
-    clearance = reference.distance(line)
+    moving = bool(np.any(path != path[0]))
+    line = shapely.linestrings(path) if moving else shapely.points(start)
+    clearance = _clearance(path, line, reference) if moving else reference.distance(line)
     if required_clearance > 0 and clearance < required_clearance * (1 - CLEARANCE_TOLERANCE):
         return PathCheck(
             False,
@@ -87,3 +88,21 @@ def check_path(
             clearance,
         )
     return PathCheck(True, "", clearance)
+
+
+def _clearance(path: np.ndarray, line: shapely.Geometry, reference: ObstacleSet) -> float:
+    """GEOS's distance from ``line`` (the path) to the nearest obstacle of ``reference``.
+
+    With the kernels on, a float64 pass picks the few obstacles that can be nearest
+    (:mod:`igpath.kernels.pathcheck`) and GEOS measures only those: the same value as
+    asking GEOS about every obstacle.
+    """
+    pack = reference.kernel_pack()
+    if pack is None or len(reference) == 0:
+        return reference.distance(line)
+    from ..kernels.pathcheck import candidate_tolerance, nearest_candidates
+
+    tol = candidate_tolerance(path, pack.boxes)
+    near = nearest_candidates(np.ascontiguousarray(path), pack.xs, pack.ys, pack.offsets,
+                              pack.boxes, tol)
+    return float(shapely.distance(line, reference.geoms[near]).min())

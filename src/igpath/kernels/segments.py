@@ -1,0 +1,275 @@
+"""Segment against convex polygon: does the segment enter the interior? Certified, batched.
+
+The polygons are packed once (:func:`pack_convex`): all vertices in two flat arrays, an
+offset per polygon, its bounding box, and whether it is *certified convex* (every corner a
+certified left turn, so every other vertex lies strictly left of each edge's line).
+
+A closed segment a–b and a closed convex polygon P have disjoint interiors exactly when a
+line weakly separates them, and in 2-D such a line can be taken along an edge of P or along
+a–b (their Minkowski difference has only those edge directions). So the segment enters P's
+interior iff no such axis separates them: that is decided with :func:`orient_sign` only, and
+``UNSURE`` is returned when a sign it needs is undecided. A degenerate segment (a point)
+enters P iff it lies strictly left of every edge. The answer agrees with GEOS's
+``relate_pattern(segment, polygon, "T********")`` wherever it is not ``UNSURE`` (the tests
+in ``tests/kernels`` check that against Shapely).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import NamedTuple
+
+import numpy as np
+
+from .compile import kernel
+
+__all__ = ["FREE", "BLOCKED", "UNSURE", "orient_sign", "ConvexPack", "pack_convex",
+           "segment_polygon_state", "segment_states", "blocked_states", "first_entry"]
+
+FREE = 0
+BLOCKED = 1
+#: The answer (or an orientation's sign) could not be certified.
+UNSURE = 2
+
+
+# -- certified orientation: the sign of a 2-D cross product, or "undecided" ---------------
+# ``orient(p, q, r)`` is the z-component of (q - p) × (r - p), computed in float64 as
+# ``(qx - px)(ry - py) - (qy - py)(rx - px)``. Shewchuk's bound (*Adaptive Precision
+# Floating-Point Arithmetic and Fast Robust Geometric Predicates*, 1997, the first filter of
+# orient2d) says the computed value differs from the exact one by at most
+# ``(3 + 16ε)ε (|l| + |r|)`` with ``l, r`` the two computed products and ``ε = 2⁻⁵³``. A value
+# beyond that bound has the exact sign. A product with an exactly zero factor is exactly zero
+# (a float difference is 0 only when its operands are equal), so an orientation whose two
+# products both have a zero factor is exactly 0, and so is one with ``r == q``. Anything
+# else near zero is ``UNSURE``: the caller must ask an exact predicate. Tiny products (where
+# underflow could break the bound) are ``UNSURE`` too.
+#
+# (In this module, not its own: numba's cache notices changes to a kernel's own file only.)
+_EPS = 2.0 ** -53
+_ERR = (3.0 + 16.0 * _EPS) * _EPS
+# Below this, products may have lost bits to underflow: the bound no longer holds.
+_TINY = 1e-280
+
+
+@kernel
+def orient_sign(px: float, py: float, qx: float, qy: float, rx: float, ry: float) -> int:
+    """Return +1 / -1 / 0, the certified sign of orient(p, q, r), or UNSURE (2)."""
+    ux = qx - px
+    uy = qy - py
+    vx = rx - px
+    vy = ry - py
+    if (ux == 0.0 or vy == 0.0) and (uy == 0.0 or vx == 0.0):
+        return 0
+    if rx == qx and ry == qy:  # r is q: the two products are equal, so exactly 0
+        return 0
+    left = ux * vy
+    right = uy * vx
+    det = left - right
+    size = abs(left) + abs(right)
+    if size < _TINY:
+        return UNSURE
+    bound = _ERR * size
+    if det > bound:
+        return 1
+    if -det > bound:
+        return -1
+    return UNSURE
+
+
+class ConvexPack(NamedTuple):
+    """Convex polygons packed for the kernels (see :func:`pack_convex`), with their queries."""
+
+    xs: np.ndarray        # (V,) vertex x, polygon after polygon, counter-clockwise
+    ys: np.ndarray        # (V,) vertex y
+    offsets: np.ndarray   # (N + 1,) polygon k is vertices offsets[k] : offsets[k + 1]
+    boxes: np.ndarray     # (N, 4) xmin, ymin, xmax, ymax (exact: min/max of the vertices)
+    certified: np.ndarray  # (N,) bool: certified strictly convex and counter-clockwise
+
+    def blocking(self, a: np.ndarray, b: np.ndarray) -> np.ndarray | None:
+        """Return the polygons a–b enters (ascending), or None when one is too close to call."""
+        states = segment_states(float(a[0]), float(a[1]), float(b[0]), float(b[1]), *self)
+        return None if (states == UNSURE).any() else np.flatnonzero(states == BLOCKED)
+
+    def blocked(self, a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Per segment a[i]–b[i]: certainly blocked, and too close to call (bool masks)."""
+        states = blocked_states(np.ascontiguousarray(a, dtype=np.float64),
+                                np.ascontiguousarray(b, dtype=np.float64), *self)
+        return states == BLOCKED, states == UNSURE
+
+    def first(self, a: np.ndarray, b: np.ndarray) -> int:
+        """Return the polygon a–b enters first, -1 if none, -2 if unsure (:func:`first_entry`)."""
+        return int(first_entry(float(a[0]), float(a[1]), float(b[0]), float(b[1]), *self))
+
+
+def pack_convex(vertices: Sequence[np.ndarray]) -> ConvexPack:
+    """Pack counter-clockwise convex vertex arrays for the kernels.
+
+    Parameters
+    ----------
+    vertices : sequence of numpy.ndarray
+        Polygons, shape (M, 2) each, counter-clockwise, no closing vertex.
+
+    Returns
+    -------
+    ConvexPack
+    """
+    n = len(vertices)
+    sizes = np.array([len(v) for v in vertices], dtype=np.int64)
+    offsets = np.zeros(n + 1, dtype=np.int64)
+    np.cumsum(sizes, out=offsets[1:])
+    flat = (np.concatenate(vertices).astype(np.float64) if n else np.empty((0, 2)))
+    xs, ys = np.ascontiguousarray(flat[:, 0]), np.ascontiguousarray(flat[:, 1])
+    boxes = np.empty((n, 4))
+    certified = np.zeros(n, dtype=np.bool_)
+    for k, v in enumerate(vertices):
+        boxes[k] = (v[:, 0].min(), v[:, 1].min(), v[:, 0].max(), v[:, 1].max())
+    if n:
+        _certify(xs, ys, offsets, certified)
+    for arr in (xs, ys, offsets, boxes, certified):
+        arr.flags.writeable = False
+    return ConvexPack(xs, ys, offsets, boxes, certified)
+
+
+@kernel
+def _certify(xs, ys, offsets, out):  # pragma: no cover - compiled
+    # Every corner a certified left turn and one full circle of turning: a strictly convex,
+    # counter-clockwise polygon (a star with left turns only winds twice or more).
+    for k in range(len(offsets) - 1):
+        lo, hi = offsets[k], offsets[k + 1]
+        m = hi - lo
+        ok = m >= 3
+        for i in range(m):
+            p, q, r = lo + (i - 1) % m, lo + i, lo + (i + 1) % m
+            if orient_sign(xs[p], ys[p], xs[q], ys[q], xs[r], ys[r]) != 1:
+                ok = False
+        out[k] = ok and _winds_once(xs, ys, lo, hi)
+
+
+@kernel
+def _winds_once(xs, ys, lo, hi):  # pragma: no cover - compiled
+    # The turning angles of a polygon with left turns only sum to 2π times its winding.
+    m = hi - lo
+    total = 0.0
+    for i in range(m):
+        p, q, r = lo + (i - 1) % m, lo + i, lo + (i + 1) % m
+        ax, ay = xs[q] - xs[p], ys[q] - ys[p]
+        bx, by = xs[r] - xs[q], ys[r] - ys[q]
+        total += np.arctan2(ax * by - ay * bx, ax * bx + ay * by)
+    return abs(total - 2.0 * np.pi) < 1.0
+
+
+@kernel
+def segment_polygon_state(ax, ay, bx, by, xs, ys, lo, hi):  # pragma: no cover - compiled
+    """Return FREE, BLOCKED or UNSURE: does a–b enter the convex polygon xs/ys[lo:hi]."""
+    point = ax == bx and ay == by
+    edges_cross = True  # every edge axis certainly fails to separate
+    for k in range(lo, hi):
+        k1 = k + 1 if k + 1 < hi else lo
+        sa = orient_sign(xs[k], ys[k], xs[k1], ys[k1], ax, ay)
+        sb = sa if point else orient_sign(xs[k], ys[k], xs[k1], ys[k1], bx, by)
+        if sa <= 0 and sb <= 0:  # both certainly on or right of the edge's line
+            return FREE
+        if sa != 1 and sb != 1:
+            edges_cross = False
+    if point:
+        return BLOCKED if edges_cross else UNSURE
+    pos = False
+    neg = False
+    doubt = False
+    for k in range(lo, hi):
+        s = orient_sign(ax, ay, bx, by, xs[k], ys[k])
+        if s == 1:
+            pos = True
+        elif s == -1:
+            neg = True
+        elif s == UNSURE:
+            doubt = True
+    if not (pos and neg):
+        return UNSURE if doubt else FREE  # the polygon on one closed side of a–b's line
+    return BLOCKED if edges_cross else UNSURE
+
+
+@kernel
+def _state(ax, ay, bx, by, xs, ys, offsets, boxes, certified, k):  # pragma: no cover
+    # The bounding boxes first: a segment whose box does not overlap the polygon's open box
+    # cannot reach its interior.
+    if (max(ax, bx) <= boxes[k, 0] or min(ax, bx) >= boxes[k, 2]
+            or max(ay, by) <= boxes[k, 1] or min(ay, by) >= boxes[k, 3]):
+        return FREE
+    if not certified[k]:
+        return UNSURE
+    return segment_polygon_state(ax, ay, bx, by, xs, ys, offsets[k], offsets[k + 1])
+
+
+@kernel
+def segment_states(ax, ay, bx, by, xs, ys, offsets, boxes, certified):  # pragma: no cover
+    """Return the state of segment a–b against every polygon, shape (N,) int8."""
+    n = len(offsets) - 1
+    out = np.empty(n, dtype=np.int8)
+    for k in range(n):
+        out[k] = _state(ax, ay, bx, by, xs, ys, offsets, boxes, certified, k)
+    return out
+
+
+@kernel
+def blocked_states(a, b, xs, ys, offsets, boxes, certified):  # pragma: no cover - compiled
+    """Return, per segment a[i]–b[i], BLOCKED, FREE or UNSURE, shape (K,) int8.
+
+    BLOCKED if some polygon certainly blocks it, FREE if every polygon certainly does not.
+    """
+    n = len(offsets) - 1
+    out = np.empty(len(a), dtype=np.int8)
+    for i in range(len(a)):
+        ax, ay, bx, by = a[i, 0], a[i, 1], b[i, 0], b[i, 1]
+        verdict = FREE
+        for k in range(n):
+            s = _state(ax, ay, bx, by, xs, ys, offsets, boxes, certified, k)
+            if s == BLOCKED:
+                verdict = BLOCKED
+                break
+            if s == UNSURE:
+                verdict = UNSURE
+        out[i] = verdict
+    return out
+
+
+@kernel
+def _entry(ax, ay, bx, by, xs, ys, lo, hi):  # pragma: no cover - compiled
+    # Cyrus–Beck: the parameter t where a + t (b - a) enters the edges' half-planes, in the
+    # same operations as ObstacleSet._entries (so the ordering is the same).
+    dx = bx - ax
+    dy = by - ay
+    t = -np.inf
+    facing = False
+    for k in range(lo, hi):
+        k1 = k + 1 if k + 1 < hi else lo
+        ex = xs[k1] - xs[k]
+        ey = ys[k1] - ys[k]
+        ndd = dx * ey - dy * ex
+        if ndd < 0:
+            off = (xs[k] - ax) * ey - (ys[k] - ay) * ex
+            t = max(t, off / ndd)
+            facing = True
+    if not facing:
+        t = 0.0
+    return max(t, 0.0)
+
+
+@kernel
+def first_entry(ax, ay, bx, by, xs, ys, offsets, boxes, certified):  # pragma: no cover
+    """Return the polygon a–b enters first (least Cyrus–Beck entry), -1 if free, -2 if unsure.
+
+    Unsure means some polygon's state is UNSURE: the caller decides with GEOS.
+    """
+    n = len(offsets) - 1
+    best = -1
+    best_t = np.inf
+    for k in range(n):
+        s = _state(ax, ay, bx, by, xs, ys, offsets, boxes, certified, k)
+        if s == UNSURE:
+            return -2
+        if s == BLOCKED:
+            t = _entry(ax, ay, bx, by, xs, ys, offsets[k], offsets[k + 1])
+            if t < best_t:
+                best, best_t = k, t
+    return best

@@ -1,0 +1,66 @@
+"""The clearance kernel: the checker's verdict and clearance are GEOS's, with or without it."""
+
+import numpy as np
+import pytest
+import shapely
+from hypothesis import given
+from hypothesis import strategies as st
+
+import igpath
+from igpath import kernels
+from igpath.generate import random_scenario
+from igpath.geometry.hull import convex_hull
+from igpath.kernels.pathcheck import candidate_tolerance, nearest_candidates
+from igpath.obstacles import ObstacleSet
+from igpath.planning.validation import check_path
+
+
+def _set(polys):
+    return ObstacleSet.from_convex(polys, [(k,) for k in range(len(polys))])
+
+
+@given(st.integers(0, 10_000), st.sampled_from([(0.0, 0.0), (5.0e5, 4.0e6)]),
+       st.sampled_from([1e-3, 1.0, 1e3]))
+def test_check_path_is_identical_with_and_without_kernels(seed, offset, scale):
+    rng = np.random.default_rng(seed)
+    polys = [offset + scale * convex_hull(rng.integers(0, 6, (6, 2)) + 7 * np.array([k, 0]))
+             for k in range(4) if len(np.unique(rng.integers(0, 6, (6, 2)), axis=0)) >= 3]
+    polys = [p for p in polys if len(p) >= 3]
+    obs = _set(polys)
+    verts = np.concatenate(polys)
+    # Paths through obstacle vertices (touching: clearance 0) and free points.
+    pool = np.vstack([verts, offset + scale * rng.uniform(-3, 30, (10, 2))])
+    path = pool[rng.integers(0, len(pool), rng.integers(2, 7))]
+    with kernels.use(False):
+        want = check_path(path, path[0], path[-1], obs, obs, 0.0)
+    got = check_path(path, path[0], path[-1], obs, obs, 0.0)
+    assert got.ok == want.ok and got.reason == want.reason
+    assert got.min_clearance == want.min_clearance or (np.isnan(got.min_clearance)
+                                                       and np.isnan(want.min_clearance))
+
+
+def test_candidates_hold_the_nearest_obstacle():
+    rng = np.random.default_rng(3)
+    polys = [convex_hull(c + rng.uniform(-1, 1, (6, 2))) for c in rng.uniform(0, 50, (30, 2))]
+    obs = _set(polys)
+    for _ in range(50):
+        path = rng.uniform(-5, 55, (4, 2))
+        pack = obs.pack
+        near = nearest_candidates(path, pack.xs, pack.ys, pack.offsets, pack.boxes,
+                                  candidate_tolerance(path, pack.boxes))
+        exact = shapely.distance(shapely.LineString(path), obs.geoms)
+        assert int(np.argmin(exact)) in near.tolist()
+        assert len(near) < len(polys)
+
+
+@pytest.mark.parametrize("clearance", [0.0, 0.5])
+def test_planned_paths_report_the_same_clearance(clearance):
+    sc = random_scenario(40, 30, 2, goals=6, clearance=clearance)
+    env = igpath.Environment(sc.obstacles, clearance=clearance, bounds=sc.bounds)
+    for g in sc.goals:
+        for method in ("igp", "visgraph"):
+            got = env.plan(sc.start, g, method)
+            with kernels.use(False):
+                want = env.plan(sc.start, g, method)
+            assert got.status == want.status and got.min_clearance == want.min_clearance
+            np.testing.assert_array_equal(got.path, want.path)
