@@ -15,16 +15,17 @@ from hypothesis import strategies as st
 
 from igpath import kernels
 from igpath.geometry.hull import convex_hull
-from igpath.obstacles import ObstacleSet
 from igpath.kernels.segments import (
     BLOCKED,
     FREE,
+    INDEX_FROM,
     UNSURE,
     first_entry,
     orient_sign,
     pack_convex,
     segment_states,
 )
+from igpath.obstacles import ObstacleSet
 
 OFFSETS = [(0.0, 0.0), (5.0e5, 4.0e6), (-3.1e-7, 2.0e-7)]
 SCALES = [1.0, 1e-3, 1e3]
@@ -138,28 +139,31 @@ def test_uncertified_polygons_are_left_to_geos():
 def _random_set(rng, count, offset=(0.0, 0.0)):
     polys = []
     for k in range(count):
-        centre = np.array([k % 5, k // 5], float) * 4 + rng.uniform(-0.3, 0.3, 2)
+        centre = np.array([k % 12, k // 12], float) * 4 + rng.uniform(-0.3, 0.3, 2)
         polys.append(convex_hull(centre + rng.uniform(-1.4, 1.4, (6, 2))) + np.array(offset))
     return ObstacleSet.from_convex(polys, [(k,) for k in range(count)])
 
 
+@pytest.mark.parametrize("count", [20, 150])  # 150: candidates from the grid of boxes
 @pytest.mark.parametrize("offset", [(0.0, 0.0), (5.0e5, 4.0e6)])
-def test_obstacle_set_answers_are_the_same_with_and_without_kernels(offset):
+def test_obstacle_set_answers_are_the_same_with_and_without_kernels(offset, count):
     rng = np.random.default_rng(1)
-    obs = _random_set(rng, 20, offset)
+    obs = _random_set(rng, count, offset)
+    assert (obs.pack.grid[2] > 0) == (count >= INDEX_FROM)
     verts = np.concatenate(obs.vertices)
     # Ends: vertices (touching, along edges, through other vertices) and random points.
-    ends = np.vstack([verts, np.array(offset) + rng.uniform(-2, 20, (60, 2))])
+    ends = np.vstack([verts[rng.integers(0, len(verts), 120)],
+                      np.array(offset) + rng.uniform(-2, 50, (60, 2))])
     i, j = rng.integers(0, len(ends), (2, 600))
     a, b = ends[i], ends[j]
     with kernels.use(False):
         want = obs.blocked_segments(a, b)
-        want_first = [obs.first_blocking(p, q) for p, q in zip(a, b)]
-        want_each = [obs.blocking(p, q).tolist() for p, q in zip(a[:150], b[:150])]
+        want_first = [obs.first_blocking(p, q) for p, q in zip(a, b, strict=True)]
+        want_each = [obs.blocking(p, q).tolist() for p, q in zip(a[:150], b[:150], strict=True)]
     assert kernels.enabled()
     np.testing.assert_array_equal(obs.blocked_segments(a, b), want)
-    assert [obs.first_blocking(p, q) for p, q in zip(a, b)] == want_first
-    assert [obs.blocking(p, q).tolist() for p, q in zip(a[:150], b[:150])] == want_each
+    assert [obs.first_blocking(p, q) for p, q in zip(a, b, strict=True)] == want_first
+    assert [obs.blocking(p, q).tolist() for p, q in zip(a[:150], b[:150], strict=True)] == want_each
     assert want.any() and not want.all()
 
 

@@ -16,6 +16,7 @@ in ``tests/kernels`` check that against Shapely).
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from typing import NamedTuple
 
@@ -84,6 +85,9 @@ class ConvexPack(NamedTuple):
     offsets: np.ndarray   # (N + 1,) polygon k is vertices offsets[k] : offsets[k + 1]
     boxes: np.ndarray     # (N, 4) xmin, ymin, xmax, ymax (exact: min/max of the vertices)
     certified: np.ndarray  # (N,) bool: certified strictly convex and counter-clockwise
+    grid: np.ndarray      # (5,) x0, y0, cell size, nx, ny of the box index; cell 0: no index
+    cell_start: np.ndarray  # (nx ny + 1,) polygons of cell c: cell_items[cell_start[c]:...]
+    cell_items: np.ndarray  # polygon indices, cell after cell (a polygon in every cell of its box)
 
     def blocking(self, a: np.ndarray, b: np.ndarray) -> np.ndarray | None:
         """Return the polygons a–b enters (ascending), or None when one is too close to call."""
@@ -125,9 +129,101 @@ def pack_convex(vertices: Sequence[np.ndarray]) -> ConvexPack:
         boxes[k] = (v[:, 0].min(), v[:, 1].min(), v[:, 0].max(), v[:, 1].max())
     if n:
         _certify(xs, ys, offsets, certified)
-    for arr in (xs, ys, offsets, boxes, certified):
+    grid, cell_start, cell_items = _box_index(boxes)
+    arrays = (xs, ys, offsets, boxes, certified, grid, cell_start, cell_items)
+    for arr in arrays:
         arr.flags.writeable = False
-    return ConvexPack(xs, ys, offsets, boxes, certified)
+    return ConvexPack(*arrays)
+
+
+#: From this many polygons on, segments find their candidates in a grid of boxes.
+INDEX_FROM = 48
+_MAX_CELLS = 1 << 22
+
+
+def _box_index(boxes: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Return a uniform grid over the polygons' boxes (cells about one polygon wide)."""
+    n = len(boxes)
+    none = (np.zeros(5), np.zeros(1, dtype=np.int64), np.zeros(0, dtype=np.int64))
+    if n < INDEX_FROM or not np.isfinite(boxes).all():
+        return none
+    lo = boxes[:, :2].min(axis=0)
+    extent = float((boxes[:, 2:].max(axis=0) - lo).max())
+    typical = float(np.median(np.maximum(boxes[:, 2] - boxes[:, 0], boxes[:, 3] - boxes[:, 1])))
+    cell = max(typical, extent / math.sqrt(_MAX_CELLS), 1e-300)
+    nx = int((boxes[:, 2].max() - lo[0]) / cell) + 1
+    ny = int((boxes[:, 3].max() - lo[1]) / cell) + 1
+    grid = np.array([lo[0], lo[1], cell, nx, ny], dtype=np.float64)
+    cell_start, cell_items = _fill_index(boxes, grid, nx, ny)
+    return grid, cell_start, cell_items
+
+
+@kernel
+def _cell_range(lo, hi, origin, cell, count):  # pragma: no cover - compiled
+    # Cells [i0, i1] that the interval [lo, hi] meets (floor is monotone: no cell is missed).
+    i0 = int(math.floor((lo - origin) / cell))
+    i1 = int(math.floor((hi - origin) / cell))
+    return max(0, min(i0, count - 1)), max(0, min(i1, count - 1))
+
+
+@kernel
+def _fill_index(boxes, grid, nx, ny):  # pragma: no cover - compiled
+    counts = np.zeros(nx * ny + 1, dtype=np.int64)
+    for k in range(len(boxes)):
+        i0, i1 = _cell_range(boxes[k, 0], boxes[k, 2], grid[0], grid[2], nx)
+        j0, j1 = _cell_range(boxes[k, 1], boxes[k, 3], grid[1], grid[2], ny)
+        for i in range(i0, i1 + 1):
+            for j in range(j0, j1 + 1):
+                counts[i * ny + j + 1] += 1
+    start = np.cumsum(counts)
+    fill = start[:-1].copy()
+    items = np.empty(start[-1], dtype=np.int64)
+    for k in range(len(boxes)):
+        i0, i1 = _cell_range(boxes[k, 0], boxes[k, 2], grid[0], grid[2], nx)
+        j0, j1 = _cell_range(boxes[k, 1], boxes[k, 3], grid[1], grid[2], ny)
+        for i in range(i0, i1 + 1):
+            for j in range(j0, j1 + 1):
+                items[fill[i * ny + j]] = k
+                fill[i * ny + j] += 1
+    return start, items
+
+
+@kernel
+def _candidates(ax, ay, bx, by, boxes, grid, cell_start, cell_items):  # pragma: no cover
+    """Polygons whose cells a piece of a–b meets, in order along a–b (all, without a grid).
+
+    The segment is cut into pieces at most one cell long; each piece's box, grown by far
+    more than the rounding of its ends, gives a range of cells. A polygon entered by a–b
+    contains a point of a piece, so it is in one of that piece's cells.
+    """
+    n = len(boxes)
+    cell = grid[2]
+    if cell <= 0.0:
+        return np.arange(n)
+    nx, ny = int(grid[3]), int(grid[4])
+    dx, dy = bx - ax, by - ay
+    pieces = min(int(math.hypot(dx, dy) / cell) + 1, 1 << 20)
+    pad = 1e-12 * (abs(ax) + abs(ay) + abs(bx) + abs(by) + cell)
+    seen = np.zeros(n, dtype=np.bool_)
+    out = np.empty(n, dtype=np.int64)
+    found = 0
+    for p in range(pieces):
+        t0, t1 = p / pieces, (p + 1) / pieces
+        x0, y0 = ax + t0 * dx, ay + t0 * dy
+        x1 = bx if p == pieces - 1 else ax + t1 * dx
+        y1 = by if p == pieces - 1 else ay + t1 * dy
+        i0, i1 = _cell_range(min(x0, x1) - pad, max(x0, x1) + pad, grid[0], cell, nx)
+        j0, j1 = _cell_range(min(y0, y1) - pad, max(y0, y1) + pad, grid[1], cell, ny)
+        for i in range(i0, i1 + 1):
+            for j in range(j0, j1 + 1):
+                c = i * ny + j
+                for q in range(cell_start[c], cell_start[c + 1]):
+                    k = cell_items[q]
+                    if not seen[k]:
+                        seen[k] = True
+                        out[found] = k
+                        found += 1
+    return out[:found]
 
 
 @kernel
@@ -202,27 +298,27 @@ def _state(ax, ay, bx, by, xs, ys, offsets, boxes, certified, k):  # pragma: no 
 
 
 @kernel
-def segment_states(ax, ay, bx, by, xs, ys, offsets, boxes, certified):  # pragma: no cover
+def segment_states(ax, ay, bx, by, xs, ys, offsets, boxes, certified, grid, cell_start,
+                   cell_items):  # pragma: no cover - compiled
     """Return the state of segment a–b against every polygon, shape (N,) int8."""
-    n = len(offsets) - 1
-    out = np.empty(n, dtype=np.int8)
-    for k in range(n):
+    out = np.zeros(len(boxes), dtype=np.int8)  # FREE unless a candidate says otherwise
+    for k in _candidates(ax, ay, bx, by, boxes, grid, cell_start, cell_items):
         out[k] = _state(ax, ay, bx, by, xs, ys, offsets, boxes, certified, k)
     return out
 
 
 @kernel
-def blocked_states(a, b, xs, ys, offsets, boxes, certified):  # pragma: no cover - compiled
+def blocked_states(a, b, xs, ys, offsets, boxes, certified, grid, cell_start,
+                   cell_items):  # pragma: no cover - compiled
     """Return, per segment a[i]–b[i], BLOCKED, FREE or UNSURE, shape (K,) int8.
 
     BLOCKED if some polygon certainly blocks it, FREE if every polygon certainly does not.
     """
-    n = len(offsets) - 1
     out = np.empty(len(a), dtype=np.int8)
     for i in range(len(a)):
         ax, ay, bx, by = a[i, 0], a[i, 1], b[i, 0], b[i, 1]
         verdict = FREE
-        for k in range(n):
+        for k in _candidates(ax, ay, bx, by, boxes, grid, cell_start, cell_items):
             s = _state(ax, ay, bx, by, xs, ys, offsets, boxes, certified, k)
             if s == BLOCKED:
                 verdict = BLOCKED
@@ -256,20 +352,20 @@ def _entry(ax, ay, bx, by, xs, ys, lo, hi):  # pragma: no cover - compiled
 
 
 @kernel
-def first_entry(ax, ay, bx, by, xs, ys, offsets, boxes, certified):  # pragma: no cover
+def first_entry(ax, ay, bx, by, xs, ys, offsets, boxes, certified, grid, cell_start,
+                cell_items):  # pragma: no cover - compiled
     """Return the polygon a–b enters first (least Cyrus–Beck entry), -1 if free, -2 if unsure.
 
     Unsure means some polygon's state is UNSURE: the caller decides with GEOS.
     """
-    n = len(offsets) - 1
     best = -1
     best_t = np.inf
-    for k in range(n):
+    for k in _candidates(ax, ay, bx, by, boxes, grid, cell_start, cell_items):
         s = _state(ax, ay, bx, by, xs, ys, offsets, boxes, certified, k)
         if s == UNSURE:
             return -2
         if s == BLOCKED:
             t = _entry(ax, ay, bx, by, xs, ys, offsets[k], offsets[k + 1])
-            if t < best_t:
+            if t < best_t or (t == best_t and k < best):
                 best, best_t = k, t
     return best

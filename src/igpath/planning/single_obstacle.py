@@ -16,6 +16,7 @@ from functools import lru_cache
 import numpy as np
 
 from ..geometry.predicates import vector_cross
+from ..kernels import switch as kernel_switch  # light: numba is imported only when used
 
 __all__ = ["Side", "Detour", "side_detours", "shortest_detour", "shorter_side", "sees_vertices"]
 
@@ -141,6 +142,8 @@ def side_detours(
         The right and the left detour; None for a side with no feasible detour (S or T
         inside the obstacle).
     """
+    if kernel_switch.enabled():
+        return _side_detours_compiled(s, t, vertices)
     d = t - s
     cr = vector_cross(d, vertices - s)
     sides = np.sign(cr).astype(np.int8)
@@ -152,6 +155,18 @@ def side_detours(
         _side_detour(s, t, vertices, _chain(sides, Side.RIGHT), Side.RIGHT, seen_from_s, sees_t),
         _side_detour(s, t, vertices, _chain(sides, Side.LEFT), Side.LEFT, seen_from_s, sees_t),
     )
+
+
+def _side_detours_compiled(s: np.ndarray, t: np.ndarray, vertices: np.ndarray
+                           ) -> tuple[Detour | None, Detour | None]:
+    """:func:`side_detours` by the compiled kernel: the same operations, the same answer."""
+    from ..kernels.detours import side_detour_indices
+
+    v = vertices if vertices.flags.c_contiguous else np.ascontiguousarray(vertices)
+    right, right_len, left, left_len = side_detour_indices(
+        float(s[0]), float(s[1]), float(t[0]), float(t[1]), v)
+    return (Detour(Side.RIGHT, vertices[right], float(right_len)) if len(right) else None,
+            Detour(Side.LEFT, vertices[left], float(left_len)) if len(left) else None)
 
 
 def shortest_detour(s: np.ndarray, t: np.ndarray, vertices: np.ndarray) -> Detour | None:

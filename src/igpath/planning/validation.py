@@ -14,6 +14,8 @@ __all__ = ["PathCheck", "check_path", "CLEARANCE_TOLERANCE"]
 
 #: Relative slack on the promised clearance, for the rounding of distances.
 CLEARANCE_TOLERANCE = 1e-7
+# Up to this many obstacles the clearance kernel (which looks at every box) is the faster.
+_KERNEL_DISTANCE_UP_TO = 2000
 
 
 @dataclass(frozen=True)
@@ -98,8 +100,8 @@ def _clearance(path: np.ndarray, line: shapely.Geometry, reference: ObstacleSet)
     asking GEOS about every obstacle.
     """
     pack = reference.kernel_pack()
-    if pack is None or len(reference) == 0:
-        return reference.distance(line)
+    if pack is None or not 0 < len(reference) <= _KERNEL_DISTANCE_UP_TO:
+        return reference.distance(line)  # many obstacles: the tree's nearest search pays
     from ..kernels.pathcheck import candidate_tolerance, nearest_candidates
 
     tol = candidate_tolerance(path, pack.boxes)

@@ -1,0 +1,155 @@
+"""Algorithm 2's tangent chains around one convex obstacle, compiled.
+
+The same floating-point operations, in the same order, as
+:func:`igpath.planning.single_obstacle.side_detours` (NumPy), so the same detours and the
+same lengths, bit for bit: the sides of S–T from one cross product per vertex, visibility
+from the two edge cross products at each vertex, the chains walked from the S end, and each
+detour's length as NumPy sums it (pairwise summation, :func:`numpy_sum`).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .compile import kernel
+
+__all__ = ["side_detour_indices", "numpy_sum"]
+
+
+@kernel
+def numpy_sum(a):  # pragma: no cover - compiled
+    """Sum a 1-D float64 array in NumPy's order (``np.add.reduce``: pairwise, 8 lanes)."""
+    n = len(a)
+    if n <= 128:
+        return _block(a, 0, n)
+    # NumPy halves blocks over 128 (at a multiple of 8) and adds the halves' sums; done here
+    # with an explicit stack (numba cannot cache a recursive function).
+    los = np.empty(256, dtype=np.int64)
+    ns = np.empty(256, dtype=np.int64)
+    split = np.zeros(256, dtype=np.bool_)
+    sums = np.empty(256)
+    top, done = 0, 0
+    los[0], ns[0] = 0, n
+    while top >= 0:
+        lo, m = los[top], ns[top]
+        if m <= 128:
+            sums[done] = _block(a, lo, m)
+            done += 1
+            top -= 1
+        elif not split[top]:
+            split[top] = True
+            half = m // 2
+            half -= half % 8
+            los[top + 1], ns[top + 1], split[top + 1] = lo + half, m - half, False
+            los[top + 2], ns[top + 2], split[top + 2] = lo, half, False
+            top += 2
+        else:
+            sums[done - 2] = sums[done - 2] + sums[done - 1]
+            done -= 1
+            top -= 1
+    return sums[0]
+
+
+@kernel
+def _block(a, lo, n):  # pragma: no cover - compiled
+    # One block of NumPy's pairwise sum: sequential below 8, else 8 lanes combined pairwise.
+    if n < 8:
+        res = 0.0
+        for i in range(n):
+            res += a[lo + i]
+        return res
+    r0, r1, r2, r3 = a[lo], a[lo + 1], a[lo + 2], a[lo + 3]
+    r4, r5, r6, r7 = a[lo + 4], a[lo + 5], a[lo + 6], a[lo + 7]
+    i = 8
+    while i < n - (n % 8):
+        r0 += a[lo + i]
+        r1 += a[lo + i + 1]
+        r2 += a[lo + i + 2]
+        r3 += a[lo + i + 3]
+        r4 += a[lo + i + 4]
+        r5 += a[lo + i + 5]
+        r6 += a[lo + i + 6]
+        r7 += a[lo + i + 7]
+        i += 8
+    res = ((r0 + r1) + (r2 + r3)) + ((r4 + r5) + (r6 + r7))
+    while i < n:
+        res += a[lo + i]
+        i += 1
+    return res
+
+
+@kernel
+def _sees(px, py, v, i, n):  # pragma: no cover - compiled
+    f, p = (i + 1) % n, (i - 1) % n
+    ahead_x, ahead_y = v[f, 0] - v[i, 0], v[f, 1] - v[i, 1]
+    behind_x, behind_y = v[i, 0] - v[p, 0], v[i, 1] - v[p, 1]
+    dx, dy = px - v[i, 0], py - v[i, 1]
+    return not ((ahead_x * dy - ahead_y * dx > 0) and (behind_x * dy - behind_y * dx > 0))
+
+
+@kernel
+def _chain(sides, side):  # pragma: no cover - compiled
+    n = len(sides)
+    count = 0
+    start = -1
+    for i in range(n):
+        if sides[i] == side:
+            count += 1
+            # Right (-1): counter-clockwise from where the previous vertex is not on the side;
+            # left (+1): clockwise from where the next vertex is not.
+            other = (i - 1) % n if side == -1 else (i + 1) % n
+            if start < 0 and sides[other] != side:
+                start = i
+    out = np.empty(count if start >= 0 else 0, dtype=np.int64)
+    step = 1 if side == -1 else -1
+    for j in range(len(out)):
+        out[j] = (start + step * j) % n
+    return out
+
+
+@kernel
+def _detour(sx, sy, tx, ty, v, chain, seen, sees_t):  # pragma: no cover - compiled
+    m = len(chain)
+    if m == 0 or not seen[chain[0]]:
+        return np.empty(0, dtype=np.int64), math.inf
+    first = m - 1
+    for j in range(m):
+        if not seen[chain[j]]:
+            first = j - 1
+            break
+    last = -1
+    for j in range(first, m):
+        if sees_t[chain[j]]:
+            last = j
+            break
+    if last < 0:
+        return np.empty(0, dtype=np.int64), math.inf
+    idx = chain[first:last + 1].copy()
+    legs = np.empty(len(idx) + 1)
+    px, py = sx, sy
+    for j in range(len(idx)):
+        qx, qy = v[idx[j], 0], v[idx[j], 1]
+        legs[j] = np.hypot(qx - px, qy - py)
+        px, py = qx, qy
+    legs[len(idx)] = np.hypot(tx - px, ty - py)
+    return idx, numpy_sum(legs)
+
+
+@kernel
+def side_detour_indices(sx, sy, tx, ty, v):  # pragma: no cover - compiled
+    """Return the right and left detours' vertex indices and lengths (empty, inf: none)."""
+    n = len(v)
+    dx, dy = tx - sx, ty - sy
+    sides = np.empty(n, dtype=np.int8)
+    seen = np.empty(n, dtype=np.bool_)
+    sees_t = np.empty(n, dtype=np.bool_)
+    for i in range(n):
+        cr = dx * (v[i, 1] - sy) - dy * (v[i, 0] - sx)
+        sides[i] = 1 if cr > 0 else (-1 if cr < 0 else 0)
+        seen[i] = _sees(sx, sy, v, i, n)
+        sees_t[i] = _sees(tx, ty, v, i, n)
+    right, right_len = _detour(sx, sy, tx, ty, v, _chain(sides, -1), seen, sees_t)
+    left, left_len = _detour(sx, sy, tx, ty, v, _chain(sides, 1), seen, sees_t)
+    return right, right_len, left, left_len
