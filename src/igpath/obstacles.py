@@ -359,10 +359,13 @@ class ObstacleSet:
         out = np.zeros(len(a), dtype=bool)
         if len(a) == 0 or len(self.geoms) == 0:
             return out
-        batch = np.arange(len(a))
         pack = self.kernel_pack()
-        if pack is not None:  # the kernel decides what it can; GEOS the segments it cannot
+        if pack is None:
+            batch = np.arange(len(a))
+        else:  # the kernel decides what it can; GEOS the segments it cannot
             out, unsure = pack.blocked(a, b)
+            if not unsure.any():
+                return out
             batch = np.flatnonzero(unsure)
         if split_long:
             d = b[batch] - a[batch]
@@ -384,7 +387,9 @@ class ObstacleSet:
 
     def is_free(self, a: np.ndarray, b: np.ndarray) -> bool:
         """Return True if the segment a–b meets no obstacle's interior."""
-        return len(self.blocking(a, b)) == 0
+        pack = self.kernel_pack()
+        free = None if pack is None or len(self.geoms) == 0 else pack.free(a, b)
+        return len(self.exact_blocking(a, b)) == 0 if free is None else free
 
     def first_blocking(self, a: np.ndarray, b: np.ndarray) -> int | None:
         """Return the obstacle that blocks a–b nearest to ``a``, or None if a–b is free.
@@ -467,7 +472,11 @@ class ObstacleSet:
         """Return the indices of obstacles that have ``point`` in their interior."""
         if len(self.geoms) == 0:
             return np.empty(0, dtype=np.intp)
-        return self.tree.query(shapely.points(point), predicate="within")
+        pack = self.kernel_pack()
+        inside = None if pack is None else pack.blocking(point, point)  # a point "segment"
+        if inside is not None:
+            return inside
+        return np.sort(self.tree.query(shapely.points(point), predicate="within"))
 
     def distance(self, geometry: shapely.Geometry) -> float:
         """Return the smallest distance from ``geometry`` to any obstacle (inf if none)."""

@@ -10,7 +10,7 @@ import igpath
 from igpath import kernels
 from igpath.generate import random_scenario
 from igpath.geometry.hull import convex_hull
-from igpath.kernels.pathcheck import candidate_tolerance, nearest_candidates
+from igpath.kernels.pathcheck import nearest_candidates
 from igpath.obstacles import ObstacleSet
 from igpath.planning.validation import check_path
 
@@ -46,8 +46,7 @@ def test_candidates_hold_the_nearest_obstacle():
     for _ in range(50):
         path = rng.uniform(-5, 55, (4, 2))
         pack = obs.pack
-        near = nearest_candidates(path, pack.xs, pack.ys, pack.offsets, pack.boxes,
-                                  candidate_tolerance(path, pack.boxes))
+        near = nearest_candidates(path, pack.xs, pack.ys, pack.offsets, pack.boxes)
         exact = shapely.distance(shapely.LineString(path), obs.geoms)
         assert int(np.argmin(exact)) in near.tolist()
         assert len(near) < len(polys)

@@ -173,3 +173,17 @@ def test_first_entry_orders_by_entry():
     assert first_entry(0.0, 0.5, 10.0, 0.5, *pack) == 1
     assert first_entry(10.0, 0.5, 0.0, 0.5, *pack) == 2
     assert first_entry(0.0, 2.0, 10.0, 2.0, *pack) == -1
+
+
+@pytest.mark.parametrize("offset", [(0.0, 0.0), (5.0e5, 4.0e6)])
+def test_containing_is_the_same_with_and_without_kernels(offset):
+    rng = np.random.default_rng(4)
+    obs = _random_set(rng, 60, offset)
+    verts = np.concatenate(obs.vertices)
+    edge_mid = (verts[:-1] + verts[1:]) / 2
+    free = np.array(offset) + rng.uniform(-2, 40, (200, 2))
+    points = np.vstack([verts[::3], edge_mid[::3], free])
+    with kernels.use(False):
+        want = [obs.containing(p).tolist() for p in points]
+    assert [obs.containing(p).tolist() for p in points] == want
+    assert any(want) and not all(want)

@@ -19,15 +19,21 @@ from .compile import kernel
 __all__ = ["nearest_candidates", "candidate_tolerance"]
 
 
-def candidate_tolerance(path: np.ndarray, boxes: np.ndarray) -> float:
+@kernel
+def candidate_tolerance(path, boxes):  # pragma: no cover - compiled
     """Return the error allowance of :func:`nearest_candidates`'s distances (absolute).
 
     Distances between float64 points of magnitude ``s`` are computed to within a few ulps of
     ``s``; the allowance is ``1e-9 s``, millions of ulps, so a polygon that GEOS finds
     nearest is never left out.
     """
-    scale = float(np.abs(path).max()) + (float(np.abs(boxes).max()) if len(boxes) else 0.0)
-    return 1e-9 * (scale + 1.0)
+    scale = 0.0
+    for v in path.ravel():
+        scale = max(scale, abs(v))
+    big = 0.0
+    for v in boxes.ravel():
+        big = max(big, abs(v))
+    return 1e-9 * (scale + big + 1.0)
 
 
 @kernel
@@ -77,12 +83,14 @@ def _box_gap(ax, ay, bx, by, box):  # pragma: no cover - compiled
 
 
 @kernel
-def nearest_candidates(path, xs, ys, offsets, boxes, tol):  # pragma: no cover - compiled
-    """Polygons whose distance to the polyline ``path`` is within ``2 tol`` of the least.
+def nearest_candidates(path, xs, ys, offsets, boxes):  # pragma: no cover - compiled
+    """Return the polygons whose distance to the polyline ``path`` may be the least.
 
-    A leg lying inside a polygon is not looked for (the checker has shown that no leg
-    enters one); a leg touching or crossing an edge gives distance 0.
+    Those within ``2 tol`` (:func:`candidate_tolerance`) of the least computed one. A leg
+    lying inside a polygon is not looked for (the checker has shown that no leg enters
+    one); a leg touching or crossing an edge gives distance 0.
     """
+    tol = candidate_tolerance(path, boxes)
     n = len(offsets) - 1
     dist = np.full(n, np.inf)
     best = np.inf

@@ -100,6 +100,12 @@ class ConvexPack(NamedTuple):
                                 np.ascontiguousarray(b, dtype=np.float64), *self)
         return states == BLOCKED, states == UNSURE
 
+    def free(self, a: np.ndarray, b: np.ndarray) -> bool | None:
+        """Return whether a–b enters no polygon, or None when one is too close to call."""
+        state = blocked_states(np.asarray(a, dtype=np.float64).reshape(1, 2),
+                               np.asarray(b, dtype=np.float64).reshape(1, 2), *self)[0]
+        return None if state == UNSURE else bool(state == FREE)
+
     def first(self, a: np.ndarray, b: np.ndarray) -> int:
         """Return the polygon a–b enters first, -1 if none, -2 if unsure (:func:`first_entry`)."""
         return int(first_entry(float(a[0]), float(a[1]), float(b[0]), float(b[1]), *self))

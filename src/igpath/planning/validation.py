@@ -102,9 +102,8 @@ def _clearance(path: np.ndarray, line: shapely.Geometry, reference: ObstacleSet)
     pack = reference.kernel_pack()
     if pack is None or not 0 < len(reference) <= _KERNEL_DISTANCE_UP_TO:
         return reference.distance(line)  # many obstacles: the tree's nearest search pays
-    from ..kernels.pathcheck import candidate_tolerance, nearest_candidates
+    from ..kernels.pathcheck import nearest_candidates
 
-    tol = candidate_tolerance(path, pack.boxes)
     near = nearest_candidates(np.ascontiguousarray(path), pack.xs, pack.ys, pack.offsets,
-                              pack.boxes, tol)
+                              pack.boxes)
     return float(shapely.distance(line, reference.geoms[near]).min())
