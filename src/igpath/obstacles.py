@@ -223,8 +223,8 @@ class ObstacleSet:
     tree: STRtree = field(init=False, repr=False)
     #: Segments longer than this are looked up in the tree piece by piece (see _candidates).
     piece_length: float = field(init=False, repr=False)
-    #: The convex polygons packed for the compiled kernels (None: general polygons, or no
-    #: numba); see :mod:`igpath.kernels.segments`.
+    #: The convex polygons packed for the compiled kernels, on first use (None before, and
+    #: for general polygons or without numba); see :mod:`igpath.kernels.segments`.
     pack: Any = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -242,11 +242,15 @@ class ObstacleSet:
             length = 2.0 * float(np.nanmedian(diagonal)) if np.isfinite(diagonal).any() else 0.0
             piece_length = length if length > 0 else np.inf
         init(self, "piece_length", piece_length)
-        init(self, "pack", _pack(self.vertices))
+        init(self, "pack", None)  # packed on the first query with the kernels on
 
     def kernel_pack(self) -> Any:
         """Return the packed polygons when the kernels are on, else None (GEOS decides)."""
-        return self.pack if self.pack is not None and kernel_switch.enabled() else None
+        if self.vertices is None or not kernel_switch.enabled():
+            return None
+        if self.pack is None:  # a cache: the set stays logically immutable
+            object.__setattr__(self, "pack", _pack(self.vertices))
+        return self.pack
 
     def _piece_boxes(self, a: np.ndarray, b: np.ndarray) -> np.ndarray | None:
         """Boxes around pieces of a long segment a–b, in order from a; None for a short one.

@@ -72,9 +72,10 @@ def test_kernel_compiles_without_a_cache_when_numba_refuses_one(monkeypatch):
 
 
 def test_switched_off_by_the_environment(tmp_path):
+    # Off: nothing is packed for the kernels (and numba is not needed to plan).
     proc = _run({"IGPATH_KERNELS": "0"}, tmp_path)
     assert proc.returncode == 0, proc.stderr
-    assert proc.stdout.split() == ["False", "True", "SUCCESS", "6.472135955"]
+    assert proc.stdout.split() == ["False", "False", "SUCCESS", "6.472135955"]
 
 
 def test_use_restores_the_previous_state():

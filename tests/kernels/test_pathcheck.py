@@ -45,7 +45,7 @@ def test_candidates_hold_the_nearest_obstacle():
     obs = _set(polys)
     for _ in range(50):
         path = rng.uniform(-5, 55, (4, 2))
-        pack = obs.pack
+        pack = obs.kernel_pack()
         near = nearest_candidates(path, pack.xs, pack.ys, pack.offsets, pack.boxes)
         exact = shapely.distance(shapely.LineString(path), obs.geoms)
         assert int(np.argmin(exact)) in near.tolist()

@@ -149,7 +149,7 @@ def _random_set(rng, count, offset=(0.0, 0.0)):
 def test_obstacle_set_answers_are_the_same_with_and_without_kernels(offset, count):
     rng = np.random.default_rng(1)
     obs = _random_set(rng, count, offset)
-    assert (obs.pack.grid[2] > 0) == (count >= INDEX_FROM)
+    assert (obs.kernel_pack().grid[2] > 0) == (count >= INDEX_FROM)
     verts = np.concatenate(obs.vertices)
     # Ends: vertices (touching, along edges, through other vertices) and random points.
     ends = np.vstack([verts[rng.integers(0, len(verts), 120)],
