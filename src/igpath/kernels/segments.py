@@ -131,9 +131,10 @@ def pack_convex(vertices: Sequence[np.ndarray]) -> ConvexPack:
     xs, ys = np.ascontiguousarray(flat[:, 0]), np.ascontiguousarray(flat[:, 1])
     boxes = np.empty((n, 4))
     certified = np.zeros(n, dtype=np.bool_)
-    for k, v in enumerate(vertices):
-        boxes[k] = (v[:, 0].min(), v[:, 1].min(), v[:, 0].max(), v[:, 1].max())
     if n:
+        starts = offsets[:-1]
+        boxes[:, 0], boxes[:, 1] = np.minimum.reduceat(xs, starts), np.minimum.reduceat(ys, starts)
+        boxes[:, 2], boxes[:, 3] = np.maximum.reduceat(xs, starts), np.maximum.reduceat(ys, starts)
         _certify(xs, ys, offsets, certified)
     grid, cell_start, cell_items = _box_index(boxes)
     arrays = (xs, ys, offsets, boxes, certified, grid, cell_start, cell_items)

@@ -162,6 +162,10 @@ class _Links:
         out = np.ones(len(targets), dtype=bool)  # a point at a vertex sees that vertex
         rest = np.flatnonzero(~same)
         a = np.broadcast_to(p, (len(rest), 2))
+        obstacles = self.checker.obstacles
+        if obstacles.kernel_pack() is not None:  # compiled and exact (GEOS where unsure)
+            out[rest] = ~obstacles.blocked_segments(a, ends[rest], split_long=False)
+            return out
         out[rest] = self.checker.free(a, ends[rest], np.full(len(rest), -1), own[rest])
         return out
 
