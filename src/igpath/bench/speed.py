@@ -38,6 +38,7 @@ from ..environment import Environment
 from ..errors import InvalidInputError
 from ..generate import random_convex_polygon, random_scenario
 from ..planning.validation import check_path
+from .igp import MAPS
 from .records import prepare_run, provenance, write_csv
 
 __all__ = ["run_speed", "BARS_MS", "PATH_CHECK_BAR_US", "SPEED_COLUMNS", "grid_obstacles"]
@@ -70,7 +71,7 @@ def grid_obstacles(count: int, seed: int) -> list[np.ndarray]:
 
 def _maps(quick: bool, seeds: int, targets: int, sizes: Sequence[int]):
     """Yield (map name, seed, environment, [(start, goal), ...])."""
-    for name, (area, count) in {"dense-40": (40, 30), "sparse-100": (100, 15)}.items():
+    for name, (area, count) in MAPS.items():  # the maps of `igpath bench igp`
         for seed in range(seeds):
             sc = random_scenario(area, count, seed, goals=targets, clearance=0.0)
             env = Environment(sc.obstacles, clearance=0.0, bounds=sc.bounds)
