@@ -1,0 +1,228 @@
+"""Polyanya: the exact Euclidean shortest path over a navigation mesh's edges.
+
+After Cui, Harabor & Grastien, *Compromise-free Pathfinding on a Navigation Mesh* (IJCAI
+2017). A search node is an *interval* ``[lo, hi]`` on a mesh edge, seen from a *root* (the
+start, or the last vertex where the path bends), entering the triangle behind the edge.
+Expanding it projects the two rays root→lo and root→hi through that triangle:
+
+* the part of the far edges between the rays is *observable* from the root: new intervals
+  with the same root;
+* the parts outside the rays are *non-observable*; they are reachable only by bending at an
+  interval end that is a mesh corner (and only where the bend wraps the obstacle there: a
+  taut bend), so only then do they become intervals rooted there.
+
+When the root is itself an end of the entry edge (just after bending), the whole triangle is
+visible from it and the search fans around that vertex. ``f = g + h`` where ``g`` is the
+length to the root and ``h`` the shortest distance from the root through the interval to the
+goal, found by reflecting the goal across the interval's line when both lie on the same
+side. Nodes whose root was already reached more cheaply are pruned. In A* order the first
+goal node popped is the shortest path; its legs are checked with the exact predicate before
+it is accepted (floating-point projections decide near-degenerate visibility generously;
+the exact check has the last word, and a rejected goal node just lets the search go on).
+
+The kernel (:mod:`igpath.navmesh.kernel`) works on flat NumPy arrays (struct-of-arrays node
+and root pools, an array binary heap), so the same code runs compiled by numba when it is
+installed and as plain Python otherwise, with identical results (numba keeps IEEE semantics:
+no fast-math).
+``IGPATH_NO_NUMBA=1`` forces the plain-Python path.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ..errors import PlanningError
+from .kernel import (
+    _EXHAUSTED,
+    _FOUND_ROOT,
+    _FULL,
+    _GENERATED,
+    _PAUSED,
+    _POPPED,
+    _POPS_PER_CALL,
+    _QID,
+    _ROOTS,
+    JIT,
+    _expand_from_point,
+    _run,
+)
+from .mesh import NavMesh
+
+__all__ = ["SearchMesh", "SearchResult", "polyanya", "JIT"]
+
+
+@dataclass
+class SearchMesh:
+    """The mesh as the kernel's arrays, with the per-vertex scratch of the queries."""
+
+    mesh: tuple
+    scale: float
+    margin: int
+    best: np.ndarray
+    stamp: np.ndarray
+    ties: np.ndarray
+    queries: int = 0
+
+    @classmethod
+    def from_mesh(cls, mesh: NavMesh) -> SearchMesh:
+        """Convert a :class:`NavMesh` (once per mesh)."""
+        n = len(mesh.vertices)
+        pinch = np.full(n, -1, dtype=np.int64)
+        fan_ptr, fan_tri_ptr, fan_tris = [0], [0], []
+        for p, (vertex, fans) in enumerate(sorted(mesh.fans.items())):
+            pinch[vertex] = p
+            for fan in fans:
+                fan_tris.extend(fan)
+                fan_tri_ptr.append(len(fan_tris))
+            fan_ptr.append(len(fan_tri_ptr) - 1)
+        arrays = (
+            np.ascontiguousarray(mesh.vertices, dtype=np.float64),
+            np.ascontiguousarray(mesh.triangles, dtype=np.int64),
+            np.ascontiguousarray(mesh.adjacent, dtype=np.int64),
+            np.ascontiguousarray(mesh.adjacent_edge, dtype=np.int64),
+            np.ascontiguousarray(mesh.corner, dtype=np.bool_),
+            np.ascontiguousarray(mesh.wedge, dtype=np.int64),
+            pinch,
+            np.asarray(fan_ptr, dtype=np.int64),
+            np.asarray(fan_tri_ptr, dtype=np.int64),
+            np.asarray(fan_tris, dtype=np.int64),
+        )
+        # The most nodes (and roots) one expansion can queue: a triangle's goal, edges and
+        # bends, where each bend at a pinch queues one node per other fan; a fan queues that
+        # for each of its triangles.
+        fan_len = max((len(f) for fans in mesh.fans.values() for f in fans), default=1)
+        fan_count = max((len(fans) for fans in mesh.fans.values()), default=0)
+        scale = float(np.abs(mesh.vertices[3:]).max()) if n > 3 else 1.0
+        return cls(arrays, scale, 64 + fan_len * (8 + 3 * fan_count),
+                   np.zeros(n), np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.int64))
+
+
+@dataclass
+class SearchResult:
+    """The search's answer: waypoints (None when the goal was not reached) and counters."""
+
+    path: list | None
+    stats: dict = field(default_factory=dict)
+
+
+# -- the driver --------------------------------------------------------------------------------
+def _new_state(sm: SearchMesh, nodes: int, roots: int) -> tuple:
+    sm.queries += 1
+    cnt = np.zeros(8, dtype=np.int64)
+    cnt[_QID] = sm.queries
+    return (np.empty(nodes), np.empty((nodes, 5), dtype=np.int64), np.empty((nodes, 4)),
+            np.empty(nodes, dtype=np.int64), np.empty((roots, 3)),
+            np.empty((roots, 2), dtype=np.int64), sm.best, sm.stamp, sm.ties, cnt)
+
+
+def _grown(st: tuple) -> tuple:
+    """Double the node and root pools (the kernel asked for room)."""
+    def bigger(a: np.ndarray) -> np.ndarray:
+        out = np.empty((2 * len(a),) + a.shape[1:], dtype=a.dtype)
+        out[:len(a)] = a
+        return out
+
+    return (bigger(st[0]), bigger(st[1]), bigger(st[2]), bigger(st[3]), bigger(st[4]),
+            bigger(st[5]), *st[6:])
+
+
+def _path_of(st: tuple, root: int, goal: tuple) -> list:
+    roots_f, roots_i = st[4], st[5]
+    chain = []
+    while root >= 0:
+        chain.append((float(roots_f[root, 0]), float(roots_f[root, 1])))
+        root = int(roots_i[root, 1])
+    chain.reverse()
+    chain.append(goal)
+    return chain
+
+
+def polyanya(sm: SearchMesh, start: tuple, goal: tuple, start_tris: list, goal_tris: list,
+             start_vertex: int, leg_free: Callable[[Any, Any], bool],
+             deadline_check: Callable[[], None] = lambda: None) -> SearchResult:
+    """Return the shortest path from ``start`` to ``goal`` over the mesh.
+
+    Parameters
+    ----------
+    sm : SearchMesh
+        The mesh.
+    start, goal : tuple of float
+        The end points (mesh coordinates).
+    start_tris, goal_tris : list of int
+        The free triangles holding each end point (see :class:`PointLocator`).
+    start_vertex : int
+        The mesh vertex the start lies on, or -1.
+    leg_free : callable
+        ``leg_free(a, b)``: the exact test that segment a–b enters no obstacle.
+    deadline_check : callable
+        Called every few thousand pops; raises to stop the search.
+
+    Returns
+    -------
+    SearchResult
+        ``path`` is None when no path exists in the mesh.
+    """
+    room = 1024 + len(start_tris) * sm.margin + sm.margin  # the start is a fan of its own
+    st = _new_state(sm, room, room)
+    cnt = st[9]
+    tol = 1e-12 * max(sm.scale, abs(goal[0]), abs(goal[1]), abs(start[0]), abs(start[1]),
+                      1e-300)
+    q = np.array([goal[0], goal[1], tol, 0.0])
+    g_tris = np.asarray(goal_tris, dtype=np.int64)
+    roots_f, roots_i = st[4], st[5]
+    roots_f[0] = (start[0], start[1], 0.0)
+    roots_i[0] = (start_vertex, -1)
+    cnt[_ROOTS] = 1
+    if start_vertex >= 0:
+        sm.best[start_vertex], sm.stamp[start_vertex] = 0.0, cnt[_QID]
+        sm.ties[start_vertex] = 0
+    _expand_from_point(0, np.asarray(start_tris, dtype=np.int64), start_vertex, sm.mesh, st,
+                       q, g_tris)
+    checked: dict[int, bool] = {0: True}
+    rejected = 0
+    while True:
+        try:
+            deadline_check()
+        except PlanningError as exc:  # carry the counters so far
+            raise exc.with_stats(_stats(st, rejected)) from None
+        status = _run(sm.mesh, st, q, g_tris, _POPS_PER_CALL, sm.margin)
+        if status == _FULL:
+            st = _grown(st)
+            continue
+        if status == _PAUSED:
+            continue
+        if status == _EXHAUSTED:
+            return SearchResult(None, _stats(st, rejected))
+        root = int(st[9][_FOUND_ROOT])
+        if _legs_free(st, root, goal, leg_free, checked):
+            return SearchResult(_path_of(st, root, goal), _stats(st, rejected))
+        rejected += 1
+
+
+def _legs_free(st: tuple, root: int, goal: tuple, leg_free: Callable, checked: dict) -> bool:
+    """Whether every leg through ``root`` to the goal passes the exact check (memoised)."""
+    roots_f, roots_i = st[4], st[5]
+    if not leg_free((roots_f[root, 0], roots_f[root, 1]), goal):
+        return False
+    pending = []
+    node = root
+    while node not in checked:
+        pending.append(node)
+        node = int(roots_i[node, 1])
+    ok = checked[node]
+    for r in reversed(pending):
+        if ok:
+            parent = int(roots_i[r, 1])
+            ok = leg_free((roots_f[parent, 0], roots_f[parent, 1]), (roots_f[r, 0], roots_f[r, 1]))
+        checked[r] = ok
+    return ok
+
+
+def _stats(st: tuple, rejected: int) -> dict:
+    cnt = st[9]
+    return {"expanded": int(cnt[_POPPED]), "generated": int(cnt[_GENERATED]),
+            "roots": int(cnt[_ROOTS]), "rejected_goals": rejected, "jit": JIT}
