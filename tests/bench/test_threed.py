@@ -22,8 +22,10 @@ def test_city_buildings_keep_more_than_twice_the_clearance_apart():
 
 
 def test_bench_threed_quick(tmp_path, capsys):
-    assert main(["bench", "threed", "--quick", "--out", str(tmp_path), "--queries", "3"]) == 0
+    code = main(["bench", "threed", "--quick", "--out", str(tmp_path), "--queries", "3"])
     printed = capsys.readouterr().out
+    # The speed bar depends on the machine's load: the exit status must agree with the verdict.
+    assert code == (1 if "MISSED" in printed else 0)
     assert "| layered |" in printed and "bar: every 3-D query succeeds: met" in printed
     header, rows = read_csv(tmp_path / "threed.csv")
     assert header["prisms"] == "120" and header["benchmark"] == "igpath bench threed"
