@@ -10,7 +10,7 @@ On each map the same queries are planned, interleaved in one run, by
   once per map; their path runs from the start through the cell centres to the goal.
 
 Maps: seeded dense 40×40 (~30 obstacles) and sparse 100×100 (~15) maps of ``igpath
-generate`` from the paper's start (1, 1), as ``benchmarks/igp.py`` uses them, and square
+generate`` from the paper's start (1, 1), as ``igpath bench igp`` uses them, and square
 grids of 500 and 10,000 random convex obstacles (one per 10 m cell) with random free end
 points. Also the path checker alone on the dense-40 ``igp`` paths. The bars are issue 14's;
 the run exits 1 when one is missed or when a kernel run's status or length (1e-12 relative)

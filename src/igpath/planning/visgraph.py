@@ -54,7 +54,7 @@ _DEADLINE_EVERY = 256
 #: Default cap on the estimated memory of preparing the graph, in MB.
 DEFAULT_MEMORY_LIMIT_MB = 4096.0
 
-# Peak bytes per (vertex pair) when preparing, measured by benchmarks/exact.py (~5 at 5,000
+# Peak bytes per (vertex pair) when preparing, measured by `igpath bench exact` (~5 at 5,000
 # vertices, ~6 at 10,000), with a margin.
 _BYTES_PER_PAIR = 8.0
 
