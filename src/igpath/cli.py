@@ -31,6 +31,9 @@ __all__ = ["main", "build_parser"]
 #: Options whose value is a LON,LAT point: "--start -0.5,51.4" must not read as an option.
 _POINT_OPTIONS = ("--start", "--goal")
 
+#: ``--format`` choices that are not reader names, and the reader each stands for.
+_FORMAT_NAMES = {"scenario": "scenario-json"}
+
 #: The mission options of ``igpath plan`` (declared, with defaults, in io.mission.MissionOptions).
 _MISSION_OPTIONS = ("altitude", "speed", "acceptance_radius", "end")
 
@@ -79,10 +82,18 @@ def _model(args: argparse.Namespace) -> str:
 
 
 def _cmd_plan(args: argparse.Namespace) -> int:
+    from .airspace.plan_cli import plan_airspace, refuse_airspace_options
+    from .io.formats.geozones_reader import GEOZONE_FORMATS
     from .threed.cli import plan_3d_geojson, plan_3d_scenario  # 3-D files are planned there
 
     args.model = _model(args)
-    if reader_for(args.scenario).geographic:
+    spec = reader_for(args.scenario, _FORMAT_NAMES.get(args.format, args.format))
+    if spec.name in GEOZONE_FORMATS:
+        args.method = args.method or "layered"
+        return plan_airspace(args, spec.read)
+    refuse_airspace_options(args)
+    args.method = args.method or "igp"
+    if spec.name == "geojson":
         code = plan_3d_geojson(args)
         return _cmd_plan_geo(args) if code is None else code
     if (code := plan_3d_scenario(args)) is not None:
@@ -140,7 +151,7 @@ def _cmd_plan_geo(args: argparse.Namespace) -> int:
     start = parse_lonlat(args.start, "--start") if args.start is not None else None
     goal = parse_lonlat(args.goal, "--goal") if args.goal is not None else None
     mission_options = _mission_options(args)
-    scenario = reader_for(args.scenario).read(args.scenario)
+    scenario = reader_for(args.scenario, "geojson").read(args.scenario)
     clearance = DEFAULT_CLEARANCE if args.clearance is None else args.clearance
     genv = GeoEnvironment(scenario, clearance, start=start, goal=goal, safety=args.safety)
     res = genv.plan(args.method, compare=args.compare, time_limit=args.time_limit)
@@ -309,7 +320,10 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("plan", help="plan paths for a scenario file")
     p.add_argument("scenario", help="scenario JSON file, or a .geojson of no-fly zones (lon/lat)")
-    p.add_argument("--method", default="igp", choices=[*available_methods(), "layered"])
+    p.add_argument("--method", default=None, choices=[*available_methods(), "layered"],
+                   help="planner (default: igp; layered for ED-269 / ED-318 geozone files)")
+    p.add_argument("--format", default=None, choices=["ed269", "ed318", "geojson", "scenario"],
+                   help="read the input as this format (default: told by suffix and content)")
     p.add_argument("--clearance", type=float, default=None,
                    help=f"safety threshold α (default: the scenario's, else "
                         f"{DEFAULT_CLEARANCE:g}); metres for .geojson")
@@ -343,6 +357,8 @@ def build_parser() -> argparse.ArgumentParser:
                           "straight route, not around the zones)")
     from .threed.cli import add_3d_arguments
     add_3d_arguments(p)
+    from .airspace.plan_cli import add_airspace_arguments
+    add_airspace_arguments(p)
     p.set_defaults(func=_cmd_plan)
 
     g = sub.add_parser("generate", help="write a seeded random scenario like the paper's")

@@ -108,13 +108,26 @@ def test_plan_a_geojson_with_heights_in_3d(tmp_path, capsys):
                  "--clearance", "10", "-o", str(out), "--plot", str(fig)]) == 0
     printed = capsys.readouterr().out
     assert "success: " in printed and "climb 30.0 m" in printed  # over the tower: 40 + β 10
-    waypoints = json.loads(out.read_text())["waypoints"]
+    data = json.loads(out.read_text())
+    waypoints = data["results"][0]["path_lonlat"]
     assert waypoints[0] == [-0.002, 0.0, 20.0] and waypoints[-1] == [0.01, 0.0, 20.0]
     assert max(w[2] for w in waypoints) == pytest.approx(50.0)
+    assert data["climb_m"] == pytest.approx(30.0) and "projection" in data
     assert fig.stat().st_size > 10_000
-    assert main(["plan", path, "-o", str(tmp_path / "m.plan")]) == 2
-    assert "a 3-D plan is written as .json only" in capsys.readouterr().err
-    assert not (tmp_path / "m.plan").exists()
+
+
+def test_a_3d_geojson_route_writes_missions_at_its_altitudes(tmp_path, capsys):
+    path = write(tmp_path, GEO, "zones.geojson")
+    plan, wpl = tmp_path / "m.plan", tmp_path / "m.waypoints"
+    assert main(["plan", path, "--method", "layered", "--altitude", "20", "--band", "0,150",
+                 "--clearance", "10", "-o", str(plan), "-o", str(wpl)]) == 0
+    items = json.loads(plan.read_text())["mission"]["items"]
+    alts = [i["params"][6] for i in items if i["command"] in (16, 22)]
+    assert alts[0] == 20.0 and max(alts) == pytest.approx(50.0)  # take-off, then over
+    assert items[-1]["command"] == 21  # land at the goal
+    assert "3-D plan is written as .json only" not in capsys.readouterr().err
+    assert main(["plan", path, "-o", str(tmp_path / "m.txt")]) == 2
+    assert not (tmp_path / "m.txt").exists()
 
 
 def test_a_2d_geojson_still_plans_in_2d(tmp_path, capsys):

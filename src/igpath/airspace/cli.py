@@ -12,7 +12,6 @@ from __future__ import annotations
 import argparse
 import json
 import math
-from collections import Counter
 from datetime import datetime
 from pathlib import Path
 
@@ -50,6 +49,7 @@ def _metres(text: str) -> float:
 
 def _cmd_zones(args: argparse.Namespace) -> int:
     from . import read_zones, select_zones
+    from .plan_cli import print_selection
 
     if args.altitude is not None and args.altitude < 0:
         from ..errors import InvalidInputError
@@ -63,18 +63,7 @@ def _cmd_zones(args: argparse.Namespace) -> int:
     band = (0.0, math.inf if args.altitude is None else args.altitude)
     selection = select_zones(zone_file.zones, at=args.at, authorised=args.authorised or (),
                              home_amsl_m=args.home_amsl, band=band)
-    title = f" ({zone_file.title})" if zone_file.title else ""
-    print(f"{args.file}: {zone_file.format.upper()}, {len(zone_file.zones)} zones{title}")
-    if selection.decisions:
-        print(selection.table())
-    for zone in zone_file.zones:
-        for note in zone.notes:
-            print(f"read: {zone.label}: {note}")
-    ignored = Counter(d.why.value for d in selection.ignored)
-    why = ", ".join(f"{n} {w}" for w, n in sorted(ignored.items()))
-    zones = len({d.zone.key for d in selection.avoided})
-    print(f"avoided {len(selection.avoided)} of {len(selection.decisions)} volumes "
-          f"({zones} zones); ignored {len(selection.ignored)}" + (f" ({why})" if why else ""))
+    print_selection(args.file, zone_file, selection)
     if outputs:
         from ..io.atomic import write_atomic
         from .export import selection_to_geojson

@@ -7,9 +7,12 @@ scenario files and returns None for any other file, which the 2-D path then read
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import math
+from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -17,7 +20,8 @@ from ..errors import InvalidInputError
 from ..options import DEFAULT_CLEARANCE
 from ..planning.base import PlanResult
 
-__all__ = ["plan_3d_scenario", "plan_3d_geojson", "add_3d_arguments", "OPTIONS_3D"]
+__all__ = ["plan_3d_scenario", "plan_3d_geojson", "add_3d_arguments", "OPTIONS_3D",
+           "check_geo_outputs", "finish_geo_3d"]
 
 #: The ``plan`` options only a 3-D scenario takes (argparse destinations).
 OPTIONS_3D = ("band", "vertical_clearance", "climb_cost", "descent_cost")
@@ -183,13 +187,76 @@ def plan_3d_geojson(args: argparse.Namespace) -> int | None:
     if args.safety != "inflate" or getattr(args, "model", "hull") != "hull" or args.compare:
         raise InvalidInputError("3-D scenarios: only --safety inflate and --model hull, "
                                 "and no --compare")
-    outputs = _check_json_outputs(args)
+    outputs = check_geo_outputs(args)
     start = parse_lonlat(args.start, "--start") if args.start is not None else None
     goal = parse_lonlat(args.goal, "--goal") if args.goal is not None else None
     clearance = DEFAULT_CLEARANCE if args.clearance is None else args.clearance
     altitude = DEFAULT_ALTITUDE_M if args.altitude is None else args.altitude
     genv = GeoEnvironment3D(scenario, clearance, start=start, goal=goal, altitude=altitude,
                             band=args.band, vertical_clearance=args.vertical_clearance)
+    zones = [_mission_zone(z, limits) for z, limits in zip(genv.zones, genv.zone_limits,
+                                                           strict=True)]
+    name = scenario.name or Path(args.scenario).stem
+    return finish_geo_3d(args, genv, zones, name, clearance, outputs)
+
+
+def _mission_zone(zone: Any, limits: tuple[float, float]) -> Any:
+    """Return a GeoJSON zone for the mission files, between the limits the planner used."""
+    from ..io.mission import as_mission_zone
+
+    mz = as_mission_zone(zone)
+    lower, upper = limits
+    return dataclasses.replace(mz, lower_m=lower if math.isfinite(lower) else None,
+                               upper_m=upper if math.isfinite(upper) else None)
+
+
+def check_geo_outputs(args: argparse.Namespace) -> list[str]:
+    """Check a geographic 3-D plan's ``-o`` and ``--plot`` paths before planning."""
+    from ..io.registry import check_output
+
+    outputs = list(args.out or [])
+    for path in outputs:
+        check_output(path, geographic=True)
+    if args.plot:
+        from ..plotting import figure_format
+
+        figure_format(args.plot)
+        if not Path(args.plot).resolve().parent.is_dir():
+            raise InvalidInputError(f"{args.plot}: the folder does not exist")
+    return outputs
+
+
+def finish_geo_3d(args: argparse.Namespace, genv: Any, zones: Sequence[Any], name: str,
+                  clearance: float, outputs: Sequence[str]) -> int:
+    """Plan a prepared geographic 3-D environment, print the route and write every output.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The ``plan`` command's arguments (method, costs, time limit, mission options, plot).
+    genv : GeoEnvironment3D
+        The prepared zones and ends.
+    zones : sequence
+        The zones for the mission and map files (MissionZone, NoFlyZone or decisions).
+    name : str
+        The route's name in the files.
+    clearance : float
+        The clearance asked for, metres (for the summary).
+    outputs : sequence of str
+        The checked ``-o`` paths.
+
+    Returns
+    -------
+    int
+        0 with a checked route (every file written), 1 without (none written).
+    """
+    from ..io.mission import EndAction, GeoMission, check_mission_options
+    from ..io.registry import write_output
+    from ..io.results import PlanOutput
+
+    given = {k: getattr(args, k) for k in ("speed", "acceptance_radius", "end")
+             if getattr(args, k, None) is not None}
+    options = check_mission_options(**given)
     res = genv.plan(args.method, climb_cost=args.climb_cost, descent_cost=args.descent_cost,
                     time_limit=args.time_limit)
     r = res.result
@@ -200,20 +267,27 @@ def plan_3d_geojson(args: argparse.Namespace) -> int | None:
     kept = f"clearance >= {res.clearance_m:.2f} m" if math.isfinite(res.clearance_m) else \
         "no zone met"
     print(f"{r.status.value}: {r.length:.1f} m, cost {r.cost:.1f}, climb {r.climb:.1f} m, "
-          f"descent {r.descent:.1f} m, {len(res.lonlat)} waypoints, {kept} (geodesic), "
-          f"{ms:.3f} ms")
+          f"descent {r.descent:.1f} m, {len(res.lonlat)} waypoints, {kept} (geodesic; asked "
+          f"{clearance:g} m), {r.method}, {ms:.3f} ms")
     print("  waypoints (lon, lat, m above home): " + " ".join(
         f"({lon:.7f}, {lat:.7f}, {z:.1f})"
         for (lon, lat), z in zip(res.lonlat, res.altitudes_m, strict=True)))
+    mission = GeoMission(np.column_stack([res.lonlat, res.altitudes_m]), zones, name=name,
+                         speed=options.speed, acceptance_radius=options.acceptance_radius,
+                         end=options.end,
+                         properties={"method": r.method, "length_m": round(r.length, 3),
+                                     "cost": round(r.cost, 3), "climb_m": round(r.climb, 3),
+                                     "descent_m": round(r.descent, 3),
+                                     "clearance_m": clearance,
+                                     "min_clearance_m": _number(round(res.clearance_m, 3))})
+    if mission.end is EndAction.RTL:
+        print("  note: --end rtl returns by the autopilot's own straight route, which igpath "
+              "has not planned around the zones")
+    output = PlanOutput([r], [genv.goal_m3], genv.start_m3, genv.env.convex_covers,
+                        extra={"projection": genv.projection.to_dict(), "cost": r.cost,
+                               "climb_m": r.climb, "descent_m": r.descent}, geo=mission)
     for path in outputs:
-        from ..io.atomic import write_atomic
-
-        data = {"status": r.status.value, "method": r.method, "length_m": r.length,
-                "cost": r.cost, "climb_m": r.climb, "descent_m": r.descent,
-                "clearance_m": _number(res.clearance_m),
-                "waypoints": [[lon, lat, z] for (lon, lat), z in
-                              zip(res.lonlat.tolist(), res.altitudes_m.tolist(), strict=True)]}
-        write_atomic(path, json.dumps(data, indent=1) + "\n")
+        write_output(path, output)
         print(f"wrote {path}")
     if args.plot:
         from ..plotting import plot_3d, save_figure

@@ -14,3 +14,4 @@ from . import html_map  # .html  # noqa: F401
 # with ``@register_reader("ed269", (".json",), geographic=True, claims=...)``.
 from . import scenario_reader  # .json (native)  # noqa: F401
 from . import zones_reader  # .geojson  # noqa: F401
+from . import geozones_reader  # ED-269 .json, ED-318 .geojson (by content)  # noqa: F401
