@@ -165,9 +165,11 @@ class GeoEnvironment3D(GeoEnvironment):
             lower, upper = self.zone_limits[near]
             inside = float(shapely.distance(shapely.points(xy), self._zone_geoms[near])) == 0
             where = "inside" if inside and lower < point[2] < upper else "within the clearance of"
+            floor = "ground" if math.isinf(lower) else f"{lower:g} m"
+            ceiling = "unlimited" if math.isinf(upper) else f"{upper:g} m"
             raise InvalidInputError(
-                f"{text} lies {where} no-fly zone {self.zones[near].label} ({lower:g} to "
-                f"{upper:g} m, clearance {self.zone_clearance[near]:g} m horizontal, "
+                f"{text} lies {where} no-fly zone {self.zones[near].label} ({floor} to "
+                f"{ceiling}, clearance {self.zone_clearance[near]:g} m horizontal, "
                 f"{model.beta:g} m vertical)") from None
 
     def plan(self, method: str = LAYERED, *, time_limit: float | None = None,  # type: ignore[override]
