@@ -162,3 +162,31 @@ def test_python_m_igpath_plans_the_readme_command(tmp_path):
     assert proc.returncode == 0, proc.stderr
     for name in ("route.plan", "route.waypoints", "route.kml", "route.html"):
         assert (tmp_path / name).stat().st_size > 0 and f"wrote {name}" in proc.stdout
+
+
+def test_the_summary_names_zones_whose_convex_cover_closes_airspace(capsys):
+    # At 40 m the ring (with a hole) is flown under: nothing to say. At 60 m it is avoided,
+    # as its convex cover: the summary says so.
+    code, out, _ = _plan(capsys, ED269, *FLIGHT, "--at", AT, "--authorised", "EXA0004")
+    assert code == 0 and "convex covers" not in out
+    options = [o if o != "40" else "60" for o in FLIGHT]
+    code, out, _ = _plan(capsys, ED269, *options, "--at", AT, "--authorised", "EXA0004")
+    assert code == 0
+    note = next(line for line in out.splitlines() if "convex covers" in line)
+    assert note.startswith("note: zones are flown around as their convex covers")
+    assert note.endswith("feature 1 (EXA0002 'Example power station (made-up, stacked "
+                         "floors)') volume 1 (holes)")
+
+
+def test_a_concave_zone_is_named_in_the_convex_cover_note(tmp_path, capsys):
+    ell = [[0.0, 0.0], [0.004, 0.0], [0.004, 0.001], [0.001, 0.001], [0.001, 0.004],
+           [0.0, 0.004], [0.0, 0.0]]
+    doc = {"features": [{"identifier": "ELL", "restriction": "PROHIBITED", "geometry": [
+        {"uomDimensions": "M", "lowerLimit": 0, "upperLimit": 120,
+         "lowerVerticalReference": "AGL", "upperVerticalReference": "AGL",
+         "horizontalProjection": {"type": "Polygon", "coordinates": [ell]}}]}]}
+    path = tmp_path / "ell.json"
+    path.write_text(json.dumps(doc))
+    code, out, _ = _plan(capsys, path, "--start", "-0.002,0.002", "--goal", "0.006,0.002",
+                         "--altitude", "40", "--clearance", "10")
+    assert code == 0 and "which here also closes: feature 0 (ELL) (concave)" in out

@@ -89,6 +89,11 @@ def plan_airspace(args: argparse.Namespace, read: Any) -> int:
         altitude=DEFAULT_ALTITUDE_M if args.altitude is None else args.altitude,
         band=args.band, vertical_clearance=args.vertical_clearance)
     print_selection(args.scenario, zone_file, genv.selection)
+    covered = convex_cover_notes(genv.selection)
+    if covered:
+        print("note: zones are flown around as their convex covers (the paper's model; exact "
+              "shapes are not supported in 3-D yet), which here also closes: "
+              + ", ".join(covered))
     name = zone_file.title or Path(args.scenario).stem
     return finish_geo_3d(args, genv, genv.selection.decisions, name, clearance, outputs)
 
@@ -109,3 +114,29 @@ def print_selection(path: Any, zone_file: Any, selection: Any) -> None:
     zones = len({d.zone.key for d in selection.avoided})
     print(f"avoided {len(selection.avoided)} of {len(selection.decisions)} volumes "
           f"({zones} zones); ignored {len(selection.ignored)}" + (f" ({why})" if why else ""))
+
+
+def convex_cover_notes(selection: Any) -> list[str]:
+    """Name the avoided volumes whose convex cover is larger than the volume itself.
+
+    The 3-D planner flies around each footprint's convex cover (``--model hull``); a
+    concave footprint or one with holes gives up airspace the exact shape would leave open,
+    and the summary says which.
+
+    Returns
+    -------
+    list of str
+        ``"EXA0003 (concave)"`` or ``"EXA0003 (holes)"`` per such volume.
+    """
+    import shapely
+
+    names = []
+    for volume in selection.avoided_volumes():
+        exterior, holes = volume.rings[0], volume.rings[1:]
+        polygon = shapely.Polygon(exterior, holes)
+        hull = shapely.convex_hull(shapely.Polygon(exterior))
+        if holes:
+            names.append(f"{volume.label} (holes)")
+        elif float(hull.area - polygon.area) > 1e-3 * float(hull.area):
+            names.append(f"{volume.label} (concave)")
+    return names
