@@ -30,6 +30,15 @@ def test_every_2d_method_flies_one_level(method):
         assert res.message == f"cruise at {levels[0]:g}"
 
 
+@pytest.mark.parametrize("method", ["igp", "visgraph"])
+def test_no_waypoint_repeats_when_the_cruise_level_is_the_ends_altitude(method):
+    env = Environment3D([TOWER], band=(0, 50), clearance=0.5)
+    res = env.plan((0, 0, 2), (20, 0, 2), method)
+    assert res.success and res.stats["cruise"] == 2
+    assert np.all(np.any(res.path[1:] != res.path[:-1], axis=1))
+    assert res.path[0].tolist() == [0, 0, 2] and res.path[-1].tolist() == [20, 0, 2]
+
+
 def test_the_cheapest_level_wins():
     env = Environment3D([WALL, TOWER], band=(0, 50), clearance=0.5)
     # Climbing over the wall (to 10.5) and around the tower beats the 60-long wall detour.

@@ -104,7 +104,7 @@ def plan_single_level(model: PrismModel, start: np.ndarray, goal: np.ndarray, me
     points += [np.array([x, y, z]) for x, y in flat]
     points.append(goal)
     path = np.array(points)
+    # Drop a point equal to the next one (a zero climb or descent), so the goal stays last.
     keep = np.ones(len(path), dtype=bool)
-    keep[1:] = np.any(path[1:] != path[:-1], axis=1)
-    keep[-1] = True
+    keep[:-1] = np.any(path[:-1] != path[1:], axis=1)
     return path[keep], PlanStatus.SUCCESS, f"cruise at {z:g}", stats
