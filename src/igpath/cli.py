@@ -319,7 +319,8 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True)
 
     p = sub.add_parser("plan", help="plan paths for a scenario file")
-    p.add_argument("scenario", help="scenario JSON file, or a .geojson of no-fly zones (lon/lat)")
+    p.add_argument("scenario", help="scenario JSON file, a .geojson of no-fly zones (lon/lat), "
+                                    "or an ED-269 / ED-318 geozone file")
     p.add_argument("--method", default=None, choices=[*available_methods(), "layered"],
                    help="planner (default: igp; layered for ED-269 / ED-318 geozone files)")
     p.add_argument("--format", default=None, choices=["ed269", "ed318", "geojson", "scenario"],
