@@ -121,13 +121,15 @@ def test_format_overrides_detection(tmp_path, capsys):
     (["--home-amsl", "nan"], "--home-amsl"),
     (["--band", "50,10"], "band"),
     (["--altitude", "0"], "--altitude: must be > 0"),
+    ([], "--altitude: the default 60 m lies outside --band 0,40; give --altitude"),
     (["--model", "polygon"], "only --safety inflate and --model hull"),
     (["--method", "nope"], "--method"),
 ])
 def test_bad_input_exits_2_with_one_line_and_writes_nothing(options, message, tmp_path,
                                                             capsys):
     plan = tmp_path / "route.plan"
-    code, out, err = _plan(capsys, ED269, *FLIGHT, *options, "-o", str(plan))
+    flight = FLIGHT if options else [*FLIGHT[:4], "--band", "0,40"]
+    code, out, err = _plan(capsys, ED269, *flight, *options, "-o", str(plan))
     assert_refused(code, out, err, plan)
     assert message in err
 

@@ -123,7 +123,8 @@ def test_a_3d_geojson_route_writes_missions_at_its_altitudes(tmp_path, capsys):
                  "--clearance", "10", "-o", str(plan), "-o", str(wpl)]) == 0
     items = json.loads(plan.read_text())["mission"]["items"]
     alts = [i["params"][6] for i in items if i["command"] in (16, 22)]
-    assert alts[0] == 20.0 and max(alts) == pytest.approx(50.0)  # take-off, then over
+    # It climbs from 20 m to 50 m over the start: the take-off goes to the top of that climb.
+    assert alts[0] == pytest.approx(50.0) and items[0]["command"] == 22
     assert items[-1]["command"] == 21  # land at the goal
     assert "3-D plan is written as .json only" not in capsys.readouterr().err
     assert main(["plan", path, "-o", str(tmp_path / "m.txt")]) == 2

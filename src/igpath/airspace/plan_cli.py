@@ -74,6 +74,10 @@ def plan_airspace(args: argparse.Namespace, read: Any) -> int:
     if args.altitude is not None and args.altitude <= 0:
         raise InvalidInputError(f"--altitude: must be > 0 metres above home, got "
                                 f"{args.altitude:g}")
+    if args.altitude is None and args.band is not None and not (
+            args.band[0] <= DEFAULT_ALTITUDE_M <= args.band[1]):
+        raise InvalidInputError(f"--altitude: the default {DEFAULT_ALTITUDE_M:g} m lies outside "
+                                f"--band {args.band[0]:g},{args.band[1]:g}; give --altitude")
     outputs = check_geo_outputs(args)
     for role in ("start", "goal"):
         if getattr(args, role) is None:

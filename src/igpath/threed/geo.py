@@ -206,7 +206,10 @@ class GeoEnvironment3D(GeoEnvironment):
         if float(np.hypot(path[:, 0], path[:, 1]).max()) > self.reach_m:
             return self._failed(res, "route leaves the projected area")
         lonlat = self.projection.inverse(path[:, :2])
-        lonlat[0], lonlat[-1] = self.start, self.goal
+        # The ends exactly as given, also along a vertical leg at either end (a mission
+        # recognises its take-off climb by an unchanged lon/lat).
+        lonlat[np.all(path[:, :2] == path[0, :2], axis=1)] = self.start
+        lonlat[np.all(path[:, :2] == path[-1, :2], axis=1)] = self.goal
         bound = [(d - EDGE_ALLOWANCE_M / 2 - b) / self.scale
                  for d, b in zip(per_zone, self.zone_bulge, strict=True)]
         res = dataclasses.replace(res, path=path)

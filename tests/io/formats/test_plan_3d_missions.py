@@ -124,6 +124,21 @@ def test_a_3d_geojson_climb_reaches_mavsdk_at_its_altitudes(tmp_path, mission_ra
     assert [i.command for i in plan.geofence_items] == []  # flown over: not fenced
 
 
+def test_an_ed269_route_that_climbs_at_the_start_takes_off_to_the_top(tmp_path, mission_raw):
+    # Cheap climbs in a band up to 130 m: up over everything at the start, down at the end.
+    src = EXAMPLES / "ed269-example.json"
+    plan, out = tmp_path / "up.plan", tmp_path / "up.json"
+    assert main(["plan", str(src), "--start", "-0.505,51.470", "--goal", "-0.430,51.4745",
+                 "--altitude", "40", "--band", "0,130", "--clearance", "30",
+                 "--vertical-clearance", "5", "--climb-cost", "0.1", "--descent-cost", "0.1",
+                 "-o", str(plan), "-o", str(out)]) == 0
+    route = np.array(json.loads(out.read_text())["results"][0]["path_lonlat"])
+    assert route[1, :2].tolist() == route[0, :2].tolist() and route[1, 2] > 120
+    items = mission_raw.import_qgroundcontrol_mission(str(plan)).mission_items
+    assert _as_rows(items) == _want(route)
+    assert items[0].command == 22 and items[0].z == pytest.approx(route[1, 2])
+
+
 def _attrs(dom, cls, attr):
     tags = re.findall(rf'<path [^>]*class="{cls}[ "][^>]*>', dom)
     return [html.unescape(m) for t in tags for m in re.findall(rf'{attr}="([^"]*)"', t)]
