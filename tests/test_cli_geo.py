@@ -200,3 +200,22 @@ def test_a_closed_pipe_ends_quietly_and_still_writes_the_files(tmp_path):
     _, err = proc.communicate(timeout=120)
     assert proc.returncode == 0 and err == b"", err.decode()
     assert json.loads(out.read_text())["fileType"] == "Plan"
+
+
+def test_a_goal_within_a_zones_clearance_is_flown_and_noted(tmp_path, capsys):
+    square = [[0, 0], [0.01, 0], [0.01, 0.01], [0, 0.01], [0, 0]]
+    scenario = tmp_path / "zone.geojson"
+    scenario.write_text(json.dumps({"type": "FeatureCollection", "features": [
+        {"type": "Feature", "properties": {"name": "A"},
+         "geometry": {"type": "Polygon", "coordinates": [square]}}]}))
+    out = tmp_path / "m.plan"
+    # 0.0003° (~33 m) east of zone A, whose clearance is 50 m.
+    assert main(["plan", str(scenario), "--start=-0.01,0.005", "--goal=0.0103,0.005",
+                 "--clearance", "50", "-o", str(out)]) == 0
+    stdout = capsys.readouterr().out
+    assert "  note: goal lay within the clearance 50 m of no-fly zone feature 0 ('A')" in stdout
+    assert "clearance reduced to 3" in stdout and out.exists()
+    # Inside the zone: exit 2, naming it.
+    assert main(["plan", str(scenario), "--start=0.005,0.005", "--goal=0.02,0.005"]) == 2
+    assert ("start (0.005, 0.005) lies inside no-fly zone feature 0 ('A')"
+            in capsys.readouterr().err)
