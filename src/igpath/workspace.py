@@ -294,7 +294,10 @@ def polygon_model(
             raise InvalidInputError(f"obstacle {index}: zero area")
         parts.extend(polys)
         owners.extend([index] * len(polys))
-    union = shapely.union_all(parts) if parts else shapely.Polygon()
+    from .navmesh.clusters import union_by_cluster
+
+    # Per overlapping cluster, not one union_all of everything (seconds vs. minutes at 1e5).
+    union = union_by_cluster(parts) if parts else shapely.Polygon()
     reference = _polygon_set(union, parts, owners)
     if clearance <= 0 or union.is_empty:
         return reference, reference

@@ -135,11 +135,15 @@ def inflate_polygon(union: shapely.Geometry, clearance: float, quad_segs: int = 
     >>> bool(shapely.distance(grown.boundary, square) >= 0.5)
     True
     """
+    from ..navmesh.clusters import boundary_distance, buffer_by_cluster
+
     step = math.pi / (2 * quad_segs)
     radius = clearance / math.cos(0.75 * step) * (1 + 1e-9)
     for _ in range(8):
-        grown = shapely.buffer(union, radius, quad_segs=quad_segs)
-        if shapely.distance(grown.boundary, union) >= clearance:
+        # Part by part, unioned per cluster: the same set as one buffer, without merging
+        # everything into one geometry (minutes at 1e5 parts).
+        grown = buffer_by_cluster(union, radius, quad_segs)
+        if boundary_distance(grown, union) >= clearance:
             return grown
         radius *= 1.01
     raise ValueError("could not grow the polygons by the clearance")  # pragma: no cover
