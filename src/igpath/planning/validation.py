@@ -14,6 +14,8 @@ __all__ = ["PathCheck", "MarginLegs", "check_path", "CLEARANCE_TOLERANCE"]
 
 #: Relative slack on the promised clearance, for the rounding of distances.
 CLEARANCE_TOLERANCE = 1e-7
+# Up to this many obstacles the clearance kernel (which looks at every box) is the faster.
+_KERNEL_DISTANCE_UP_TO = 2000
 
 
 @dataclass(frozen=True)
@@ -104,7 +106,7 @@ def check_path(
     if len(flagged):  # the batched test decides; blocking() only names the obstacle
         leg = int(flagged[0])
         a, b = path[leg], path[leg + 1]
-        blockers = obstacles.blocking(a, b)
+        blockers = obstacles.exact_blocking(a, b)  # the failure path: GEOS names it
         what = obstacles.name(int(blockers[0])) if len(blockers) else "an obstacle"
         if origin is not None:
             a, b = a + origin, b + origin
@@ -113,8 +115,9 @@ def check_path(
             f"leg {leg} ({a[0]:.6g}, {a[1]:.6g}) -> ({b[0]:.6g}, {b[1]:.6g}) enters {what}",
             math.nan,
         )
-    line = shapely.linestrings(path) if len(np.unique(path, axis=0)) > 1 else shapely.points(start)
-    clearance = reference.distance(line)
+    moving = bool(np.any(path != path[0]))
+    line = shapely.linestrings(path) if moving else shapely.points(start)
+    clearance = _clearance(path, line, reference) if moving else reference.distance(line)
     if required_clearance > 0 and clearance < required_clearance * (1 - CLEARANCE_TOLERANCE):
         return PathCheck(
             False,
@@ -122,6 +125,23 @@ def check_path(
             clearance,
         )
     return PathCheck(True, "", clearance)
+
+
+def _clearance(path: np.ndarray, line: shapely.Geometry, reference: ObstacleSet) -> float:
+    """GEOS's distance from ``line`` (the path) to the nearest obstacle of ``reference``.
+
+    With the kernels on, a float64 pass picks the few obstacles that can be nearest
+    (:mod:`igpath.kernels.pathcheck`) and GEOS measures only those: the same value as
+    asking GEOS about every obstacle.
+    """
+    pack = reference.kernel_pack()
+    if pack is None or not 0 < len(reference) <= _KERNEL_DISTANCE_UP_TO:
+        return reference.distance(line)  # many obstacles: the tree's nearest search pays
+    from ..kernels.pathcheck import nearest_candidates
+
+    near = nearest_candidates(np.ascontiguousarray(path), pack.xs, pack.ys, pack.offsets,
+                              pack.boxes)
+    return float(shapely.distance(line, reference.geoms[near]).min())
 
 
 def _leg_text(a: np.ndarray, b: np.ndarray, origin: np.ndarray | None) -> str:
