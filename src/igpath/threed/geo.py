@@ -165,9 +165,11 @@ class GeoEnvironment3D(GeoEnvironment):
             lower, upper = self.zone_limits[near]
             inside = float(shapely.distance(shapely.points(xy), self._zone_geoms[near])) == 0
             where = "inside" if inside and lower < point[2] < upper else "within the clearance of"
+            floor = "ground" if math.isinf(lower) else f"{lower:g} m"
+            ceiling = "unlimited" if math.isinf(upper) else f"{upper:g} m"
             raise InvalidInputError(
-                f"{text} lies {where} no-fly zone {self.zones[near].label} ({lower:g} to "
-                f"{upper:g} m, clearance {self.zone_clearance[near]:g} m horizontal, "
+                f"{text} lies {where} no-fly zone {self.zones[near].label} ({floor} to "
+                f"{ceiling}, clearance {self.zone_clearance[near]:g} m horizontal, "
                 f"{model.beta:g} m vertical)") from None
 
     def plan(self, method: str = LAYERED, *, time_limit: float | None = None,  # type: ignore[override]
@@ -204,7 +206,10 @@ class GeoEnvironment3D(GeoEnvironment):
         if float(np.hypot(path[:, 0], path[:, 1]).max()) > self.reach_m:
             return self._failed(res, "route leaves the projected area")
         lonlat = self.projection.inverse(path[:, :2])
-        lonlat[0], lonlat[-1] = self.start, self.goal
+        # The ends exactly as given, also along a vertical leg at either end (a mission
+        # recognises its take-off climb by an unchanged lon/lat).
+        lonlat[np.all(path[:, :2] == path[0, :2], axis=1)] = self.start
+        lonlat[np.all(path[:, :2] == path[-1, :2], axis=1)] = self.goal
         bound = [(d - EDGE_ALLOWANCE_M / 2 - b) / self.scale
                  for d, b in zip(per_zone, self.zone_bulge, strict=True)]
         res = dataclasses.replace(res, path=path)
