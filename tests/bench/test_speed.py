@@ -1,13 +1,28 @@
 """igpath bench speed: the run's files, the identity check, the bars."""
 
+import importlib.util
 import math
+
+import pytest
 
 from igpath.bench.records import read_csv
 from igpath.bench.speed import _mismatches, _summary, grid_obstacles
 from igpath.cli import main
 
 
+def test_bench_speed_without_the_grid_planners_says_what_to_install(tmp_path, capsys,
+                                                                     monkeypatch):
+    real = importlib.util.find_spec
+    monkeypatch.setattr(importlib.util, "find_spec",
+                        lambda name, *a: None if name == "pyastar2d" else real(name, *a))
+    assert main(["bench", "speed", "--quick", "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert "pyastar2d" in err and "[bench]" in err and not (tmp_path / "o").exists()
+
+
 def test_bench_speed_quick(tmp_path, capsys):
+    pytest.importorskip("pyastar2d", reason="the bench extra is not installed")
+    pytest.importorskip("skimage", reason="the bench extra is not installed")
     code = main(["bench", "speed", "--quick", "--out", str(tmp_path), "--targets", "2"])
     printed = capsys.readouterr().out
     assert code in (0, 1)  # 1: a bar missed (they are ambitious), never a crash

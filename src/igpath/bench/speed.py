@@ -117,6 +117,17 @@ class _Grid:
         return float(np.hypot(legs[:, 0], legs[:, 1]).sum())
 
 
+def _require_grid_planners() -> None:
+    """Refuse to start without the grid planners the run is measured against."""
+    import importlib.util
+
+    missing = [name for name, module in (("pyastar2d", "pyastar2d"), ("scikit-image", "skimage"))
+               if importlib.util.find_spec(module) is None]
+    if missing:
+        raise InvalidInputError(f"igpath bench speed compares against {' and '.join(missing)}, "
+                                "which is not installed: pip install -e '.[bench]'")
+
+
 def _grid_planners(grid: _Grid) -> dict[str, Callable[[np.ndarray, np.ndarray], Any]]:
     import pyastar2d
     from skimage.graph import MCP_Geometric
@@ -293,6 +304,7 @@ def run_speed(out: str | Path, *, quick: bool = False, repeats: int | None = Non
     pathlib.Path, int
         The CSV written and the number of bars missed (a differing kernel run counts as one).
     """
+    _require_grid_planners()
     folder, repeats = prepare_run(out, repeats, 1 if quick else 5)
     seeds = seeds or (1 if quick else 3)
     targets = targets or (4 if quick else 20)

@@ -232,7 +232,7 @@ class GeoMission:
             alts = np.full(len(route), self.altitude)
         if not np.all(np.isfinite(alts)) or np.any(alts < 0):
             bad = int(np.flatnonzero(~(np.isfinite(alts) & (alts >= 0)))[0])
-            raise InvalidInputError(f"altitudes: waypoint {bad} has altitude {alts[bad]!r}; "
+            raise InvalidInputError(f"altitudes: waypoint {bad} has altitude {float(alts[bad]):g}; "
                                     "expected a finite number >= 0 m above home")
         lonlat = np.ascontiguousarray(route[:, :2], dtype=np.float64)
         object.__setattr__(self, "route", lonlat)
