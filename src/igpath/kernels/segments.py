@@ -25,7 +25,8 @@ import numpy as np
 from .compile import kernel
 
 __all__ = ["FREE", "BLOCKED", "UNSURE", "orient_sign", "ConvexPack", "pack_convex",
-           "segment_polygon_state", "segment_states", "blocked_states", "first_entry"]
+           "segment_polygon_state", "segment_states", "blocked_states", "segment_verdict",
+           "segment_hits", "first_entry"]
 
 FREE = 0
 BLOCKED = 1
@@ -91,8 +92,8 @@ class ConvexPack(NamedTuple):
 
     def blocking(self, a: np.ndarray, b: np.ndarray) -> np.ndarray | None:
         """Return the polygons a–b enters (ascending), or None when one is too close to call."""
-        states = segment_states(float(a[0]), float(a[1]), float(b[0]), float(b[1]), *self)
-        return None if (states == UNSURE).any() else np.flatnonzero(states == BLOCKED)
+        hits, unsure = segment_hits(float(a[0]), float(a[1]), float(b[0]), float(b[1]), *self)
+        return None if unsure else hits
 
     def blocked(self, a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Per segment a[i]–b[i]: certainly blocked, and too close to call (bool masks)."""
@@ -102,9 +103,8 @@ class ConvexPack(NamedTuple):
 
     def free(self, a: np.ndarray, b: np.ndarray) -> bool | None:
         """Return whether a–b enters no polygon, or None when one is too close to call."""
-        state = blocked_states(np.asarray(a, dtype=np.float64).reshape(1, 2),
-                               np.asarray(b, dtype=np.float64).reshape(1, 2), *self)[0]
-        return None if state == UNSURE else bool(state == FREE)
+        state = segment_verdict(float(a[0]), float(a[1]), float(b[0]), float(b[1]), *self)
+        return None if state == UNSURE else state == FREE
 
     def first(self, a: np.ndarray, b: np.ndarray) -> int:
         """Return the polygon a–b enters first, -1 if none, -2 if unsure (:func:`first_entry`)."""
@@ -323,17 +323,39 @@ def blocked_states(a, b, xs, ys, offsets, boxes, certified, grid, cell_start,
     """
     out = np.empty(len(a), dtype=np.int8)
     for i in range(len(a)):
-        ax, ay, bx, by = a[i, 0], a[i, 1], b[i, 0], b[i, 1]
-        verdict = FREE
-        for k in _candidates(ax, ay, bx, by, boxes, grid, cell_start, cell_items):
-            s = _state(ax, ay, bx, by, xs, ys, offsets, boxes, certified, k)
-            if s == BLOCKED:
-                verdict = BLOCKED
-                break
-            if s == UNSURE:
-                verdict = UNSURE
-        out[i] = verdict
+        out[i] = segment_verdict(a[i, 0], a[i, 1], b[i, 0], b[i, 1], xs, ys, offsets, boxes,
+                                 certified, grid, cell_start, cell_items)
     return out
+
+
+@kernel
+def segment_verdict(ax, ay, bx, by, xs, ys, offsets, boxes, certified, grid, cell_start,
+                    cell_items):  # pragma: no cover - compiled
+    """Return BLOCKED if some polygon certainly blocks a–b, FREE if none does, else UNSURE."""
+    verdict = FREE
+    for k in _candidates(ax, ay, bx, by, boxes, grid, cell_start, cell_items):
+        s = _state(ax, ay, bx, by, xs, ys, offsets, boxes, certified, k)
+        if s == BLOCKED:
+            return BLOCKED
+        if s == UNSURE:
+            verdict = UNSURE
+    return verdict
+
+
+@kernel
+def segment_hits(ax, ay, bx, by, xs, ys, offsets, boxes, certified, grid, cell_start,
+                 cell_items):  # pragma: no cover - compiled
+    """Return the polygons a–b enters (ascending) and whether one was too close to call."""
+    found = np.empty(len(boxes), dtype=np.int64)
+    count = 0
+    for k in _candidates(ax, ay, bx, by, boxes, grid, cell_start, cell_items):
+        s = _state(ax, ay, bx, by, xs, ys, offsets, boxes, certified, k)
+        if s == UNSURE:
+            return found[:0], True
+        if s == BLOCKED:
+            found[count] = k
+            count += 1
+    return np.sort(found[:count]), False
 
 
 @kernel

@@ -13,7 +13,7 @@ from __future__ import annotations
 import heapq
 import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import shapely
@@ -49,6 +49,7 @@ __all__ = [
 _BATCH_FROM = 1_500
 # A* iterations between deadline checks.
 _DEADLINE_EVERY = 256
+_NO_PATH = "no path: the goal is not reachable from the start (enclosed by obstacles)"
 
 
 #: Default cap on the estimated memory of preparing the graph, in MB.
@@ -147,21 +148,34 @@ class VisibilityGraphPlanner(Planner):
         self.edge_count = len(graph.left)
         self.prepare_stats = graph.stats
         self._links = graph.links
-        self._adjacency = self._build_adjacency(graph.left, graph.right)
+        self._csr = self._build_csr(graph.left, graph.right)
+        self._lists: list[list[tuple]] | None = None
 
     # -- prepare -------------------------------------------------------------------------------
-    def _build_adjacency(self, left: np.ndarray, right: np.ndarray) -> list[list[tuple]]:
-        """Neighbour lists ``[(node, length), ...]`` of the undirected graph."""
+    def _build_csr(self, left: np.ndarray, right: np.ndarray
+                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Return the graph as CSR arrays: node k's neighbours, lengths at ptr[k]:ptr[k+1]."""
         n = len(self.nodes)
-        src = np.concatenate([left, right])
-        dst = np.concatenate([right, left])
+        src = np.concatenate([left, right]).astype(np.int64)
+        dst = np.concatenate([right, left]).astype(np.int64)
         d = self.nodes[dst] - self.nodes[src]
         weight = np.hypot(d[:, 0], d[:, 1])
         order = np.argsort(src, kind="stable")
         src, dst, weight = src[order], dst[order], weight[order]
-        bounds = np.searchsorted(src, np.arange(n + 1)).tolist()
-        pairs = list(zip(dst.tolist(), weight.tolist(), strict=True))
-        return [pairs[bounds[k]:bounds[k + 1]] for k in range(n)]
+        ptr = np.searchsorted(src, np.arange(n + 1)).astype(np.int64)
+        for arr in (ptr, dst, weight):
+            arr.flags.writeable = False
+        return ptr, dst, weight
+
+    @property
+    def _adjacency(self) -> list[list[tuple]]:
+        """Neighbour lists ``[(node, length), ...]`` for the Python search (built on first use)."""
+        if self._lists is None:
+            ptr, dst, weight = self._csr
+            bounds = ptr.tolist()
+            pairs = list(zip(dst.tolist(), weight.tolist(), strict=True))
+            self._lists = [pairs[bounds[k]:bounds[k + 1]] for k in range(len(self.nodes))]
+        return self._lists
 
     # -- query ---------------------------------------------------------------------------------
     def _tangent_from(self, p: np.ndarray) -> np.ndarray:
@@ -171,6 +185,58 @@ class VisibilityGraphPlanner(Planner):
 
     def query(self, start: np.ndarray, goal: np.ndarray, deadline: Deadline) -> PlannerOutput:
         """Return the shortest path from ``start`` to ``goal`` (local frame)."""
+        pack = self.obstacles.kernel_pack()
+        if pack is not None:
+            out = self._compiled_query(start, goal, deadline, pack)
+            if out is not None:
+                return out
+        return self._python_query(start, goal, deadline)
+
+    def _compiled_query(self, start: np.ndarray, goal: np.ndarray, deadline: Deadline,
+                        pack: Any) -> PlannerOutput | None:
+        """Answer the query with one compiled search (:mod:`igpath.kernels.vgsearch`).
+
+        None when a link check is too close to call for the certified kernel: the Python
+        search (:meth:`_python_query`, which asks GEOS) answers then, identically.
+        """
+        from ..kernels import vgsearch as vg
+
+        n = len(self.nodes)
+        ptr, dst, weight = self._csr
+        state = vg.SearchState(n, vg.capacity_for(n))
+        heuristic = np.empty(n)
+        to_goal = np.empty(n, dtype=np.bool_)
+        sx, sy, gx, gy = float(start[0]), float(start[1]), float(goal[0]), float(goal[1])
+        room = int(np.diff(ptr).max(initial=0)) + 2
+        # No time limit: one call. Else a pause before the first expansion and then every
+        # _DEADLINE_EVERY expansions, where the Python loop checks the deadline.
+        chunk = 1 << 62 if deadline.limit is None else 0
+        while True:
+            code = vg.search(sx, sy, gx, gy, self.nodes, self._to_prev, self._to_next,
+                             heuristic, to_goal, ptr, dst, weight, *pack, *state.arrays(),
+                             chunk, room)
+            if code == vg.PAUSED:
+                deadline.check()
+                chunk = _DEADLINE_EVERY
+            elif code == vg.GROW:
+                state.grow()
+            else:
+                break
+        counters = state.counters
+        stats = {"expanded": int(counters[1]), "checks": int(counters[2])}
+        if code == vg.STRAIGHT:
+            return PlannerOutput(PlanStatus.SUCCESS, np.vstack([start, goal]), "", stats)
+        if code == vg.FOUND:
+            return PlannerOutput(PlanStatus.SUCCESS,
+                                 self._path(start, goal, state.parent, int(counters[3])), "",
+                                 stats)
+        if code == vg.NO_PATH:
+            return PlannerOutput(PlanStatus.NO_PATH, None, _NO_PATH, stats)
+        return None  # UNDECIDED
+
+    def _python_query(self, start: np.ndarray, goal: np.ndarray, deadline: Deadline
+                      ) -> PlannerOutput:
+        """Answer the query in Python: the compiled search's reference, and its fallback."""
         obstacles = self.obstacles
         checks = 1
         if obstacles.is_free(start, goal):
@@ -233,18 +299,15 @@ class VisibilityGraphPlanner(Planner):
                 if ng < best[nb]:
                     best[nb] = ng
                     heapq.heappush(heap, (ng + h_list[nb], ng, nb, node, False))
-        return PlannerOutput(
-            PlanStatus.NO_PATH, None,
-            "no path: the goal is not reachable from the start (enclosed by obstacles)",
-            {"expanded": expanded, "checks": checks},
-        )
+        return PlannerOutput(PlanStatus.NO_PATH, None, _NO_PATH,
+                             {"expanded": expanded, "checks": checks})
 
-    def _path(self, start: np.ndarray, goal: np.ndarray, parent: list[int], last: int
-              ) -> np.ndarray:
+    def _path(self, start: np.ndarray, goal: np.ndarray, parent: list[int] | np.ndarray,
+              last: int) -> np.ndarray:
         """Walk the parents back from the node before the goal."""
         chain = []
         node = last
         while node >= 0:
             chain.append(node)
-            node = parent[node]
+            node = int(parent[node])
         return np.vstack([start, self.nodes[chain[::-1]], goal])
