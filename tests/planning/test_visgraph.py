@@ -381,9 +381,9 @@ def test_batch_links_match_lazy_links():
     rng = np.random.default_rng(8)
     start = env.to_local(np.array([1.0, 1.0]))
     goals = [g for g in rng.uniform(0, area, (40, 2)) if valid_points(env, (1, 1), g)][:15]
-    batch = [planner.query(start, env.to_local(g), Deadline(None)) for g in goals]
+    batch = [planner._python_query(start, env.to_local(g), Deadline(None)) for g in goals]
     planner._links = None  # force the lazy, GEOS-checked links
-    lazy = [planner.query(start, env.to_local(g), Deadline(None)) for g in goals]
+    lazy = [planner._python_query(start, env.to_local(g), Deadline(None)) for g in goals]
     for b, z in zip(batch, lazy, strict=True):
         assert b.status is z.status
         lb = np.hypot(*np.diff(b.path, axis=0).T).sum()
@@ -401,15 +401,14 @@ def test_batch_links_from_points_outside_the_obstacles_extent():
         for g in corners:
             if s == g:
                 continue
-            res = env.plan(s, g, "visgraph")
-            expected = np.inf
-            if res.success:
-                expected = res.length
+            ls, lg = env.to_local(np.array(s)), env.to_local(np.array(g))
+            res = planner._python_query(ls, lg, Deadline(None))
             planner._links, links = None, planner._links
-            lazy = env.plan(s, g, "visgraph")
+            lazy = planner._python_query(ls, lg, Deadline(None))
             planner._links = links
             assert lazy.status is res.status
-            assert lazy.length == pytest.approx(expected, rel=1e-12)
+            if res.path is not None:
+                assert np.array_equal(lazy.path, res.path)
 
 
 @functools.cache
@@ -426,10 +425,10 @@ def test_batch_links_match_lazy_links_anywhere(start, goal):
     planner = env.planner("visgraph")
     links = planner._links
     s, g = env.to_local(np.array(start)), env.to_local(np.array(goal))
-    batch = planner.query(s, g, Deadline(None))
+    batch = planner._python_query(s, g, Deadline(None))  # the compiled search is always lazy
     planner._links = None
     try:
-        lazy = planner.query(s, g, Deadline(None))
+        lazy = planner._python_query(s, g, Deadline(None))
     finally:
         planner._links = links
     assert batch.status is lazy.status

@@ -192,6 +192,8 @@ def search(sx, sy, gx, gy, nodes, to_prev, to_next, heuristic, to_goal, ptr, dst
     """
     pack = (xs, ys, offsets, boxes, certified, grid, cell_start, cell_items)
     if counters[_STARTED] == 0:
+        if len(hf) < len(nodes) + room:  # the start's links must fit (no bounds checks)
+            return GROW
         counters[_STARTED] = 1
         counters[_CHECKS] = 1
         verdict = segment_verdict(sx, sy, gx, gy, *pack)
