@@ -63,3 +63,36 @@ def test_planned_paths_report_the_same_clearance(clearance):
                 want = env.plan(sc.start, g, method)
             assert got.status == want.status and got.min_clearance == want.min_clearance
             np.testing.assert_array_equal(got.path, want.path)
+
+
+@pytest.mark.parametrize("case", ["nan", "start", "goal", "blocked", "free", "still"])
+def test_every_verdict_is_identical_with_and_without_kernels(case):
+    obs = _set([convex_hull(np.array([[2.0, -1], [4, -1], [4, 1], [2, 1]])),
+                convex_hull(np.array([[6.0, 3], [8, 3], [7, 5]]))])
+    path = np.array([[0.0, 0.0], [2.0, 1.0], [4.0, 1.0], [10.0, 0.0]])
+    start, goal = path[0].copy(), path[-1].copy()
+    if case == "nan":
+        path[1, 1] = np.nan
+    elif case == "start":
+        start = start + 1e-9
+    elif case == "goal":
+        goal = goal - 1e-9
+    elif case == "blocked":
+        path = np.array([[0.0, 0.0], [5.0, 0.0], [10.0, 0.0]])
+    elif case == "still":
+        path = np.array([[0.0, 0.0], [0.0, 0.0]])
+        start = goal = path[0]
+    with kernels.use(False):
+        want = check_path(path, start, goal, obs, obs, 0.5)
+    got = check_path(path, start, goal, obs, obs, 0.5)
+    assert (got.ok, got.reason) == (want.ok, want.reason)
+    assert got.min_clearance == want.min_clearance or (np.isnan(got.min_clearance)
+                                                       and np.isnan(want.min_clearance))
+
+
+def test_a_path_through_a_vertex_has_clearance_zero_as_geos_says():
+    square = convex_hull(np.array([[2.0, -1], [4, -1], [4, 1], [2, 1]]))
+    obs = _set([square])
+    path = np.array([[0.0, 0.0], [2.0, 1.0], [4.0, 1.0], [10.0, 0.0]])
+    assert check_path(path, path[0], path[-1], obs, obs, 0.0).min_clearance == 0.0
+    assert shapely.distance(shapely.LineString(path), obs.geoms[0]) == 0.0

@@ -1,4 +1,8 @@
-"""The path checker's clearance step: which obstacles can be nearest to a path.
+"""The path checker's compiled steps: the legs in one call, and which obstacles can be nearest.
+
+:func:`path_verdict` checks the waypoints, the ends and every leg in one call, with the
+certified segment test (:func:`igpath.kernels.segments.segment_verdict`); where it cannot
+decide a leg, the checker asks GEOS. It uses the obstacles only, never a planner's state.
 
 The checker reports the path's clearance as GEOS measures it (the smallest
 ``shapely.distance`` from the path to an obstacle). Asking GEOS for every obstacle, or its
@@ -6,6 +10,8 @@ tree's nearest-neighbour search, costs more than the rest of the check. This ker
 every obstacle's distance to the path in float64, with a bound on its error, and returns the
 obstacles that can be nearest within that bound; GEOS then measures only those, so the
 clearance reported is exactly the one GEOS gives.
+
+numba's cache keys on this file only: touch it after changing ``segments.py``.
 """
 
 from __future__ import annotations
@@ -15,8 +21,11 @@ import math
 import numpy as np
 
 from .compile import kernel
+from .segments import BLOCKED, UNSURE, segment_verdict
 
-__all__ = ["nearest_candidates", "candidate_tolerance"]
+__all__ = ["nearest_candidates", "candidate_tolerance", "shares_vertex", "path_verdict", "PATH_OK",
+           "PATH_NOT_FINITE", "PATH_BAD_START", "PATH_BAD_GOAL", "PATH_LEG_BLOCKED",
+           "PATH_UNSURE"]
 
 
 @kernel
@@ -105,3 +114,65 @@ def nearest_candidates(path, xs, ys, offsets, boxes):  # pragma: no cover - comp
                 dist[k] = d
                 best = min(best, d)
     return np.flatnonzero(dist <= best + 2.0 * tol)
+
+
+
+@kernel
+def shares_vertex(path, xs, ys, offsets, boxes):  # pragma: no cover - compiled
+    """Return True if a waypoint of ``path`` is exactly a vertex of some polygon.
+
+    GEOS's distance between geometries that share a point is exactly 0 (a point-to-point
+    distance of equal coordinates), so the checker needs no GEOS call then.
+    """
+    for i in range(len(path)):
+        px, py = path[i, 0], path[i, 1]
+        for k in range(len(offsets) - 1):
+            if px < boxes[k, 0] or px > boxes[k, 2] or py < boxes[k, 1] or py > boxes[k, 3]:
+                continue
+            for j in range(offsets[k], offsets[k + 1]):
+                if xs[j] == px and ys[j] == py:
+                    return True
+    return False
+
+
+# path_verdict's answers (the leg it names is returned with it).
+PATH_OK = 0
+PATH_NOT_FINITE = 1
+PATH_BAD_START = 2
+PATH_BAD_GOAL = 3
+PATH_LEG_BLOCKED = 4
+#: Some leg is too close to call for the certified kernel: GEOS must check the legs.
+PATH_UNSURE = 5
+
+
+@kernel
+def path_verdict(path, start, goal, xs, ys, offsets, boxes, certified, grid, cell_start,
+                 cell_items):  # pragma: no cover - compiled
+    """Check a polyline's waypoints, its ends and every leg against the packed polygons.
+
+    Returns ``(code, leg, moving)``: the first failure in the order the checker reports
+    them (non-finite waypoints, the start, the goal, then the first blocked leg), and
+    whether the path leaves its first point. ``PATH_UNSURE`` when no leg is certainly
+    blocked but one is too close to call.
+    """
+    n = len(path)
+    moving = False
+    for i in range(n):
+        if not (math.isfinite(path[i, 0]) and math.isfinite(path[i, 1])):
+            return PATH_NOT_FINITE, -1, False
+        if path[i, 0] != path[0, 0] or path[i, 1] != path[0, 1]:
+            moving = True
+    if path[0, 0] != start[0] or path[0, 1] != start[1]:
+        return PATH_BAD_START, -1, moving
+    if path[n - 1, 0] != goal[0] or path[n - 1, 1] != goal[1]:
+        return PATH_BAD_GOAL, -1, moving
+    unsure = False
+    for i in range(n - 1):
+        verdict = segment_verdict(path[i, 0], path[i, 1], path[i + 1, 0], path[i + 1, 1],
+                                  xs, ys, offsets, boxes, certified, grid, cell_start,
+                                  cell_items)
+        if verdict == BLOCKED:
+            return PATH_LEG_BLOCKED, i, moving
+        if verdict == UNSURE:
+            unsure = True
+    return (PATH_UNSURE if unsure else PATH_OK), -1, moving

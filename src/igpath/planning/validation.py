@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import shapely
@@ -96,6 +97,12 @@ def check_path(
     path = np.asarray(path, dtype=np.float64)
     if path.ndim != 2 or path.shape[1] != 2 or len(path) < 2:
         return PathCheck(False, f"path has shape {path.shape}, expected (N >= 2, 2)", math.nan)
+    pack = obstacles.kernel_pack() if len(obstacles) else None
+    if pack is not None:
+        compiled = _check_compiled(path, start, goal, obstacles, reference, pack,
+                                   required_clearance, origin)
+        if compiled is not None:
+            return compiled
     if not np.all(np.isfinite(path)):
         return PathCheck(False, "path has non-finite waypoints", math.nan)
     if not np.array_equal(path[0], start):
@@ -104,20 +111,57 @@ def check_path(
         return PathCheck(False, "path does not end at the goal", math.nan)
     flagged = np.flatnonzero(obstacles.blocked_segments(path[:-1], path[1:]))
     if len(flagged):  # the batched test decides; blocking() only names the obstacle
-        leg = int(flagged[0])
-        a, b = path[leg], path[leg + 1]
-        blockers = obstacles.exact_blocking(a, b)  # the failure path: GEOS names it
-        what = obstacles.name(int(blockers[0])) if len(blockers) else "an obstacle"
-        if origin is not None:
-            a, b = a + origin, b + origin
-        return PathCheck(
-            False,
-            f"leg {leg} ({a[0]:.6g}, {a[1]:.6g}) -> ({b[0]:.6g}, {b[1]:.6g}) enters {what}",
-            math.nan,
-        )
+        return _blocked_leg(path, int(flagged[0]), obstacles, origin)
     moving = bool(np.any(path != path[0]))
-    line = shapely.linestrings(path) if moving else shapely.points(start)
-    clearance = _clearance(path, line, reference) if moving else reference.distance(line)
+    return _measured(path, start, moving, reference, required_clearance)
+
+
+def _check_compiled(path: np.ndarray, start: np.ndarray, goal: np.ndarray,
+                    obstacles: ObstacleSet, reference: ObstacleSet, pack: Any,
+                    required_clearance: float, origin: np.ndarray | None) -> PathCheck | None:
+    """:func:`check_path`'s checks in one compiled call; None when GEOS must check the legs."""
+    from ..kernels import pathcheck as pc
+
+    start = np.asarray(start, dtype=np.float64)
+    goal = np.asarray(goal, dtype=np.float64)
+    if start.shape != (2,) or goal.shape != (2,):
+        return None  # the general path's comparisons say why
+    code, leg, moving = pc.path_verdict(np.ascontiguousarray(path), start, goal, *pack)
+    if code == pc.PATH_UNSURE:
+        return None
+    if code == pc.PATH_NOT_FINITE:
+        return PathCheck(False, "path has non-finite waypoints", math.nan)
+    if code == pc.PATH_BAD_START:
+        return PathCheck(False, "path does not begin at the start", math.nan)
+    if code == pc.PATH_BAD_GOAL:
+        return PathCheck(False, "path does not end at the goal", math.nan)
+    if code == pc.PATH_LEG_BLOCKED:
+        return _blocked_leg(path, leg, obstacles, origin)
+    return _measured(path, start, moving, reference, required_clearance)
+
+
+def _blocked_leg(path: np.ndarray, leg: int, obstacles: ObstacleSet,
+                 origin: np.ndarray | None) -> PathCheck:
+    """Return the verdict on a path whose leg ``leg`` enters an obstacle (GEOS names it)."""
+    a, b = path[leg], path[leg + 1]
+    blockers = obstacles.exact_blocking(a, b)  # the failure path: GEOS names it
+    what = obstacles.name(int(blockers[0])) if len(blockers) else "an obstacle"
+    if origin is not None:
+        a, b = a + origin, b + origin
+    return PathCheck(
+        False,
+        f"leg {leg} ({a[0]:.6g}, {a[1]:.6g}) -> ({b[0]:.6g}, {b[1]:.6g}) enters {what}",
+        math.nan,
+    )
+
+
+def _measured(path: np.ndarray, start: np.ndarray, moving: bool, reference: ObstacleSet,
+              required_clearance: float) -> PathCheck:
+    """Return the verdict on a path with free legs: its clearance against the promise."""
+    if moving:
+        clearance = _clearance(path, reference)
+    else:
+        clearance = reference.distance(shapely.points(start))
     if required_clearance > 0 and clearance < required_clearance * (1 - CLEARANCE_TOLERANCE):
         return PathCheck(
             False,
@@ -127,8 +171,8 @@ def check_path(
     return PathCheck(True, "", clearance)
 
 
-def _clearance(path: np.ndarray, line: shapely.Geometry, reference: ObstacleSet) -> float:
-    """GEOS's distance from ``line`` (the path) to the nearest obstacle of ``reference``.
+def _clearance(path: np.ndarray, reference: ObstacleSet) -> float:
+    """GEOS's distance from the polyline ``path`` to the nearest obstacle of ``reference``.
 
     With the kernels on, a float64 pass picks the few obstacles that can be nearest
     (:mod:`igpath.kernels.pathcheck`) and GEOS measures only those: the same value as
@@ -136,11 +180,17 @@ def _clearance(path: np.ndarray, line: shapely.Geometry, reference: ObstacleSet)
     """
     pack = reference.kernel_pack()
     if pack is None or not 0 < len(reference) <= _KERNEL_DISTANCE_UP_TO:
-        return reference.distance(line)  # many obstacles: the tree's nearest search pays
-    from ..kernels.pathcheck import nearest_candidates
+        # many obstacles: the tree's nearest search pays
+        return reference.distance(shapely.linestrings(path))
+    from ..kernels.pathcheck import nearest_candidates, shares_vertex
 
-    near = nearest_candidates(np.ascontiguousarray(path), pack.xs, pack.ys, pack.offsets,
-                              pack.boxes)
+    path = np.ascontiguousarray(path)
+    if shares_vertex(path, pack.xs, pack.ys, pack.offsets, pack.boxes):
+        return 0.0  # what GEOS gives for geometries sharing a point, without asking it
+    near = nearest_candidates(path, pack.xs, pack.ys, pack.offsets, pack.boxes)
+    line = shapely.linestrings(path)
+    if len(near) == 1:  # the usual case: one GEOS call on one geometry
+        return float(shapely.distance(line, reference.geoms[int(near[0])]))
     return float(shapely.distance(line, reference.geoms[near]).min())
 
 
