@@ -53,3 +53,59 @@ def test_numpy_sum_long_arrays():
     for n in (129, 136, 255, 1000, 4097):
         a = rng.uniform(0, 1, n) * 10.0 ** rng.uniform(-6, 6, n)
         assert numpy_sum(a) == a.sum()
+
+
+def _loop_cases(seed, count, area):
+    import igpath
+    from igpath.generate import random_obstacles
+
+    env = igpath.Environment(random_obstacles(area, count, seed), clearance=0.0)
+    obstacles = env.planning_obstacles()
+    rng = np.random.default_rng(seed)
+    verts = np.concatenate(obstacles.vertices)
+    pool = np.vstack([rng.uniform(-2, area + 2, (12, 2)), verts[rng.integers(0, len(verts), 6)]])
+    pool = [p for p in pool if not len(obstacles.containing(p))]
+    return obstacles, [(pool[i], pool[j]) for i, j in rng.integers(0, len(pool), (10, 2))]
+
+
+def _python_loop(s, t, obstacles, limit):
+    from igpath.errors import PlanningFailure
+    from igpath.planning.base import Deadline
+    from igpath.planning.detour_loop import WorkBudget, detours_between
+    from igpath.planning.single_obstacle import shorter_side
+
+    budget = WorkBudget(limit)
+    try:
+        with kernels.use(False):
+            return detours_between(s, t, obstacles, shorter_side, Deadline(None), budget), budget
+    except PlanningFailure as exc:
+        return str(exc), budget
+
+
+@given(st.integers(0, 10_000), st.sampled_from([(15, 30.0), (80, 60.0)]),
+       st.sampled_from([3, 1000]))
+def test_compiled_detour_loop_is_the_python_loop(seed, size, limit):
+    from igpath.errors import PlanningFailure
+    from igpath.planning.base import Deadline
+    from igpath.planning.detour_loop import WorkBudget, _compiled_detours, detours_between
+    from igpath.planning.single_obstacle import shorter_side
+
+    obstacles, cases = _loop_cases(seed, *size)
+    decided = tried = 0
+    for s, t in cases:
+        want, want_budget = _python_loop(s, t, obstacles, limit)
+        budget = WorkBudget(limit)
+        try:
+            got = detours_between(s, t, obstacles, shorter_side, Deadline(None), budget)
+        except PlanningFailure as exc:
+            got = str(exc)
+        if isinstance(want, str):
+            assert got == want  # handed back to the Python loop, which raises the same
+            continue
+        assert budget.used == want_budget.used
+        assert len(got) == len(want)
+        for a, b in zip(got, want, strict=True):
+            np.testing.assert_array_equal(a, b)
+        tried += 1
+        decided += _compiled_detours(s, t, obstacles.kernel_pack(), WorkBudget(limit)) is not None
+    assert decided >= tried // 2  # mostly decided in the kernel itself, not handed back

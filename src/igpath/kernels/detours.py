@@ -5,6 +5,9 @@ The same floating-point operations, in the same order, as
 same lengths, bit for bit: the sides of S–T from one cross product per vertex, visibility
 from the two edge cross products at each vertex, the chains walked from the S end, and each
 detour's length as NumPy sums it (pairwise summation, :func:`numpy_sum`).
+
+:func:`detour_loop` runs Algorithm 3's loop over those chains in one call. numba's cache
+keys on this file only: touch it after changing ``segments.py``.
 """
 
 from __future__ import annotations
@@ -14,8 +17,10 @@ import math
 import numpy as np
 
 from .compile import kernel
+from .segments import first_entry
 
-__all__ = ["side_detour_indices", "numpy_sum"]
+__all__ = ["side_detour_indices", "numpy_sum", "detour_loop", "LOOP_DONE", "LOOP_ASK_PYTHON",
+           "LOOP_MAX"]
 
 
 @kernel
@@ -153,3 +158,67 @@ def side_detour_indices(sx, sy, tx, ty, v):  # pragma: no cover - compiled
     right, right_len = _detour(sx, sy, tx, ty, v, _chain(sides, -1), seen, sees_t)
     left, left_len = _detour(sx, sy, tx, ty, v, _chain(sides, 1), seen, sees_t)
     return right, right_len, left, left_len
+
+
+#: detour_loop's answers.
+LOOP_DONE = 0
+#: Anything else: a first-blocking query too close to call, a revisited state, the work
+#: bound, no feasible side, or more detours than the loop keeps: the caller runs the Python
+#: loop, which decides (with GEOS) or raises the error that says why.
+LOOP_ASK_PYTHON = 1
+#: Detours one compiled loop keeps (its cycle check scans them).
+LOOP_MAX = 256
+
+
+@kernel
+def _polygon(xs, ys, lo, hi):  # pragma: no cover - compiled
+    v = np.empty((hi - lo, 2))
+    for j in range(hi - lo):
+        v[j, 0], v[j, 1] = xs[lo + j], ys[lo + j]
+    return v
+
+
+@kernel
+def detour_loop(sx, sy, tx, ty, budget, xs, ys, offsets, boxes, certified, grid, cell_start,
+                cell_items):  # pragma: no cover - compiled
+    """Algorithm 3's detour loop from S to T, passing each obstacle on its shorter side.
+
+    The loop of :func:`igpath.planning.detour_loop.detours_between` with the chooser
+    ``shorter_side`` and no shift, on the packed polygons: the first blocking obstacle by
+    :func:`igpath.kernels.segments.first_entry`, its two detours by
+    :func:`side_detour_indices`, the shorter taken (the right one on a tie, as ``min``
+    does). ``budget``: detours still allowed.
+
+    Returns ``(code, points, ends, spent)``: the detours' waypoints one after another,
+    where each detour ends in ``points``, and the detours counted.
+    """
+    points = np.empty((0, 2))
+    ends = np.empty(LOOP_MAX, dtype=np.int64)
+    states = np.empty((LOOP_MAX, 3))
+    cx, cy = sx, sy
+    found = 0
+    while True:
+        k = first_entry(cx, cy, tx, ty, xs, ys, offsets, boxes, certified, grid, cell_start,
+                        cell_items)
+        if k == -1:
+            return LOOP_DONE, points, ends[:found], found
+        if k < 0 or found == LOOP_MAX or found >= budget:
+            return LOOP_ASK_PYTHON, points, ends[:found], found
+        for j in range(found):
+            if states[j, 0] == k and states[j, 1] == cx and states[j, 2] == cy:
+                return LOOP_ASK_PYTHON, points, ends[:found], found
+        states[found, 0], states[found, 1], states[found, 2] = k, cx, cy
+        v = _polygon(xs, ys, offsets[k], offsets[k + 1])
+        right, right_len, left, left_len = side_detour_indices(cx, cy, tx, ty, v)
+        if len(right) == 0 and len(left) == 0:
+            return LOOP_ASK_PYTHON, points, ends[:found], found
+        chosen = right if len(right) and (len(left) == 0 or right_len <= left_len) else left
+        grown = np.empty((len(points) + len(chosen), 2))
+        grown[:len(points)] = points
+        for j in range(len(chosen)):
+            grown[len(points) + j, 0] = v[chosen[j], 0]
+            grown[len(points) + j, 1] = v[chosen[j], 1]
+        points = grown
+        ends[found] = len(points)
+        found += 1
+        cx, cy = points[len(points) - 1, 0], points[len(points) - 1, 1]

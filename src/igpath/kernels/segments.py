@@ -331,14 +331,50 @@ def blocked_states(a, b, xs, ys, offsets, boxes, certified, grid, cell_start,
 @kernel
 def segment_verdict(ax, ay, bx, by, xs, ys, offsets, boxes, certified, grid, cell_start,
                     cell_items):  # pragma: no cover - compiled
-    """Return BLOCKED if some polygon certainly blocks a–b, FREE if none does, else UNSURE."""
+    """Return BLOCKED if some polygon certainly blocks a–b, FREE if none does, else UNSURE.
+
+    The cells of :func:`_candidates`, walked without collecting them: a polygon met in
+    several cells is tested again (its box test rejects it at once, or it gives the same
+    state), which costs less than allocating the candidate list on every call.
+    """
+    cell = grid[2]
+    if cell <= 0.0:
+        verdict = FREE
+        for k in range(len(boxes)):
+            s = _state(ax, ay, bx, by, xs, ys, offsets, boxes, certified, k)
+            if s == BLOCKED:
+                return BLOCKED
+            if s == UNSURE:
+                verdict = UNSURE
+        return verdict
+    nx, ny = int(grid[3]), int(grid[4])
+    dx, dy = bx - ax, by - ay
+    pieces = min(int(math.hypot(dx, dy) / cell) + 1, 1 << 20)
+    pad = 1e-12 * (abs(ax) + abs(ay) + abs(bx) + abs(by) + cell)
     verdict = FREE
-    for k in _candidates(ax, ay, bx, by, boxes, grid, cell_start, cell_items):
-        s = _state(ax, ay, bx, by, xs, ys, offsets, boxes, certified, k)
-        if s == BLOCKED:
-            return BLOCKED
-        if s == UNSURE:
-            verdict = UNSURE
+    for p in range(pieces):
+        t0, t1 = p / pieces, (p + 1) / pieces
+        x0, y0 = ax + t0 * dx, ay + t0 * dy
+        x1 = bx if p == pieces - 1 else ax + t1 * dx
+        y1 = by if p == pieces - 1 else ay + t1 * dy
+        i0, i1 = _cell_range(min(x0, x1) - pad, max(x0, x1) + pad, grid[0], cell, nx)
+        j0, j1 = _cell_range(min(y0, y1) - pad, max(y0, y1) + pad, grid[1], cell, ny)
+        for i in range(i0, i1 + 1):
+            for j in range(j0, j1 + 1):
+                c = i * ny + j
+                for q in range(cell_start[c], cell_start[c + 1]):
+                    k = cell_items[q]
+                    # Only where this piece can reach the polygon's open box (a polygon
+                    # entered by a–b is entered by one of its pieces, tested there).
+                    if (max(x0, x1) + pad <= boxes[k, 0] or min(x0, x1) - pad >= boxes[k, 2]
+                            or max(y0, y1) + pad <= boxes[k, 1]
+                            or min(y0, y1) - pad >= boxes[k, 3]):
+                        continue
+                    s = _state(ax, ay, bx, by, xs, ys, offsets, boxes, certified, k)
+                    if s == BLOCKED:
+                        return BLOCKED
+                    if s == UNSURE:
+                        verdict = UNSURE
     return verdict
 
 

@@ -20,6 +20,8 @@ this module calls, touch this file too (or clear the cache), or stale code is lo
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .compile import kernel
@@ -39,10 +41,18 @@ UNDECIDED = 4
 #: start–goal is free: the path is the straight leg.
 STRAIGHT = 5
 
-# counters[]: heap size, nodes expanded, link checks, node before the goal, started
-_SIZE, _EXPANDED, _CHECKS, _LAST, _STARTED = range(5)
-# Same relative tolerance as visibility.tangent_mask (kept in step by the tests).
+# counters[]: heap size, nodes expanded, link checks, node before the goal, started,
+# pending start links
+_SIZE, _EXPANDED, _CHECKS, _LAST, _STARTED, _PENDING = range(6)
+_COUNTERS = 6
+# Same relative tolerance as visibility.tangent_mask (kept in step by the tests), and the
+# bounds of its tolerance 1e-9 hypot(dx, dy) from max(|dx|, |dy|), with a wide margin.
 _TANGENT_TOL = 1e-9
+_TOL_BELOW = 0.999e-9
+_TOL_ABOVE = 1.415e-9
+# Relative margin making the sqrt estimate of a start link's f a certain lower bound of the
+# exact f (np.hypot and the additions each round by an ulp or so).
+_LOWER = 1.0 - 1e-12
 
 
 class SearchState:
@@ -56,7 +66,8 @@ class SearchState:
         Heap entries allocated at first (:meth:`grow` doubles it).
     """
 
-    __slots__ = ("hf", "hg", "hn", "hp", "hl", "best", "parent", "closed", "counters")
+    __slots__ = ("hf", "hg", "hn", "hp", "hl", "best", "parent", "closed", "heuristic",
+                 "plo", "pnode", "counters")
 
     def __init__(self, n: int, capacity: int) -> None:
         self.hf = np.empty(capacity)
@@ -67,7 +78,10 @@ class SearchState:
         self.best = np.full(n, np.inf)
         self.parent = np.full(n, -1, dtype=np.int64)
         self.closed = np.zeros(n, dtype=np.bool_)
-        self.counters = np.zeros(5, dtype=np.int64)
+        self.heuristic = np.full(n, -1.0)  # distance to the goal, -1 until needed
+        self.plo = np.empty(n)  # the start's links not yet on the heap, by a lower bound of f
+        self.pnode = np.empty(n, dtype=np.int64)
+        self.counters = np.zeros(_COUNTERS, dtype=np.int64)
 
     def grow(self) -> None:
         """Double the heap's capacity, keeping its entries."""
@@ -80,7 +94,7 @@ class SearchState:
     def arrays(self) -> tuple[np.ndarray, ...]:
         """Return the arrays in the order :func:`search` takes them."""
         return (self.hf, self.hg, self.hn, self.hp, self.hl, self.best, self.parent,
-                self.closed, self.counters)
+                self.closed, self.heuristic, self.plo, self.pnode, self.counters)
 
 
 @kernel
@@ -141,34 +155,100 @@ def _pop(hf, hg, hn, hp, hl, counters):  # pragma: no cover - compiled
 
 @kernel
 def _tangent(px, py, nodes, to_prev, to_next, i):  # pragma: no cover - compiled
-    # visibility.tangent_mask for one node, in its operations.
+    # visibility.tangent_mask for one node: the same decision, with np.hypot (slow) only
+    # where the cheap bounds of its tolerance cannot settle it.
     dx = nodes[i, 0] - px
     dy = nodes[i, 1] - py
-    tol = _TANGENT_TOL * np.hypot(dx, dy)
     a = dx * to_prev[i, 1] - dy * to_prev[i, 0]
     b = dx * to_next[i, 1] - dy * to_next[i, 0]
+    if not ((a > 0.0 and b < 0.0) or (a < 0.0 and b > 0.0)):
+        return True  # the neighbours on one closed side: no tolerance can make it a cut
+    m = min(abs(a), abs(b))
+    big = max(abs(dx), abs(dy))
+    if m > _TOL_ABOVE * big:
+        return False
+    if m <= _TOL_BELOW * big:
+        return True
+    tol = _TANGENT_TOL * np.hypot(dx, dy)
     return not ((a > tol and b < -tol) or (a < -tol and b > tol))
 
 
 @kernel
-def _link_ends(sx, sy, gx, gy, nodes, to_prev, to_next, heuristic, to_goal,
-               hf, hg, hn, hp, hl, counters):  # pragma: no cover - compiled
-    # The goal's distances and tangent nodes; the start's links, unchecked, on the heap.
-    for i in range(len(nodes)):
-        heuristic[i] = np.hypot(nodes[i, 0] - gx, nodes[i, 1] - gy)
-        to_goal[i] = _tangent(gx, gy, nodes, to_prev, to_next, i)
-    for i in range(len(nodes)):
-        if _tangent(sx, sy, nodes, to_prev, to_next, i):
-            g0 = np.hypot(nodes[i, 0] - sx, nodes[i, 1] - sy)
-            _push(hf, hg, hn, hp, hl, counters, g0 + heuristic[i], g0, i, -1, True)
+def _h(i, nodes, gx, gy, heuristic):  # pragma: no cover - compiled
+    # The distance from node i to the goal, computed once per query when first needed.
+    v = heuristic[i]
+    if v < 0.0:
+        v = np.hypot(nodes[i, 0] - gx, nodes[i, 1] - gy)
+        heuristic[i] = v
+    return v
 
 
 @kernel
-def _expand(node, g, heuristic, to_goal, ptr, dst, weight, hf, hg, hn, hp, hl, best, closed,
-            counters):  # pragma: no cover - compiled
-    goal_node = len(heuristic)
-    if to_goal[node]:
-        total = g + heuristic[node]
+def _pending_push(plo, pnode, counters, lo, node):  # pragma: no cover - compiled
+    i = counters[_PENDING]
+    plo[i], pnode[i] = lo, node
+    counters[_PENDING] = i + 1
+    while i > 0:
+        up = (i - 1) >> 1
+        if plo[up] <= plo[i]:
+            break
+        plo[i], plo[up] = plo[up], plo[i]
+        pnode[i], pnode[up] = pnode[up], pnode[i]
+        i = up
+
+
+@kernel
+def _pending_pop(plo, pnode, counters):  # pragma: no cover - compiled
+    last = counters[_PENDING] - 1
+    node = pnode[0]
+    plo[0], pnode[0] = plo[last], pnode[last]
+    counters[_PENDING] = last
+    i = 0
+    while True:
+        child = 2 * i + 1
+        if child >= last:
+            break
+        if child + 1 < last and plo[child + 1] < plo[child]:
+            child += 1
+        if plo[i] <= plo[child]:
+            break
+        plo[i], plo[child] = plo[child], plo[i]
+        pnode[i], pnode[child] = pnode[child], pnode[i]
+        i = child
+    return node
+
+
+@kernel
+def _link_start(sx, sy, gx, gy, nodes, to_prev, to_next, plo, pnode, counters
+                ):  # pragma: no cover - compiled
+    # The start's tangent nodes, keyed by a certain lower bound of their f (sqrt, not
+    # np.hypot): their exact entries go on the heap only when one could be the least.
+    for i in range(len(nodes)):
+        if _tangent(sx, sy, nodes, to_prev, to_next, i):
+            ax, ay = nodes[i, 0] - sx, nodes[i, 1] - sy
+            bx, by = nodes[i, 0] - gx, nodes[i, 1] - gy
+            lo = (math.sqrt(ax * ax + ay * ay) + math.sqrt(bx * bx + by * by)) * _LOWER
+            _pending_push(plo, pnode, counters, lo if math.isfinite(lo) else 0.0, i)
+
+
+@kernel
+def _release(sx, sy, gx, gy, nodes, hf, hg, hn, hp, hl, heuristic, plo, pnode, counters
+             ):  # pragma: no cover - compiled
+    # Put the start's links on the heap while one may precede the heap's least entry: every
+    # link left pending then has f >= its bound > that entry's f, so it cannot come first.
+    while counters[_PENDING] > 0 and (counters[_SIZE] == 0 or plo[0] <= hf[0]):
+        i = _pending_pop(plo, pnode, counters)
+        g0 = np.hypot(nodes[i, 0] - sx, nodes[i, 1] - sy)
+        _push(hf, hg, hn, hp, hl, counters, g0 + _h(i, nodes, gx, gy, heuristic), g0, i, -1,
+              True)
+
+
+@kernel
+def _expand(node, g, gx, gy, nodes, to_prev, to_next, heuristic, ptr, dst, weight,
+            hf, hg, hn, hp, hl, best, closed, counters):  # pragma: no cover - compiled
+    goal_node = len(nodes)
+    if _tangent(gx, gy, nodes, to_prev, to_next, node):  # the node sees the goal tangentially
+        total = g + _h(node, nodes, gx, gy, heuristic)
         _push(hf, hg, hn, hp, hl, counters, total, total, goal_node, node, True)
     for e in range(ptr[node], ptr[node + 1]):
         nb = dst[e]
@@ -177,36 +257,35 @@ def _expand(node, g, heuristic, to_goal, ptr, dst, weight, hf, hg, hn, hp, hl, b
         ng = g + weight[e]
         if ng < best[nb]:
             best[nb] = ng
-            _push(hf, hg, hn, hp, hl, counters, ng + heuristic[nb], ng, nb, node, False)
+            _push(hf, hg, hn, hp, hl, counters, ng + _h(nb, nodes, gx, gy, heuristic), ng, nb,
+                  node, False)
 
 
 @kernel
-def search(sx, sy, gx, gy, nodes, to_prev, to_next, heuristic, to_goal, ptr, dst, weight,
+def search(sx, sy, gx, gy, nodes, to_prev, to_next, ptr, dst, weight,
            xs, ys, offsets, boxes, certified, grid, cell_start, cell_items,
-           hf, hg, hn, hp, hl, best, parent, closed, counters, chunk, room
-           ):  # pragma: no cover - compiled
+           hf, hg, hn, hp, hl, best, parent, closed, heuristic, plo, pnode, counters,
+           chunk, room):  # pragma: no cover - compiled
     """Run (or resume) the A* of the visibility-graph query; return a status code.
 
-    ``heuristic`` and ``to_goal`` are filled on the first call (distance to the goal, the
-    goal's tangent nodes). ``room``: pushes one expansion may need (the largest degree + 1).
+    ``room``: pushes one expansion may need (the largest degree + 1).
     """
     pack = (xs, ys, offsets, boxes, certified, grid, cell_start, cell_items)
     if counters[_STARTED] == 0:
-        if len(hf) < len(nodes) + room:  # the start's links must fit (no bounds checks)
-            return GROW
         counters[_STARTED] = 1
         counters[_CHECKS] = 1
         verdict = segment_verdict(sx, sy, gx, gy, *pack)
         if verdict != BLOCKED:
             return STRAIGHT if verdict == FREE else UNDECIDED
-        _link_ends(sx, sy, gx, gy, nodes, to_prev, to_next, heuristic, to_goal,
-                   hf, hg, hn, hp, hl, counters)
+        _link_start(sx, sy, gx, gy, nodes, to_prev, to_next, plo, pnode, counters)
     stop = counters[_EXPANDED] + chunk
-    while counters[_SIZE] > 0:
-        if len(hf) - counters[_SIZE] < room:
+    while counters[_SIZE] + counters[_PENDING] > 0:
+        # Room for this expansion and for every pending start link (no bounds checks).
+        if len(hf) - counters[_SIZE] < room + counters[_PENDING]:
             return GROW
         if counters[_EXPANDED] >= stop:
             return PAUSED
+        _release(sx, sy, gx, gy, nodes, hf, hg, hn, hp, hl, heuristic, plo, pnode, counters)
         top = _pop(hf, hg, hn, hp, hl, counters)
         g, node, via = hg[top], hn[top], hp[top]
         goal = node == len(nodes)
@@ -228,8 +307,8 @@ def search(sx, sy, gx, gy, nodes, to_prev, to_next, heuristic, to_goal, ptr, dst
         closed[node] = True
         parent[node] = via
         counters[_EXPANDED] += 1
-        _expand(node, g, heuristic, to_goal, ptr, dst, weight, hf, hg, hn, hp, hl, best,
-                closed, counters)
+        _expand(node, g, gx, gy, nodes, to_prev, to_next, heuristic, ptr, dst, weight,
+                hf, hg, hn, hp, hl, best, closed, counters)
     return NO_PATH
 
 

@@ -8,13 +8,14 @@ it, and continue from the detour's last point, until C–T is free (Algorithm 3,
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
 from ..errors import PlanningFailure
 from ..obstacles import ObstacleSet
 from .base import Deadline
-from .single_obstacle import Detour, Side, side_detours
+from .single_obstacle import Detour, Side, shorter_side, side_detours
 
 __all__ = ["SideChooser", "WorkBudget", "default_work_limit", "detours_between", "shift_detour"]
 
@@ -117,6 +118,12 @@ def detours_between(
         When no side of an obstacle is feasible, or the loop revisits a state.
     """
     assert obstacles.vertices is not None
+    if shift == 0.0 and choose is shorter_side and deadline.limit is None:
+        pack = obstacles.kernel_pack()
+        if pack is not None and len(obstacles):
+            compiled = _compiled_detours(s, t, pack, budget)
+            if compiled is not None:
+                return compiled
     segments: list[np.ndarray] = []
     current = s
     seen: set[tuple[int, float, float]] = set()
@@ -142,3 +149,22 @@ def detours_between(
             points = shift_detour(points, detour.side, current, t, shift)
         segments.append(points)
         current = points[-1]
+
+
+def _compiled_detours(s: np.ndarray, t: np.ndarray, pack: Any, budget: WorkBudget
+                      ) -> list[np.ndarray] | None:
+    """Run the loop in one compiled call (:func:`igpath.kernels.detours.detour_loop`).
+
+    The same detours as the Python loop; None (the budget untouched) where the kernel
+    hands the query back: the Python loop then decides, or raises the error that says why.
+    Only without a time limit: the compiled loop does not look at the clock.
+    """
+    from ..kernels.detours import LOOP_DONE, detour_loop
+
+    code, points, ends, spent = detour_loop(float(s[0]), float(s[1]), float(t[0]),
+                                            float(t[1]), budget.limit - budget.used, *pack)
+    if code != LOOP_DONE:
+        return None
+    budget.used += int(spent)
+    bounds = [0, *ends.tolist()]
+    return [points[bounds[j]:bounds[j + 1]] for j in range(len(bounds) - 1)]

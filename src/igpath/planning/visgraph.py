@@ -204,17 +204,14 @@ class VisibilityGraphPlanner(Planner):
         n = len(self.nodes)
         ptr, dst, weight = self._csr
         state = vg.SearchState(n, vg.capacity_for(n))
-        heuristic = np.empty(n)
-        to_goal = np.empty(n, dtype=np.bool_)
         sx, sy, gx, gy = float(start[0]), float(start[1]), float(goal[0]), float(goal[1])
         room = int(np.diff(ptr).max(initial=0)) + 2
         # No time limit: one call. Else a pause before the first expansion and then every
         # _DEADLINE_EVERY expansions, where the Python loop checks the deadline.
         chunk = 1 << 62 if deadline.limit is None else 0
         while True:
-            code = vg.search(sx, sy, gx, gy, self.nodes, self._to_prev, self._to_next,
-                             heuristic, to_goal, ptr, dst, weight, *pack, *state.arrays(),
-                             chunk, room)
+            code = vg.search(sx, sy, gx, gy, self.nodes, self._to_prev, self._to_next, ptr,
+                             dst, weight, *pack, *state.arrays(), chunk, room)
             if code == vg.PAUSED:
                 deadline.check()
                 chunk = _DEADLINE_EVERY
