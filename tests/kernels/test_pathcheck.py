@@ -96,3 +96,20 @@ def test_a_path_through_a_vertex_has_clearance_zero_as_geos_says():
     path = np.array([[0.0, 0.0], [2.0, 1.0], [4.0, 1.0], [10.0, 0.0]])
     assert check_path(path, path[0], path[-1], obs, obs, 0.0).min_clearance == 0.0
     assert shapely.distance(shapely.LineString(path), obs.geoms[0]) == 0.0
+
+
+def test_shares_vertex_finds_vertices_through_the_box_index():
+    from igpath.kernels.pathcheck import shares_vertex
+
+    rng = np.random.default_rng(11)
+    centres = [(10.0 * i, 10.0 * j) for i in range(8) for j in range(8)]  # 64: indexed
+    polys = [convex_hull(np.array(c) + rng.uniform(-3, 3, (6, 2))) for c in centres]
+    obs = _set(polys)
+    pack = obs.kernel_pack()
+    assert pack.grid[2] > 0  # the grid is in use
+    args = (pack.xs, pack.ys, pack.offsets, pack.boxes, pack.grid, pack.cell_start,
+            pack.cell_items)
+    for k in rng.integers(0, len(polys), 20):
+        v = polys[k][rng.integers(len(polys[k]))]
+        assert shares_vertex(np.array([[-50.0, -50.0], v, [200.0, 3.0]]), *args)
+        assert not shares_vertex(np.array([[-50.0, -50.0], v + 1e-9, [200.0, 3.0]]), *args)

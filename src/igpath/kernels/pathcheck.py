@@ -118,15 +118,28 @@ def nearest_candidates(path, xs, ys, offsets, boxes):  # pragma: no cover - comp
 
 
 @kernel
-def shares_vertex(path, xs, ys, offsets, boxes):  # pragma: no cover - compiled
+def shares_vertex(path, xs, ys, offsets, boxes, grid, cell_start, cell_items
+                  ):  # pragma: no cover - compiled
     """Return True if a waypoint of ``path`` is exactly a vertex of some polygon.
 
     GEOS's distance between geometries that share a point is exactly 0 (a point-to-point
-    distance of equal coordinates), so the checker needs no GEOS call then.
+    distance of equal coordinates), so the checker needs no GEOS call then. The polygons
+    are looked up in the waypoint's cell of the box index (all of them without one).
     """
+    cell = grid[2]
+    n = len(offsets) - 1
     for i in range(len(path)):
         px, py = path[i, 0], path[i, 1]
-        for k in range(len(offsets) - 1):
+        lo, hi = 0, n
+        if cell > 0.0:
+            ci = int(math.floor((px - grid[0]) / cell))
+            cj = int(math.floor((py - grid[1]) / cell))
+            if ci < 0 or cj < 0 or ci >= int(grid[3]) or cj >= int(grid[4]):
+                continue  # outside the index: in no polygon's box
+            c = ci * int(grid[4]) + cj
+            lo, hi = cell_start[c], cell_start[c + 1]
+        for q in range(lo, hi):
+            k = cell_items[q] if cell > 0.0 else q
             if px < boxes[k, 0] or px > boxes[k, 2] or py < boxes[k, 1] or py > boxes[k, 3]:
                 continue
             for j in range(offsets[k], offsets[k + 1]):

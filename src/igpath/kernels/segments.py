@@ -421,16 +421,51 @@ def first_entry(ax, ay, bx, by, xs, ys, offsets, boxes, certified, grid, cell_st
                 cell_items):  # pragma: no cover - compiled
     """Return the polygon a–b enters first (least Cyrus–Beck entry), -1 if free, -2 if unsure.
 
-    Unsure means some polygon's state is UNSURE: the caller decides with GEOS.
+    Unsure means a polygon's state was UNSURE: the caller decides with GEOS. With a grid the
+    cells are walked piece by piece from a, and the walk stops a piece past the best entry
+    found: a polygon entered earlier has its entry point in a piece already walked.
     """
     best = -1
     best_t = np.inf
-    for k in _candidates(ax, ay, bx, by, boxes, grid, cell_start, cell_items):
-        s = _state(ax, ay, bx, by, xs, ys, offsets, boxes, certified, k)
-        if s == UNSURE:
-            return -2
-        if s == BLOCKED:
-            t = _entry(ax, ay, bx, by, xs, ys, offsets[k], offsets[k + 1])
-            if t < best_t or (t == best_t and k < best):
-                best, best_t = k, t
+    cell = grid[2]
+    if cell <= 0.0:
+        for k in range(len(boxes)):
+            s = _state(ax, ay, bx, by, xs, ys, offsets, boxes, certified, k)
+            if s == UNSURE:
+                return -2
+            if s == BLOCKED:
+                t = _entry(ax, ay, bx, by, xs, ys, offsets[k], offsets[k + 1])
+                if t < best_t or (t == best_t and k < best):
+                    best, best_t = k, t
+        return best
+    nx, ny = int(grid[3]), int(grid[4])
+    dx, dy = bx - ax, by - ay
+    pieces = min(int(math.hypot(dx, dy) / cell) + 1, 1 << 20)
+    pad = 1e-12 * (abs(ax) + abs(ay) + abs(bx) + abs(by) + cell)
+    for p in range(pieces):
+        if best >= 0 and p > math.floor(best_t * pieces) + 1:
+            break
+        t0, t1 = p / pieces, (p + 1) / pieces
+        x0, y0 = ax + t0 * dx, ay + t0 * dy
+        x1 = bx if p == pieces - 1 else ax + t1 * dx
+        y1 = by if p == pieces - 1 else ay + t1 * dy
+        lox, hix = min(x0, x1) - pad, max(x0, x1) + pad
+        loy, hiy = min(y0, y1) - pad, max(y0, y1) + pad
+        i0, i1 = _cell_range(lox, hix, grid[0], cell, nx)
+        j0, j1 = _cell_range(loy, hiy, grid[1], cell, ny)
+        for i in range(i0, i1 + 1):
+            for j in range(j0, j1 + 1):
+                c = i * ny + j
+                for q in range(cell_start[c], cell_start[c + 1]):
+                    k = cell_items[q]
+                    if (hix <= boxes[k, 0] or lox >= boxes[k, 2] or hiy <= boxes[k, 1]
+                            or loy >= boxes[k, 3]):
+                        continue  # not here (tested in the piece where a–b can enter it)
+                    s = _state(ax, ay, bx, by, xs, ys, offsets, boxes, certified, k)
+                    if s == UNSURE:
+                        return -2
+                    if s == BLOCKED:
+                        t = _entry(ax, ay, bx, by, xs, ys, offsets[k], offsets[k + 1])
+                        if t < best_t or (t == best_t and k < best):
+                            best, best_t = k, t
     return best

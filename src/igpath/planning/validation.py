@@ -174,21 +174,24 @@ def _measured(path: np.ndarray, start: np.ndarray, moving: bool, reference: Obst
 def _clearance(path: np.ndarray, reference: ObstacleSet) -> float:
     """GEOS's distance from the polyline ``path`` to the nearest obstacle of ``reference``.
 
-    With the kernels on, a float64 pass picks the few obstacles that can be nearest
+    With the kernels on: 0 without asking GEOS when a waypoint is an obstacle vertex (GEOS
+    gives exactly 0 then); else a float64 pass picks the few obstacles that can be nearest
     (:mod:`igpath.kernels.pathcheck`) and GEOS measures only those: the same value as
     asking GEOS about every obstacle.
     """
-    pack = reference.kernel_pack()
-    if pack is None or not 0 < len(reference) <= _KERNEL_DISTANCE_UP_TO:
-        # many obstacles: the tree's nearest search pays
+    pack = reference.kernel_pack() if len(reference) else None
+    if pack is None:
         return reference.distance(shapely.linestrings(path))
     from ..kernels.pathcheck import nearest_candidates, shares_vertex
 
     path = np.ascontiguousarray(path)
-    if shares_vertex(path, pack.xs, pack.ys, pack.offsets, pack.boxes):
+    if shares_vertex(path, pack.xs, pack.ys, pack.offsets, pack.boxes, pack.grid,
+                     pack.cell_start, pack.cell_items):
         return 0.0  # what GEOS gives for geometries sharing a point, without asking it
-    near = nearest_candidates(path, pack.xs, pack.ys, pack.offsets, pack.boxes)
     line = shapely.linestrings(path)
+    if len(reference) > _KERNEL_DISTANCE_UP_TO:
+        return reference.distance(line)  # many obstacles: the tree's nearest search pays
+    near = nearest_candidates(path, pack.xs, pack.ys, pack.offsets, pack.boxes)
     if len(near) == 1:  # the usual case: one GEOS call on one geometry
         return float(shapely.distance(line, reference.geoms[int(near[0])]))
     return float(shapely.distance(line, reference.geoms[near]).min())
