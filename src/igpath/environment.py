@@ -20,6 +20,7 @@ import numpy as np
 from .endpoints import Endpoint, join_ways, margin_note, resolve_endpoint
 from .errors import InvalidInputError, PlanningFailure, PlanningTimeout
 from .geometry.inflation import DEFAULT_ARC_SEGMENTS
+from .kernels import switch as kernel_switch  # light: numba is imported only when used
 from .obstacles import ObstacleSet
 from .options import DEFAULT_CLEARANCE, ObstacleModel, QueryOptions, Safety, convert_field
 from .planning.base import (
@@ -371,7 +372,7 @@ class Environment:
         try:
             planner = self._prepared(cls, method, query.model, options)
             t0 = time.perf_counter()  # preparing is not part of the query's time
-            if np.array_equal(start.free, goal.free):
+            if _same_point(start.free, goal.free):
                 out = PlannerOutput(PlanStatus.SUCCESS, np.vstack([start.free, goal.free]))
             else:
                 out = planner.query(start.free, goal.free, Deadline(query.time_limit))
@@ -407,8 +408,7 @@ class Environment:
             )
         world = ws.to_world(local)
         world[0], world[-1] = start.point, goal.point
-        legs_xy = np.diff(local, axis=0)
-        length = float(np.hypot(legs_xy[:, 0], legs_xy[:, 1]).sum())
+        length = _length(local)
         notes = [out.message] if out.message else []
         same = np.array_equal(start.local, goal.local)  # one note, one measurement
         for end, measured in ((start, verdict.start_clearance), (goal, verdict.goal_clearance)):
@@ -434,6 +434,21 @@ def _memo_key(method: str, model: ObstacleModel, options: dict[str, Any]) -> tup
     except TypeError:
         return None
     return key
+
+
+def _same_point(a: np.ndarray, b: np.ndarray) -> bool:
+    """``np.array_equal`` for two points of shape (2,), without its overhead."""
+    return bool(a[0] == b[0] and a[1] == b[1])
+
+
+def _length(path: np.ndarray) -> float:
+    """Return the path's length, summed as NumPy sums it (compiled with the kernels on)."""
+    if kernel_switch.enabled():
+        from .kernels.detours import polyline_length
+
+        return float(polyline_length(np.ascontiguousarray(path)))
+    legs_xy = np.diff(path, axis=0)
+    return float(np.hypot(legs_xy[:, 0], legs_xy[:, 1]).sum())
 
 
 def _empty_result(status: PlanStatus, method: str, message: str, stats: dict) -> PlanResult:

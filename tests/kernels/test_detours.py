@@ -109,3 +109,13 @@ def test_compiled_detour_loop_is_the_python_loop(seed, size, limit):
         tried += 1
         decided += _compiled_detours(s, t, obstacles.kernel_pack(), WorkBudget(limit)) is not None
     assert decided >= tried // 2  # mostly decided in the kernel itself, not handed back
+
+
+@given(st.lists(st.tuples(st.floats(-1e6, 1e6), st.floats(-1e6, 1e6)), min_size=2,
+                max_size=300))
+def test_polyline_length_is_numpys(points):
+    from igpath.kernels.detours import polyline_length
+
+    path = np.array(points, dtype=np.float64)
+    legs = np.diff(path, axis=0)
+    assert polyline_length(path) == np.hypot(legs[:, 0], legs[:, 1]).sum()

@@ -19,8 +19,8 @@ import numpy as np
 from .compile import kernel
 from .segments import first_entry
 
-__all__ = ["side_detour_indices", "numpy_sum", "detour_loop", "LOOP_DONE", "LOOP_ASK_PYTHON",
-           "LOOP_MAX"]
+__all__ = ["side_detour_indices", "numpy_sum", "polyline_length", "detour_loop", "LOOP_DONE",
+           "LOOP_ASK_PYTHON", "LOOP_MAX"]
 
 
 @kernel
@@ -222,3 +222,12 @@ def detour_loop(sx, sy, tx, ty, budget, xs, ys, offsets, boxes, certified, grid,
         ends[found] = len(points)
         found += 1
         cx, cy = points[len(points) - 1, 0], points[len(points) - 1, 1]
+
+
+@kernel
+def polyline_length(path):  # pragma: no cover - compiled
+    """Return a polyline's length as NumPy gives it: ``np.hypot(*np.diff(path).T).sum()``."""
+    legs = np.empty(len(path) - 1)
+    for i in range(len(path) - 1):
+        legs[i] = np.hypot(path[i + 1, 0] - path[i, 0], path[i + 1, 1] - path[i, 1])
+    return numpy_sum(legs)

@@ -33,6 +33,10 @@ def drop_repeated(path: np.ndarray) -> np.ndarray:
     >>> drop_repeated(np.array([[0., 0.], [0., 0.], [1., 0.], [2., 0.]])).tolist()
     [[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]]
     """
+    if 2 <= len(path) <= 32:  # short: compare rows in Python (NumPy's calls cost more here)
+        rows = path.tolist()
+        if all(rows[i] != rows[i - 1] for i in range(1, len(rows))):
+            return path.copy()  # nothing repeated (as the masks below would find)
     keep = np.ones(len(path), dtype=bool)
     keep[1:] = np.any(path[1:] != path[:-1], axis=1)
     keep[-1] = True
