@@ -94,18 +94,21 @@ def test_compiled_detour_loop_is_the_python_loop(seed, size, limit):
     decided = tried = 0
     for s, t in cases:
         want, want_budget = _python_loop(s, t, obstacles, limit)
-        budget = WorkBudget(limit)
-        try:
-            got = detours_between(s, t, obstacles, shorter_side, Deadline(None), budget)
-        except PlanningFailure as exc:
-            got = str(exc)
+        for seconds in (None, 1e6):  # with a time limit: checked around the compiled call
+            budget = WorkBudget(limit)
+            try:
+                got = detours_between(s, t, obstacles, shorter_side, Deadline(seconds), budget)
+            except PlanningFailure as exc:
+                got = str(exc)
+            if isinstance(want, str):
+                assert got == want  # handed back to the Python loop, which raises the same
+                continue
+            assert budget.used == want_budget.used
+            assert len(got) == len(want)
+            for a, b in zip(got, want, strict=True):
+                np.testing.assert_array_equal(a, b)
         if isinstance(want, str):
-            assert got == want  # handed back to the Python loop, which raises the same
             continue
-        assert budget.used == want_budget.used
-        assert len(got) == len(want)
-        for a, b in zip(got, want, strict=True):
-            np.testing.assert_array_equal(a, b)
         tried += 1
         decided += _compiled_detours(s, t, obstacles.kernel_pack(), WorkBudget(limit)) is not None
     assert decided >= tried // 2  # mostly decided in the kernel itself, not handed back
@@ -119,3 +122,16 @@ def test_polyline_length_is_numpys(points):
     path = np.array(points, dtype=np.float64)
     legs = np.diff(path, axis=0)
     assert polyline_length(path) == np.hypot(legs[:, 0], legs[:, 1]).sum()
+
+
+def test_expired_deadline_stops_the_compiled_loop():
+    import pytest
+
+    from igpath.planning.base import Deadline, PlanningTimeout
+    from igpath.planning.detour_loop import WorkBudget, detours_between
+    from igpath.planning.single_obstacle import shorter_side
+
+    obstacles, cases = _loop_cases(3, 15, 30.0)
+    s, t = cases[0]
+    with pytest.raises(PlanningTimeout):
+        detours_between(s, t, obstacles, shorter_side, Deadline(1e-12), WorkBudget(100))

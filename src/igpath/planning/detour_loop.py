@@ -118,11 +118,14 @@ def detours_between(
         When no side of an obstacle is feasible, or the loop revisits a state.
     """
     assert obstacles.vertices is not None
-    if shift == 0.0 and choose is shorter_side and deadline.limit is None:
+    if shift == 0.0 and choose is shorter_side:
         pack = obstacles.kernel_pack()
         if pack is not None and len(obstacles):
+            # The deadline before and after: one call makes at most LOOP_MAX detours.
+            deadline.check()
             compiled = _compiled_detours(s, t, pack, budget)
             if compiled is not None:
+                deadline.check()
                 return compiled
     segments: list[np.ndarray] = []
     current = s
@@ -157,7 +160,7 @@ def _compiled_detours(s: np.ndarray, t: np.ndarray, pack: Any, budget: WorkBudge
 
     The same detours as the Python loop; None (the budget untouched) where the kernel
     hands the query back: the Python loop then decides, or raises the error that says why.
-    Only without a time limit: the compiled loop does not look at the clock.
+    The compiled loop does not look at the clock; it makes at most ``LOOP_MAX`` detours.
     """
     from ..kernels.detours import LOOP_DONE, detour_loop
 

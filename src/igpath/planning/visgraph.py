@@ -149,6 +149,8 @@ class VisibilityGraphPlanner(Planner):
         self.prepare_stats = graph.stats
         self._links = graph.links
         self._csr = self._build_csr(graph.left, graph.right)
+        # Heap pushes one expansion may need: the largest degree, and the goal's link.
+        self._room = int(np.diff(self._csr[0]).max(initial=0)) + 2
         self._lists: list[list[tuple]] | None = None
 
     # -- prepare -------------------------------------------------------------------------------
@@ -205,13 +207,12 @@ class VisibilityGraphPlanner(Planner):
         ptr, dst, weight = self._csr
         state = vg.SearchState(n, vg.capacity_for(n))
         sx, sy, gx, gy = float(start[0]), float(start[1]), float(goal[0]), float(goal[1])
-        room = int(np.diff(ptr).max(initial=0)) + 2
         # No time limit: one call. Else a pause before the first expansion and then every
         # _DEADLINE_EVERY expansions, where the Python loop checks the deadline.
         chunk = 1 << 62 if deadline.limit is None else 0
         while True:
             code = vg.search(sx, sy, gx, gy, self.nodes, self._to_prev, self._to_next, ptr,
-                             dst, weight, *pack, *state.arrays(), chunk, room)
+                             dst, weight, *pack, *state.arrays(), chunk, self._room)
             if code == vg.PAUSED:
                 deadline.check()
                 chunk = _DEADLINE_EVERY
