@@ -410,7 +410,7 @@ class Environment:
         world[0], world[-1] = start.point, goal.point
         length = _length(local)
         notes = [out.message] if out.message else []
-        same = np.array_equal(start.local, goal.local)  # one note, one measurement
+        same = _same_point(start.local, goal.local)  # one note, one measurement
         for end, measured in ((start, verdict.start_clearance), (goal, verdict.goal_clearance)):
             if end.in_margin:
                 measured = verdict.start_clearance if same else measured

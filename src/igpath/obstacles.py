@@ -85,6 +85,8 @@ class ObstacleSet:
     #: The convex polygons packed for the compiled kernels, on first use (None before, and
     #: for general polygons or without numba); see :mod:`igpath.kernels.segments`.
     pack: Any = field(init=False, repr=False)
+    #: The last point :meth:`containing` answered with the kernels, and its answer.
+    last_inside: Any = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         init = object.__setattr__  # frozen: the fields are set once, here
@@ -102,6 +104,7 @@ class ObstacleSet:
             piece_length = length if length > 0 else np.inf
         init(self, "piece_length", piece_length)
         init(self, "pack", None)  # packed on the first query with the kernels on
+        init(self, "last_inside", None)
 
     def kernel_pack(self) -> Any:
         """Return the packed polygons when the kernels are on, else None (GEOS decides)."""
@@ -336,9 +339,18 @@ class ObstacleSet:
         if len(self.geoms) == 0:
             return np.empty(0, dtype=np.intp)
         pack = self.kernel_pack()
-        inside = None if pack is None else pack.blocking(point, point)  # a point "segment"
-        if inside is not None:
-            return inside
+        if pack is not None:
+            # A query asks about its start (goal) twice when the grown covers are the covers
+            # (clearance 0): the last answer is kept, read-only, for the same point.
+            key = (float(point[0]), float(point[1]))
+            last = self.last_inside
+            if last is not None and last[0] == key:
+                return last[1]
+            inside = pack.blocking(point, point)  # a point "segment"
+            if inside is not None:
+                inside.flags.writeable = False
+                object.__setattr__(self, "last_inside", (key, inside))
+                return inside
         return np.sort(self.tree.query(shapely.points(point), predicate="within"))
 
     def distance(self, geometry: shapely.Geometry) -> float:

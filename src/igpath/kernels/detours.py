@@ -214,7 +214,8 @@ def detour_loop(sx, sy, tx, ty, budget, xs, ys, offsets, boxes, certified, grid,
             return LOOP_ASK_PYTHON, points, ends[:found], found
         chosen = right if len(right) and (len(left) == 0 or right_len <= left_len) else left
         grown = np.empty((len(points) + len(chosen), 2))
-        grown[:len(points)] = points
+        for j in range(len(points)):  # loops, not slice assignment: it compiles much faster
+            grown[j, 0], grown[j, 1] = points[j, 0], points[j, 1]
         for j in range(len(chosen)):
             grown[len(points) + j, 0] = v[chosen[j], 0]
             grown[len(points) + j, 1] = v[chosen[j], 1]

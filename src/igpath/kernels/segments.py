@@ -389,9 +389,14 @@ def segment_hits(ax, ay, bx, by, xs, ys, offsets, boxes, certified, grid, cell_s
         if s == UNSURE:
             return found[:0], True
         if s == BLOCKED:
-            found[count] = k
+            # Insertion in ascending order (a handful of hits; np.sort costs seconds to compile)
+            j = count
+            while j > 0 and found[j - 1] > k:
+                found[j] = found[j - 1]
+                j -= 1
+            found[j] = k
             count += 1
-    return np.sort(found[:count]), False
+    return found[:count].copy(), False
 
 
 @kernel
