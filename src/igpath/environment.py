@@ -20,7 +20,6 @@ import numpy as np
 from .endpoints import Endpoint, join_ways, margin_note, resolve_endpoint
 from .errors import InvalidInputError, PlanningFailure, PlanningTimeout
 from .geometry.inflation import DEFAULT_ARC_SEGMENTS
-from .kernels import switch as kernel_switch  # light: numba is imported only when used
 from .obstacles import ObstacleSet
 from .options import DEFAULT_CLEARANCE, ObstacleModel, QueryOptions, Safety, convert_field
 from .planning.base import (
@@ -30,6 +29,7 @@ from .planning.base import (
     PlanResult,
     PlanStatus,
     optimal_length_of,
+    path_length,
 )
 from .planning.registry import exact_methods, planner_class
 from .planning.simplify import drop_repeated
@@ -372,7 +372,7 @@ class Environment:
         try:
             planner = self._prepared(cls, method, query.model, options)
             t0 = time.perf_counter()  # preparing is not part of the query's time
-            if _same_point(start.free, goal.free):
+            if start.free[0] == goal.free[0] and start.free[1] == goal.free[1]:
                 out = PlannerOutput(PlanStatus.SUCCESS, np.vstack([start.free, goal.free]))
             else:
                 out = planner.query(start.free, goal.free, Deadline(query.time_limit))
@@ -408,9 +408,9 @@ class Environment:
             )
         world = ws.to_world(local)
         world[0], world[-1] = start.point, goal.point
-        length = _length(local)
+        length = path_length(local)
         notes = [out.message] if out.message else []
-        same = _same_point(start.local, goal.local)  # one note, one measurement
+        same = bool(start.local[0] == goal.local[0] and start.local[1] == goal.local[1])
         for end, measured in ((start, verdict.start_clearance), (goal, verdict.goal_clearance)):
             if end.in_margin:
                 measured = verdict.start_clearance if same else measured
@@ -434,21 +434,6 @@ def _memo_key(method: str, model: ObstacleModel, options: dict[str, Any]) -> tup
     except TypeError:
         return None
     return key
-
-
-def _same_point(a: np.ndarray, b: np.ndarray) -> bool:
-    """``np.array_equal`` for two points of shape (2,), without its overhead."""
-    return bool(a[0] == b[0] and a[1] == b[1])
-
-
-def _length(path: np.ndarray) -> float:
-    """Return the path's length, summed as NumPy sums it (compiled with the kernels on)."""
-    if kernel_switch.enabled():
-        from .kernels.detours import polyline_length
-
-        return float(polyline_length(np.ascontiguousarray(path)))
-    legs_xy = np.diff(path, axis=0)
-    return float(np.hypot(legs_xy[:, 0], legs_xy[:, 1]).sum())
 
 
 def _empty_result(status: PlanStatus, method: str, message: str, stats: dict) -> PlanResult:

@@ -187,3 +187,8 @@ def test_containing_is_the_same_with_and_without_kernels(offset):
         want = [obs.containing(p).tolist() for p in points]
     assert [obs.containing(p).tolist() for p in points] == want
     assert any(want) and not all(want)
+    # Asked twice in a row (the remembered answer), and alternating with another point.
+    for p, w in zip(points[::7], want[::7], strict=True):
+        assert obs.containing(p).tolist() == w
+        assert obs.containing(p).tolist() == w
+        assert obs.containing(points[0]).tolist() == want[0]

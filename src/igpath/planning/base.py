@@ -83,6 +83,7 @@ __all__ = [
     "PlanningTimeout",
     "PlanningFailure",
     "optimal_length_of",
+    "path_length",
 ]
 
 
@@ -161,6 +162,29 @@ class PlanResult:
         if self.optimal_length == 0.0:
             return 1.0
         return self.length / self.optimal_length
+
+
+def path_length(path: np.ndarray) -> float:
+    """Return a polyline's length, summed as NumPy sums it (compiled with the kernels on).
+
+    Parameters
+    ----------
+    path : numpy.ndarray
+        Waypoints, shape (N, 2), N >= 2.
+
+    Returns
+    -------
+    float
+        ``np.hypot(*np.diff(path, axis=0).T).sum()``, bit for bit.
+    """
+    from ..kernels import switch  # light; numba is imported by the kernel only
+
+    if switch.enabled():
+        from ..kernels.detours import polyline_length
+
+        return float(polyline_length(np.ascontiguousarray(path, dtype=np.float64)))
+    legs = np.diff(path, axis=0)
+    return float(np.hypot(legs[:, 0], legs[:, 1]).sum())
 
 
 def optimal_length_of(exact: PlanResult) -> float | None:
