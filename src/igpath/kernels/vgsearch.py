@@ -70,18 +70,26 @@ class SearchState:
                  "plo", "pnode", "counters")
 
     def __init__(self, n: int, capacity: int) -> None:
-        self.hf = np.empty(capacity)
-        self.hg = np.empty(capacity)
-        self.hn = np.empty(capacity, dtype=np.int64)
-        self.hp = np.empty(capacity, dtype=np.int64)
-        self.hl = np.empty(capacity, dtype=np.bool_)
-        self.best = np.full(n, np.inf)
-        self.parent = np.full(n, -1, dtype=np.int64)
-        self.closed = np.zeros(n, dtype=np.bool_)
-        self.heuristic = np.full(n, -1.0)  # distance to the goal, -1 until needed
-        self.plo = np.empty(n)  # the start's links not yet on the heap, by a lower bound of f
-        self.pnode = np.empty(n, dtype=np.int64)
-        self.counters = np.zeros(_COUNTERS, dtype=np.int64)
+        # Three blocks cut into the arrays: one allocation per dtype, not twelve (a query's
+        # set-up costs microseconds, and these were a good part of them).
+        c = capacity
+        floats = np.empty(2 * c + 3 * n)
+        ints = np.empty(2 * c + 2 * n + _COUNTERS, dtype=np.int64)
+        flags = np.empty(c + n, dtype=np.bool_)
+        self.hf, self.hg = floats[:c], floats[c:2 * c]
+        self.best = floats[2 * c:2 * c + n]
+        self.heuristic = floats[2 * c + n:2 * c + 2 * n]  # distance to the goal, -1 until needed
+        self.plo = floats[2 * c + 2 * n:]  # the start's links not yet on the heap: f's bound
+        self.hn, self.hp = ints[:c], ints[c:2 * c]
+        self.parent = ints[2 * c:2 * c + n]
+        self.pnode = ints[2 * c + n:2 * c + 2 * n]
+        self.counters = ints[2 * c + 2 * n:]
+        self.hl, self.closed = flags[:c], flags[c:]
+        self.best.fill(np.inf)
+        self.heuristic.fill(-1.0)
+        self.parent.fill(-1)
+        self.closed.fill(False)
+        self.counters.fill(0)
 
     def grow(self) -> None:
         """Double the heap's capacity, keeping its entries."""
