@@ -74,3 +74,21 @@ def test_random_valid_paths(seed, n):
     positions = [next(k for k in range(len(path)) if np.array_equal(path[k], p)) for p in out]
     assert positions == sorted(positions)
     assert np.array_equal(shortcut(out, obs), out)  # idempotent
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.integers(0, 2**31), st.integers(3, 14), st.sampled_from([12, 70]))
+def test_compiled_passes_are_the_python_passes(seed, n, count):
+    from igpath import kernels
+
+    raw = random_obstacles(60, count, seed)  # 70: the kernels' box index is in use
+    obs = _obstacles(raw)
+    rng = np.random.default_rng(seed)
+    verts = np.concatenate(obs.vertices)
+    # Any waypoints (valid or not: the passes do not care), many of them obstacle vertices.
+    pool = np.vstack([rng.uniform(0, 60, (n, 2)), verts[rng.integers(0, len(verts), n)]])
+    path = pool[rng.permutation(len(pool))[:n]]
+    with kernels.use(False):
+        want = shortcut(path, obs)
+    assert np.array_equal(shortcut(path, obs), want)
+    assert np.array_equal(shortcut(path, obs, Deadline(1e6)), want)

@@ -17,9 +17,10 @@ import math
 import numpy as np
 
 from .compile import kernel
-from .segments import first_entry
+from .segments import FREE, UNSURE, first_entry, segment_verdict
 
-__all__ = ["side_detour_indices", "numpy_sum", "polyline_length", "detour_loop", "LOOP_DONE",
+__all__ = ["side_detour_indices", "numpy_sum", "polyline_length", "shortcut_passes",
+           "detour_loop", "LOOP_DONE",
            "LOOP_ASK_PYTHON", "LOOP_MAX"]
 
 
@@ -232,3 +233,40 @@ def polyline_length(path):  # pragma: no cover - compiled
     for i in range(len(path) - 1):
         legs[i] = np.hypot(path[i + 1, 0] - path[i, 0], path[i + 1, 1] - path[i, 1])
     return numpy_sum(legs)
+
+
+@kernel
+def shortcut_passes(path, xs, ys, offsets, boxes, certified, grid, cell_start, cell_items
+                    ):  # pragma: no cover - compiled
+    """:func:`igpath.planning.simplify.shortcut`'s passes, all in one call.
+
+    Each pass tests every waypoint's two neighbours with the certified segment test and
+    drops, in ascending order, each droppable waypoint not next to one dropped in the pass.
+    Returns ``(points, ok)``; ``ok`` is False (and the points unusable) when a test was too
+    close to call: the caller then runs the Python passes, which ask GEOS.
+    """
+    points = path.copy()
+    n = len(points)
+    drop = np.zeros(n, dtype=np.bool_)
+    while n > 2:
+        any_drop = False
+        for i in range(n):
+            drop[i] = False
+        for i in range(1, n - 1):
+            verdict = segment_verdict(points[i - 1, 0], points[i - 1, 1], points[i + 1, 0],
+                                      points[i + 1, 1], xs, ys, offsets, boxes, certified,
+                                      grid, cell_start, cell_items)
+            if verdict == UNSURE:
+                return points[:n], False
+            if verdict == FREE and not drop[i - 1]:
+                drop[i] = True
+                any_drop = True
+        if not any_drop:
+            break
+        kept = 0
+        for i in range(n):
+            if not drop[i]:
+                points[kept, 0], points[kept, 1] = points[i, 0], points[i, 1]
+                kept += 1
+        n = kept
+    return points[:n].copy(), True

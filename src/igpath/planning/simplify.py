@@ -102,6 +102,17 @@ def shortcut(path: np.ndarray, obstacles: ObstacleSet, deadline: Deadline | None
         The simplified path, shape (M, 2), M <= N, same end points.
     """
     points = np.asarray(path, dtype=np.float64).reshape(-1, 2)
+    pack = obstacles.kernel_pack() if len(points) > 2 and len(obstacles) else None
+    if pack is not None:  # every pass in one compiled call; Python where a test is unsure
+        from ..kernels.detours import shortcut_passes
+
+        if deadline is not None:
+            deadline.check()
+        short, ok = shortcut_passes(np.ascontiguousarray(points), *pack)
+        if ok:
+            if deadline is not None:
+                deadline.check()
+            return short
     while len(points) > 2:
         if deadline is not None:
             deadline.check()
