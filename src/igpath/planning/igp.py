@@ -131,6 +131,8 @@ class IGPPlanner(Planner):
     def _join(self, a: np.ndarray, detours: list[np.ndarray], b: np.ndarray, depth: int,
               budget: WorkBudget, deadline: Deadline, stats: dict) -> list[np.ndarray]:
         """Join ``a``, the detours and ``b``, re-planning every blocked link between them."""
+        if not detours:  # the loop found a–b free (exactly, as the link test would)
+            return []
         pieces = [*detours, b[None, :]]
         ends = np.array([a] + [seg[-1] for seg in detours])
         firsts = np.array([seg[0] for seg in pieces])
