@@ -2,7 +2,8 @@
 
 State (``st``): node pool ``nodes_f`` (f), ``nodes_i`` (root, lo vertex, hi vertex,
 triangle, entry edge; triangle -1 is a goal node, -2 a fan across a pinch), ``nodes_p`` (lo
-and hi points), an array binary heap, root pool ``roots_f`` (x, y, g) and ``roots_i`` (vertex,
+and hi points), an array binary heap of node ids (``heap``, with their f in ``heap_f``, the
+state's last array), root pool ``roots_f`` (x, y, g) and ``roots_i`` (vertex,
 parent), the per-vertex best g with its query stamp and tie count, and the counters. Mesh
 (``ms``): vertices, triangles, free adjacency and its edge index, corner flags, free-wedge
 boundary neighbours, pinch index and the fans around pinch vertices. ``q``: goal x, y and the
@@ -28,9 +29,21 @@ try:  # numba is optional: the kernel below is plain Python that numba can compi
     from numba import njit as _njit
 
     JIT = True
+    # The kernel allocates nothing, so it needs no reference counting: without it (numba's
+    # ``_nrt=False``) the arrays passed between its functions cost nothing to hand on, where
+    # counting their references took ~60 % of a query (measured by perf: 3x faster). Older or
+    # newer numba without the flag gets the counted build (same results, slower).
+    _FLAGS: dict = {"cache": True, "nogil": True}
+    try:
+        from numba.core.cpu import CPUTargetOptions
+
+        if hasattr(CPUTargetOptions, "_nrt"):
+            _FLAGS["_nrt"] = False
+    except ImportError:  # pragma: no cover - depends on the numba version
+        pass
 
     def _kernel(f: Callable) -> Callable:
-        return _njit(cache=True, nogil=True)(f)
+        return _njit(**_FLAGS)(f)
 except ImportError:
     JIT = False
 
@@ -48,7 +61,7 @@ _POPS_PER_CALL = 4096
 # Kernel status codes.
 _EXHAUSTED, _FOUND, _PAUSED, _FULL = 0, 1, 2, 3
 # Counter slots.
-_NODES, _HEAP, _ROOTS, _POPPED, _GENERATED, _QID, _FOUND_ROOT = range(7)
+_NODES, _HEAP, _ROOTS, _POPPED, _GENERATED, _QID, _FOUND_ROOT, _PRUNED = range(8)
 
 
 # -- the kernel --------------------------------------------------------------------------------
@@ -58,45 +71,47 @@ def _orient(ax: float, ay: float, bx: float, by: float, px: float, py: float) ->
 
 
 @_kernel
-def _less(nodes_f: np.ndarray, a: int, b: int) -> bool:
-    fa, fb = nodes_f[a], nodes_f[b]
+def _less(fa: float, a: int, fb: float, b: int) -> bool:
     return fa < fb or (fa == fb and a < b)
 
 
 @_kernel
-def _heap_push(heap: np.ndarray, cnt: np.ndarray, nodes_f: np.ndarray, node: int) -> None:
+def _heap_push(heap: np.ndarray, heap_f: np.ndarray, cnt: np.ndarray, node: int,
+               f: float) -> None:
+    # The f-values live in the heap beside the node ids: sifting reads no node pool.
     i = cnt[1]
     cnt[1] = i + 1
-    heap[i] = node
     while i > 0:
         parent = (i - 1) // 2
-        if _less(nodes_f, heap[i], heap[parent]):
-            heap[i], heap[parent] = heap[parent], heap[i]
+        if _less(f, node, heap_f[parent], heap[parent]):
+            heap[i], heap_f[i] = heap[parent], heap_f[parent]
             i = parent
         else:
             break
+    heap[i], heap_f[i] = node, f
 
 
 @_kernel
-def _heap_pop(heap: np.ndarray, cnt: np.ndarray, nodes_f: np.ndarray) -> int:
+def _heap_pop(heap: np.ndarray, heap_f: np.ndarray, cnt: np.ndarray) -> int:
     top = heap[0]
     size = cnt[1] - 1
     cnt[1] = size
     if size > 0:
-        heap[0] = heap[size]
+        node, f = heap[size], heap_f[size]
         i = 0
         while True:
-            left = 2 * i + 1
-            if left >= size:
+            child = 2 * i + 1
+            if child >= size:
                 break
-            child = left
-            if left + 1 < size and _less(nodes_f, heap[left + 1], heap[left]):
-                child = left + 1
-            if _less(nodes_f, heap[child], heap[i]):
-                heap[i], heap[child] = heap[child], heap[i]
+            if child + 1 < size and _less(heap_f[child + 1], heap[child + 1], heap_f[child],
+                                          heap[child]):
+                child += 1
+            if _less(heap_f[child], heap[child], f, node):
+                heap[i], heap_f[i] = heap[child], heap_f[child]
                 i = child
             else:
                 break
+        heap[i], heap_f[i] = node, f
     return top
 
 
@@ -155,8 +170,7 @@ def _push(root: int, t: int, e: int, lox: float, loy: float, hix: float, hiy: fl
     if n < 0:
         return
     k = adj_edge[t, e]
-    nodes_f, nodes_i, nodes_p, heap, roots_f, roots_i, cnt = (
-        st[0], st[1], st[2], st[3], st[4], st[5], st[9])
+    nodes_f, nodes_i, nodes_p, roots_f, roots_i, cnt = st[0], st[1], st[2], st[4], st[5], st[9]
     h = _heuristic(roots_f[root, 0], roots_f[root, 1], roots_i[root, 0], n, k, lox, loy,
                    hix, hiy, q[0], q[1], xy, tri)
     node = cnt[0]
@@ -166,19 +180,17 @@ def _push(root: int, t: int, e: int, lox: float, loy: float, hix: float, hiy: fl
     nodes_i[node, 0], nodes_i[node, 1], nodes_i[node, 2] = root, lo_v, hi_v
     nodes_i[node, 3], nodes_i[node, 4] = n, k
     nodes_p[node, 0], nodes_p[node, 1], nodes_p[node, 2], nodes_p[node, 3] = lox, loy, hix, hiy
-    _heap_push(heap, cnt, nodes_f, node)
 
 
 @_kernel
 def _push_goal(root: int, st: tuple, q: np.ndarray) -> None:
     """Queue the goal, reached straight from ``root``."""
-    nodes_f, nodes_i, heap, roots_f, cnt = st[0], st[1], st[3], st[4], st[9]
+    nodes_f, nodes_i, roots_f, cnt = st[0], st[1], st[4], st[9]
     node = cnt[0]
     cnt[0] = node + 1
     nodes_f[node] = roots_f[root, 2] + math.hypot(q[0] - roots_f[root, 0],
                                                   q[1] - roots_f[root, 1])
     nodes_i[node, 0], nodes_i[node, 3] = root, -1
-    _heap_push(heap, cnt, nodes_f, node)
 
 
 @_kernel
@@ -247,7 +259,7 @@ def _bend(root: int, vertex: int, t: int, ms: tuple, st: tuple, q: np.ndarray,
     if new >= 0 and p >= 0:
         # Queue the other fans as nodes of their own (expanded when popped), so that one
         # expansion stays bounded even along a chain of pinches.
-        nodes_f, nodes_i, heap, roots_f, cnt = st[0], st[1], st[3], st[4], st[9]
+        nodes_f, nodes_i, roots_f, cnt = st[0], st[1], st[4], st[9]
         for f in range(fan_ptr[p], fan_ptr[p + 1]):
             if not _in(t, fan_tris[fan_tri_ptr[f]:fan_tri_ptr[f + 1]]):
                 node = cnt[0]
@@ -256,7 +268,6 @@ def _bend(root: int, vertex: int, t: int, ms: tuple, st: tuple, q: np.ndarray,
                                                              q[1] - roots_f[new, 1])
                 nodes_i[node, 0], nodes_i[node, 1] = new, vertex
                 nodes_i[node, 3], nodes_i[node, 4] = -2, f
-                _heap_push(heap, cnt, nodes_f, node)
     return new
 
 
@@ -435,30 +446,60 @@ def _expand(node: int, ms: tuple, st: tuple, q: np.ndarray, goal_tris: np.ndarra
 
 
 @_kernel
+def _queue(st: tuple, first: int) -> None:
+    """Put the nodes made since ``first`` on the heap."""
+    nodes_f, heap, heap_f, cnt = st[0], st[3], st[10], st[9]
+    for node in range(first, cnt[0]):
+        _heap_push(heap, heap_f, cnt, node, nodes_f[node])
+
+
+@_kernel
+def _pruned(node: int, st: tuple) -> bool:
+    """Whether the node's root was since reached more cheaply (root-level pruning)."""
+    nodes_i, roots_f, roots_i, best, stamp, cnt = st[1], st[4], st[5], st[6], st[7], st[9]
+    root = nodes_i[node, 0]
+    rv = roots_i[root, 0]
+    return rv >= 0 and stamp[rv] == cnt[5] and roots_f[root, 2] > best[rv] * (1 + 1e-12)
+
+
+@_kernel
 def _run(ms: tuple, st: tuple, q: np.ndarray, goal_tris: np.ndarray, max_pops: int,
          margin: int) -> int:
-    """Pop up to ``max_pops`` nodes; return a status (and the goal's root in cnt[6])."""
-    nodes_f, nodes_i, heap, roots_f, roots_i, best, stamp, cnt = (
-        st[0], st[1], st[3], st[4], st[5], st[6], st[7], st[9])
+    """Pop up to ``max_pops`` nodes; return a status (and the goal's root in cnt[6]).
+
+    Intermediate pruning (Cui et al., section 5): an interval node whose single successor
+    interval would be popped next anyway (its f is no higher than the heap's top) hands it
+    on at once, without heap traffic, so the expansion order stays A*'s; branching
+    expansions, goals and fans go through the heap.
+    """
+    nodes_i, heap, heap_f, roots_f, cnt = st[1], st[3], st[10], st[4], st[9]
     for _ in range(max_pops):
         if cnt[1] == 0:
             return 0
-        if cnt[0] + margin > len(nodes_f) or cnt[2] + margin > len(roots_f):
+        if cnt[0] + margin > len(st[0]) or cnt[2] + margin > len(roots_f):
             return 3
-        node = _heap_pop(heap, cnt, nodes_f)
-        cnt[3] += 1
-        root = nodes_i[node, 0]
-        rv = roots_i[root, 0]
-        if rv >= 0 and stamp[rv] == cnt[5] and roots_f[root, 2] > best[rv] * (1 + 1e-12):
-            continue
-        kind = nodes_i[node, 3]
-        if kind == -1:
-            cnt[6] = root
-            return 1
-        if kind == -2:  # a fan across a pinch vertex, seen whole from it
-            fan_tri_ptr, fan_tris, f = ms[8], ms[9], nodes_i[node, 4]
-            _expand_from_point(root, fan_tris[fan_tri_ptr[f]:fan_tri_ptr[f + 1]],
-                               nodes_i[node, 1], ms, st, q, goal_tris)
-        else:
-            _expand(node, ms, st, q, goal_tris)
+        node = _heap_pop(heap, heap_f, cnt)
+        while True:
+            cnt[3] += 1
+            if _pruned(node, st):
+                cnt[7] += 1  # _PRUNED
+                break
+            kind = nodes_i[node, 3]
+            if kind == -1:
+                cnt[6] = nodes_i[node, 0]
+                return 1
+            first = cnt[0]
+            if kind == -2:  # a fan across a pinch vertex, seen whole from it
+                fan_tri_ptr, fan_tris, f = ms[8], ms[9], nodes_i[node, 4]
+                _expand_from_point(nodes_i[node, 0], fan_tris[fan_tri_ptr[f]:fan_tri_ptr[f + 1]],
+                                   nodes_i[node, 1], ms, st, q, goal_tris)
+            else:
+                _expand(node, ms, st, q, goal_tris)
+            if (cnt[0] == first + 1 and nodes_i[first, 3] >= 0
+                    and (cnt[1] == 0 or st[0][first] <= heap_f[0])
+                    and cnt[0] + margin <= len(st[0]) and cnt[2] + margin <= len(roots_f)):
+                node = first  # a single successor interval: expand it now
+                continue
+            _queue(st, first)
+            break
     return 2

@@ -44,10 +44,12 @@ from .kernel import (
     _PAUSED,
     _POPPED,
     _POPS_PER_CALL,
+    _PRUNED,
     _QID,
     _ROOTS,
     JIT,
     _expand_from_point,
+    _queue,
     _run,
 )
 from .mesh import NavMesh
@@ -116,7 +118,8 @@ def _new_state(sm: SearchMesh, nodes: int, roots: int) -> tuple:
     cnt[_QID] = sm.queries
     return (np.empty(nodes), np.empty((nodes, 5), dtype=np.int64), np.empty((nodes, 4)),
             np.empty(nodes, dtype=np.int64), np.empty((roots, 3)),
-            np.empty((roots, 2), dtype=np.int64), sm.best, sm.stamp, sm.ties, cnt)
+            np.empty((roots, 2), dtype=np.int64), sm.best, sm.stamp, sm.ties, cnt,
+            np.empty(nodes))
 
 
 def _grown(st: tuple) -> tuple:
@@ -127,7 +130,7 @@ def _grown(st: tuple) -> tuple:
         return out
 
     return (bigger(st[0]), bigger(st[1]), bigger(st[2]), bigger(st[3]), bigger(st[4]),
-            bigger(st[5]), *st[6:])
+            bigger(st[5]), *st[6:10], bigger(st[10]))
 
 
 def _path_of(st: tuple, root: int, goal: tuple) -> list:
@@ -182,6 +185,7 @@ def polyanya(sm: SearchMesh, start: tuple, goal: tuple, start_tris: list, goal_t
         sm.ties[start_vertex] = 0
     _expand_from_point(0, np.asarray(start_tris, dtype=np.int64), start_vertex, sm.mesh, st,
                        q, g_tris)
+    _queue(st, 0)
     checked: dict[int, bool] = {0: True}
     rejected = 0
     while True:
@@ -225,4 +229,5 @@ def _legs_free(st: tuple, root: int, goal: tuple, leg_free: Callable, checked: d
 def _stats(st: tuple, rejected: int) -> dict:
     cnt = st[9]
     return {"expanded": int(cnt[_POPPED]), "generated": int(cnt[_GENERATED]),
-            "roots": int(cnt[_ROOTS]), "rejected_goals": rejected, "jit": JIT}
+            "roots": int(cnt[_ROOTS]), "pruned": int(cnt[_PRUNED]), "rejected_goals": rejected,
+            "jit": JIT}
