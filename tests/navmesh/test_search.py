@@ -56,6 +56,9 @@ def test_pools_grow_when_a_search_outgrows_them(monkeypatch):
     obstacles, w, h = building_obstacles(40, 1)
     env = igpath.Environment(obstacles, clearance=0.5, bounds=(0, 0, w, h))
     first = env.plan((0.5, 0.5), (w - 0.5, h - 0.5), "polyanya", model="polygon")
+    sm = env.planner("polyanya", model="polygon")._search_mesh
+    assert sm.pools is not None and len(sm.pools[0]) > 1024  # kept for the next query
+    sm.pools = None  # start from scratch: the pools must grow again
     real = search._new_state
     # Just the room the start needs (the kernel asks for more before every expansion).
     monkeypatch.setattr(search, "_new_state",

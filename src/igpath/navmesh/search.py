@@ -56,6 +56,10 @@ from .mesh import NavMesh
 
 __all__ = ["SearchMesh", "SearchResult", "polyanya", "JIT"]
 
+#: The largest node pool a mesh keeps for its next query (~96 bytes a node with its heap
+#: slot and a root per node at most).
+_KEEP_NODES = 1 << 22
+
 
 @dataclass
 class SearchMesh:
@@ -68,6 +72,9 @@ class SearchMesh:
     stamp: np.ndarray
     ties: np.ndarray
     queries: int = 0
+    #: The node and root pools of the last query, kept for the next one (the same size or
+    #: larger is needed again: reusing them saves the doubling copies and fresh pages).
+    pools: tuple | None = field(default=None, repr=False)
 
     @classmethod
     def from_mesh(cls, mesh: NavMesh) -> SearchMesh:
@@ -116,10 +123,19 @@ def _new_state(sm: SearchMesh, nodes: int, roots: int) -> tuple:
     sm.queries += 1
     cnt = np.zeros(8, dtype=np.int64)
     cnt[_QID] = sm.queries
-    return (np.empty(nodes), np.empty((nodes, 5), dtype=np.int64), np.empty((nodes, 4)),
-            np.empty(nodes, dtype=np.int64), np.empty((roots, 3)),
-            np.empty((roots, 2), dtype=np.int64), sm.best, sm.stamp, sm.ties, cnt,
-            np.empty(nodes))
+    kept = sm.pools
+    if kept is not None and len(kept[0]) >= nodes and len(kept[4]) >= roots:
+        pools = kept
+    else:
+        pools = (np.empty(nodes), np.empty((nodes, 5), dtype=np.int64), np.empty((nodes, 4)),
+                 np.empty(nodes, dtype=np.int64), np.empty((roots, 3)),
+                 np.empty((roots, 2), dtype=np.int64), np.empty(nodes))
+    return (*pools[:6], sm.best, sm.stamp, sm.ties, cnt, pools[6])
+
+
+def _keep_pools(sm: SearchMesh, st: tuple) -> None:
+    # Up to ~400 MB stay held between queries; a larger search's pools are let go.
+    sm.pools = (*st[:6], st[10]) if len(st[0]) <= _KEEP_NODES else None
 
 
 def _grown(st: tuple) -> tuple:
@@ -200,9 +216,11 @@ def polyanya(sm: SearchMesh, start: tuple, goal: tuple, start_tris: list, goal_t
         if status == _PAUSED:
             continue
         if status == _EXHAUSTED:
+            _keep_pools(sm, st)
             return SearchResult(None, _stats(st, rejected))
         root = int(st[9][_FOUND_ROOT])
         if _legs_free(st, root, goal, leg_free, checked):
+            _keep_pools(sm, st)
             return SearchResult(_path_of(st, root, goal), _stats(st, rejected))
         rejected += 1
 
