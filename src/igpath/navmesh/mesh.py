@@ -265,7 +265,9 @@ def build_navmesh(geoms: np.ndarray, box: tuple[float, float, float, float]) -> 
     u, v = index[frm], index[to]
     keep = u != v
     u, v = np.minimum(u[keep], v[keep]), np.maximum(u[keep], v[keep])
-    edges = np.unique(np.column_stack([u, v]), axis=0)
+    # Distinct edges, sorted by (u, v): one int64 key each (np.unique on rows is ~10x slower).
+    key = np.unique(u.astype(np.int64) * len(points) + v)
+    edges = np.column_stack([key // len(points), key % len(points)])
     xy, tri, nb, depth = _triangulate(points, edges)
     free = depth % 2 == 1
     adjacent = np.where(nb >= 0, nb, 0)
