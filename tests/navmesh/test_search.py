@@ -65,3 +65,21 @@ def test_pools_grow_when_a_search_outgrows_them(monkeypatch):
                         lambda sm, nodes, roots: real(sm, nodes - 1000, roots - 1000))
     again = env.plan((0.5, 0.5), (w - 0.5, h - 0.5), "polyanya", model="polygon")
     assert again.success and np.array_equal(again.path, first.path)
+
+
+def test_a_mesh_reuses_its_pools_and_answers_the_same():
+    obstacles, w, h = building_obstacles(40, 2)
+    env = igpath.Environment(obstacles, clearance=0.5, bounds=(0, 0, w, h))
+    first = env.plan((0.5, 0.5), (w - 0.5, h - 0.5), "polyanya", model="polygon")
+    sm = env.planner("polyanya", model="polygon")._search_mesh
+    kept = sm.pools
+    other = env.plan((0.5, h - 0.5), (w - 0.5, 0.5), "polyanya", model="polygon")
+    again = env.plan((0.5, 0.5), (w - 0.5, h - 0.5), "polyanya", model="polygon")
+    assert other.success
+    assert sm.pools[0] is kept[0] or len(sm.pools[0]) > len(kept[0])  # kept, or outgrown
+    assert np.array_equal(again.path, first.path)
+
+    def counters(res):
+        return {k: v for k, v in res.stats.items() if k != "seconds"}  # all but the clock
+
+    assert counters(again) == counters(first)
