@@ -9,46 +9,23 @@ parent), the per-vertex best g with its query stamp and tie count, and the count
 boundary neighbours, pinch index and the fans around pinch vertices. ``q``: goal x, y and the
 tolerance.
 
-Every function is plain Python that numba compiles (``cache=True``, no fast-math, so both
-give identical results) when it is installed and ``IGPATH_NO_NUMBA`` is not set.
+Every function is plain Python that numba compiles (see :mod:`igpath.navmesh.jit`: no
+fast-math, so both give identical results) when it is installed and ``IGPATH_NO_NUMBA`` is
+not set. The open list is :mod:`igpath.navmesh.heap`.
 """
 
 from __future__ import annotations
 
 import math
-import os
-from collections.abc import Callable
 
 import numpy as np
 
+from .heap import heap_pop as _heap_pop
+from .heap import heap_push as _heap_push
+from .jit import JIT
+from .jit import kernel as _kernel
+
 __all__ = ["JIT"]
-
-try:  # numba is optional: the kernel below is plain Python that numba can compile
-    if os.environ.get("IGPATH_NO_NUMBA", "") not in ("", "0"):
-        raise ImportError("disabled by IGPATH_NO_NUMBA")
-    from numba import njit as _njit
-
-    JIT = True
-    # The kernel allocates nothing, so it needs no reference counting: without it (numba's
-    # ``_nrt=False``) the arrays passed between its functions cost nothing to hand on, where
-    # counting their references took ~60 % of a query (measured by perf: 3x faster). Older or
-    # newer numba without the flag gets the counted build (same results, slower).
-    _FLAGS: dict = {"cache": True, "nogil": True}
-    try:
-        from numba.core.cpu import CPUTargetOptions
-
-        if hasattr(CPUTargetOptions, "_nrt"):
-            _FLAGS["_nrt"] = False
-    except ImportError:  # pragma: no cover - depends on the numba version
-        pass
-
-    def _kernel(f: Callable) -> Callable:
-        return _njit(**_FLAGS)(f)
-except ImportError:
-    JIT = False
-
-    def _kernel(f: Callable) -> Callable:
-        return f
 
 #: Relative tolerance of the root pruning: a root reached this much worse than its best is
 #: dropped; within it both are kept (rounding must not discard the only valid one).
@@ -68,51 +45,6 @@ _NODES, _HEAP, _ROOTS, _POPPED, _GENERATED, _QID, _FOUND_ROOT, _PRUNED = range(8
 @_kernel
 def _orient(ax: float, ay: float, bx: float, by: float, px: float, py: float) -> float:
     return (bx - ax) * (py - ay) - (by - ay) * (px - ax)
-
-
-@_kernel
-def _less(fa: float, a: int, fb: float, b: int) -> bool:
-    return fa < fb or (fa == fb and a < b)
-
-
-@_kernel
-def _heap_push(heap: np.ndarray, heap_f: np.ndarray, cnt: np.ndarray, node: int,
-               f: float) -> None:
-    # The f-values live in the heap beside the node ids: sifting reads no node pool.
-    i = cnt[1]
-    cnt[1] = i + 1
-    while i > 0:
-        parent = (i - 1) // 2
-        if _less(f, node, heap_f[parent], heap[parent]):
-            heap[i], heap_f[i] = heap[parent], heap_f[parent]
-            i = parent
-        else:
-            break
-    heap[i], heap_f[i] = node, f
-
-
-@_kernel
-def _heap_pop(heap: np.ndarray, heap_f: np.ndarray, cnt: np.ndarray) -> int:
-    top = heap[0]
-    size = cnt[1] - 1
-    cnt[1] = size
-    if size > 0:
-        node, f = heap[size], heap_f[size]
-        i = 0
-        while True:
-            child = 2 * i + 1
-            if child >= size:
-                break
-            if child + 1 < size and _less(heap_f[child + 1], heap[child + 1], heap_f[child],
-                                          heap[child]):
-                child += 1
-            if _less(heap_f[child], heap[child], f, node):
-                heap[i], heap_f[i] = heap[child], heap_f[child]
-                i = child
-            else:
-                break
-        heap[i], heap_f[i] = node, f
-    return top
 
 
 @_kernel

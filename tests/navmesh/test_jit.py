@@ -1,0 +1,31 @@
+"""How the kernels are compiled: without reference counting where numba allows it."""
+
+from __future__ import annotations
+
+import pytest
+
+from igpath.navmesh import jit
+
+
+def test_compiled_kernels_count_no_references_where_numba_can():
+    if not jit.JIT:
+        pytest.skip("numba is not installed (or IGPATH_NO_NUMBA): nothing is compiled")
+    from numba.core.cpu import CPUTargetOptions
+
+    assert jit._FLAGS.get("_nrt", True) is (not hasattr(CPUTargetOptions, "_nrt"))
+    assert jit._FLAGS["cache"] is True and "fastmath" not in jit._FLAGS
+
+
+def test_without_numba_a_kernel_is_the_function_itself(monkeypatch):
+    import importlib
+
+    monkeypatch.setenv("IGPATH_NO_NUMBA", "1")
+    plain = importlib.reload(jit)
+    try:
+        def f(x):
+            return x + 1
+
+        assert plain.JIT is False and plain.kernel(f) is f
+    finally:
+        monkeypatch.delenv("IGPATH_NO_NUMBA")
+        importlib.reload(jit)
