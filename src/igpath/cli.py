@@ -86,6 +86,9 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     from .io.formats.geozones_reader import GEOZONE_FORMATS
     from .threed.cli import plan_3d_geojson, plan_3d_scenario  # 3-D files are planned there
 
+    # Geographic 3-D input defaults to the exact shapes and the layered planner (threed.cli).
+    args.model_given = args.model is not None or args.model_alias is not None
+    args.method_given = args.method is not None
     args.model = _model(args)
     spec = reader_for(args.scenario, _FORMAT_NAMES.get(args.format, args.format))
     if spec.name in GEOZONE_FORMATS:

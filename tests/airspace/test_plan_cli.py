@@ -63,7 +63,8 @@ def test_the_example_flies_under_the_ring_and_through_the_authorised_zone(path, 
         _row(out, "EXA0002/1")
     assert "ignored   authorised (EXA0004)" in _row(out, "EXA0004")
     assert "avoided" in _row(out, "EXA0001") and "avoided" in _row(out, "EXA0002/0")
-    assert "clearance >= 30.0" in out and f"wrote {out_json}" in out
+    kept = float(out.split("clearance >= ")[1].split(" m")[0])
+    assert kept >= 30.0 and f"wrote {out_json}" in out
     route = _route(out_json)
     assert {p[2] for p in route} == {40.0}
     crossed = _crossed(route, read_zones(path))
@@ -122,7 +123,9 @@ def test_format_overrides_detection(tmp_path, capsys):
     (["--band", "50,10"], "band"),
     (["--altitude", "0"], "--altitude: must be > 0"),
     ([], "--altitude: the default 60 m lies outside --band 0,40; give --altitude"),
-    (["--model", "polygon"], "only --safety inflate and --model hull"),
+    (["--safety", "paper"], "only --safety inflate, and no --compare"),
+    (["--method", "igp"], "--model: method 'igp' flies the zones' convex covers only; give "
+                          "--model hull"),
     (["--method", "nope"], "--method"),
 ])
 def test_bad_input_exits_2_with_one_line_and_writes_nothing(options, message, tmp_path,
@@ -169,10 +172,14 @@ def test_python_m_igpath_plans_the_readme_command(tmp_path):
 def test_the_summary_names_zones_whose_convex_cover_closes_airspace(capsys):
     # At 40 m the ring (with a hole) is flown under: nothing to say. At 60 m it is avoided,
     # as its convex cover: the summary says so.
-    code, out, _ = _plan(capsys, ED269, *FLIGHT, "--at", AT, "--authorised", "EXA0004")
+    code, out, _ = _plan(capsys, ED269, *FLIGHT, "--at", AT, "--authorised", "EXA0004",
+                         "--model", "hull")
     assert code == 0 and "convex covers" not in out
     options = [o if o != "40" else "60" for o in FLIGHT]
     code, out, _ = _plan(capsys, ED269, *options, "--at", AT, "--authorised", "EXA0004")
+    assert code == 0 and "convex covers" not in out  # the exact shapes: nothing closed
+    code, out, _ = _plan(capsys, ED269, *options, "--at", AT, "--authorised", "EXA0004",
+                         "--model", "hull")
     assert code == 0
     note = next(line for line in out.splitlines() if "convex covers" in line)
     assert note.startswith("note: zones are flown around as their convex covers")
@@ -190,5 +197,5 @@ def test_a_concave_zone_is_named_in_the_convex_cover_note(tmp_path, capsys):
     path = tmp_path / "ell.json"
     path.write_text(json.dumps(doc))
     code, out, _ = _plan(capsys, path, "--start", "-0.002,0.002", "--goal", "0.006,0.002",
-                         "--altitude", "40", "--clearance", "10")
+                         "--altitude", "40", "--clearance", "10", "--model", "hull")
     assert code == 0 and "which here also closes: feature 0 (ELL) (concave)" in out

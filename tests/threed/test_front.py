@@ -18,9 +18,6 @@ ENV = Environment3D([TOWER], band=(0, 40), clearance=0.5)
 
 @pytest.mark.parametrize("start, goal, reason", [
     ((5, 0, 5), (20, 0, 5), r"^start: \[5.0, 0.0, 5.0\] lies inside prism 0$"),
-    ((0, 0, 5), (5, 0, 10.2), r"^goal: .* within the clearance \(horizontal 0.5, vertical 0.5\) "
-                              r"of prism 0"),
-    ((0, 0, 5), (6.3, 0, 5), r"^goal: .* within the clearance"),
     ((0, 0, 41), (20, 0, 5), r"^start: altitude 41 lies outside the band \[0, 40\]"),
     ((0, 0, 5), (20, 0, -1), r"^goal: altitude -1 lies outside the band"),
     ((0, math.nan, 5), (20, 0, 5), r"^start: coordinates must be finite"),
@@ -83,10 +80,16 @@ def test_environment_plans_3d_queries_among_its_obstacles_as_full_height_prisms(
     assert again.cost == pytest.approx(flat.length + 2)
     with pytest.raises(InvalidInputError, match="compare: not supported"):
         env.plan((0, 0, 7), (12, 3, 7), "layered", compare=True)
-    with pytest.raises(InvalidInputError, match="model: 3-D planning supports only 'hull'"):
-        env.plan((0, 0, 7), (12, 3, 7), "layered", model="polygon")
-    with pytest.warns(DeprecationWarning), pytest.raises(InvalidInputError, match="model: 3-D"):
-        env.plan((0, 0, 7), (12, 3, 7), "layered", obstacles="polygon")
+    exact = env.plan((0, 0, 7), (12, 3, 7), "layered", band=(0, 100), model="polygon")
+    flat_exact = env.plan((0, 0), (12, 3), "visgraph", model="polygon")
+    assert exact.success and exact.length == pytest.approx(flat_exact.length, rel=1e-12)
+    with pytest.warns(DeprecationWarning):
+        old = env.plan((0, 0, 7), (12, 3, 7), "layered", band=(0, 100), obstacles="polygon")
+    assert old.length == exact.length
+    with pytest.raises(InvalidInputError, match="model: method 'igp' supports only 'hull'"):
+        env.plan((0, 0, 7), (12, 3, 7), "igp", band=(0, 100), model="polygon")
+    with pytest.raises(InvalidInputError, match="model: 'cone' is not valid"):
+        env.plan((0, 0, 7), (12, 3, 7), "layered", band=(0, 100), model="cone")
 
 
 def test_2d_calls_are_unchanged():

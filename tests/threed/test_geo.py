@@ -86,8 +86,15 @@ def test_ends_under_a_zone_are_fine_inside_it_are_refused():
     with pytest.raises(InvalidInputError, match=r"start \(0.004, 0\) at 150 m lies inside "
                                                 r"no-fly zone feature 0 \('TMA'\)"):
         GeoEnvironment3D(sc, 10.0, start=(0.004, 0.0), goal=GOAL, altitude=150)
-    with pytest.raises(InvalidInputError, match="within the clearance of no-fly zone"):
-        GeoEnvironment3D(sc, 10.0, start=(0.004, 0.0), goal=GOAL, altitude=95)
+    # 5 m under the floor, within β = 10 m of it: left straight down to 90 m, and said.
+    drifted = GeoEnvironment3D(sc, 10.0, start=(0.004, 0.0), goal=GOAL, altitude=95,
+                               band=(0, 200), goal_altitude=60)
+    res = drifted.plan()
+    assert res.success, res.result.message
+    assert res.altitudes_m[:2].tolist() == [95.0, 90.0]
+    assert np.array_equal(res.lonlat[1], res.lonlat[0])
+    assert "start lay within the clearance" in res.result.message
+    assert "vertical 5" in res.result.message
     with pytest.raises(InvalidInputError, match="start: altitude 60 lies outside the band"):
         GeoEnvironment3D(sc, 10.0, start=START, goal=GOAL, altitude=60, band=(100, 200))
 
@@ -95,5 +102,5 @@ def test_ends_under_a_zone_are_fine_inside_it_are_refused():
 def test_single_level_with_igp():
     genv = GeoEnvironment3D(scenario({"height_m": 40}), 10.0, start=START, goal=GOAL,
                             altitude=20, band=(0, 150))
-    res = genv.plan("igp", climb_cost=0.1, descent_cost=0.1)
+    res = genv.plan("igp", climb_cost=0.1, descent_cost=0.1, model="hull")  # the paper's
     assert res.success and res.result.stats["cruise"] == pytest.approx(50.0)  # 40 + β (10)

@@ -64,13 +64,14 @@ def plan_airspace(args: argparse.Namespace, read: Any) -> int:
     """
     from ..io.geojson import parse_lonlat
     from ..options import DEFAULT_CLEARANCE
-    from ..threed.cli import check_geo_outputs, finish_geo_3d
+    from ..threed.cli import check_geo_outputs, finish_geo_3d, geo_model
     from ..threed.geo import DEFAULT_ALTITUDE_M
     from .planning import AirspaceEnvironment
 
-    if args.safety != "inflate" or args.model != "hull" or args.compare:
-        raise InvalidInputError("geozone files are planned in 3-D: only --safety inflate and "
-                                "--model hull (zones flown as convex covers), and no --compare")
+    if args.safety != "inflate" or args.compare:
+        raise InvalidInputError("geozone files are planned in 3-D: only --safety inflate, and "
+                                "no --compare")
+    model = geo_model(args)
     if args.altitude is not None and args.altitude <= 0:
         raise InvalidInputError(f"--altitude: must be > 0 metres above home, got "
                                 f"{args.altitude:g}")
@@ -91,12 +92,12 @@ def plan_airspace(args: argparse.Namespace, read: Any) -> int:
         zone_file.zones, clearance, start=start, goal=goal, at=args.at,
         authorised=args.authorised or (), home_amsl_m=args.home_amsl,
         altitude=DEFAULT_ALTITUDE_M if args.altitude is None else args.altitude,
-        band=args.band, vertical_clearance=args.vertical_clearance)
+        band=args.band, vertical_clearance=args.vertical_clearance, model=model)
     print_selection(args.scenario, zone_file, genv.selection)
-    covered = convex_cover_notes(genv.selection)
+    covered = convex_cover_notes(genv.selection) if model == "hull" else []
     if covered:
-        print("note: zones are flown around as their convex covers (the paper's model; exact "
-              "shapes are not supported in 3-D yet), which here also closes: "
+        print("note: zones are flown around as their convex covers (--model hull, the paper's "
+              "model; the default flies their exact shapes), which here also closes: "
               + ", ".join(covered))
     name = zone_file.title or Path(args.scenario).stem
     return finish_geo_3d(args, genv, genv.selection.decisions, name, clearance, outputs)

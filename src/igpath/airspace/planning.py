@@ -123,6 +123,9 @@ class AirspaceEnvironment(GeoEnvironment3D):
         The flight band above home; default from the ground to ``altitude``.
     vertical_clearance : float, optional
         β, metres; default the clearance.
+    model : {"polygon", "hull"}
+        The zones' shapes flown: ``polygon`` (default), their exact shapes (concave, holes
+        free); ``hull``, their convex covers (the paper's model).
 
     Attributes
     ----------
@@ -140,7 +143,8 @@ class AirspaceEnvironment(GeoEnvironment3D):
     def __init__(self, zones: Iterable[GeoZone], clearance: float, *, start: Any, goal: Any,
                  at: datetime | None = None, authorised: Iterable[str] = (),
                  home_amsl_m: float | None = None, altitude: float = DEFAULT_ALTITUDE_M,
-                 band: Any = None, vertical_clearance: float | None = None) -> None:
+                 band: Any = None, vertical_clearance: float | None = None,
+                 model: Any = "polygon") -> None:
         alpha = convert_field(WorkspaceOptions, "clearance", clearance)
         cruise = as_altitude(altitude, "altitude", allow_inf=False)
         beta = alpha if vertical_clearance is None else as_altitude(
@@ -151,4 +155,4 @@ class AirspaceEnvironment(GeoEnvironment3D):
                                       vertical_margin_m=max(beta, 0.0))
         scenario = selection_scenario(self.selection)
         super().__init__(scenario, alpha, start=start, goal=goal, altitude=cruise,
-                         band=self.selection.band, vertical_clearance=beta)
+                         band=self.selection.band, vertical_clearance=beta, model=model)

@@ -21,7 +21,7 @@ from ..options import DEFAULT_CLEARANCE
 from ..planning.base import PlanResult
 
 __all__ = ["plan_3d_scenario", "plan_3d_geojson", "add_3d_arguments", "OPTIONS_3D",
-           "check_geo_outputs", "finish_geo_3d"]
+           "check_geo_outputs", "finish_geo_3d", "geo_model"]
 
 #: The ``plan`` options only a 3-D scenario takes (argparse destinations).
 OPTIONS_3D = ("band", "vertical_clearance", "climb_cost", "descent_cost")
@@ -83,9 +83,8 @@ def plan_3d_scenario(args: argparse.Namespace) -> int | None:
     for option in ("start", "goal", "altitude", "speed", "acceptance_radius"):
         if getattr(args, option, None) is not None:
             raise InvalidInputError(f"--{option.replace('_', '-')}: only for .geojson scenarios")
-    if args.safety != "inflate" or getattr(args, "model", "hull") != "hull" or args.compare:
-        raise InvalidInputError("3-D scenarios: only --safety inflate and --model hull, "
-                                "and no --compare")
+    if args.safety != "inflate" or args.compare:
+        raise InvalidInputError("3-D scenarios: only --safety inflate, and no --compare")
     outputs = _check_json_outputs(args)
     try:
         scenario = Scenario3D.from_dict(data)
@@ -99,7 +98,8 @@ def plan_3d_scenario(args: argparse.Namespace) -> int | None:
                         vertical_clearance=beta, bounds=scenario.bounds)
     method = args.method
     results = [env.plan(scenario.start, goal, method, climb_cost=args.climb_cost,
-                        descent_cost=args.descent_cost, time_limit=args.time_limit)
+                        descent_cost=args.descent_cost, time_limit=args.time_limit,
+                        model=getattr(args, "model", "hull"))
                for goal in scenario.goals]
     ok = _report(scenario.goals, results)
     for path in outputs:
@@ -184,16 +184,15 @@ def plan_3d_geojson(args: argparse.Namespace) -> int | None:
     if _defaults_only(args) and not any(z.properties.get(k) is not None
                                         for z in scenario.zones for k in limits):
         return None
-    if args.safety != "inflate" or getattr(args, "model", "hull") != "hull" or args.compare:
-        raise InvalidInputError("3-D scenarios: only --safety inflate and --model hull, "
-                                "and no --compare")
+    model = geo_model(args)
     outputs = check_geo_outputs(args)
     start = parse_lonlat(args.start, "--start") if args.start is not None else None
     goal = parse_lonlat(args.goal, "--goal") if args.goal is not None else None
     clearance = DEFAULT_CLEARANCE if args.clearance is None else args.clearance
     altitude = DEFAULT_ALTITUDE_M if args.altitude is None else args.altitude
     genv = GeoEnvironment3D(scenario, clearance, start=start, goal=goal, altitude=altitude,
-                            band=args.band, vertical_clearance=args.vertical_clearance)
+                            band=args.band, vertical_clearance=args.vertical_clearance,
+                            model=model)
     zones = [_mission_zone(z, limits) for z, limits in zip(genv.zones, genv.zone_limits,
                                                            strict=True)]
     name = scenario.name or Path(args.scenario).stem
@@ -208,6 +207,34 @@ def _mission_zone(zone: Any, limits: tuple[float, float]) -> Any:
     lower, upper = limits
     return dataclasses.replace(mz, lower_m=lower if math.isfinite(lower) else None,
                                upper_m=upper if math.isfinite(upper) else None)
+
+
+def geo_model(args: argparse.Namespace) -> str:
+    """Return the zones' model for a geographic 3-D plan, and set the default method.
+
+    Without ``--model`` the zones are flown as their exact shapes (``polygon``); without
+    ``--method``, by the layered planner. ``--method igp --model hull`` is the paper's model.
+
+    Raises
+    ------
+    InvalidInputError
+        For ``--safety paper``, ``--compare``, or a method that cannot fly the model.
+    """
+    from ..planning.registry import planner_class
+    from .front import LAYERED
+
+    if args.safety != "inflate" or args.compare:
+        raise InvalidInputError("3-D scenarios: only --safety inflate, and no --compare")
+    if not getattr(args, "method_given", True):
+        args.method = LAYERED
+    model = args.model if getattr(args, "model_given", True) else "polygon"
+    if args.method != LAYERED and model not in {
+            m.value for m in planner_class(args.method).capabilities.obstacle_models}:
+        raise InvalidInputError(
+            f"--model: method {args.method!r} flies the zones' convex covers only; give "
+            f"--model hull (the paper's model), or a method for their exact shapes (layered, "
+            f"visgraph, polyanya)")
+    return model
 
 
 def check_geo_outputs(args: argparse.Namespace) -> list[str]:

@@ -14,6 +14,7 @@ from typing import Any
 
 import numpy as np
 
+from ..options import ObstacleModel
 from ..planning.base import Deadline, PlanningTimeout, PlanResult, PlanStatus
 from .model import PrismModel
 
@@ -28,7 +29,9 @@ def vertical_cost(z_from: float, z_to: float, climb_cost: float, descent_cost: f
 
 def plan_single_level(model: PrismModel, start: np.ndarray, goal: np.ndarray, method: str,
                       climb_cost: float, descent_cost: float, deadline: Deadline,
-                      options: dict[str, Any]) -> tuple[np.ndarray | None, PlanStatus, str, dict]:
+                      options: dict[str, Any],
+                      obstacle_model: ObstacleModel = ObstacleModel.HULL
+                      ) -> tuple[np.ndarray | None, PlanStatus, str, dict]:
     """Return the best single-level route, or None with the status and the reason.
 
     Parameters
@@ -46,6 +49,8 @@ def plan_single_level(model: PrismModel, start: np.ndarray, goal: np.ndarray, me
         whole budget, and the search stops once it has run out).
     options : dict
         The 2-D method's options.
+    obstacle_model : ObstacleModel
+        The footprints' model (the 2-D method must support it).
 
     Returns
     -------
@@ -74,17 +79,18 @@ def plan_single_level(model: PrismModel, start: np.ndarray, goal: np.ndarray, me
     for bound, z, climb in candidates:
         if best is not None and bound >= best[0]:
             break
-        if zs != z and model.vertical_blocked(sxy[None, :], zs, z)[0]:
+        if zs != z and model.vertical_blocked(sxy[None, :], zs, z, obstacle_model)[0]:
             continue
-        if zg != z and model.vertical_blocked(gxy[None, :], z, zg)[0]:
+        if zg != z and model.vertical_blocked(gxy[None, :], z, zg, obstacle_model)[0]:
             continue
         env = model.level_environment(model.blocking(z))
-        covers = env.planning_obstacles()
+        covers = env.planning_obstacles(obstacle_model)
         if len(covers.containing(env.to_local(sxy))) or len(covers.containing(env.to_local(gxy))):
             continue
         deadline.check()
         remaining = None if end is None else max(end - time.perf_counter(), 1e-6)
-        res: PlanResult = env.plan(sxy, gxy, method, time_limit=remaining, **options)
+        res: PlanResult = env.plan(sxy, gxy, method, model=obstacle_model, time_limit=remaining,
+                                   **options)
         stats["planned"] += 1
         if res.status is PlanStatus.TIMEOUT:
             raise PlanningTimeout(res.message)

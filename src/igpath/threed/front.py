@@ -33,6 +33,7 @@ from ..planning.base import Deadline, PlanResult, PlanStatus
 from ..planning.registry import available_methods, planner_class
 from ..workspace import as_bounds
 from .cruise import plan_single_level
+from .ends import End3D, margin_note_3d, resolve_end, way_clearance
 from .layered import LayeredPlanner
 from .model import PrismModel, as_band
 from .prism import Prism, as_prisms
@@ -142,27 +143,33 @@ class Environment3D:
         """The flight band ``(lo, hi)``."""
         return self.model.band
 
-    def layered_planner(self, **options: Any) -> LayeredPlanner:
-        """Return the layered planner for these options (its level graphs are kept).
+    def layered_planner(self, model: ObstacleModel = ObstacleModel.HULL,
+                        **options: Any) -> LayeredPlanner:
+        """Return the layered planner for this obstacle model and options (graphs kept).
 
         It takes ``visgraph``'s options (``memory_limit_mb``).
         """
         from ..planning.visgraph import VisibilityGraphPlanner
 
         parsed = VisibilityGraphPlanner.Options.from_mapping(options, owner=f"method {LAYERED!r}")
-        if parsed not in self._layered:
-            self._layered[parsed] = LayeredPlanner(self.model, parsed)
-        return self._layered[parsed]
+        key = (model, parsed)
+        if key not in self._layered:
+            self._layered[key] = LayeredPlanner(self.model, parsed, model)
+        return self._layered[key]
 
     def plan(self, start: Any, goal: Any, method: str = LAYERED, *, climb_cost: float = 1.0,
              descent_cost: float = 1.0, time_limit: float | None = None,
-             **options: Any) -> PlanResult:
+             model: str | ObstacleModel = ObstacleModel.HULL, **options: Any) -> PlanResult:
         """Plan a checked 3-D path from ``start`` to ``goal``.
 
         Parameters
         ----------
         start, goal : array_like
-            (x, y, z) points in the band, outside every prism and its clearance.
+            (x, y, z) points in the band, outside every prism. One within a prism's clearance
+            (horizontally or vertically) is left by the shortest way that enters no prism
+            (the goal reached by it, see :mod:`igpath.threed.ends`): those legs keep less
+            than the clearance, which is measured and noted in ``message`` and ``stats``
+            (``reduced_clearance_start``/``_goal``: (horizontal, vertical)).
         method : str
             ``"layered"``: the layered planner (the cheapest route in the model). Any 2-D
             method (``"igp"``, ``"visgraph"``, ...): the best single cruise level flown with
@@ -171,6 +178,10 @@ class Environment3D:
             Cost per unit of climb and of descent (>= 0).
         time_limit : float, optional
             Seconds allowed; past it the result is TIMEOUT.
+        model : {"hull", "polygon"}
+            The footprints' model: ``hull`` (default), each footprint's convex cover (the
+            paper's model); ``polygon``, the real footprints (concave, holes free). A 2-D
+            method must support it (``visgraph``, ``polyanya``).
         **options
             ``memory_limit_mb`` for ``layered``; the 2-D method's options otherwise.
 
@@ -185,12 +196,19 @@ class Environment3D:
         costs = CostOptions(climb_cost=climb_cost, descent_cost=descent_cost)
         climb_cost, descent_cost = costs.climb_cost, costs.descent_cost
         time_limit = convert_field(QueryOptions, "time_limit", time_limit)
-        s = self.model.check_endpoint(start, "start")
-        g = self.model.check_endpoint(goal, "goal")
+        chosen = convert_field(QueryOptions, "model", model)
         if method == LAYERED:
-            planner = self.layered_planner(**options)
+            planner = self.layered_planner(chosen, **options)
         else:
-            planner_class(method).parse_options(options)
+            cls = planner_class(method)
+            cls.parse_options(options)
+            if chosen not in cls.capabilities.obstacle_models:
+                supported = ", ".join(repr(m.value) for m in cls.capabilities.obstacle_models)
+                raise InvalidInputError(f"model: method {method!r} supports only {supported}, "
+                                        f"not {chosen.value!r}")
+        s_end = resolve_end(self.model, start, "start", chosen)
+        g_end = resolve_end(self.model, goal, "goal", chosen)
+        s, g = s_end.free, g_end.free
         t0 = time.perf_counter()
         deadline = Deadline(time_limit)
         status, path, message, stats = PlanStatus.SUCCESS, None, "", {}
@@ -203,22 +221,28 @@ class Environment3D:
                     status, message = PlanStatus.NO_PATH, "no route in the layered model"
             else:
                 path, status, message, stats = plan_single_level(
-                    self.model, s, g, method, climb_cost, descent_cost, deadline, options)
+                    self.model, s, g, method, climb_cost, descent_cost, deadline, options,
+                    chosen)
         except PlanningTimeout as exc:
             status, path, message, stats = PlanStatus.TIMEOUT, None, str(exc), exc.stats
         except PlanningFailure as exc:
             status, path, message, stats = PlanStatus.FAILED, None, str(exc), exc.stats
         stats = dict(stats, seconds=time.perf_counter() - t0)
-        return self._finish(path, status, message, stats, s, g, method, climb_cost, descent_cost)
+        return self._finish(path, status, message, stats, (s_end, g_end), method,
+                            (climb_cost, descent_cost), chosen)
 
     def _finish(self, path: np.ndarray | None, status: PlanStatus, message: str, stats: dict,
-                start: np.ndarray, goal: np.ndarray, method: str, climb_cost: float,
-                descent_cost: float) -> PlanResult:
-        """Check a route and turn it into a PlanResult."""
+                ends: tuple[End3D, End3D], method: str, costs: tuple[float, float],
+                model: ObstacleModel) -> PlanResult:
+        """Join the ways out of the margins, check the route and turn it into a PlanResult."""
         if status is not PlanStatus.SUCCESS or path is None:
             failed = PlanStatus.FAILED if status is PlanStatus.SUCCESS else status
             return _empty_result(failed, method, message or "planner returned no path", stats)
-        verdict = check_path_3d(path, start, goal, self.model)
+        start, goal = ends
+        path = _joined(start, path, goal)
+        verdict = check_path_3d(path, start.point, goal.point, self.model, model,
+                                start_way=start.way if start.in_margin else None,
+                                goal_way=goal.way if goal.in_margin else None)
         if not verdict.ok:
             return _empty_result(PlanStatus.FAILED, method,
                                  f"invalid path rejected: {verdict.reason}", stats)
@@ -226,10 +250,25 @@ class Environment3D:
         horizontal = float(np.hypot(legs[:, 0], legs[:, 1]).sum())
         climb = float(np.clip(legs[:, 2], 0, None).sum())
         descent = float(np.clip(-legs[:, 2], 0, None).sum())
-        cost = horizontal + climb_cost * climb + descent_cost * descent
+        cost = horizontal + costs[0] * climb + costs[1] * descent
+        notes = [message] if message else []
+        for end in ends:
+            if end.in_margin:
+                kept = way_clearance(self.model, end.way, model)
+                notes.append(margin_note_3d(end, kept))
+                stats[f"reduced_clearance_{end.role}"] = kept
         return PlanResult(PlanStatus.SUCCESS, path, horizontal + climb + descent,
-                          verdict.min_clearance, method, message, stats, cost=cost,
+                          verdict.min_clearance, method, "; ".join(notes), stats, cost=cost,
                           climb=climb, descent=descent)
+
+
+def _joined(start: End3D, body: np.ndarray, goal: End3D) -> np.ndarray:
+    """Return the ways out of (into) the margins joined to the planned path between them."""
+    if not (start.in_margin or goal.in_margin):
+        return body
+    if len(body) == 2 and np.array_equal(body[0], body[1]):
+        body = body[:1]  # both ways meet at one free point
+    return np.vstack([start.way[:-1], body, goal.way[::-1][1:]])
 
 
 def _empty_result(status: PlanStatus, method: str, message: str, stats: dict) -> PlanResult:
@@ -242,11 +281,6 @@ def _check_safety(safety: Any) -> None:
                                 "only 'inflate' is supported")
 
 
-def _check_model(model: Any) -> None:
-    chosen = convert_field(QueryOptions, "model", model)
-    if chosen is not ObstacleModel.HULL:
-        raise InvalidInputError(f"model: 3-D planning supports only 'hull', not "
-                                f"{chosen.value!r}")
 
 
 def plan_3d(start: Any, goal: Any, obstacles: Iterable[Any], method: str, *, clearance: float,
@@ -276,7 +310,6 @@ def plan_3d(start: Any, goal: Any, obstacles: Iterable[Any], method: str, *, cle
     PlanResult
     """
     _check_safety(safety)
-    _check_model(options.pop("model", ObstacleModel.HULL))
     prepare = {k: options.pop(k) for k in ("band", "vertical_clearance", "arc_segments")
                if k in options}
     env = Environment3D(obstacles, clearance=clearance, bounds=bounds, **prepare)
@@ -304,7 +337,7 @@ def plan_in_environment(env: Environment, start: Any, goal: Any, method: str,
         As for :meth:`Environment3D.plan`.
     **options
         ``band``, ``vertical_clearance``, then as for :meth:`Environment3D.plan`
-        (``model`` must be ``"hull"``; ``compare`` is not supported).
+        (``compare`` is not supported).
 
     Returns
     -------
@@ -315,7 +348,7 @@ def plan_in_environment(env: Environment, start: Any, goal: Any, method: str,
     _check_safety(env.safety)
     model = options.pop("model", _UNSET)
     obstacles = options.pop("obstacles", _UNSET)  # the deprecated name warns, as in 2-D
-    _check_model(resolve_model(model, obstacles, stacklevel=4))
+    chosen = resolve_model(model, obstacles, stacklevel=4)
     if options.pop("compare", False):
         raise InvalidInputError("compare: not supported for 3-D plans")
     band = options.pop("band", None)
@@ -326,4 +359,4 @@ def plan_in_environment(env: Environment, start: Any, goal: Any, method: str,
         cache[key] = Environment3D(env.input_polygons, band=band, clearance=env.clearance,
                                    vertical_clearance=beta, bounds=env.bounds,
                                    arc_segments=env.workspace.arc_segments)
-    return cache[key].plan(start, goal, method, **options)
+    return cache[key].plan(start, goal, method, model=chosen, **options)

@@ -5,10 +5,18 @@ out for "unlimited"), and a building ``height_m`` (from the ground up to that he
 zone without any of them is unlimited, as in 2-D. :class:`GeoEnvironment3D` prepares the
 zones exactly as :class:`~igpath.io.geoenv.GeoEnvironment` does (projection, edge bows, each
 zone's own clearance grown into its footprint), makes every zone part a
-:class:`~igpath.Prism` between its limits, and plans with the 3-D planners. The geodesic
-promise holds per altitude: every horizontal leg keeps each zone that blocks its altitude at
-least the zone's clearance away (geodesically), every vertical leg keeps each zone whose
-limits (widened by β) it passes that far away, checked after planning as in 2-D.
+:class:`~igpath.Prism` between its limits, and plans with the 3-D planners.
+
+Zones are flown as their **exact shapes** by default (``model="polygon"``: each part's
+projected, densified polygon with its holes, grown by the zone's extra clearance with
+:func:`~igpath.geometry.inflate_polygon`); ``model="hull"`` flies each part's convex hull
+(the paper's model, as :class:`~igpath.io.geoenv.GeoEnvironment` prepares it). The geodesic
+promise holds per altitude, against the shapes of the model flown: every horizontal leg keeps
+each zone that blocks its altitude at least the zone's clearance away (geodesically), every
+vertical leg keeps each zone whose limits (widened by β) it passes that far away, checked
+after planning as in 2-D. An end point within a zone's clearance (outside the zone) is left
+(reached) by the shortest way (:mod:`igpath.threed.ends`); those legs are checked to enter no
+zone and their clearance is reported, everything else keeps the full guarantee.
 """
 
 from __future__ import annotations
@@ -23,9 +31,12 @@ import numpy as np
 import shapely
 
 from ..errors import InvalidInputError
+from ..geometry.inflation import inflate_polygon
 from ..io.geoenv import EDGE_ALLOWANCE_M, GeoEnvironment
 from ..io.geojson import GeoScenario, NoFlyZone
+from ..options import ObstacleModel, QueryOptions, convert_field
 from ..planning.base import PlanResult, PlanStatus
+from .ends import End3D, resolve_end
 from .front import LAYERED, Environment3D
 from .prism import Prism, as_altitude
 
@@ -115,6 +126,9 @@ class GeoEnvironment3D(GeoEnvironment):
         The flight band, metres above home; default unlimited.
     vertical_clearance : float, optional
         β, metres; default the global clearance.
+    model : {"polygon", "hull"}
+        The zones' shapes flown by default: ``polygon`` (default), their exact shapes;
+        ``hull``, their convex hulls (the paper's model).
 
     Examples
     --------
@@ -132,49 +146,121 @@ class GeoEnvironment3D(GeoEnvironment):
     def __init__(self, scenario: GeoScenario, clearance: float, *, start: Any = None,
                  goal: Any = None, altitude: float = DEFAULT_ALTITUDE_M,
                  start_altitude: float | None = None, goal_altitude: float | None = None,
-                 band: Any = None, vertical_clearance: float | None = None) -> None:
+                 band: Any = None, vertical_clearance: float | None = None,
+                 model: str | ObstacleModel = ObstacleModel.POLYGON) -> None:
         super().__init__(scenario, clearance, start=start, goal=goal)
+        self.model = convert_field(QueryOptions, "model", model)
         self.zone_limits = [zone_limits(z) for z in self.zones]
+        self._beta = self.clearance if vertical_clearance is None else vertical_clearance
+        self._band = band
         prisms = [Prism(self.env.input_polygons[part], *self.zone_limits[z])
                   for part, z in enumerate(self._part_zone)]
-        beta = self.clearance if vertical_clearance is None else vertical_clearance
         self.env3d = Environment3D(prisms, band=band, clearance=self.env.clearance,
-                                   vertical_clearance=beta)
+                                   vertical_clearance=self._beta)
+        self._exact: tuple[Environment3D, list[Any], list[float]] | None = None
         zs = altitude if start_altitude is None else start_altitude
         zg = altitude if goal_altitude is None else goal_altitude
-        self.start_m3 = self._end3(self.start, self.start_m, zs, "start")
-        self.goal_m3 = self._end3(self.goal, self.goal_m, zg, "goal")
+        self._altitudes = {"start": as_altitude(zs, "start altitude", allow_inf=False),
+                           "goal": as_altitude(zg, "goal altitude", allow_inf=False)}
+        self.start_m3 = np.array([*self.start_m, self._altitudes["start"]])
+        self.goal_m3 = np.array([*self.goal_m, self._altitudes["goal"]])
+        self._ends3: dict[ObstacleModel, tuple[End3D, End3D]] = {}
+        self.ends(self.model)  # refuse bad ends now, naming the zone
 
     def _check_endpoint(self, lonlat: np.ndarray, xy: np.ndarray, role: str) -> None:
-        """Skip the 2-D check: in 3-D an end may lie under or over a zone (see _end3)."""
+        """Skip the 2-D check: in 3-D an end may lie under or over a zone (see ends)."""
 
-    def _end3(self, lonlat: np.ndarray, xy: np.ndarray, z: Any, role: str) -> np.ndarray:
-        """Return an end in metres with its altitude, refusing it inside a zone there."""
-        point = np.array([xy[0], xy[1], as_altitude(z, f"{role} altitude", allow_inf=False)])
-        model = self.env3d.model
+    # -- the two models ----------------------------------------------------------------------
+    def environment(self, model: ObstacleModel) -> Environment3D:
+        """Return the prepared 3-D environment of a model (the exact one built on first use)."""
+        if model is ObstacleModel.HULL:
+            return self.env3d
+        return self._exact_model()[0]
+
+    def _exact_model(self) -> tuple[Environment3D, list[Any], list[float]]:
+        """Return the exact shapes' 3-D environment, each zone's polygons and edge bulge."""
+        if self._exact is None:
+            alpha = self.env.clearance
+            quad = 2 * self.env.workspace.arc_segments
+            prisms, shapes, bulges = [], [[] for _ in self.zones], list(self.zone_bulge)
+            parts = []
+            for part, z in enumerate(self._part_zone):
+                k = part - self._part_zone.index(z)
+                zone = self.zones[z]
+                exterior, _ = self._densified(zone.rings[k])
+                holes = []
+                for hole in (zone.holes[k] if k < len(zone.holes) else []):
+                    xy, bulge = self._densified(np.asarray(hole, dtype=np.float64))
+                    holes.append(xy)
+                    bulges[z] = max(bulges[z], bulge)
+                polygon = shapely.Polygon(exterior, holes)
+                if not polygon.is_valid:
+                    polygon = shapely.make_valid(polygon)
+                parts.append((z, polygon))
+                shapes[z].append(polygon)
+            for z, polygon in parts:
+                # The zone's own clearance beyond α, and any larger bulge of a hole's edges.
+                extra = self.map_clearance[z] - alpha + (bulges[z] - self.zone_bulge[z])
+                grown = inflate_polygon(polygon, extra, quad) if extra > 0 else polygon
+                prisms.append(Prism(grown, *self.zone_limits[z]))
+            env = Environment3D(prisms, band=self._band, clearance=alpha,
+                                vertical_clearance=self._beta)
+            geoms = [shapely.union_all(g) for g in shapes]
+            self._exact = (env, geoms, bulges)
+        return self._exact
+
+    def _geoms(self, model: ObstacleModel) -> tuple[list[Any], list[float]]:
+        """Each zone's shapes as the model flies them (map metres), and their edge bulge."""
+        if model is ObstacleModel.HULL:
+            return self._zone_geoms, self.zone_bulge
+        _, geoms, bulges = self._exact_model()
+        return geoms, bulges
+
+    def ends(self, model: ObstacleModel) -> tuple[End3D, End3D]:
+        """Return the start and goal checked in a model, with their ways out of a margin."""
+        if model not in self._ends3:
+            self._ends3[model] = (self._end3(self.start, self.start_m3, "start", model),
+                                  self._end3(self.goal, self.goal_m3, "goal", model))
+        return self._ends3[model]
+
+    def _end3(self, lonlat: np.ndarray, point: np.ndarray, role: str,
+              model: ObstacleModel) -> End3D:
+        """Return an end with its way out of a margin, refusing it inside a zone there."""
+        env = self.environment(model)
         text = f"{role} ({lonlat[0]:.7g}, {lonlat[1]:.7g}) at {point[2]:g} m"
         try:
-            return model.check_endpoint(point, role)
+            return resolve_end(env.model, point, role, model)
         except InvalidInputError as exc:
-            if "band" in str(exc):
+            if "band" in str(exc) or "bounds" in str(exc):
                 raise
-            blocking = model.blocking(float(point[2]))
-            zones = sorted({self._part_zone[i] for i in blocking})
-            near = min(zones, key=lambda i: float(shapely.distance(
-                shapely.points(xy), self._zone_geoms[i])))
+            geoms, _ = self._geoms(model)
+            xy = shapely.points(point[:2])
+            blocking = env.model.blocking(float(point[2]))
+            zones = sorted({self._part_zone[i] for i in blocking}) or list(range(len(geoms)))
+            near = min(zones, key=lambda i: float(shapely.distance(xy, geoms[i])))
             lower, upper = self.zone_limits[near]
-            inside = float(shapely.distance(shapely.points(xy), self._zone_geoms[near])) == 0
-            where = "inside" if inside and lower < point[2] < upper else "within the clearance of"
+            inside = float(shapely.distance(xy, geoms[near])) == 0 and lower < point[2] < upper
             floor = "ground" if math.isinf(lower) else f"{lower:g} m"
             ceiling = "unlimited" if math.isinf(upper) else f"{upper:g} m"
-            raise InvalidInputError(
-                f"{text} lies {where} no-fly zone {self.zones[near].label} ({floor} to "
-                f"{ceiling}, clearance {self.zone_clearance[near]:g} m horizontal, "
-                f"{model.beta:g} m vertical)") from None
+            limits = (f"({floor} to {ceiling}, clearance {self.zone_clearance[near]:g} m "
+                      f"horizontal, {env.model.beta:g} m vertical)")
+            if inside:
+                raise InvalidInputError(f"{text} lies inside no-fly zone "
+                                        f"{self.zones[near].label} {limits}") from None
+            if "lies inside" in str(exc) and model is ObstacleModel.HULL:
+                raise InvalidInputError(
+                    f"{text} lies inside the convex cover of no-fly zone "
+                    f"{self.zones[near].label} {limits}; --model polygon (the default) "
+                    "flies its exact shape") from None
+            reason = str(exc).split(", and ", 1)
+            tail = f", and {reason[1]}" if len(reason) > 1 else ""
+            raise InvalidInputError(f"{text} lies within the clearance of no-fly zone "
+                                    f"{self.zones[near].label} {limits}{tail}") from None
 
+    # -- planning ------------------------------------------------------------------------------
     def plan(self, method: str = LAYERED, *, time_limit: float | None = None,  # type: ignore[override]
              climb_cost: float = 1.0, descent_cost: float = 1.0,
-             **options: Any) -> GeoPlanResult3D:
+             model: str | ObstacleModel | None = None, **options: Any) -> GeoPlanResult3D:
         """Plan in 3-D and return the route in both frames, checked geodesically.
 
         Parameters
@@ -185,6 +271,8 @@ class GeoEnvironment3D(GeoEnvironment):
             Seconds allowed.
         climb_cost, descent_cost : float
             Cost per metre climbed and descended.
+        model : {"polygon", "hull"}, optional
+            The zones' shapes flown (default: the environment's ``model``).
         **options
             The method's options.
 
@@ -192,14 +280,26 @@ class GeoEnvironment3D(GeoEnvironment):
         -------
         GeoPlanResult3D
         """
-        res = self.env3d.plan(self.start_m3, self.goal_m3, method, climb_cost=climb_cost,
-                              descent_cost=descent_cost, time_limit=time_limit, **options)
+        chosen = self.model if model is None else convert_field(QueryOptions, "model", model)
+        env = self.environment(chosen)
+        start, goal = self.ends(chosen)
+        res = env.plan(self.start_m3, self.goal_m3, method, climb_cost=climb_cost,
+                       descent_cost=descent_cost, time_limit=time_limit, model=chosen,
+                       **options)
         if not res.success:
             return self._failed(res, res.message)
-        path = self._split_horizontal(res.path)
-        per_zone = self._zone_distances(path)
+        raw = res.path
+        n_s = len(start.way) - 1 if start.in_margin else 0
+        n_g = len(goal.way) - 1 if goal.in_margin else 0
+        body_raw = raw[n_s:len(raw) - n_g]
+        head = self._split_horizontal(raw[:n_s + 1])
+        body = self._split_horizontal(body_raw)
+        tail = self._split_horizontal(raw[len(raw) - n_g - 1:])
+        path = np.vstack([head[:-1], body, tail[1:]])
+        geoms, bulges = self._geoms(chosen)
+        per_zone = self._zone_distances(body, env, geoms)
         for z, d in enumerate(per_zone):
-            need = self.zone_clearance[z] * self.scale + EDGE_ALLOWANCE_M / 2 + self.zone_bulge[z]
+            need = self.zone_clearance[z] * self.scale + EDGE_ALLOWANCE_M / 2 + bulges[z]
             if d < need:
                 return self._failed(res, f"route passes {d:.3f} m (map) from "
                                          f"{self.zones[z].label}, below the {need:.3f} m needed")
@@ -211,8 +311,15 @@ class GeoEnvironment3D(GeoEnvironment):
         lonlat[np.all(path[:, :2] == path[0, :2], axis=1)] = self.start
         lonlat[np.all(path[:, :2] == path[-1, :2], axis=1)] = self.goal
         bound = [(d - EDGE_ALLOWANCE_M / 2 - b) / self.scale
-                 for d, b in zip(per_zone, self.zone_bulge, strict=True)]
-        res = dataclasses.replace(res, path=path)
+                 for d, b in zip(per_zone, bulges, strict=True)]
+        stats = dict(res.stats)
+        for end, way in ((start, head), (goal, tail[::-1])):
+            if end.in_margin:  # a geodesic bound on what its way keeps, per zone met
+                met = self._zone_distances(way, env, geoms)
+                kept = [max(0.0, (d - EDGE_ALLOWANCE_M / 2 - b) / self.scale)
+                        for d, b in zip(met, bulges, strict=True)]
+                stats[f"reduced_clearance_{end.role}_m"] = min(kept, default=math.inf)
+        res = dataclasses.replace(res, path=path, stats=stats)
         return GeoPlanResult3D(res, lonlat, path[:, 2].copy(), min(bound, default=math.inf),
                                bound)
 
@@ -233,9 +340,10 @@ class GeoEnvironment3D(GeoEnvironment):
             out.extend(np.array([p[0], p[1], a[2]]) for p in self._split(a[:2], b[:2], 0))
         return np.array(out)
 
-    def _zone_distances(self, path: np.ndarray) -> list[float]:
+    def _zone_distances(self, path: np.ndarray, env: Environment3D,
+                        geoms: list[Any]) -> list[float]:
         """Per zone, the smallest map distance to a leg at an altitude the zone is met."""
-        model = self.env3d.model
+        model = env.model
         dist = [math.inf] * len(self.zones)
         for a, b in zip(path[:-1], path[1:], strict=True):
             if a[2] == b[2]:
@@ -246,5 +354,5 @@ class GeoEnvironment3D(GeoEnvironment):
                 met = tuple(np.flatnonzero(model.meeting(float(a[2]), float(b[2]))).tolist())
                 leg = shapely.points(a[:2])
             for z in {self._part_zone[i] for i in met}:
-                dist[z] = min(dist[z], float(shapely.distance(leg, self._zone_geoms[z])))
+                dist[z] = min(dist[z], float(shapely.distance(leg, geoms[z])))
         return dist

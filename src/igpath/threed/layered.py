@@ -2,9 +2,11 @@
 
 On each level (see :mod:`igpath.threed.model`) the 2-D problem is the footprints of the
 prisms that block it, grown by α: a 2-D :class:`~igpath.Environment`, whose reduced visibility
-graph (:func:`igpath.planning.visgraph.convex_graph`, the graph of the exact ``visgraph``
-planner) gives the level's nodes — the grown covers' convex vertices, where a shortest 2-D
-path turns — and its horizontal edges. The start's and the goal's (x, y) are nodes on every
+graph in the chosen obstacle model (``hull``: :func:`igpath.planning.visibility.convex_graph`
+on the grown convex covers; ``polygon``: :func:`igpath.planning.visibility.general_graph` on
+the grown real footprints, holes free — the graphs of the exact ``visgraph`` planner) gives
+the level's nodes — the grown obstacles' convex vertices, where a shortest 2-D path turns —
+and its horizontal edges. The start's and the goal's (x, y) are nodes on every
 level where they are free, linked to the nodes they see (tangent and unobstructed, as
 ``visgraph`` links them). Vertical edges join the same (x, y) on adjacent levels where the
 vertical leg between them is clear. Edge costs: horizontal length, ``climb_cost`` per unit
@@ -31,8 +33,9 @@ import numpy as np
 import shapely
 
 from ..errors import PlanningFailure
+from ..options import ObstacleModel
 from ..planning.base import Deadline
-from ..planning.visibility import convex_graph, tangent_mask
+from ..planning.visibility import convex_graph, general_graph, tangent_mask
 from .model import PrismModel
 
 # planning.visgraph is imported where used: importing it registers the planner, and the
@@ -74,7 +77,8 @@ class LevelGraph:
 
 
 def build_level_graph(model: PrismModel, blocking: tuple[int, ...],
-                      memory_limit_mb: float) -> LevelGraph:
+                      memory_limit_mb: float,
+                      obstacle_model: ObstacleModel = ObstacleModel.HULL) -> LevelGraph:
     """Build the visibility graph of the level whose blocking prisms are ``blocking``.
 
     Raises
@@ -85,14 +89,15 @@ def build_level_graph(model: PrismModel, blocking: tuple[int, ...],
     from ..planning.visgraph import estimated_prepare_mb
 
     env = model.level_environment(blocking)
-    obstacles = env.planning_obstacles()
+    obstacles = env.planning_obstacles(obstacle_model)
     estimate = estimated_prepare_mb(obstacles)
     if estimate > memory_limit_mb:
         raise PlanningFailure(
             f"layered: the level graph of {len(blocking)} prisms needs about {estimate:,.0f} MB, "
             f"over memory_limit_mb={memory_limit_mb:g}; use a 2-D method at one cruise level "
             "(e.g. method='igp'), or raise the limit")
-    graph = convex_graph(obstacles)
+    graph = convex_graph(obstacles) if obstacles.vertices is not None else \
+        general_graph(obstacles)
     n = len(graph.nodes)
     src = np.concatenate([graph.left, graph.right])
     dst = np.concatenate([graph.right, graph.left])
@@ -119,12 +124,16 @@ class LayeredPlanner:
         ``visgraph``'s options, which the layered planner shares: ``memory_limit_mb``
         refuses to build a level graph whose estimated memory exceeds it (the query is then
         FAILED with the reason).
+    obstacle_model : ObstacleModel
+        The footprints' model: ``hull`` (convex covers) or ``polygon`` (real shapes).
     """
 
-    def __init__(self, model: PrismModel, options: Any = None) -> None:
+    def __init__(self, model: PrismModel, options: Any = None,
+                 obstacle_model: ObstacleModel = ObstacleModel.HULL) -> None:
         from ..planning.visgraph import VisibilityGraphPlanner
 
         self.model = model
+        self.obstacle_model = obstacle_model
         self.options = options if options is not None else VisibilityGraphPlanner.Options()
         self.memory_limit_mb = self.options.memory_limit_mb
         self._graphs: dict[tuple[int, ...], LevelGraph] = {}
@@ -134,7 +143,8 @@ class LayeredPlanner:
         """Return the level graph of ``blocking`` prisms (built on first use)."""
         g = self._graphs.get(blocking)
         if g is None:
-            g = build_level_graph(self.model, blocking, self.memory_limit_mb)
+            g = build_level_graph(self.model, blocking, self.memory_limit_mb,
+                                  self.obstacle_model)
             self._graphs[blocking] = g
         return g
 
@@ -158,7 +168,8 @@ class LayeredPlanner:
             tree = shapely.STRtree(shapely.points(upper.world))
             a, b = tree.query(shapely.points(lower.world), predicate="dwithin",
                               distance=_SAME_POINT * scale)
-            clear = ~self.model.vertical_blocked(lower.world[a], z_lo, z_hi)
+            clear = ~self.model.vertical_blocked(lower.world[a], z_lo, z_hi,
+                                                 self.obstacle_model)
             a, b = a[clear], b[clear]
         up = dict(zip(a.tolist(), b.tolist(), strict=True))
         down = dict(zip(b.tolist(), a.tolist(), strict=True))
@@ -201,6 +212,7 @@ class _Search:
     def __init__(self, planner: LayeredPlanner, start: np.ndarray, goal: np.ndarray,
                  climb_cost: float, descent_cost: float, deadline: Deadline) -> None:
         model = planner.model
+        self.obstacle_model = planner.obstacle_model
         self.start, self.goal = start, goal
         self.climb_cost, self.descent_cost = climb_cost, descent_cost
         self.levels = model.levels(float(start[2]), float(goal[2])).tolist()
@@ -227,14 +239,15 @@ class _Search:
             ends = []
             for which, xy in enumerate((start[:2], goal[:2])):
                 ok = self.present[i][which] and self.present[i + 1][which]
-                ends.append(ok and not model.vertical_blocked(xy[None, :], z_lo, z_hi)[0])
+                ends.append(ok and not model.vertical_blocked(xy[None, :], z_lo, z_hi,
+                                                              self.obstacle_model)[0])
             self.end_climbs.append((ends[0], ends[1]))
         self.h = self._heuristic()
         self.checks = 0
 
     def _link_ends(self, g: LevelGraph) -> None:
         """Find the nodes the start's and goal's (x, y) may link to on one level (tangent)."""
-        obstacles = g.env.planning_obstacles()
+        obstacles = g.env.planning_obstacles(self.obstacle_model)
         ends = [g.env.to_local(self.start[:2]), g.env.to_local(self.goal[:2])]
         free = [len(obstacles.containing(p)) == 0 for p in ends]
         self.present.append((free[0], free[1]))
@@ -324,7 +337,7 @@ class _Search:
         self.checks += 1
         if np.array_equal(a, b):
             return True
-        return self.graphs[i].env.planning_obstacles().is_free(a, b)
+        return self.graphs[i].env.planning_obstacles(self.obstacle_model).is_free(a, b)
 
     def run(self, deadline: Deadline) -> tuple[np.ndarray | None, dict]:
         """Run A* from the start node to the goal node."""

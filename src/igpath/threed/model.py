@@ -1,15 +1,18 @@
 """The 3-D model: prisms, a flight band, clearances, and the altitudes where anything changes.
 
-A prism **blocks altitude h** iff ``bottom - β < h < top + β``; at h it is its footprint's
-convex cover grown by α (the 2-D ``inflate`` model). The **levels** are the start and goal
+A prism **blocks altitude h** iff ``bottom - β < h < top + β``; at h it is its footprint
+grown by α, in one of the two 2-D obstacle models (:class:`~igpath.ObstacleModel`):
+``hull``, its convex cover grown by α (the paper's model, the 2-D ``inflate`` model), or
+``polygon``, its real shape (concave parts and holes kept, overlapping footprints unioned)
+grown by α exactly as the 2-D polygon model grows it. The **levels** are the start and goal
 altitudes and every ``top + β`` and ``bottom - β`` inside the band: between two adjacent
 levels the set of blocking prisms does not change, and at a level it is no larger than on
 either side, so a route never needs any other altitude.
 
 :class:`PrismModel` holds that model once per 3-D environment and hands out, per set of
 blocking prisms, the 2-D :class:`~igpath.Environment` of their footprints (built on first use
-and kept) — the layered planner, the single-level planner and the start/goal checks all plan
-and test in those.
+and kept; it holds both obstacle models, the polygon one built on first use) — the layered
+planner, the single-level planner and the start/goal checks all plan and test in those.
 """
 
 from __future__ import annotations
@@ -27,7 +30,7 @@ from ..errors import InvalidInputError
 from ..geometry.coercion import MAX_COORDINATE, _as_float_array, _check_magnitude
 from ..geometry.inflation import DEFAULT_ARC_SEGMENTS
 from ..obstacles import ObstacleSet, convex_covers
-from ..options import OptionsBase, WorkspaceOptions, convert_field, option
+from ..options import ObstacleModel, OptionsBase, WorkspaceOptions, convert_field, option
 from ..planning.validation import CLEARANCE_TOLERANCE
 from .prism import Prism, as_altitude
 
@@ -140,11 +143,41 @@ class PrismModel:
         #: One convex cover per footprint part, and the prism it belongs to.
         self.hulls = ObstacleSet.from_convex(hulls, [(o,) for o in owners])
         self.hull_owner = np.array(owners, dtype=np.intp)
+        self._footprints: tuple[ObstacleSet, np.ndarray] | None = None
         self._envs: dict[tuple[int, ...], Environment] = {}
         # An empty 2-D environment reuses the 2-D checks (bounds) for points.
-        self._bounds_env = Environment([], clearance=self.alpha, bounds=bounds)
+        self.bounds_env = Environment([], clearance=self.alpha, bounds=bounds)
 
     # -- the model ---------------------------------------------------------------------------
+    def shapes(self, model: ObstacleModel = ObstacleModel.HULL) -> tuple[ObstacleSet, np.ndarray]:
+        """Return every prism's footprint as the obstacle model has it, and the prism of each.
+
+        ``hull``: one convex cover per footprint part (:attr:`hulls`). ``polygon``: the real
+        footprint parts, holes kept (built on first use). World coordinates, not grown;
+        parts of different prisms may overlap.
+
+        Returns
+        -------
+        shapes : ObstacleSet
+        owner : numpy.ndarray
+            The prism of each shape.
+        """
+        if model is ObstacleModel.HULL:
+            return self.hulls, self.hull_owner
+        if self._footprints is None:
+            from ..workspace import polygon_model
+
+            geoms, owners = [], []
+            for index, prism in enumerate(self.prisms):
+                parts, _ = polygon_model([prism.footprint], np.zeros(2), 0.0)
+                geoms.extend(parts.geoms.tolist())
+                owners.extend([index] * len(parts))
+            array = np.empty(len(geoms), dtype=object)
+            array[:] = geoms
+            self._footprints = (ObstacleSet(array, [(o,) for o in owners]),
+                                np.array(owners, dtype=np.intp))
+        return self._footprints
+
     def levels(self, z_start: float, z_goal: float) -> np.ndarray:
         """Return the sorted levels of a query: the prisms' levels and both end altitudes."""
         return np.unique(np.concatenate([self.prism_levels, [z_start, z_goal]]))
@@ -164,12 +197,14 @@ class PrismModel:
         lo, hi = min(z1, z2), max(z1, z2)
         return (self.lower < hi) & (self.upper > lo)
 
-    def vertical_blocked(self, xy: np.ndarray, z1: float, z2: float) -> np.ndarray:
+    def vertical_blocked(self, xy: np.ndarray, z1: float, z2: float,
+                         model: ObstacleModel = ObstacleModel.HULL) -> np.ndarray:
         """Return, per point, whether a vertical leg there from ``z1`` to ``z2`` is blocked.
 
-        It is blocked when the point lies within α of the footprint of a prism whose band
-        meets (z1, z2) — inside its grown footprint (the footprint's disc offset; with α = 0,
-        inside the footprint itself). Within the library's relative rounding slack on α
+        It is blocked when the point lies within α of the footprint (as ``model`` has it:
+        its convex cover, or its real shape) of a prism whose band meets (z1, z2) — inside
+        its grown footprint (the footprint's disc offset; with α = 0, inside the footprint
+        itself). Within the library's relative rounding slack on α
         (:data:`~igpath.planning.validation.CLEARANCE_TOLERANCE`), as for 2-D paths.
 
         Parameters
@@ -178,38 +213,42 @@ class PrismModel:
             Points, shape (K, 2).
         z1, z2 : float
             The leg's end altitudes.
+        model : ObstacleModel
+            The footprints' model.
 
         Returns
         -------
         numpy.ndarray of bool
             Shape (K,).
         """
-        return self.vertical_blockers(xy, z1, z2) >= 0
+        return self.vertical_blockers(xy, z1, z2, model) >= 0
 
-    def vertical_blockers(self, xy: np.ndarray, z1: float, z2: float) -> np.ndarray:
+    def vertical_blockers(self, xy: np.ndarray, z1: float, z2: float,
+                          model: ObstacleModel = ObstacleModel.HULL) -> np.ndarray:
         """Return, per point, a prism that blocks a vertical leg there, or -1 if none does.
 
         See :meth:`vertical_blocked`.
         """
         xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
         blocker = np.full(len(xy), -1, dtype=np.intp)
-        if len(xy) == 0 or len(self.hulls) == 0 or z1 == z2:
+        if len(xy) == 0 or len(self.prisms) == 0 or z1 == z2:
             return blocker
+        shapes, owners = self.shapes(model)
         points = shapely.points(xy)
         if self.alpha > 0:
-            pi, hi = self.hulls.tree.query(points, predicate="dwithin", distance=self.alpha)
+            pi, hi = shapes.tree.query(points, predicate="dwithin", distance=self.alpha)
         else:
-            pi, hi = self.hulls.tree.query(points, predicate="intersects")
-        owner = self.hull_owner[hi]
+            pi, hi = shapes.tree.query(points, predicate="intersects")
+        owner = owners[hi]
         keep = self.meeting(z1, z2)[owner]
         pi, hi, owner = pi[keep], hi[keep], owner[keep]
         if len(pi) == 0:
             return blocker
         if self.alpha > 0:
-            dist = shapely.distance(points[pi], self.hulls.geoms[hi])
+            dist = shapely.distance(points[pi], shapes.geoms[hi])
             bad = dist < self.alpha * (1 - CLEARANCE_TOLERANCE)
         else:
-            bad = shapely.within(points[pi], self.hulls.geoms[hi])
+            bad = shapely.within(points[pi], shapes.geoms[hi])
         blocker[pi[bad]] = owner[bad]
         return blocker
 
@@ -236,35 +275,17 @@ class PrismModel:
             return f"prisms {shown} ({len(ids)} merged)"
         return "prisms " + "+".join(str(i) for i in ids) + " (merged)"
 
-    def check_endpoint(self, point: Any, what: str) -> np.ndarray:
+    def check_endpoint(self, point: Any, what: str,
+                       model: ObstacleModel = ObstacleModel.HULL) -> np.ndarray:
         """Return a start or goal as a (3,) array, or raise if it cannot be one.
 
         Raises
         ------
         InvalidInputError
             If it is not a finite 3-D point, lies outside the band or the bounds, or lies
-            inside a prism or within its clearance (horizontal α, vertical β) at its altitude.
+            inside a prism or within its clearance (horizontal α, vertical β) at its altitude
+            (see :func:`igpath.threed.ends.resolve_end`, which accepts the latter).
         """
-        p = as_point3(point, what)
-        lo, hi = self.band
-        if not lo <= p[2] <= hi:
-            raise InvalidInputError(
-                f"{what}: altitude {p[2]:g} lies outside the band [{lo:g}, {hi:g}]")
-        self._bounds_env.check_endpoint(p[:2], what)
-        blocking = self.blocking(float(p[2]))
-        env = self.level_environment(blocking)
-        local = env.to_local(p[:2])
-        covers = env.planning_obstacles()
-        inside = covers.containing(local)
-        if len(inside):
-            sources = covers.sources[int(inside[0])]
-            solid = [s for s in sources if self.prisms[blocking[s]].bottom < p[2]
-                     < self.prisms[blocking[s]].top]
-            hits = env.reference_obstacles().containing(local)
-            if solid and len(hits):
-                name = self.prism_names(blocking, tuple(solid))
-                raise InvalidInputError(f"{what}: {p.tolist()} lies inside {name}")
-            raise InvalidInputError(
-                f"{what}: {p.tolist()} lies within the clearance (horizontal {self.alpha:g}, "
-                f"vertical {self.beta:g}) of {self.prism_names(blocking, sources)}")
-        return p
+        from .ends import resolve_end  # ends builds on this module
+
+        return resolve_end(self, point, what, model, margin=False).point
