@@ -199,3 +199,58 @@ def test_a_concave_zone_is_named_in_the_convex_cover_note(tmp_path, capsys):
     code, out, _ = _plan(capsys, path, "--start", "-0.002,0.002", "--goal", "0.006,0.002",
                          "--altitude", "40", "--clearance", "10", "--model", "hull")
     assert code == 0 and "which here also closes: feature 0 (ELL) (concave)" in out
+
+
+# In the power station ring's hole (EXA0002 volume 1, 50-120 m with a hole), outside the
+# circle in its middle: free in the zones' exact shapes, inside the ring's convex cover.
+IN_THE_HOLE = ["--start", "-0.466,51.4725", "--goal", "-0.430,51.4745", "--home-amsl", "25",
+               "--clearance", "30", "--vertical-clearance", "5", "--at", AT,
+               "--authorised", "EXA0004"]
+
+
+def test_the_example_is_flown_as_the_zones_exact_shapes_by_default(tmp_path, capsys):
+    out_json = tmp_path / "route.json"
+    code, out, err = _plan(capsys, ED269, *IN_THE_HOLE, "--altitude", "60", "-o", str(out_json))
+    assert code == 0, err
+    assert "convex covers" not in out and ", layered, " in out
+    route = _route(out_json)
+    # Out of the hole under the ring (its floor 50 m - β 5 m), back up to 60 m at the goal.
+    assert route[0] == [-0.466, 51.4725, 60.0] and route[-1] == [-0.43, 51.4745, 60.0]
+    assert min(p[2] for p in route) == pytest.approx(45.0)
+    zones = read_zones(ED269)
+    ring = zones.zones[1].volumes[1].footprint()
+    core = zones.zones[1].volumes[0].footprint()
+    for a, b in zip(route[:-1], route[1:], strict=True):
+        leg = shapely.LineString([a[:2], b[:2]]) if a[:2] != b[:2] else shapely.Point(a[:2])
+        assert not leg.intersects(shapely.Polygon(core[0]))
+        if min(a[2], b[2]) > 45.0:  # at the ring's altitudes: not into the ring itself
+            assert not leg.intersects(shapely.Polygon(ring[0], ring[1:]))
+
+
+def test_model_hull_is_the_papers_model_and_refuses_a_start_in_the_cover(tmp_path, capsys):
+    plan = tmp_path / "route.plan"
+    code, out, err = _plan(capsys, ED269, *IN_THE_HOLE, "--altitude", "60", "--model", "hull",
+                           "-o", str(plan))
+    assert_refused(code, out, err, plan)
+    assert ("inside the convex cover of no-fly zone feature 1 (EXA0002 'Example power station "
+            "(made-up, stacked floors)') volume 1") in err
+    code, out, err = _plan(capsys, ED269, *FLIGHT, "--at", AT, "--authorised", "EXA0004",
+                           "--method", "igp", "--model", "hull")
+    assert code == 0, err
+    assert ", igp, " in out and "convex covers" not in out  # the ring flown under at 40 m
+
+
+def test_a_start_just_under_a_zones_floor_is_led_down_and_said(tmp_path, capsys):
+    # 3 m under the ring's 50 m floor (β = 5 m): down to 45 m, then the route.
+    out_json = tmp_path / "route.json"
+    code, out, err = _plan(capsys, ED269, *IN_THE_HOLE[2:], "--start", "-0.469,51.47",
+                           "--altitude", "47", "-o", str(out_json))
+    assert code == 0, err
+    note = next(line for line in out.splitlines() if line.startswith("  note: start lay"))
+    assert "within the clearance of no-fly zone feature 1 (EXA0002" in note
+    assert "left by the shortest way (2, downwards); clearance reduced to vertical 3" in note
+    route = _route(out_json)
+    assert route[0] == [-0.469, 51.47, 47.0] and route[1] == [-0.469, 51.47, 45.0]
+    code, out, err = _plan(capsys, ED269, *IN_THE_HOLE[2:], "--start", "-0.469,51.47",
+                           "--altitude", "60")
+    assert code == 2 and "at 60 m lies inside no-fly zone feature 1 (EXA0002" in err

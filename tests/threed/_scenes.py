@@ -77,3 +77,48 @@ def crossings(draw):
     start = (-3.0, float(draw(st.integers(-6, 21))), zs)
     goal = (23.0, float(draw(st.integers(-6, 21))), zg)
     return Scene(prisms, start, goal, alpha, beta)
+
+
+def _u_shape(x, y, s):
+    """A U open to +y: a 3s x 3s square without its upper middle third."""
+    return shapely.Polygon([(x, y), (x + 3 * s, y), (x + 3 * s, y + 3 * s), (x + 2 * s, y + 3 * s),
+                            (x + 2 * s, y + s), (x + s, y + s), (x + s, y + 3 * s),
+                            (x, y + 3 * s)])
+
+
+def _l_shape(x, y, s):
+    return shapely.Polygon([(x, y), (x + 3 * s, y), (x + 3 * s, y + s), (x + s, y + s),
+                            (x + s, y + 3 * s), (x, y + 3 * s)])
+
+
+def _ring(x, y, s):
+    """A 3s x 3s square with a hole of side 1.6 s in its middle."""
+    outer = [(x, y), (x + 3 * s, y), (x + 3 * s, y + 3 * s), (x, y + 3 * s)]
+    lo, hi = 0.7 * s, 2.3 * s
+    hole = [(x + lo, y + lo), (x + lo, y + hi), (x + hi, y + hi), (x + hi, y + lo)]
+    return shapely.Polygon(outer, [hole])
+
+
+@st.composite
+def shapes(draw):
+    """A concave or holed footprint (U, L, ring) or a box, with an altitude band."""
+    kind = draw(st.sampled_from([_u_shape, _l_shape, _ring, None]))
+    s = draw(st.sampled_from([2.0, 3.0]))
+    x = float(draw(st.integers(0, 20 - 3 * int(s))))
+    y = float(draw(st.integers(-6, 12)))
+    footprint = shapely.box(x, y, x + s, y + 2 * s) if kind is None else kind(x, y, s)
+    bottom = draw(st.sampled_from([-math.inf, -math.inf, 0.0, 6.0]))
+    top = draw(st.sampled_from([4.0, 8.0, 14.0, math.inf]).filter(lambda t: t > bottom))
+    return Prism(footprint, bottom, top)
+
+
+@st.composite
+def shape_scenes(draw, max_prisms=3, alphas=(0.0, 0.5)):
+    """Scenes of concave and holed footprints (see :func:`shapes`), ends left and right."""
+    prisms = draw(st.lists(shapes(), min_size=1, max_size=max_prisms))
+    alpha = draw(st.sampled_from(alphas))
+    beta = draw(st.sampled_from([0.0, 0.5]))
+    altitude = st.sampled_from([0.0, 0.0, 1.0, 5.0, 15.0])
+    start = (-3.0, float(draw(st.integers(-6, 21))), draw(altitude))
+    goal = (23.0, float(draw(st.integers(-6, 21))), draw(altitude))
+    return Scene(prisms, start, goal, alpha, beta)

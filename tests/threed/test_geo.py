@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+import shapely
 from pyproj import Geod
 
 from igpath import InvalidInputError
@@ -104,3 +105,49 @@ def test_single_level_with_igp():
                             altitude=20, band=(0, 150))
     res = genv.plan("igp", climb_cost=0.1, descent_cost=0.1, model="hull")  # the paper's
     assert res.success and res.result.stats["cruise"] == pytest.approx(50.0)  # 40 + β (10)
+
+
+# A U-shaped zone up to 120 m, open to the north: about 670 m wide, its notch 220 m wide.
+U_RING = [[0.0, 0.0], [0.006, 0.0], [0.006, 0.006], [0.004, 0.006], [0.004, 0.002],
+          [0.002, 0.002], [0.002, 0.006], [0.0, 0.006], [0.0, 0.0]]
+
+
+def u_scenario():
+    return parse_geojson({"type": "FeatureCollection", "features": [
+        {"type": "Feature", "properties": {"upper_m": 120, "name": "U"},
+         "geometry": {"type": "Polygon", "coordinates": [U_RING]}}]})
+
+
+def test_a_start_in_a_u_zones_notch_plans_by_default_and_not_in_the_hull_model():
+    notch, goal = (0.003, 0.005), (0.003, -0.004)
+    genv = GeoEnvironment3D(u_scenario(), 20.0, start=notch, goal=goal, altitude=60,
+                            band=(0, 100))
+    assert genv.model.value == "polygon"
+    res = genv.plan()
+    assert res.success, res.result.message
+    assert res.clearance_m >= 20.0
+    # Out of the notch to the north and around the U, at 60 m (under its 120 m ceiling).
+    assert set(res.altitudes_m.tolist()) == {60.0}
+    assert max(lat for _, lat in res.lonlat) > 0.006
+    u = shapely.Polygon(U_RING)
+    for a, b in zip(res.lonlat[:-1], res.lonlat[1:], strict=True):
+        assert not shapely.LineString([a, b]).intersects(u)
+        assert geodesic_gap(a, b, np.array(U_RING[:-1], float)) >= 20.0 * (1 - 1e-6)
+    with pytest.raises(InvalidInputError, match=r"lies inside the convex cover of no-fly zone "
+                                                r"feature 0 \('U'\)"):
+        GeoEnvironment3D(u_scenario(), 20.0, start=notch, goal=goal, altitude=60,
+                         band=(0, 100), model="hull")
+    with pytest.raises(InvalidInputError, match="model: method 'igp' supports only 'hull'"):
+        genv.plan("igp")
+
+
+def test_a_drone_beside_a_zone_within_its_clearance_is_led_out_sideways():
+    # 10 m west of the U (clearance 20 m) at 60 m: out by the shortest way, westwards.
+    start = (-0.00009, 0.003)
+    genv = GeoEnvironment3D(u_scenario(), 20.0, start=start, goal=(-0.003, 0.003),
+                            altitude=60, band=(0, 100))
+    res = genv.plan()
+    assert res.success, res.result.message
+    assert "start lay within the clearance of no-fly zone feature 0 ('U')" in res.result.message
+    assert res.result.stats["reduced_clearance_start_m"] == pytest.approx(10.0, abs=0.2)
+    assert res.lonlat[1][0] < start[0] and res.altitudes_m[1] == 60.0

@@ -16,7 +16,7 @@ from igpath.threed import check_path_3d
 from igpath.threed.layered import vertical_exact
 
 from ._oracle import assert_valid_3d, layered_oracle
-from ._scenes import BAND, crossings, scenes
+from ._scenes import BAND, crossings, scenes, shape_scenes
 
 
 def env_of(scene, **kw):
@@ -186,3 +186,75 @@ def test_vertical_exact_makes_climbs_vertical_and_merges_them():
     # A run of altitude changes that ends at the goal takes the goal's exact (x, y).
     end = vertical_exact(np.array([[0, 0, 0], [5, 5, 0], [5 + 1e-15, 5, 4]]))
     assert end.tolist() == [[0, 0, 0], [5 + 1e-15, 5, 0], [5 + 1e-15, 5, 4]]
+
+
+# -- the polygon model: real footprints, concave and holed ---------------------------------------
+@settings(max_examples=25)
+@given(shape_scenes())
+def test_polygon_model_equals_a_brute_force_search_of_the_same_model(scene):
+    env = env_of(scene)
+    res = env.plan(scene.start, scene.goal, model="polygon")
+    best = layered_oracle(scene.start, scene.goal, scene.prisms, scene.band, scene.alpha,
+                          scene.beta, exact=True)
+    assert math.isfinite(best)
+    assert res.success, res.message
+    assert res.cost == pytest.approx(best, rel=1e-9)
+    assert check_path_3d(res.path, res.path[0], res.path[-1], env.model,
+                         igpath.ObstacleModel.POLYGON).ok
+    assert_valid_3d(res, scene.start, scene.goal, scene.prisms, scene.band, scene.alpha,
+                    scene.beta, exact=True)
+
+
+@settings(max_examples=25)
+@given(shape_scenes(alphas=(0.0,)))
+def test_polygon_model_never_costs_more_than_the_hull_model(scene):
+    # With α = 0 nothing is approximated: the real footprints are inside their covers and
+    # every cover vertex is a convex vertex of the footprints' union, so the hull model's
+    # layered graph is a subgraph of the polygon model's.
+    env = env_of(scene)
+    hull = env.plan(scene.start, scene.goal, model="hull")
+    exact = env.plan(scene.start, scene.goal, model="polygon")
+    assert hull.success and exact.success
+    assert exact.cost <= hull.cost * (1 + 1e-12)
+
+
+@settings(max_examples=15)
+@given(shape_scenes(max_prisms=2))
+def test_polygon_model_single_level_with_exact_2d_methods(scene):
+    env = env_of(scene)
+    layered = env.plan(scene.start, scene.goal, model="polygon")
+    vis = env.plan(scene.start, scene.goal, "visgraph", model="polygon")
+    mesh = env.plan(scene.start, scene.goal, "polyanya", model="polygon")
+    assert vis.success and mesh.success, (vis.message, mesh.message)
+    assert mesh.cost == pytest.approx(vis.cost, rel=1e-9)
+    assert layered.cost <= vis.cost * (1 + 1e-9)
+    for res in (vis, mesh):
+        assert_valid_3d(res, scene.start, scene.goal, scene.prisms, scene.band, scene.alpha,
+                        scene.beta, exact=True)
+
+
+U_ZONE = Prism(shapely.Polygon([(0, 0), (9, 0), (9, 9), (6, 9), (6, 3), (3, 3), (3, 9),
+                                (0, 9)]), bottom=-math.inf, top=20)
+
+
+@pytest.mark.parametrize("method", ["layered", "visgraph", "polyanya"])
+def test_a_start_in_a_u_zones_notch_below_its_ceiling_plans_in_the_polygon_model(method):
+    env = Environment3D([U_ZONE], band=(0, 100), clearance=0.5)
+    res = env.plan((4.5, 7, 10), (4.5, -5, 10), method, model="polygon")
+    assert res.success, res.message
+    # Out of the notch's open side (or over the top), never through the U.
+    assert res.cost < 2 * 30
+    assert_valid_3d(res, (4.5, 7, 10), (4.5, -5, 10), [U_ZONE], (0, 100), 0.5, 0.5, exact=True)
+    with pytest.raises(igpath.InvalidInputError, match=r"^start: .* lies inside prism 0"):
+        env.plan((4.5, 7, 10), (4.5, -5, 10), method, model="hull")
+
+
+def test_a_hole_is_free_in_the_polygon_model():
+    ring = Prism(shapely.Polygon([(0, 0), (10, 0), (10, 10), (0, 10)],
+                                 [[(3, 3), (3, 7), (7, 7), (7, 3)]]), bottom=5, top=20)
+    env = Environment3D([ring], band=(0, 30), clearance=0.5, vertical_clearance=1.0)
+    # In the hole at 10 m: out under the ring (floor 5 - β = 4) to the goal.
+    res = env.plan((5, 5, 10), (15, 5, 10), model="polygon")
+    assert res.success, res.message
+    assert res.path[:, 2].min() == pytest.approx(4.0)
+    assert res.cost == pytest.approx(10 + 2 * 6)

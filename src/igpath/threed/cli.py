@@ -296,6 +296,8 @@ def finish_geo_3d(args: argparse.Namespace, genv: Any, zones: Sequence[Any], nam
     print(f"{r.status.value}: {r.length:.1f} m, cost {r.cost:.1f}, climb {r.climb:.1f} m, "
           f"descent {r.descent:.1f} m, {len(res.lonlat)} waypoints, {kept} (geodesic; asked "
           f"{clearance:g} m), {r.method}, {ms:.3f} ms")
+    if r.message:  # e.g. an end point led out of a zone's clearance margin
+        print(f"  note: {r.message}")
     print("  waypoints (lon, lat, m above home): " + " ".join(
         f"({lon:.7f}, {lat:.7f}, {z:.1f})"
         for (lon, lat), z in zip(res.lonlat, res.altitudes_m, strict=True)))

@@ -84,6 +84,13 @@ def _under(model: PrismModel, xy: np.ndarray, obstacle_model: ObstacleModel) -> 
     return sorted(set(owners[hits].tolist()))
 
 
+def _names(model: PrismModel, prisms: list[int]) -> str:
+    """Name prisms for a message: ``prism 3``, ``prisms 3, 4``, or the model's labels."""
+    if model.labels is not None:
+        return " and ".join(dict.fromkeys(model.labels[i] for i in prisms))
+    return ("prism " if len(prisms) == 1 else "prisms ") + ", ".join(map(str, prisms))
+
+
 def _free_at(model: PrismModel, xy: np.ndarray, z: float,
              obstacle_model: ObstacleModel) -> bool:
     """Return True when (x, y) lies outside every grown footprint of the level at ``z``."""
@@ -137,9 +144,8 @@ def resolve_end(model: PrismModel, point: Any, role: str,
     under = _under(model, p[:2], obstacle_model)
     solid = [i for i in under if model.prisms[i].bottom < z < model.prisms[i].top]
     if solid:
-        names = "prism " if len(solid) == 1 else "prisms "
-        raise InvalidInputError(f"{role}: {p.tolist()} lies inside {names}"
-                                + ", ".join(map(str, solid)))
+        raise InvalidInputError(f"{role}: {p.tolist()} lies inside "
+                                f"{_names(model, solid)}")
     # Inside an obstacle of the level as the model has it (touching covers merged into one,
     # with no way between them), of a prism whose solid part is at this altitude.
     reference = env.reference_obstacles(obstacle_model)
@@ -222,7 +228,7 @@ def way_enters(model: PrismModel, way: np.ndarray, obstacle_model: ObstacleModel
             prism = model.prisms[int(owners[k])]
             if prism.bottom < z < prism.top and shapely.relate_pattern(
                     leg, shapes.geoms[k], "T********"):
-                return f"the way out at altitude {z:g} enters prism {int(owners[k])}"
+                return f"the way out at altitude {z:g} enters {_names(model, [int(owners[k])])}"
     return ""
 
 
@@ -230,10 +236,10 @@ def way_clearance(model: PrismModel, way: np.ndarray, obstacle_model: ObstacleMo
                   ) -> tuple[float, float]:
     """Return the clearance a way out keeps: (horizontal, vertical) to the prisms it is near.
 
-    Horizontal: the smallest horizontal distance to a prism whose band ``[bottom - β, top +
-    β]`` the way's legs meet; vertical: the smallest vertical gap to a prism whose grown
-    footprint (within α) holds the way's (x, y) on a vertical leg or the point's. Each is
-    ``inf`` when no prism is that near.
+    Over the prisms whose margin the way enters (within α horizontally of the footprint and
+    within β vertically of its solid part): the smallest vertical gap to those it passes
+    under or over, and the smallest horizontal distance to those it passes beside (at their
+    altitudes). Each is ``inf`` when no prism is that near.
     """
     shapes, owners = model.shapes(obstacle_model)
     horizontal = vertical = math.inf

@@ -157,6 +157,7 @@ class GeoEnvironment3D(GeoEnvironment):
                   for part, z in enumerate(self._part_zone)]
         self.env3d = Environment3D(prisms, band=band, clearance=self.env.clearance,
                                    vertical_clearance=self._beta)
+        self.env3d.model.labels = self._labels()
         self._exact: tuple[Environment3D, list[Any], list[float]] | None = None
         zs = altitude if start_altitude is None else start_altitude
         zg = altitude if goal_altitude is None else goal_altitude
@@ -205,9 +206,21 @@ class GeoEnvironment3D(GeoEnvironment):
                 prisms.append(Prism(grown, *self.zone_limits[z]))
             env = Environment3D(prisms, band=self._band, clearance=alpha,
                                 vertical_clearance=self._beta)
+            env.model.labels = self._labels()
             geoms = [shapely.union_all(g) for g in shapes]
             self._exact = (env, geoms, bulges)
         return self._exact
+
+    def _labels(self) -> list[str]:
+        """Each prism's zone, as messages name it."""
+        return [f"no-fly zone {self.zones[z].label}" for z in self._part_zone]
+
+    def _inside_zone(self, lonlat: np.ndarray, z: int) -> bool:
+        """Return True when (lon, lat) lies in zone ``z``'s exact shape (holes free)."""
+        zone = self.zones[z]
+        parts = [shapely.Polygon(r, zone.holes[k] if k < len(zone.holes) else [])
+                 for k, r in enumerate(zone.rings)]
+        return bool(shapely.contains_xy(shapely.union_all(parts), *lonlat))
 
     def _geoms(self, model: ObstacleModel) -> tuple[list[Any], list[float]]:
         """Each zone's shapes as the model flies them (map metres), and their edge bulge."""
@@ -239,7 +252,7 @@ class GeoEnvironment3D(GeoEnvironment):
             zones = sorted({self._part_zone[i] for i in blocking}) or list(range(len(geoms)))
             near = min(zones, key=lambda i: float(shapely.distance(xy, geoms[i])))
             lower, upper = self.zone_limits[near]
-            inside = float(shapely.distance(xy, geoms[near])) == 0 and lower < point[2] < upper
+            inside = self._inside_zone(lonlat, near) and lower < point[2] < upper
             floor = "ground" if math.isinf(lower) else f"{lower:g} m"
             ceiling = "unlimited" if math.isinf(upper) else f"{upper:g} m"
             limits = (f"({floor} to {ceiling}, clearance {self.zone_clearance[near]:g} m "

@@ -144,6 +144,8 @@ class PrismModel:
         self.hulls = ObstacleSet.from_convex(hulls, [(o,) for o in owners])
         self.hull_owner = np.array(owners, dtype=np.intp)
         self._footprints: tuple[ObstacleSet, np.ndarray] | None = None
+        #: Names of the prisms for messages (None: "prism i").
+        self.labels: list[str] | None = None
         self._envs: dict[tuple[int, ...], Environment] = {}
         # An empty 2-D environment reuses the 2-D checks (bounds) for points.
         self.bounds_env = Environment([], clearance=self.alpha, bounds=bounds)
@@ -266,8 +268,14 @@ class PrismModel:
         return env
 
     def prism_names(self, blocking: tuple[int, ...], sources: tuple[int, ...]) -> str:
-        """Name the prisms behind a level's obstacle (its ``sources``), for messages."""
+        """Name the prisms behind a level's obstacle (its ``sources``), for messages.
+
+        With :attr:`labels` set (a caller's names per prism, e.g. geographic zones), the
+        distinct labels, joined by " and ".
+        """
         ids = [blocking[s] for s in sources]
+        if self.labels is not None:
+            return " and ".join(dict.fromkeys(self.labels[i] for i in ids))
         if len(ids) == 1:
             return f"prism {ids[0]}"
         if len(ids) > 8:  # keep a one-line message one line
