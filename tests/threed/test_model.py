@@ -10,7 +10,7 @@ import shapely
 from hypothesis import given
 from hypothesis import strategies as st
 
-from igpath import InvalidInputError, Prism
+from igpath import InvalidInputError, ObstacleModel, Prism
 from igpath.threed.model import PrismModel, as_band
 
 A = Prism(shapely.box(0, 0, 2, 2), bottom=-math.inf, top=10)
@@ -88,3 +88,21 @@ def test_level_environments_are_built_once():
     m = model()
     assert m.level_environment((0, 2)) is m.level_environment((0, 2))
     assert m.level_environment((0, 2)).input_count == 2
+
+
+def test_the_polygon_model_keeps_holes_and_concave_parts():
+    ring = Prism(shapely.Polygon([(0, 0), (10, 0), (10, 10), (0, 10)],
+                                 [[(3, 3), (3, 7), (7, 7), (7, 3)]]), bottom=5, top=20)
+    ell = Prism(shapely.Polygon([(20, 0), (26, 0), (26, 2), (22, 2), (22, 6), (20, 6)]))
+    m = PrismModel([ring, ell], (0, 50), 0.5, 0.5)
+    hulls, hull_owner = m.shapes()
+    shapes, owner = m.shapes(ObstacleModel.POLYGON)
+    assert hull_owner.tolist() == owner.tolist() == [0, 1]
+    assert shapes.geoms[0].equals(ring.footprint) and shapes.geoms[1].equals(ell.footprint)
+    assert m.shapes(ObstacleModel.POLYGON)[0] is shapes  # built once
+    # In the ring's hole and in the ell's inner corner: blocked only by the convex covers.
+    points = np.array([[5, 5], [24, 4], [3.2, 5], [5, 11]])
+    assert m.vertical_blocked(points, 0, 30).tolist() == [True, True, True, False]
+    exact = m.vertical_blocked(points, 0, 30, ObstacleModel.POLYGON)
+    assert exact.tolist() == [False, False, True, False]   # 0.2 from the hole's rim: blocked
+    assert m.vertical_blockers(points, 0, 30, ObstacleModel.POLYGON).tolist() == [-1, -1, 0, -1]

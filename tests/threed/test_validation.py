@@ -84,3 +84,34 @@ def test_every_returned_path_passes_the_checker():
         else:
             assert res.status is PlanStatus.FAILED and res.message
     assert igpath.plan((0, 0, 5), (20, 0, 5), [TOWER, SLAB], band=(0, 40)).success
+
+
+# A U from the ground to 10, open to +y (its notch x 3..6, y 3..9), and a ring from 5 to 20
+# with a hole (x 23..27, y 3..7); α = β = 0.5.
+U = Prism(shapely.Polygon([(0, 0), (9, 0), (9, 9), (6, 9), (6, 3), (3, 3), (3, 9), (0, 9)]),
+          top=10)
+RING = Prism(shapely.Polygon([(20, 0), (30, 0), (30, 10), (20, 10)],
+                             [[(23, 3), (23, 7), (27, 7), (27, 3)]]), bottom=5, top=20)
+SHAPES = Environment3D([U, RING], band=(0, 40), clearance=0.5)
+
+
+@pytest.mark.parametrize("points, hull_ok, polygon_ok", [
+    # Into the U's notch and out again at 5 m: free among the real shapes only.
+    ([(4.5, 12, 5), (4.5, 5, 5), (4.5, 12, 5)], False, True),
+    # Through the U's arm: never.
+    ([(1.5, 12, 5), (1.5, -3, 5)], False, False),
+    # Down inside the ring's hole to below its floor (4.5 = 5 - β), then out under it.
+    ([(25, 5, 12), (25, 5, 4.5), (35, 5, 4.5)], False, True),
+    # Down the hole too close to its rim (0.3 from the hole's edge, α = 0.5).
+    ([(23.3, 5, 12), (23.3, 5, 4.5), (35, 5, 4.5)], False, False),
+    # Along the hole at 12 m, 0.6 from its edges: clear of the real ring.
+    ([(23.6, 3.6, 12), (26.4, 3.6, 12)], False, True),
+])
+def test_the_polygon_model_checks_against_the_real_footprints(points, hull_ok, polygon_ok):
+    path = np.array(points, dtype=float)
+    hull = check_path_3d(path, path[0], path[-1], SHAPES.model)
+    exact = check_path_3d(path, path[0], path[-1], SHAPES.model, igpath.ObstacleModel.POLYGON)
+    assert hull.ok == hull_ok, hull.reason
+    assert exact.ok == polygon_ok, exact.reason
+    if exact.ok:
+        assert exact.min_clearance >= 0.5

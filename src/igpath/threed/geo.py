@@ -327,7 +327,7 @@ class GeoEnvironment3D(GeoEnvironment):
                  for d, b in zip(per_zone, bulges, strict=True)]
         stats = dict(res.stats)
         for end, way in ((start, head), (goal, tail[::-1])):
-            if end.in_margin:  # a geodesic bound on what its way keeps, per zone met
+            if end.direction == "horizontal":  # a geodesic bound on what its way keeps
                 met = self._zone_distances(way, env, geoms)
                 kept = [max(0.0, (d - EDGE_ALLOWANCE_M / 2 - b) / self.scale)
                         for d, b in zip(met, bulges, strict=True)]
