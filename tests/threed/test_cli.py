@@ -137,3 +137,31 @@ def test_a_2d_geojson_still_plans_in_2d(tmp_path, capsys):
     path = write(tmp_path, flat, "flat.geojson")
     assert main(["plan", path, "--clearance", "10"]) == 0
     assert "waypoints (lon, lat): " in capsys.readouterr().out
+
+
+U_GEO = {"type": "FeatureCollection", "features": [
+    {"type": "Feature", "properties": {"upper_m": 120, "name": "U"},
+     "geometry": {"type": "Polygon", "coordinates": [[
+         [0.0, 0.0], [0.006, 0.0], [0.006, 0.006], [0.004, 0.006], [0.004, 0.002],
+         [0.002, 0.002], [0.002, 0.006], [0.0, 0.006], [0.0, 0.0]]]}}]}
+NOTCH = ["--start", "0.003,0.005", "--goal", "0.003,-0.004", "--altitude", "60",
+         "--band", "0,100", "--clearance", "20"]
+
+
+def test_a_3d_geojson_is_flown_as_exact_shapes_by_the_layered_planner_by_default(tmp_path,
+                                                                                capsys):
+    path = write(tmp_path, U_GEO, "u.geojson")
+    assert main(["plan", path, *NOTCH]) == 0
+    out = capsys.readouterr().out
+    assert ", layered, " in out and "success: " in out
+    assert main(["plan", path, *NOTCH, "--method", "polyanya"]) == 0
+    assert ", polyanya, " in capsys.readouterr().out
+    # The paper's model: the notch lies inside the U's convex cover.
+    assert main(["plan", path, *NOTCH, "--model", "hull"]) == 2
+    assert "inside the convex cover of no-fly zone feature 0 ('U')" in capsys.readouterr().err
+    assert main(["plan", path, *NOTCH, "--method", "igp"]) == 2
+    assert "--model: method 'igp' flies the zones' convex covers only; give --model hull" in \
+        capsys.readouterr().err
+    outside = ["--start", "-0.002,0.003", *NOTCH[2:]]
+    assert main(["plan", path, *outside, "--method", "igp", "--model", "hull"]) == 0
+    assert ", igp, " in capsys.readouterr().out

@@ -112,3 +112,14 @@ def test_climbing_at_the_start_straight_up():
     res = ENV.plan((0, 0, 0), (0, 0, 30))
     assert res.path.tolist() == [[0, 0, 0], [0, 0, 30]]
     assert res.climb == 30 and res.cost == 30
+
+
+def test_igpath_plan_takes_the_polygon_model_in_3d():
+    u = Prism(shapely.Polygon([(0, 0), (9, 0), (9, 9), (6, 9), (6, 3), (3, 3), (3, 9), (0, 9)]),
+              top=20)
+    res = igpath.plan((4.5, 7, 10), (4.5, -5, 10), [u], band=(0, 40), clearance=0.5,
+                      method="layered", model="polygon")
+    assert res.success and res.path.shape[1] == 3
+    with pytest.raises(InvalidInputError, match="lies inside prism 0"):
+        igpath.plan((4.5, 7, 10), (4.5, -5, 10), [u], band=(0, 40), clearance=0.5,
+                    method="layered")
