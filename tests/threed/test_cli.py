@@ -165,3 +165,14 @@ def test_a_3d_geojson_is_flown_as_exact_shapes_by_the_layered_planner_by_default
     outside = ["--start", "-0.002,0.003", *NOTCH[2:]]
     assert main(["plan", path, *outside, "--method", "igp", "--model", "hull"]) == 0
     assert ", igp, " in capsys.readouterr().out
+
+
+def test_a_3d_scenario_takes_model_polygon(tmp_path, capsys):
+    data = dict(SCENARIO, prisms=[{"footprint": [[0, 0], [9, 0], [9, 9], [6, 9], [6, 3], [3, 3],
+                                                 [3, 9], [0, 9]], "top": 20}],
+                start=[4.5, 7, 10], goals=[[4.5, -5, 10]], obstacles=[])
+    path = write(tmp_path, data)
+    assert main(["plan", path, "--method", "layered", "--model", "polygon"]) == 0
+    assert "goal (4.5, -5, 10): success" in capsys.readouterr().out
+    assert main(["plan", path, "--method", "layered"]) == 2  # hull: the notch is in the cover
+    assert "start: [4.5, 7.0, 10.0] lies inside prism 0" in capsys.readouterr().err
