@@ -36,7 +36,8 @@ def test_bad_ends(start, goal, reason):
     ({"climb_cost": -1}, "climb_cost: must be >= 0"),
     ({"descent_cost": math.inf}, "descent_cost: must be finite"),
     ({"climb_cost": "1"}, "climb_cost: expected a number"),
-    ({"method": "nope"}, "method: 'nope' is not valid; choose one of 'layered', 'igp'"),
+    # (the registry lists methods in the order their modules were first imported)
+    ({"method": "nope"}, "method: 'nope' is not valid; choose one of 'layered', .*'igp'"),
     ({"method": "layered", "shortcut": False}, "method 'layered': unknown option 'shortcut'"),
     ({"method": "igp", "resolution": 1.0}, "method 'igp': unknown option 'resolution'"),
     ({"time_limit": 0}, "time_limit: must be > 0"),
