@@ -401,8 +401,8 @@ def _run(ms: tuple, st: tuple, q: np.ndarray, goal_tris: np.ndarray, max_pops: i
 
     Intermediate pruning (Cui et al., section 5): an interval node whose single successor
     interval would be popped next anyway (its f is no higher than the heap's top) hands it
-    on at once, without heap traffic, so the expansion order stays A*'s; branching
-    expansions, goals and fans go through the heap.
+    on at once, without heap traffic, so the expansion order stays A*'s (up to f ties);
+    branching expansions, goals and fans go through the heap.
     """
     nodes_i, heap, heap_f, roots_f, cnt = st[1], st[3], st[10], st[4], st[9]
     for _ in range(max_pops):
