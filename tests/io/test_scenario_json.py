@@ -38,6 +38,7 @@ def test_read_hand_written_file(tmp_path):
         ('{"start": [1, 1]}', "missing 'goal'"),
         ('{"start": [1, 1], "goal": [2, 2], "obstacles": [[[0, 0], [1, 1]], 5]}', "obstacle 1"),
         ("[" * 100000 + "]" * 100000, "nested too deeply|not valid JSON"),
+        ('{"start": [1' + "0" * 5000 + ', 1], "goal": [1, 1]}', "a number igpath cannot read"),
     ],
 )
 def test_bad_files_name_the_file(tmp_path, text, pattern):

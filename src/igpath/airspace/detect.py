@@ -109,13 +109,7 @@ def read_zones(path: str | os.PathLike[str],
     """
     if format is not None:
         parse_option("format", format, ZoneFormat)  # a bad choice fails before reading
-    text = read_text(path)
-    try:
-        data = parse_json(text, str(path))
-    except InvalidInputError:
-        raise
-    except ValueError as exc:  # an integer beyond Python's 4300-digit conversion limit
-        raise InvalidInputError(f"{path}: not valid JSON ({str(exc)[:80]})") from None
+    data = parse_json(read_text(path), str(path))
     try:
         return parse_zones(data, format)
     except InvalidInputError as exc:

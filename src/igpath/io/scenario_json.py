@@ -36,6 +36,9 @@ def parse_json(text: str, what: str) -> object:
             f"{what}: not valid JSON ({exc.msg} at line {exc.lineno})") from None
     except InvalidInputError as exc:  # a NaN or Infinity constant
         raise InvalidInputError(f"{what}: {exc}") from None
+    except ValueError as exc:  # an integer longer than Python converts (4,300 digits)
+        raise InvalidInputError(
+            f"{what}: a number igpath cannot read ({str(exc)[:80]})") from None
     except RecursionError:
         raise InvalidInputError(f"{what}: JSON nested too deeply") from None
 
