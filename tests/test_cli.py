@@ -96,6 +96,7 @@ def test_output_cut_short_by_the_reader_ends_quietly_and_writes_every_file(tmp_p
     [
         (None, [], "no such file"),
         ("{not json", [], "not valid JSON"),
+        ('{"start": [1' + "0" * 5000 + ', 0], "goal": [1, 1]}', [], "number igpath cannot read"),
         ({"start": [5, 0], "goal": [10, 0], "obstacles": GOOD["obstacles"]}, [],
          "start: .*inside obstacle 0"),
         ({"start": [0, 0], "goal": [1, 1], "obstacles": [[[0, 0], [1, 1]]]}, [],

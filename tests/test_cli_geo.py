@@ -80,6 +80,8 @@ def _zone(coords, **props):
 SQ = [[[0, 0], [0.01, 0], [0.01, 0.01], [0, 0.01], [0, 0]]]
 BAD_INPUTS = [
     ("{oops", "not valid JSON"),
+    ('{"type": "FeatureCollection", "features": [], "x": 1' + "0" * 5000 + "}",
+     "number igpath cannot read"),
     ({"type": "FeatureCollection", "features": [3]}, "feature 0: expected a Feature object"),
     ({"type": "FeatureCollection", "features": [_zone(SQ), _zone("x")]}, "feature 1: coordinates"),
     ({"type": "FeatureCollection", "features": [{"type": "Feature", "properties": {},
