@@ -233,3 +233,53 @@ def test_parquet_queries_to_parquet_results_then_resume(tmp_path, dense_scenario
         assert rows[qid].status == status and rows[qid].length == length
         if status == "success":
             np.testing.assert_array_equal(rows[qid].path, path)
+
+
+SPACE = {"start": [0, 0, 5], "goal": [20, 0, 5], "band": [0, 60], "clearance": 0.5,
+         "prisms": [{"footprint": [[8, -20], [12, -20], [12, 20], [8, 20]], "bottom": 0,
+                     "top": 10}]}
+
+
+def test_3d_scenario_batch_equals_environment3d_plans(tmp_path, capsys):
+    import igpath
+
+    scenario = tmp_path / "s3.json"
+    scenario.write_text(json.dumps(SPACE))
+    qfile = tmp_path / "q.csv"
+    qfile.write_text("id,start_x,start_y,start_z,goal_x,goal_y,goal_z\n"
+                     "over,0,0,5,20,0,5\nhigh,0,5,30,20,-5,30\ninside,10,0,5,20,0,5\n")
+    out = tmp_path / "r.csv"
+    code = main(["batch", str(scenario), str(qfile), "-o", str(out), "--method", "layered",
+                 "--climb-cost", "2", "--workers", "1"])
+    assert code == 1 and "success 2" in capsys.readouterr().out
+    rows = {r.id: r for r in read_results(out)}
+    env = igpath.Environment3D([igpath.Prism(SPACE["prisms"][0]["footprint"], 0, 10)],
+                               band=(0, 60), clearance=0.5)
+    for qid, start, goal in [("over", (0, 0, 5), (20, 0, 5)), ("high", (0, 5, 30), (20, -5, 30))]:
+        direct = env.plan(start, goal, "layered", climb_cost=2.0)
+        assert rows[qid].status == "success" and rows[qid].cost == direct.cost
+        np.testing.assert_array_equal(rows[qid].path, direct.path)
+    assert rows["over"].path[:, 2].max() > 10  # it climbed over the wall
+    assert rows["inside"].status == "invalid" and "prism 0" in rows["inside"].message
+
+
+@pytest.mark.parametrize("scene, queries, extra, match", [
+    ("3d", "id,start_x,start_y,goal_x,goal_y\na,0,0,20,0\n", [], "needs start_z and goal_z"),
+    ("2d", "id,start_x,start_y,goal_x,goal_y\na,0,0,20,0\n", ["--climb-cost", "2"],
+     "only for 3-D scenarios"),
+    ("2d", "id,start_x,start_y,goal_x,goal_y\na,0,0,20,0\n", ["--method", "layered"],
+     "only for 3-D scenarios"),
+    ("3d", "id,start_x,start_y,start_z,goal_x,goal_y,goal_z\na,0,0,5,20,0,5\n",
+     ["--safety", "paper"], "3-D scenarios use 'inflate'"),
+])
+def test_3d_options_and_queries_are_checked_first(tmp_path, capsys, scene, queries, extra,
+                                                   match):
+    scenario = tmp_path / "s.json"
+    data = SPACE if scene == "3d" else {"start": [0, 0], "goal": [1, 1], "obstacles": []}
+    scenario.write_text(json.dumps(data))
+    qfile = tmp_path / "q.csv"
+    qfile.write_text(queries)
+    out = tmp_path / "r.csv"
+    assert main(["batch", str(scenario), str(qfile), "-o", str(out), *extra]) == 2
+    assert match in capsys.readouterr().err
+    assert not out.exists()

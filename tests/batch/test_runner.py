@@ -114,16 +114,64 @@ def test_make_backend_defaults_to_the_local_pool():
     assert backend.name == "local" and backend.workers >= 1
 
 
-def test_altitudes_go_to_env_plan_as_given():
-    # 3-D queries reach env.plan as 3-D points: planned where 3-D planning exists, else a
-    # row that says why; either way the row equals the direct call.
+def test_altitudes_on_a_2d_environment_plan_at_one_cruise_level():
+    # A 2-D environment's obstacles are prisms of unlimited height: a 3-D query is flown
+    # around them at one altitude, exactly as env.plan flies it.
     env = igpath.Environment([[(2, -1), (4, -1), (4, 1), (2, 1)]], clearance=0.0)
     queries = [("a", (0, 0, 5), (6, 0, 5))]
     rows = list(plan_many(env, queries, workers=1))
-    status, length, _, message = direct_row(env, (0, 0, 5), (6, 0, 5))
-    assert (rows[0].status, rows[0].length) == (status, length)
-    if status == "invalid":
-        assert "2-D" in rows[0].message
+    direct = env.plan((0, 0, 5), (6, 0, 5))
+    assert rows[0].status == "success" == direct.status.value
+    assert rows[0].length == direct.length and rows[0].cost == direct.cost
+    np.testing.assert_array_equal(rows[0].path, direct.path)
+    assert np.all(rows[0].path[:, 2] == 5.0)
+
+
+def _space():
+    wall = igpath.Prism([(8, -20), (12, -20), (12, 20), (8, 20)], bottom=0, top=10)
+    zone = igpath.Prism([(14, -3), (16, -3), (16, 3), (14, 3)], bottom=20, top=40)
+    return igpath.Environment3D([wall, zone], band=(0, 60), clearance=0.5)
+
+
+def _space_queries(n, seed):
+    rng = np.random.default_rng(seed)
+    pts = np.column_stack([rng.uniform(-5, 25, (n, 2)), rng.uniform(0, 50, n),
+                           rng.uniform(-5, 25, (n, 2)), rng.uniform(0, 50, n)])
+    return [(f"s{i}", tuple(p[:3]), tuple(p[3:])) for i, p in enumerate(pts.tolist())]
+
+
+@pytest.mark.parametrize("method, costs", [("layered", {}), ("igp", {"climb_cost": 3.0})])
+def test_3d_rows_equal_direct_environment3d_plans(method, costs):
+    env = _space()
+    queries = _space_queries(60, seed=5)
+    rows = {r.id: r for r in plan_many(env, queries, method, workers=2, **costs)}
+    assert len(rows) == len(queries)
+    statuses = set()
+    for qid, start, goal in queries:
+        try:
+            direct = env.plan(start, goal, method, **costs)
+        except igpath.InvalidInputError as exc:
+            assert rows[qid].status == "invalid" and rows[qid].message == str(exc)
+            statuses.add("invalid")
+            continue
+        row = rows[qid]
+        assert row.status == direct.status.value, qid
+        assert (row.length, row.cost) == (direct.length, direct.cost), qid  # bit for bit
+        np.testing.assert_array_equal(row.path, direct.path)
+        statuses.add(row.status)
+    assert {"success", "invalid"} <= statuses  # some random ends fall inside the wall
+
+
+def test_3d_batch_refuses_2d_queries_and_bad_settings_before_planning():
+    env = _space()
+    with pytest.raises(igpath.InvalidInputError, match="needs start_z and goal_z"):
+        list(plan_many(env, [("a", (0, 0), (20, 0))], workers=1))
+    with pytest.raises(igpath.InvalidInputError, match="method"):
+        make_recipe(env, "nope")
+    with pytest.raises(igpath.InvalidInputError, match="climb_cost"):
+        make_recipe(env, "layered", climb_cost=-1)
+    with pytest.raises(igpath.InvalidInputError, match="clearance"):
+        make_recipe(env, "layered", clearance=2.0)
 
 
 def test_a_batch_that_cannot_start_leaves_an_existing_file_untouched(dense_env, tmp_path,

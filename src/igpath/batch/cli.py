@@ -27,22 +27,65 @@ def _positive_int(text: str) -> int:
 def _load(args: argparse.Namespace):
     """Return the environment (or geographic zones) and the clearance asked for."""
     from ..environment import Environment
+    from ..errors import InvalidInputError
 
     if Path(args.scenario).suffix.lower() == ".geojson":
-        from ..errors import InvalidInputError
         from ..io.geojson import read_geojson
 
         if args.safety != "inflate":
             raise InvalidInputError("--safety: geographic scenarios use 'inflate' (the "
                                     "clearance is a guarantee)")
+        _refuse_3d_options(args)
         return read_geojson(args.scenario), (0.5 if args.clearance is None else args.clearance)
-    from ..io.scenario_json import read_scenario
+    from ..io.scenario_json import parse_json, read_scenario, read_text
+    from ..threed.scenario import is_3d_scenario
 
+    if is_3d_scenario(parse_json(read_text(args.scenario), str(args.scenario))):
+        return _load_3d(args), None
+    _refuse_3d_options(args)
     scenario = read_scenario(args.scenario)
     clearance = args.clearance if args.clearance is not None else (
         scenario.clearance if scenario.clearance is not None else 0.5)
     return Environment(scenario.obstacles, clearance=clearance, safety=args.safety,
                        bounds=scenario.bounds), None
+
+
+def _load_3d(args: argparse.Namespace):
+    """Return the Environment3D of a 3-D scenario file (prisms, band), as ``igpath plan``."""
+    from ..errors import InvalidInputError
+    from ..io.scenario_json import parse_json, read_text
+    from ..options import DEFAULT_CLEARANCE
+    from ..threed.front import Environment3D
+    from ..threed.scenario import Scenario3D
+
+    if args.safety != "inflate":
+        raise InvalidInputError("--safety: 3-D scenarios use 'inflate' (the clearance is a "
+                                "guarantee)")
+    try:
+        scenario = Scenario3D.from_dict(parse_json(read_text(args.scenario), str(args.scenario)))
+    except InvalidInputError as exc:
+        raise InvalidInputError(f"{args.scenario}: {exc}") from None
+    clearance = next(c for c in (args.clearance, scenario.clearance, DEFAULT_CLEARANCE)
+                     if c is not None)
+    beta = args.vertical_clearance if args.vertical_clearance is not None else \
+        scenario.vertical_clearance
+    return Environment3D(scenario.prisms, band=args.band or scenario.band, clearance=clearance,
+                         vertical_clearance=beta, bounds=scenario.bounds)
+
+
+def _refuse_3d_options(args: argparse.Namespace) -> None:
+    from ..errors import InvalidInputError
+
+    if (args.band, args.vertical_clearance, args.climb_cost, args.descent_cost) != \
+            (None, None, 1.0, 1.0) or args.method == "layered":
+        raise InvalidInputError("--band, --vertical-clearance, --climb-cost, --descent-cost, "
+                                "--method layered: only for 3-D scenarios (prisms)")
+
+
+def _cost_options(args: argparse.Namespace) -> dict[str, float]:
+    """Return the climb and descent costs that differ from the default (3-D plans only)."""
+    return {k: v for k, v in (("climb_cost", args.climb_cost),
+                              ("descent_cost", args.descent_cost)) if v != 1.0}
 
 
 def _cmd_batch(args: argparse.Namespace) -> int:
@@ -57,7 +100,8 @@ def _cmd_batch(args: argparse.Namespace) -> int:
         summary = plan_to_file(env, args.queries, args.out, args.method, workers=args.workers,
                                scheduler=args.scheduler, resume=args.resume,
                                progress=progress, model=args.model,
-                               time_limit=args.time_limit, clearance=geo_clearance)
+                               time_limit=args.time_limit, clearance=geo_clearance,
+                               **_cost_options(args))
     except KeyboardInterrupt as exc:
         done = getattr(exc, "summary", None)
         rows = f"{done.written:,} rows" if done is not None else "the rows done"
@@ -88,18 +132,24 @@ def _add_batch_parser(subparsers: argparse._SubParsersAction) -> argparse.Argume
     """
     from ..options import ObstacleModel, Safety
     from ..planning.registry import available_methods
+    from ..threed.cli import add_3d_arguments
+    from ..threed.front import LAYERED
 
     p = subparsers.add_parser(
         "batch", help="plan a table of queries on every core (or a Dask cluster)",
         description="Plan every query of QUERIES (CSV or Parquet: id,start_x,start_y,goal_x,"
                     "goal_y, or id,start_lon,start_lat,goal_lon,goal_lat for a .geojson "
-                    "scenario) and stream one row per query to RESULTS (.csv, .parquet, or "
-                    ".geojson for geographic scenarios).")
-    p.add_argument("scenario", help="scenario JSON file, or a .geojson of no-fly zones (lon/lat)")
+                    "scenario; start_z and goal_z for a 3-D scenario of prisms) and stream "
+                    "one row per query to RESULTS (.csv, .parquet, or .geojson for "
+                    "geographic scenarios).")
+    p.add_argument("scenario", help="scenario JSON file (2-D, or 3-D with prisms), or a "
+                                    ".geojson of no-fly zones (lon/lat)")
     p.add_argument("queries", help="query table: .csv or .parquet")
     p.add_argument("-o", "--out", required=True, metavar="RESULTS",
                    help="results file; the suffix picks the format")
-    p.add_argument("--method", default="igp", choices=available_methods())
+    p.add_argument("--method", default="igp", choices=[*available_methods(), LAYERED],
+                   help="the planner (layered: 3-D scenarios; any other method plans a 3-D "
+                        "query at one cruise level)")
     p.add_argument("--workers", type=_positive_int, default=None, metavar="N",
                    help="worker processes (default: every core); with --scheduler local, the "
                         "cluster's workers")
@@ -118,5 +168,6 @@ def _add_batch_parser(subparsers: argparse._SubParsersAction) -> argparse.Argume
                         "themselves (polygon; visgraph only)")
     p.add_argument("--time-limit", type=float, default=None, metavar="SECONDS",
                    help="give up on a query after this long (status timeout)")
+    add_3d_arguments(p)
     p.set_defaults(func=_cmd_batch)
     return p

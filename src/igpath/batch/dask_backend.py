@@ -17,7 +17,7 @@ from typing import Any
 
 from ..errors import InvalidInputError
 from .queries import QueryChunk
-from .recipe import GeoRecipe, PlaneRecipe, plan_chunk
+from .recipe import Recipe, plan_chunk
 
 __all__ = ["DaskBackend"]
 
@@ -31,7 +31,7 @@ def _distributed() -> Any:
     return distributed
 
 
-def _dask_chunk(recipe: PlaneRecipe | GeoRecipe, chunk: QueryChunk,
+def _dask_chunk(recipe: Recipe, chunk: QueryChunk,
                 encoding: str | None) -> tuple[list[str], list[str], Any]:
     return plan_chunk(recipe, chunk, encoding)
 
@@ -82,7 +82,7 @@ class DaskBackend:
                 from None
         return client, None
 
-    def run(self, recipe: PlaneRecipe | GeoRecipe, chunks: Iterator[QueryChunk],
+    def run(self, recipe: Recipe, chunks: Iterator[QueryChunk],
             encoding: str | None) -> Iterator[tuple[list[str], list[str], Any]]:
         """Yield ``(ids, statuses, payload)`` per chunk, in the order chunks finish."""
         yield from self.map(_dask_chunk, ((chunk, encoding) for chunk in chunks),

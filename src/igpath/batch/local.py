@@ -17,11 +17,11 @@ from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wai
 from typing import Any
 
 from .queries import QueryChunk
-from .recipe import GeoRecipe, PlaneRecipe, plan_chunk, prepared_for
+from .recipe import Recipe, plan_chunk, prepared_for
 
 __all__ = ["LocalBackend", "default_workers"]
 
-_RECIPE: PlaneRecipe | GeoRecipe | None = None
+_RECIPE: Recipe | None = None
 
 
 def default_workers() -> int:
@@ -51,7 +51,7 @@ def _ignore_sigint() -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
-def _init_worker(recipe: PlaneRecipe | GeoRecipe) -> None:
+def _init_worker(recipe: Recipe) -> None:
     _ignore_sigint()
     global _RECIPE
     _RECIPE = recipe
@@ -80,7 +80,7 @@ class LocalBackend:
         self.workers = default_workers() if workers is None else int(workers)
         self.in_flight = max(1, in_flight)
 
-    def run(self, recipe: PlaneRecipe | GeoRecipe, chunks: Iterator[QueryChunk],
+    def run(self, recipe: Recipe, chunks: Iterator[QueryChunk],
             encoding: str | None) -> Iterator[tuple[list[str], list[str], Any]]:
         """Yield ``(ids, statuses, payload)`` per chunk, in the order chunks finish.
 

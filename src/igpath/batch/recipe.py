@@ -23,9 +23,10 @@ from .rows import ERROR, INVALID, BatchRow, failed_row, row_from_result
 if TYPE_CHECKING:
     from ..environment import Environment
     from ..io.geojson import GeoScenario
+    from ..threed.front import Environment3D
 
-__all__ = ["PlanSettings", "PlaneRecipe", "GeoRecipe", "Prepared", "prepared_for",
-           "plan_chunk"]
+__all__ = ["PlanSettings", "PlaneRecipe", "SpaceRecipe", "GeoRecipe", "Prepared",
+           "prepared_for", "plan_chunk", "Recipe"]
 
 
 @dataclass(frozen=True)
@@ -93,6 +94,42 @@ class PlaneRecipe:
 
 
 @dataclass(frozen=True)
+class SpaceRecipe:
+    """The inputs of an :class:`~igpath.Environment3D` and the batch's plan settings.
+
+    The prisms, band and clearances as the environment checked them; every query is from
+    (x, y, z) to (x, y, z).
+    """
+
+    prisms: tuple[Any, ...]
+    band: tuple[float, float]
+    clearance: float
+    vertical_clearance: float
+    bounds: tuple[float, float, float, float] | None
+    arc_segments: int
+    settings: PlanSettings
+    key: str = field(default_factory=_new_key)
+    geo = False
+    dim = 3
+
+    @classmethod
+    def from_environment(cls, env: Environment3D, settings: PlanSettings) -> SpaceRecipe:
+        """Return the recipe a 3-D environment was built from (its checked inputs)."""
+        m = env.model
+        bounds = None if m.bounds is None else tuple(float(b) for b in m.bounds)
+        return cls(tuple(m.prisms), m.band, m.alpha, m.beta, bounds, m.arc_segments, settings)
+
+    def build(self) -> Prepared:
+        """Build the 3-D environment in this process."""
+        from ..threed.front import Environment3D
+
+        env = Environment3D(list(self.prisms), band=self.band, clearance=self.clearance,
+                            vertical_clearance=self.vertical_clearance, bounds=self.bounds,
+                            arc_segments=self.arc_segments)
+        return Prepared(self, env)
+
+
+@dataclass(frozen=True)
 class GeoRecipe:
     """A geographic scenario (no-fly zones in lon/lat), its clearance and the plan settings.
 
@@ -112,6 +149,10 @@ class GeoRecipe:
         return Prepared(self, None)
 
 
+#: Whatever a worker builds a batch's planner from.
+Recipe = PlaneRecipe | SpaceRecipe | GeoRecipe
+
+
 class Prepared:
     """A recipe built in this process: answers chunks of queries as rows.
 
@@ -123,7 +164,8 @@ class Prepared:
         The environment (planar recipes).
     """
 
-    def __init__(self, recipe: PlaneRecipe | GeoRecipe, env: Environment | None) -> None:
+    def __init__(self, recipe: Recipe,
+                 env: Environment | Environment3D | None) -> None:
         self.recipe = recipe
         self.env = env
         self._kwargs = recipe.settings.plan_kwargs()
@@ -136,6 +178,8 @@ class Prepared:
 
         settings = self.recipe.settings
         model = {"model": settings.model} if settings.model is not None else {}
+        if isinstance(self.recipe, SpaceRecipe):
+            return  # a 3-D environment builds each level's planner on first use
         try:
             env.planner(settings.method, **model, **dict(settings.options))
         except (PlanningFailure, InvalidInputError):
@@ -178,7 +222,7 @@ class Prepared:
 _PREPARED: dict[str, Prepared] = {}
 
 
-def prepared_for(recipe: PlaneRecipe | GeoRecipe) -> Prepared:
+def prepared_for(recipe: Recipe) -> Prepared:
     """Return this process's prepared planner for ``recipe``, building it on first use."""
     found = _PREPARED.get(recipe.key)
     if found is None:
@@ -187,7 +231,7 @@ def prepared_for(recipe: PlaneRecipe | GeoRecipe) -> Prepared:
     return found
 
 
-def plan_chunk(recipe: PlaneRecipe | GeoRecipe, chunk: QueryChunk,
+def plan_chunk(recipe: Recipe, chunk: QueryChunk,
                encoding: str | None = None) -> tuple[list[str], list[str], Any]:
     """Plan a chunk in this process; return its ids, statuses and rows (or encoded rows).
 

@@ -20,7 +20,7 @@ from typing import TYPE_CHECKING, Any
 
 from ..errors import InvalidInputError
 from .queries import QueryTable, as_query_table
-from .recipe import GeoRecipe, PlaneRecipe, PlanSettings
+from .recipe import GeoRecipe, PlaneRecipe, PlanSettings, Recipe, SpaceRecipe
 from .rows import BatchRow
 
 if TYPE_CHECKING:
@@ -70,22 +70,23 @@ class BatchSummary:
 
 def make_recipe(env: Any, method: str = "igp", *, model: str | None = None,
                 time_limit: float | None = None, clearance: float | None = None,
-                **options: Any) -> PlaneRecipe | GeoRecipe:
+                **options: Any) -> Recipe:
     """Check the plan settings against ``env`` and return the recipe workers build from.
 
     Parameters
     ----------
-    env : Environment or GeoScenario
-        A planar environment, or geographic no-fly zones (then ``clearance`` in metres,
-        default 0.5).
+    env : Environment, Environment3D or GeoScenario
+        A planar environment, prisms in 3-D (queries from (x, y, z) to (x, y, z)), or
+        geographic no-fly zones (then ``clearance`` in metres, default 0.5).
     method, model, time_limit, **options
-        As for :meth:`igpath.Environment.plan`.
+        As for :meth:`igpath.Environment.plan` (:meth:`igpath.Environment3D.plan`: also
+        ``"layered"``, ``climb_cost`` and ``descent_cost``).
     clearance : float, optional
         Geographic scenarios only.
 
     Returns
     -------
-    PlaneRecipe or GeoRecipe
+    PlaneRecipe, SpaceRecipe or GeoRecipe
 
     Raises
     ------
@@ -97,6 +98,7 @@ def make_recipe(env: Any, method: str = "igp", *, model: str | None = None,
     from ..io.geojson import GeoScenario
     from ..options import QueryOptions
     from ..planning.registry import planner_class
+    from ..threed.front import Environment3D
 
     given = {"time_limit": time_limit} | ({} if model is None else {"model": model})
     query = QueryOptions.from_mapping(given)  # the one conversion every entry point uses
@@ -111,6 +113,11 @@ def make_recipe(env: Any, method: str = "igp", *, model: str | None = None,
         except PlanningFailure:
             pass  # the planner cannot be built here: every row will say so (FAILED)
         return PlaneRecipe.from_environment(env, settings)
+    if isinstance(env, Environment3D):
+        if clearance is not None:
+            raise InvalidInputError("clearance: set it on the Environment3D, not the batch")
+        _check_3d_settings(env, settings)
+        return SpaceRecipe.from_environment(env, settings)
     if isinstance(env, GeoScenario):
         if settings.model not in (None, "hull"):
             raise InvalidInputError("model: geographic zones are flown around as convex "
@@ -122,8 +129,32 @@ def make_recipe(env: Any, method: str = "igp", *, model: str | None = None,
             raise InvalidInputError(f"clearance: must be a finite number >= 0 metres, got "
                                     f"{value!r}")
         return GeoRecipe(env, float(value), settings)
-    raise InvalidInputError(f"env: expected an igpath.Environment or a GeoScenario, got "
-                            f"{type(env).__name__}")
+    raise InvalidInputError(f"env: expected an igpath.Environment, an Environment3D or a "
+                            f"GeoScenario, got {type(env).__name__}")
+
+
+def _check_3d_settings(env: Any, settings: PlanSettings) -> None:
+    """Check a 3-D batch's method and options as :meth:`Environment3D.plan` would."""
+    from ..options import check_choice
+    from ..planning.registry import available_methods, planner_class
+    from ..threed.front import LAYERED, CostOptions
+
+    check_choice("method", settings.method, [LAYERED, *available_methods()])
+    options = settings.plan_kwargs()
+    options.pop("time_limit", None)
+    CostOptions.from_mapping({k: options.pop(k) for k in ("climb_cost", "descent_cost")
+                              if k in options})
+    if settings.method == LAYERED:
+        env.layered_planner(**options)
+    else:
+        planner_class(settings.method).parse_options(options)
+
+
+def _check_dimensions(recipe: Recipe, table: QueryTable) -> None:
+    """Refuse 2-D queries for a 3-D environment before anything is planned."""
+    if isinstance(recipe, SpaceRecipe) and table.count and table.dim != 3:
+        raise InvalidInputError("queries: a 3-D scenario (prisms) needs start_z and goal_z "
+                                "columns")
 
 
 def make_backend(workers: int | None = None, scheduler: str | None = None) -> Any:
@@ -165,9 +196,9 @@ def plan_many(env: Any, queries: Any, method: str = "igp", *, workers: int | Non
 
     Parameters
     ----------
-    env : Environment or GeoScenario
-        The obstacles (each worker rebuilds the environment once from its inputs), or
-        geographic no-fly zones (queries in lon/lat; ``clearance`` in metres).
+    env : Environment, Environment3D or GeoScenario
+        The obstacles or prisms (each worker rebuilds the environment once from its
+        inputs), or geographic no-fly zones (queries in lon/lat; ``clearance`` in metres).
     queries : path-like, QueryTable or iterable
         A ``.csv``/``.parquet`` query file, or :class:`~igpath.batch.Query` objects, or
         ``(id, start, goal)`` tuples. Ids must be unique.
@@ -205,11 +236,12 @@ def plan_many(env: Any, queries: Any, method: str = "igp", *, workers: int | Non
     recipe = make_recipe(env, method, model=model, time_limit=time_limit, clearance=clearance,
                          **options)
     table = as_query_table(queries, geo=recipe.geo)
+    _check_dimensions(recipe, table)
     backend = make_backend(workers, scheduler)
     return _rows(backend, recipe, table)
 
 
-def _rows(backend: Any, recipe: PlaneRecipe | GeoRecipe, table: QueryTable
+def _rows(backend: Any, recipe: Recipe, table: QueryTable
           ) -> Iterator[BatchRow]:
     size = _chunk_size(table.count, backend.workers or 1)
     for _, _, rows in backend.run(recipe, table.chunks(size), None):
@@ -264,6 +296,7 @@ def plan_to_file(env: Any, queries: Any, out: str | os.PathLike[str], method: st
                          **options)
     suffix = check_results_path(out, recipe.geo)
     table = as_query_table(queries, geo=recipe.geo)
+    _check_dimensions(recipe, table)
     backend = make_backend(workers, scheduler)
     t0 = time.perf_counter()
     # A fresh results file is opened when the first rows arrive, so a batch that cannot start
