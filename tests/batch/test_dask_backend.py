@@ -41,6 +41,19 @@ def test_local_cluster_rows_equal_direct_plans(dense_env, tmp_path):
     _equal_to_direct(dense_env, read_results(out), queries)
 
 
+def test_local_cluster_plans_3d_queries_like_environment3d():
+    wall = igpath.Prism([(8, -20), (12, -20), (12, 20), (8, 20)], bottom=0, top=10)
+    env = igpath.Environment3D([wall], band=(0, 60), clearance=0.5)
+    queries = [("over", (0, 0, 5), (20, 0, 5)), ("cruise", (0, 3, 30), (20, -3, 30)),
+               ("inside", (10, 0, 5), (20, 0, 5))]
+    rows = {r.id: r for r in plan_many(env, queries, "layered", scheduler="local", workers=1)}
+    for qid, start, goal in queries[:2]:
+        direct = env.plan(start, goal, "layered")
+        assert rows[qid].status == "success" and rows[qid].cost == direct.cost
+        np.testing.assert_array_equal(rows[qid].path, direct.path)
+    assert rows["inside"].status == "invalid"
+
+
 def test_bad_scheduler_addresses_are_invalid_input(dense_env):
     with pytest.raises(igpath.InvalidInputError, match="scheduler"):
         DaskBackend("")
