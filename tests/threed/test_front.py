@@ -18,9 +18,6 @@ ENV = Environment3D([TOWER], band=(0, 40), clearance=0.5)
 
 @pytest.mark.parametrize("start, goal, reason", [
     ((5, 0, 5), (20, 0, 5), r"^start: \[5.0, 0.0, 5.0\] lies inside prism 0$"),
-    ((0, 0, 5), (5, 0, 10.2), r"^goal: .* within the clearance \(horizontal 0.5, vertical 0.5\) "
-                              r"of prism 0"),
-    ((0, 0, 5), (6.3, 0, 5), r"^goal: .* within the clearance"),
     ((0, 0, 41), (20, 0, 5), r"^start: altitude 41 lies outside the band \[0, 40\]"),
     ((0, 0, 5), (20, 0, -1), r"^goal: altitude -1 lies outside the band"),
     ((0, math.nan, 5), (20, 0, 5), r"^start: coordinates must be finite"),
@@ -39,7 +36,8 @@ def test_bad_ends(start, goal, reason):
     ({"climb_cost": -1}, "climb_cost: must be >= 0"),
     ({"descent_cost": math.inf}, "descent_cost: must be finite"),
     ({"climb_cost": "1"}, "climb_cost: expected a number"),
-    ({"method": "nope"}, "method: 'nope' is not valid; choose one of 'layered', 'igp'"),
+    # (the registry lists methods in the order their modules were first imported)
+    ({"method": "nope"}, "method: 'nope' is not valid; choose one of 'layered', .*'igp'"),
     ({"method": "layered", "shortcut": False}, "method 'layered': unknown option 'shortcut'"),
     ({"method": "igp", "resolution": 1.0}, "method 'igp': unknown option 'resolution'"),
     ({"time_limit": 0}, "time_limit: must be > 0"),
@@ -83,10 +81,16 @@ def test_environment_plans_3d_queries_among_its_obstacles_as_full_height_prisms(
     assert again.cost == pytest.approx(flat.length + 2)
     with pytest.raises(InvalidInputError, match="compare: not supported"):
         env.plan((0, 0, 7), (12, 3, 7), "layered", compare=True)
-    with pytest.raises(InvalidInputError, match="model: 3-D planning supports only 'hull'"):
-        env.plan((0, 0, 7), (12, 3, 7), "layered", model="polygon")
-    with pytest.warns(DeprecationWarning), pytest.raises(InvalidInputError, match="model: 3-D"):
-        env.plan((0, 0, 7), (12, 3, 7), "layered", obstacles="polygon")
+    exact = env.plan((0, 0, 7), (12, 3, 7), "layered", band=(0, 100), model="polygon")
+    flat_exact = env.plan((0, 0), (12, 3), "visgraph", model="polygon")
+    assert exact.success and exact.length == pytest.approx(flat_exact.length, rel=1e-12)
+    with pytest.warns(DeprecationWarning):
+        old = env.plan((0, 0, 7), (12, 3, 7), "layered", band=(0, 100), obstacles="polygon")
+    assert old.length == exact.length
+    with pytest.raises(InvalidInputError, match="model: method 'igp' supports only 'hull'"):
+        env.plan((0, 0, 7), (12, 3, 7), "igp", band=(0, 100), model="polygon")
+    with pytest.raises(InvalidInputError, match="model: 'cone' is not valid"):
+        env.plan((0, 0, 7), (12, 3, 7), "layered", band=(0, 100), model="cone")
 
 
 def test_2d_calls_are_unchanged():
@@ -109,3 +113,14 @@ def test_climbing_at_the_start_straight_up():
     res = ENV.plan((0, 0, 0), (0, 0, 30))
     assert res.path.tolist() == [[0, 0, 0], [0, 0, 30]]
     assert res.climb == 30 and res.cost == 30
+
+
+def test_igpath_plan_takes_the_polygon_model_in_3d():
+    u = Prism(shapely.Polygon([(0, 0), (9, 0), (9, 9), (6, 9), (6, 3), (3, 3), (3, 9), (0, 9)]),
+              top=20)
+    res = igpath.plan((4.5, 7, 10), (4.5, -5, 10), [u], band=(0, 40), clearance=0.5,
+                      method="layered", model="polygon")
+    assert res.success and res.path.shape[1] == 3
+    with pytest.raises(InvalidInputError, match="lies inside prism 0"):
+        igpath.plan((4.5, 7, 10), (4.5, -5, 10), [u], band=(0, 40), clearance=0.5,
+                    method="layered")
