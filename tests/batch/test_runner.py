@@ -140,7 +140,8 @@ def _space_queries(n, seed):
     return [(f"s{i}", tuple(p[:3]), tuple(p[3:])) for i, p in enumerate(pts.tolist())]
 
 
-@pytest.mark.parametrize("method, costs", [("layered", {}), ("igp", {"climb_cost": 3.0})])
+@pytest.mark.parametrize("method, costs", [("layered", {}), ("igp", {"climb_cost": 3.0}),
+                                           ("visgraph", {"model": "polygon"})])
 def test_3d_rows_equal_direct_environment3d_plans(method, costs):
     env = _space()
     queries = _space_queries(60, seed=5)
@@ -172,6 +173,8 @@ def test_3d_batch_refuses_2d_queries_and_bad_settings_before_planning():
         make_recipe(env, "layered", climb_cost=-1)
     with pytest.raises(igpath.InvalidInputError, match="clearance"):
         make_recipe(env, "layered", clearance=2.0)
+    with pytest.raises(igpath.InvalidInputError, match="supports only"):
+        make_recipe(env, "igp", model="polygon")
 
 
 def test_a_batch_that_cannot_start_leaves_an_existing_file_untouched(dense_env, tmp_path,

@@ -135,19 +135,9 @@ def make_recipe(env: Any, method: str = "igp", *, model: str | None = None,
 
 def _check_3d_settings(env: Any, settings: PlanSettings) -> None:
     """Check a 3-D batch's method and options as :meth:`Environment3D.plan` would."""
-    from ..options import check_choice
-    from ..planning.registry import available_methods, planner_class
-    from ..threed.front import LAYERED, CostOptions
-
-    check_choice("method", settings.method, [LAYERED, *available_methods()])
     options = settings.plan_kwargs()
-    options.pop("time_limit", None)
-    CostOptions.from_mapping({k: options.pop(k) for k in ("climb_cost", "descent_cost")
-                              if k in options})
-    if settings.method == LAYERED:
-        env.layered_planner(**options)
-    else:
-        planner_class(settings.method).parse_options(options)
+    options.pop("time_limit", None)  # already checked
+    env.check_settings(settings.method, **options)
 
 
 def _check_dimensions(recipe: Recipe, table: QueryTable) -> None:

@@ -157,6 +157,35 @@ class Environment3D:
             self._layered[key] = LayeredPlanner(self.model, parsed, model)
         return self._layered[key]
 
+    def check_settings(self, method: str = LAYERED,
+                       model: str | ObstacleModel = ObstacleModel.HULL, *,
+                       climb_cost: float = 1.0, descent_cost: float = 1.0, **options: Any
+                       ) -> tuple[ObstacleModel, CostOptions, LayeredPlanner | None]:
+        """Check a query's method, model, costs and options as :meth:`plan` does.
+
+        Returns
+        -------
+        ObstacleModel, CostOptions, LayeredPlanner or None
+            The model, the costs, and the layered planner (None for a single-level method).
+
+        Raises
+        ------
+        InvalidInputError
+            Naming the setting at fault.
+        """
+        check_choice("method", method, [LAYERED, *available_methods()])
+        costs = CostOptions(climb_cost=climb_cost, descent_cost=descent_cost)
+        chosen = convert_field(QueryOptions, "model", model)
+        if method == LAYERED:
+            return chosen, costs, self.layered_planner(chosen, **options)
+        cls = planner_class(method)
+        cls.parse_options(options)
+        if chosen not in cls.capabilities.obstacle_models:
+            supported = ", ".join(repr(m.value) for m in cls.capabilities.obstacle_models)
+            raise InvalidInputError(f"model: method {method!r} supports only {supported}, "
+                                    f"not {chosen.value!r}")
+        return chosen, costs, None
+
     def plan(self, start: Any, goal: Any, method: str = LAYERED, *, climb_cost: float = 1.0,
              descent_cost: float = 1.0, time_limit: float | None = None,
              model: str | ObstacleModel = ObstacleModel.HULL, **options: Any) -> PlanResult:
@@ -192,20 +221,10 @@ class Environment3D:
             Every SUCCESS path has passed :func:`~igpath.threed.validation.check_path_3d`.
         """
         _check_dimensions(start, goal)
-        check_choice("method", method, [LAYERED, *available_methods()])
-        costs = CostOptions(climb_cost=climb_cost, descent_cost=descent_cost)
+        chosen, costs, planner = self.check_settings(method, model, climb_cost=climb_cost,
+                                                     descent_cost=descent_cost, **options)
         climb_cost, descent_cost = costs.climb_cost, costs.descent_cost
         time_limit = convert_field(QueryOptions, "time_limit", time_limit)
-        chosen = convert_field(QueryOptions, "model", model)
-        if method == LAYERED:
-            planner = self.layered_planner(chosen, **options)
-        else:
-            cls = planner_class(method)
-            cls.parse_options(options)
-            if chosen not in cls.capabilities.obstacle_models:
-                supported = ", ".join(repr(m.value) for m in cls.capabilities.obstacle_models)
-                raise InvalidInputError(f"model: method {method!r} supports only {supported}, "
-                                        f"not {chosen.value!r}")
         s_end = resolve_end(self.model, start, "start", chosen)
         g_end = resolve_end(self.model, goal, "goal", chosen)
         s, g = s_end.free, g_end.free
