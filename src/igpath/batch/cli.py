@@ -54,8 +54,6 @@ def _load_3d(args: argparse.Namespace):
     """Return the Environment3D of a 3-D scenario file (prisms, band), as ``igpath plan``."""
     from ..errors import InvalidInputError
     from ..io.scenario_json import parse_json, read_text
-    from ..options import DEFAULT_CLEARANCE
-    from ..threed.front import Environment3D
     from ..threed.scenario import Scenario3D
 
     if args.safety != "inflate":
@@ -65,12 +63,7 @@ def _load_3d(args: argparse.Namespace):
         scenario = Scenario3D.from_dict(parse_json(read_text(args.scenario), str(args.scenario)))
     except InvalidInputError as exc:
         raise InvalidInputError(f"{args.scenario}: {exc}") from None
-    clearance = next(c for c in (args.clearance, scenario.clearance, DEFAULT_CLEARANCE)
-                     if c is not None)
-    beta = args.vertical_clearance if args.vertical_clearance is not None else \
-        scenario.vertical_clearance
-    return Environment3D(scenario.prisms, band=args.band or scenario.band, clearance=clearance,
-                         vertical_clearance=beta, bounds=scenario.bounds)
+    return scenario.environment(args.clearance, args.vertical_clearance, args.band)
 
 
 def _refuse_3d_options(args: argparse.Namespace) -> None:

@@ -71,7 +71,6 @@ def plan_3d_scenario(args: argparse.Namespace) -> int | None:
         The exit code (0 every goal reached, 1 not), or None for a 2-D file.
     """
     from ..io.scenario_json import parse_json, read_text
-    from .front import Environment3D
     from .scenario import Scenario3D, is_3d_scenario
 
     data = parse_json(read_text(args.scenario), str(args.scenario))
@@ -90,12 +89,8 @@ def plan_3d_scenario(args: argparse.Namespace) -> int | None:
         scenario = Scenario3D.from_dict(data)
     except InvalidInputError as exc:
         raise InvalidInputError(f"{args.scenario}: {exc}") from None
-    clearance = next(c for c in (args.clearance, scenario.clearance, DEFAULT_CLEARANCE)
-                     if c is not None)
-    beta = args.vertical_clearance if args.vertical_clearance is not None else \
-        scenario.vertical_clearance
-    env = Environment3D(scenario.prisms, band=args.band or scenario.band, clearance=clearance,
-                        vertical_clearance=beta, bounds=scenario.bounds)
+    env = scenario.environment(args.clearance, args.vertical_clearance, args.band)
+    clearance = env.model.alpha
     method = args.method
     results = [env.plan(scenario.start, goal, method, climb_cost=args.climb_cost,
                         descent_cost=args.descent_cost, time_limit=args.time_limit,

@@ -18,13 +18,16 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..errors import InvalidInputError
 from .model import as_point3
 from .prism import Prism, as_altitude
+
+if TYPE_CHECKING:
+    from .front import Environment3D
 
 __all__ = ["Scenario3D", "is_3d_scenario"]
 
@@ -97,6 +100,31 @@ class Scenario3D:
         if not isinstance(name, str):
             raise InvalidInputError("name: expected a string")
         return cls(prisms, start, goals, band, clearance, beta, bounds, name)
+
+
+    def environment(self, clearance: float | None = None,
+                    vertical_clearance: float | None = None,
+                    band: tuple[float, float] | None = None) -> Environment3D:
+        """Return the :class:`~igpath.Environment3D` of this scenario.
+
+        Parameters
+        ----------
+        clearance, vertical_clearance, band : optional
+            Override the scenario's own values (a command line's options); the clearance
+            defaults to the scenario's, else :data:`~igpath.options.DEFAULT_CLEARANCE`.
+
+        Returns
+        -------
+        Environment3D
+        """
+        from ..options import DEFAULT_CLEARANCE
+        from .front import Environment3D
+
+        alpha = next(c for c in (clearance, self.clearance, DEFAULT_CLEARANCE) if c is not None)
+        beta = vertical_clearance if vertical_clearance is not None else \
+            self.vertical_clearance
+        return Environment3D(self.prisms, band=band or self.band, clearance=alpha,
+                             vertical_clearance=beta, bounds=self.bounds)
 
 
 def _list(data: Mapping, key: str) -> list:
