@@ -20,7 +20,7 @@ import numpy as np
 import shapely
 
 from ..errors import InvalidInputError
-from ..io.geojson import _check_zone_ring, _finite, _position
+from ..io.geojson import check_zone_ring, is_finite_number, lonlat_position
 from .circles import circle_polygon
 from .schedule import DAYS, Applicability, DailyPeriod, parse_datetime, parse_time_of_day
 from .zones import FEET_M, GeoZone, Limit, VerticalReference
@@ -50,7 +50,7 @@ def feature_label(index: int, identifier: str) -> str:
 
 def number(value: Any, what: str) -> float:
     """Return a finite JSON number as a float (not a bool, not a string, not 1e400)."""
-    if isinstance(value, bool) or not isinstance(value, int | float) or not _finite(value):
+    if isinstance(value, bool) or not isinstance(value, int | float) or not is_finite_number(value):
         raise InvalidInputError(f"{what}: expected a finite number, got {value!r:.60}")
     return float(value)
 
@@ -88,7 +88,7 @@ def read_ring(coords: Any, what: str, notes: list[str]) -> np.ndarray:
     """Read a linear ring: positions checked, repeats removed, closed or not; shape (N, 2), open."""
     if not isinstance(coords, list):
         raise InvalidInputError(f"{what}: expected a list of positions, got {kind(coords)}")
-    pts = np.array([_position(p, f"{what}: position {i}") for i, p in enumerate(coords)])
+    pts = np.array([lonlat_position(p, f"{what}: position {i}") for i, p in enumerate(coords)])
     pts = pts.reshape(-1, 2)
     if len(pts) and not np.array_equal(pts[0], pts[-1]):
         notes.append(f"{what}: ring not closed; closed it")
@@ -103,7 +103,7 @@ def read_ring(coords: Any, what: str, notes: list[str]) -> np.ndarray:
     if len(tidy) < 3:
         raise InvalidInputError(f"{what}: fewer than 3 distinct positions (after removing "
                                 f"repeats), got {len(tidy)}")
-    _check_zone_ring(tidy, what)
+    check_zone_ring(tidy, what)
     return tidy
 
 
@@ -121,7 +121,7 @@ def read_polygon(coords: Any, what: str, notes: list[str]) -> tuple[np.ndarray, 
 
 def read_circle(center: Any, radius: Any, what: str) -> tuple[np.ndarray, float]:
     """Read a circle's centre (lon, lat) and radius (metres, > 0), checked like a zone ring."""
-    c = _position(center, f"{what}: center")
+    c = lonlat_position(center, f"{what}: center")
     r = number(radius, f"{what}: radius")
     if not r > 0.0:
         raise InvalidInputError(f"{what}: radius must be > 0 metres, got {radius!r}")
@@ -129,7 +129,7 @@ def read_circle(center: Any, radius: Any, what: str) -> tuple[np.ndarray, float]
         ring = circle_polygon(c, r)
     except InvalidInputError as exc:
         raise InvalidInputError(f"{what}: {exc}") from None
-    _check_zone_ring(ring, f"{what} (circle)")
+    check_zone_ring(ring, f"{what} (circle)")
     return c, r
 
 

@@ -30,7 +30,7 @@ import numpy as np
 import shapely
 
 from ..errors import InvalidInputError
-from ..io.geojson import _finite as _is_finite
+from ..io.geojson import is_finite_number as _is_finite
 from ..io.projection import LocalProjection
 from .circles import DEFAULT_TOLERANCE_M
 from .footprints import project_footprint

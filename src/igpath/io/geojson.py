@@ -39,6 +39,9 @@ __all__ = [
     "parse_lonlat",
     "as_lonlat",
     "check_extent",
+    "lonlat_position",
+    "is_finite_number",
+    "check_zone_ring",
 ]
 
 _ZONE_TYPES = ("Polygon", "MultiPolygon")
@@ -234,7 +237,7 @@ def _read_marker(index: int, what: str, gtype: Any, coords: Any, role: Any,
         if role not in _ROLES:
             raise InvalidInputError(
                 f"{what}: a Point needs property role 'start' or 'goal', got {role!r}")
-        point = _position(coords, f"{what}: coordinates")
+        point = lonlat_position(coords, f"{what}: coordinates")
         previous = getattr(scenario, f"{role}_feature")
         if previous is not None:
             raise InvalidInputError(f"{what}: a second {role} point (feature {previous} is one)")
@@ -266,7 +269,7 @@ def _read_zone(index: int, what: str, gtype: str, coords: Any,
                 f"{what}: MultiPolygon coordinates must be a non-empty list of polygons")
         polygons = [_polygon(p, f"{what}: coordinates: polygon {k}") for k, p in enumerate(coords)]
     for k, rings in enumerate(polygons):
-        _check_zone_ring(rings[0], what if len(polygons) == 1 else f"{what} (polygon {k})")
+        check_zone_ring(rings[0], what if len(polygons) == 1 else f"{what} (polygon {k})")
     name = props.get("name", "")
     return NoFlyZone(index, [p[0] for p in polygons], clearance,
                      name if isinstance(name, str) else "", dict(props),
@@ -292,20 +295,28 @@ def _positions(coords: Any, what: str, minimum: int) -> np.ndarray:
         raise InvalidInputError(f"{what}: expected a list of positions, got {_kind(coords)}")
     if len(coords) < minimum:
         raise InvalidInputError(f"{what}: needs at least {minimum} positions, got {len(coords)}")
-    return np.array([_position(p, f"{what}: position {i}") for i, p in enumerate(coords)])
+    return np.array([lonlat_position(p, f"{what}: position {i}") for i, p in enumerate(coords)])
 
 
-def _position(value: Any, what: str) -> np.ndarray:
+def lonlat_position(value: Any, what: str) -> np.ndarray:
+    """Return a GeoJSON position ``[lon, lat]`` (an altitude is dropped) as a checked array.
+
+    Raises
+    ------
+    InvalidInputError
+        Naming ``what``, if it is not 2 or 3 finite numbers or lies outside ±180 / ±90.
+    """
     if not isinstance(value, list) or len(value) not in (2, 3):
         raise InvalidInputError(f"{what}: expected a position [lon, lat] (or [lon, lat, alt]), "
                                 f"got {value!r}")
     for v in value:
-        if isinstance(v, bool) or not isinstance(v, int | float) or not _finite(v):
+        if isinstance(v, bool) or not isinstance(v, int | float) or not is_finite_number(v):
             raise InvalidInputError(f"{what}: coordinates must be finite numbers, got {value!r}")
     return _in_range(float(value[0]), float(value[1]), what)
 
 
-def _finite(v: int | float) -> bool:
+def is_finite_number(v: int | float) -> bool:
+    """Return True if a JSON number is finite as a float (a huge int is not)."""
     try:
         return math.isfinite(v)
     except OverflowError:  # an int too large for a float (JSON allows any number of digits)
@@ -320,7 +331,7 @@ def _in_range(lon: float, lat: float, what: str) -> np.ndarray:
     return np.array([lon, lat])
 
 
-def _check_zone_ring(ring: np.ndarray, what: str) -> None:
+def check_zone_ring(ring: np.ndarray, what: str) -> None:
     """Refuse rings the local projection cannot hold: across the antimeridian, at a pole."""
     if np.any(np.abs(ring[:, 1]) == 90.0):
         raise InvalidInputError(f"{what}: reaches a pole (latitude ±90); polar zones are not "
