@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 import shapely
+import shapely.affinity
 
 import igpath
 from igpath import InvalidInputError, ObstacleModel, PlanStatus
@@ -122,3 +123,70 @@ def test_the_environment_reads_its_workspace_through():
     assert [c.tolist() for c in env.grown_covers] == [c.tolist() for c in env.covers]
     assert env.planning_obstacles() is ws.grown_covers()
     assert env.reference_obstacles() is ws.covers()
+
+
+# -- the hull model is built on first use; the polygon model never needs it ------------------
+def test_the_hull_model_is_built_on_first_use_only(monkeypatch):
+    import igpath.workspace as workspace
+
+    calls = []
+    real = workspace.convex_covers
+    monkeypatch.setattr(workspace, "convex_covers", lambda raw: calls.append(1) or real(raw))
+    ws = Workspace([BOX, RING], clearance=0.5)
+    assert ws.input_count == 2 and calls == []
+    ws.grown_covers(ObstacleModel.POLYGON)
+    assert calls == []  # the polygon model does not build the covers
+    first = ws.covers()
+    assert calls == [1] and ws.covers() is first and ws.grown_covers() is ws.grown_covers()
+    assert calls == [1]
+
+
+def test_lazy_hull_covers_equal_the_paper_model_built_at_once():
+    # The pipeline the constructor ran eagerly before the covers became lazy.
+    from igpath.geometry.inflation import inflate_all
+    from igpath.obstacles import convex_covers, merge_touching
+
+    far_ring = shapely.affinity.translate(RING, 40, 0)
+    raw = [BOX, shapely.box(6, -1, 7, 1), far_ring, [(30, 30), (34, 30), (32, 29), (32, 33)]]
+    ws = Workspace(raw, clearance=0.5)
+    hulls, sources = convex_covers(raw)
+    hulls, sources = merge_touching([h - ws.origin for h in hulls], sources)
+    grown, grown_sources = merge_touching(inflate_all(hulls, 0.5), sources)
+    for ours, (ref, ref_sources) in ((ws.covers(), (hulls, sources)),
+                                     (ws.grown_covers(), (grown, grown_sources))):
+        assert ours.sources == tuple(ref_sources)
+        assert [v.tolist() for v in ours.vertices] == [v.tolist() for v in ref]
+    assert ws.merged == [(0, 1)]
+
+
+def test_bad_input_is_refused_by_the_constructor_not_on_first_use():
+    with pytest.raises(InvalidInputError, match="^obstacle 1: zero area"):
+        Workspace([BOX, [(0, 0), (1, 1), (2, 2)]])
+    with pytest.raises(InvalidInputError, match="^obstacle 0: vertex 1 is not finite"):
+        igpath.Environment([[(0, 0), (1, np.nan), (0, 1)]])
+
+
+def test_the_polygon_model_keeps_every_polygon_make_valid_returns():
+    # A ring with a spike between two lobes: make_valid gives a GeometryCollection that holds
+    # a MultiPolygon (both lobes) and lines; both lobes are the obstacle.
+    lobes = shapely.Polygon([(0, 0), (4, 0), (4, 4), (0, 4), (0, 0), (-1, -1), (-2, 0), (-3, 0),
+                             (-3, -3), (-2, -3), (-2, 0), (-1, -1), (0, 0)])
+    ws = Workspace([lobes], clearance=0.0)
+    model = ws.covers(ObstacleModel.POLYGON)
+    assert sorted(shapely.area(model.geoms).tolist()) == [3.0, 16.0]
+    assert model.sources == ((0,), (0,))
+
+
+def test_a_polygon_that_folds_to_no_area_is_named():
+    # Its cover has area, its polygon none (the ring runs out and back along itself).
+    fold = [(0, 0), (2, 0), (2, 2), (2, 0)]
+    Workspace([fold])  # the paper's model takes it: its hull is a triangle
+    with pytest.raises(InvalidInputError, match="^obstacle 1: zero area"):
+        Workspace([BOX, fold]).covers(ObstacleModel.POLYGON)
+
+
+def test_polygon_model_sources_name_every_input_in_a_part():
+    raw = [shapely.box(0, 0, 2, 2), shapely.box(1, 1, 3, 3), shapely.box(10, 10, 11, 11),
+           np.array([[2.5, 2.5], [5.0, 2.5], [5.0, 5.0]])]
+    ws = Workspace(raw, clearance=0.0)
+    assert sorted(ws.covers(ObstacleModel.POLYGON).sources) == [(0, 1, 3), (2,)]

@@ -27,7 +27,8 @@ import shapely
 from .errors import InvalidInputError
 from .geometry.coercion import MAX_COORDINATE
 from .geometry.inflation import DEFAULT_ARC_SEGMENTS, inflate_all, inflate_polygon
-from .obstacles import ObstacleSet, convex_covers, merge_touching, split_raw_obstacles
+from .obstacle_input import ObstacleInput, read_obstacles
+from .obstacles import ObstacleSet, convex_covers, merge_touching
 from .options import (
     DEFAULT_CLEARANCE,
     ObstacleModel,
@@ -37,7 +38,7 @@ from .options import (
     convert,
 )
 
-__all__ = ["Workspace", "as_bounds", "local_origin", "polygon_model"]
+__all__ = ["Workspace", "as_bounds", "hull_model", "local_origin", "polygon_model"]
 
 
 def as_bounds(value: Any) -> tuple[float, float, float, float] | None:
@@ -166,24 +167,19 @@ class Workspace:
         init(self, "safety", opts.safety)
         init(self, "arc_segments", opts.arc_segments)
         init(self, "bounds", as_bounds(bounds))
-        # Anything but a non-string iterable goes through as is: split_raw_obstacles names it.
+        # Anything but a non-string iterable goes through as is: read_obstacles names it.
         is_sequence = isinstance(obstacles, Iterable) and not isinstance(obstacles, str | bytes)
         raw = tuple(obstacles) if is_sequence else obstacles
-        world_hulls, sources = convex_covers(raw)
+        # Checked now (the errors convex_covers raises), built later: the convex covers only
+        # when a planner of the hull model asks (seconds at 1e4 obstacles), see _hulls.
+        checked = read_obstacles(raw)
         init(self, "input_polygons", raw)
-        init(self, "origin", _frozen(local_origin(world_hulls)))
-        local = [h - self.origin for h in world_hulls]
-        hulls, hull_sources = merge_touching(local, sources)
-        covers = ObstacleSet.from_convex(hulls, hull_sources)
-        if self.safety is Safety.INFLATE and self.clearance > 0:
-            grown = inflate_all(hulls, self.clearance, self.arc_segments)
-            grown, grown_sources = merge_touching(grown, hull_sources)
-            grown_covers = ObstacleSet.from_convex(grown, grown_sources)
-        else:
-            grown_covers = covers
-        init(self, "_covers", covers)
-        init(self, "_grown_covers", grown_covers)
-        init(self, "input_count", len({s for src in sources for s in src}))
+        init(self, "_input", checked)
+        # The covers' vertices are input vertices, the extreme ones among them: same origin.
+        init(self, "origin", _frozen(local_origin([checked.exterior_coords])
+                                     if checked.count else np.zeros(2)))
+        init(self, "input_count", checked.count)
+        init(self, "_hull_model", None)
         init(self, "_polygon_model", None)
 
     def __setattr__(self, name: str, value: Any) -> None:
@@ -200,27 +196,35 @@ class Workspace:
         input polygons, holes kept as free space.
         """
         if model is ObstacleModel.HULL:
-            return self._covers
+            return self._hulls()[0]
         return self._polygons()[0]
 
     def grown_covers(self, model: ObstacleModel = ObstacleModel.HULL) -> ObstacleSet:
         """Return what a path may not enter: :meth:`covers` grown by α in ``inflate`` mode."""
         if model is ObstacleModel.HULL:
-            return self._grown_covers
+            return self._hulls()[1]
         return self._polygons()[1]
+
+    def _hulls(self) -> tuple[ObstacleSet, ObstacleSet]:
+        """Return the hull model (covers, grown covers), built on first use."""
+        if self._hull_model is None:
+            built = hull_model(self.input_polygons, self.origin, self.clearance, self.safety,
+                               self.arc_segments)
+            object.__setattr__(self, "_hull_model", built)  # a cache: still logically immutable
+        return self._hull_model
 
     def _polygons(self) -> tuple[ObstacleSet, ObstacleSet]:
         """Return the polygon model (covers, grown covers), built on first use."""
         if self._polygon_model is None:
             grow = self.clearance if self.safety is Safety.INFLATE else 0.0
-            built = polygon_model(self.input_polygons, self.origin, grow, 2 * self.arc_segments)
+            built = polygon_model(self._input, self.origin, grow, 2 * self.arc_segments)
             object.__setattr__(self, "_polygon_model", built)  # a cache: still logically immutable
         return self._polygon_model
 
     @property
     def merged(self) -> list[tuple[int, ...]]:
         """Groups of input obstacle indices that were merged into one grown cover."""
-        return [src for src in self._grown_covers.sources if len(src) > 1]
+        return [src for src in self.grown_covers().sources if len(src) > 1]
 
     @property
     def promised_clearance(self) -> float:
@@ -249,15 +253,51 @@ class Workspace:
         return self.to_local(np.array([xmin, ymin])), self.to_local(np.array([xmax, ymax]))
 
 
+def hull_model(raw: Iterable[Any], origin: np.ndarray, clearance: float, safety: Safety,
+               arc_segments: int = DEFAULT_ARC_SEGMENTS) -> tuple[ObstacleSet, ObstacleSet]:
+    """Return the paper's obstacle model: convex covers merged where they touch, and grown.
+
+    Parameters
+    ----------
+    raw : iterable
+        The raw obstacles, as :class:`Workspace` takes them (already checked).
+    origin : numpy.ndarray
+        The local frame's origin, subtracted from every vertex.
+    clearance : float
+        The safety threshold α.
+    safety : Safety
+        In ``inflate`` mode (and α > 0) the covers are grown by α.
+    arc_segments : int
+        Segments per quarter circle of a grown cover's corners.
+
+    Returns
+    -------
+    covers, grown : ObstacleSet
+        The convex covers (Algorithm 1), merged where they touch, and what the convex-model
+        planners avoid: those grown by α and merged again (the covers themselves in
+        ``paper`` mode).
+    """
+    world_hulls, sources = convex_covers(raw)
+    hulls, hull_sources = merge_touching([h - origin for h in world_hulls], sources)
+    covers = ObstacleSet.from_convex(hulls, hull_sources)
+    if safety is not Safety.INFLATE or clearance <= 0:
+        return covers, covers
+    grown = inflate_all(hulls, clearance, arc_segments)
+    grown, grown_sources = merge_touching(grown, hull_sources)
+    return covers, ObstacleSet.from_convex(grown, grown_sources)
+
+
 def polygon_model(
-    raw: Iterable[Any], origin: np.ndarray, clearance: float, quad_segs: int = 4
+    raw: Iterable[Any] | ObstacleInput, origin: np.ndarray, clearance: float,
+    quad_segs: int = 4
 ) -> tuple[ObstacleSet, ObstacleSet]:
     """Return the original polygons as obstacles: their union, holes kept, grown by α.
 
     Parameters
     ----------
-    raw : iterable
-        The raw obstacles, as :class:`Workspace` takes them (already validated).
+    raw : iterable or ObstacleInput
+        The raw obstacles, as :class:`Workspace` takes them, or as
+        :func:`~igpath.obstacle_input.read_obstacles` has read them.
     origin : numpy.ndarray
         The local frame's origin, subtracted from every coordinate.
     clearance : float
@@ -272,32 +312,33 @@ def polygon_model(
         ``clearance`` (what a path may not enter); each part (a polygon with its holes) is
         one obstacle, ``vertices`` is None.
 
+    Raises
+    ------
+    InvalidInputError
+        On bad obstacles (as :class:`Workspace`), or one whose repaired polygon has no area
+        (a ring that folds onto itself).
+
     Notes
     -----
-    The growth is :func:`~igpath.geometry.inflation.inflate_polygon`.
+    An invalid polygon (a self-intersecting ring) is repaired with ``make_valid``; its
+    polygonal parts, nested ones too, are the obstacle. The growth is
+    :func:`~igpath.geometry.inflation.inflate_polygon`. Every step is one array call over all
+    the obstacles (a Python loop over 1e5 of them took most of the time).
     """
-    parts: list[shapely.Geometry] = []
-    owners: list[int] = []
-    for index, item in enumerate(raw):
-        geom_type = getattr(item, "geom_type", None)
-        if geom_type in ("Polygon", "MultiPolygon"):
-            geom = item
-        else:
-            (_, vertices), = split_raw_obstacles([item])
-            geom = shapely.Polygon(vertices)
-        geom = shapely.transform(geom, lambda xy: xy - origin)
-        if not geom.is_valid:
-            geom = shapely.make_valid(geom)
-        polys = shapely.get_parts(geom)
-        polys = polys[shapely.get_type_id(polys) == 3]
-        if len(polys) == 0 or shapely.area(shapely.union_all(polys)) <= 0:
-            raise InvalidInputError(f"obstacle {index}: zero area")
-        parts.extend(polys)
-        owners.extend([index] * len(polys))
+    checked = raw if isinstance(raw, ObstacleInput) else read_obstacles(raw)
+    geoms = checked.polygons(np.asarray(origin, dtype=np.float64))
+    invalid = np.flatnonzero(~shapely.is_valid(geoms))
+    if len(invalid):
+        geoms[invalid] = shapely.make_valid(geoms[invalid])
+    parts, owners = _polygonal_parts(geoms)
+    area = np.bincount(owners, weights=shapely.area(parts), minlength=checked.count)
+    flat = np.flatnonzero(~(area > 0))
+    if len(flat):
+        raise InvalidInputError(f"obstacle {int(flat[0])}: zero area")
     from .navmesh.clusters import union_by_cluster
 
     # Per overlapping cluster, not one union_all of everything (seconds vs. minutes at 1e5).
-    union = union_by_cluster(parts) if parts else shapely.Polygon()
+    union = union_by_cluster(parts) if len(parts) else shapely.Polygon()
     reference = _polygon_set(union, parts, owners)
     if clearance <= 0 or union.is_empty:
         return reference, reference
@@ -308,18 +349,40 @@ def polygon_model(
     return reference, _polygon_set(grown, parts, owners)
 
 
-def _polygon_set(union: shapely.Geometry, inputs: Sequence[shapely.Geometry],
-                 owners: Sequence[int]) -> ObstacleSet:
+def _polygonal_parts(geoms: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Return the Polygons inside ``geoms`` (collections opened, nested ones too), with owners.
+
+    ``make_valid`` may return a GeometryCollection holding a MultiPolygon: its polygons are
+    as much the obstacle as a top-level one.
+    """
+    parts, owners = shapely.get_parts(geoms, return_index=True)
+    while True:
+        kind = shapely.get_type_id(parts)
+        nested = (kind == 6) | (kind == 7)
+        if not nested.any():
+            break
+        inner, at = shapely.get_parts(parts[nested], return_index=True)
+        keep = ~nested
+        parts = np.concatenate([parts[keep], inner])
+        owners = np.concatenate([owners[keep], owners[nested][at]])
+    polygon = shapely.get_type_id(parts) == 3
+    order = np.argsort(owners[polygon], kind="stable")
+    return parts[polygon][order], owners[polygon][order]
+
+
+def _polygon_set(union: shapely.Geometry, inputs: np.ndarray, owners: np.ndarray
+                 ) -> ObstacleSet:
     """Return the parts of ``union`` as an ObstacleSet, each tagged with its inputs."""
     polys = shapely.get_parts(union)
-    polys = polys[shapely.get_type_id(polys) == 3]
-    geoms = np.empty(len(polys), dtype=object)
-    geoms[:] = list(polys)
+    geoms = np.asarray(polys[shapely.get_type_id(polys) == 3], dtype=object)
     if len(geoms) == 0:
         return ObstacleSet(geoms, [])
     tree = shapely.STRtree(geoms)
     member, part = tree.query(np.asarray(inputs, dtype=object), predicate="intersects")
-    sources: list[set[int]] = [set() for _ in range(len(geoms))]
-    for m, p in zip(member.tolist(), part.tolist(), strict=True):
-        sources[p].add(owners[m])
-    return ObstacleSet(geoms, [tuple(sorted(s)) for s in sources])
+    # Distinct (part, input) pairs, sorted by part then input: one run of inputs per part.
+    width = int(owners.max()) + 1
+    pairs = np.unique(part.astype(np.int64) * width + owners[member])
+    which, who = pairs // width, (pairs % width).tolist()
+    cuts = np.searchsorted(which, np.arange(len(geoms) + 1)).tolist()
+    sources = [tuple(who[a:b]) for a, b in zip(cuts[:-1], cuts[1:], strict=True)]
+    return ObstacleSet(geoms, sources)

@@ -153,6 +153,15 @@ def _unique_points(coords: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return s[new], inverse
 
 
+def _unique_edges(u: np.ndarray, v: np.ndarray, n: int) -> np.ndarray:
+    """Return the distinct rows of ``[u, v]`` (points < ``n``), sorted as ``np.unique(axis=0)``.
+
+    One integer key per edge: a 1-D sort, several times faster than a row-wise unique.
+    """
+    key = np.unique(u.astype(np.int64) * n + v)
+    return np.column_stack([key // n, key % n]).astype(np.intp)
+
+
 def _ring_edges(ring: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Return (from, to) point positions of every ring edge (each ring closed)."""
     n = len(ring)
@@ -257,15 +266,16 @@ def build_navmesh(geoms: np.ndarray, box: tuple[float, float, float, float]) -> 
     xmin, ymin, xmax, ymax = box
     coords, ring = obstacle_rings(geoms)
     corners = np.array([[xmin, ymin], [xmax, ymin], [xmax, ymax], [xmin, ymax]])
-    ring = np.r_[ring + 1, np.zeros(4, dtype=np.intp)] if len(ring) else np.zeros(4, np.intp)
-    order = np.argsort(ring, kind="stable")
-    all_xy, ring = np.concatenate([coords, corners])[order], ring[order]
+    # The box is ring 0, ahead of the obstacles' rings: the points are in ring order as they
+    # come, no sort needed.
+    all_xy = np.concatenate([corners, coords])
+    ring = np.r_[np.zeros(4, dtype=np.intp), ring + 1]
     points, index = _unique_points(all_xy)
     frm, to = _ring_edges(ring)
     u, v = index[frm], index[to]
     keep = u != v
-    u, v = np.minimum(u[keep], v[keep]), np.maximum(u[keep], v[keep])
-    edges = np.unique(np.column_stack([u, v]), axis=0)
+    edges = _unique_edges(np.minimum(u[keep], v[keep]), np.maximum(u[keep], v[keep]),
+                          len(points))
     xy, tri, nb, depth = _triangulate(points, edges)
     free = depth % 2 == 1
     adjacent = np.where(nb >= 0, nb, 0)
