@@ -380,7 +380,7 @@ def _polygon_set(union: shapely.Geometry, inputs: np.ndarray, owners: np.ndarray
     tree = shapely.STRtree(geoms)
     member, part = tree.query(np.asarray(inputs, dtype=object), predicate="intersects")
     # Distinct (part, input) pairs, sorted by part then input: one run of inputs per part.
-    width = int(owners.max()) + 1
+    width = int(owners.max()) + 1 if len(owners) else 1
     pairs = np.unique(part.astype(np.int64) * width + owners[member])
     which, who = pairs // width, (pairs % width).tolist()
     cuts = np.searchsorted(which, np.arange(len(geoms) + 1)).tolist()

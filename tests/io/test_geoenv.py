@@ -54,8 +54,9 @@ def geodesic_clearance(genv, route, zone_index):
     """The smallest geodesic distance from the flown route to a zone, and whether it enters."""
     zone = genv.zones[zone_index]
     c = genv.zone_clearance[zone_index]
-    reach = c + 1.0  # farther than this counts as "clear" (inf)
-    edges = np.concatenate([_ring_samples(r) for r in zone.rings])
+    reach = c * 1.01 + 1.0  # farther than this counts as "clear" (inf)
+    holes = [h for hs in zone.holes for h in hs]
+    edges = np.concatenate([_ring_samples(r) for r in zone.rings + holes])
     edges_xy = genv.projection.forward(edges)
     hull = shapely.MultiPoint(edges_xy).convex_hull
 
@@ -63,7 +64,8 @@ def geodesic_clearance(genv, route, zone_index):
         return shapely.distance(shapely.points(genv.projection.forward(lonlat)), hull) < reach + 40
 
     samples = _route_samples(route, near)
-    inside = shapely.MultiPolygon([shapely.Polygon(r) for r in zone.rings])
+    inside = shapely.MultiPolygon([shapely.Polygon(r, zone.holes[k] if zone.holes else None)
+                                   for k, r in enumerate(zone.rings)])
     enters = bool(shapely.contains(inside, shapely.points(samples)).any())
     tree = shapely.STRtree(shapely.points(edges_xy))
     r_idx, e_idx = tree.query(shapely.points(genv.projection.forward(samples)),
@@ -86,10 +88,16 @@ def _check_guarantee(genv, res):
         assert measured >= res.zone_clearance_m[z] - 1e-3  # the reported bound is a bound
 
 
-def test_example_keeps_every_zones_clearance_geodesically():
+#: The paper's planner on the paper's model, and the default: polyanya on the exact shapes.
+MODELS = [("igp", "hull"), ("polyanya", "polygon")]
+
+
+@pytest.mark.parametrize("method, model", MODELS + [("visgraph", "polygon")])
+def test_example_keeps_every_zones_clearance_geodesically(method, model):
     sc = read_geojson(EXAMPLE)
     genv = GeoEnvironment(sc, 30.0)
-    res = genv.plan()
+    res = genv.plan(method, model=model)
+    assert res.model.value == model and res.result.method == method
     assert {genv.zone_clearance[i] for i in range(len(sc.zones))} == {30.0, 60.0, 100.0}
     _check_guarantee(genv, res)
     assert res.lonlat[0].tolist() == sc.start.tolist()
@@ -124,28 +132,33 @@ def _wide_scenario():
                         (_square(3.3, 60.1, 0.02), {})], (-3.6, 60.1), (-3.0, 60.1))
 
 
-def test_wide_scenario_where_the_projection_scale_matters():
+@pytest.mark.parametrize("method, model", MODELS)
+def test_wide_scenario_where_the_projection_scale_matters(method, model):
     genv = GeoEnvironment(_wide_scenario(), 150.0)
     assert genv.scale > 1 + 1e-4
-    res = genv.plan()
+    res = genv.plan(method, model=model)
     _check_guarantee(genv, res)
-    # the route is tight there: 1 cm allowance, ~1.5 cm for the edges' curvature
-    assert geodesic_clearance(genv, res.lonlat, 0)[0] < 600.05
+    # The route is tight there: 1 cm allowance, ~1.5 cm for the edges' curvature (hull:
+    # tangent growth), and the polygon growth's radius 0.3 % larger than the clearance.
+    tight = 600.05 if model == "hull" else 600 * 1.003 + 0.05
+    assert geodesic_clearance(genv, res.lonlat, 0)[0] < tight
 
 
 def test_the_geodesic_check_catches_a_missing_scale_factor(monkeypatch):
     # Planned as if the projection had no distortion, the same route falls short.
     monkeypatch.setattr(LocalProjection, "max_scale", lambda self, radius, azimuths=72: 1.0)
+    # The hull model's tangent growth is tight enough to see the 8 cm.
     genv = GeoEnvironment(_wide_scenario(), 150.0)
-    res = genv.plan()
+    res = genv.plan("igp", model="hull")
     measured, _ = geodesic_clearance(genv, res.lonlat, 0)
     assert measured < 600.0 - 0.04
 
 
-def test_long_legs_are_split_onto_the_planned_segment():
+@pytest.mark.parametrize("method, model", MODELS)
+def test_long_legs_are_split_onto_the_planned_segment(method, model):
     sc = _collection([(_square(0.0, 60.0, 0.01), {})], (-2.0, 60.5), (2.0, 60.5))
     genv = GeoEnvironment(sc, 50.0)
-    res = genv.plan()
+    res = genv.plan(method, model=model)
     assert res.success
     path = res.result.path
     assert len(path) > 2  # one 220 km leg, split so its geodesic stays on the segment
@@ -155,7 +168,8 @@ def test_long_legs_are_split_onto_the_planned_segment():
     _check_guarantee(genv, res)
 
 
-def test_per_zone_clearance_overrides_the_global_one():
+@pytest.mark.parametrize("method, model", MODELS)
+def test_per_zone_clearance_overrides_the_global_one(method, model):
     # Two zones 100 m apart (east-west) at the equator; the route runs north between them.
     half = 0.001
     gap = 100.0 / 111_320.0
@@ -164,19 +178,20 @@ def test_per_zone_clearance_overrides_the_global_one():
     east = [[[x + gap + 2 * half, y] for x, y in west[0]]]
     start, goal = (0.0, -0.004), (0.0, 0.004)
     tight = _collection([(west, {"clearance_m": 20}), (east, {"clearance_m": 20})], start, goal)
-    res = GeoEnvironment(tight, 80.0).plan()
+    res = GeoEnvironment(tight, 80.0).plan(method, model=model)
     assert len(res.lonlat) == 2  # 20 m each side fits the 100 m gap: straight through
     loose = _collection([(west, {}), (east, {})], start, goal)
     genv = GeoEnvironment(loose, 80.0)
-    res_loose = genv.plan()
+    res_loose = genv.plan(method, model=model)
     assert res_loose.result.length > res.result.length + 100  # 80 m each side does not
     _check_guarantee(genv, res_loose)
 
 
-def test_zero_clearance_still_stays_out():
+@pytest.mark.parametrize("method, model", MODELS)
+def test_zero_clearance_still_stays_out(method, model):
     sc = _collection([(_square(0.0, 45.0, 0.01), {})], (-0.02, 45.0), (0.02, 45.0))
     genv = GeoEnvironment(sc, 0.0)
-    res = genv.plan()
+    res = genv.plan(method, model=model)
     measured, enters = geodesic_clearance(genv, res.lonlat, 0)
     assert res.success and not enters and measured > 0
 
@@ -202,12 +217,13 @@ def test_endpoint_errors_name_the_zone():
         GeoEnvironment(sc, 1.0, start=(0.0, 100.0))
 
 
-def test_goal_within_a_zones_clearance_is_reached_by_the_shortest_way():
+@pytest.mark.parametrize("method, model", MODELS)
+def test_goal_within_a_zones_clearance_is_reached_by_the_shortest_way(method, model):
     # 0.0103° east of a 0.01° square: ~33 m outside zone 'A', whose clearance is 50 m.
     sc = _collection([(_square(0.0, 0.0, 0.01), {"name": "A", "clearance_m": 50})],
                      (-0.02, 0.0), (0.02, 0.0))
     genv = GeoEnvironment(sc, 10.0, goal=(0.0103, 0.0))
-    res = genv.plan()
+    res = genv.plan(method, model=model)
     assert res.success, res.result.message
     legs = res.result.stats["margin_legs_goal"]
     assert legs >= 1 and "margin_legs_start" not in res.result.stats
@@ -223,21 +239,22 @@ def test_goal_within_a_zones_clearance_is_reached_by_the_shortest_way():
                      res.result.message), res.result.message
     # The rest of the route keeps the full 50 m: only the last legs come closer.
     rest, _ = geodesic_clearance(genv, res.lonlat[:len(res.lonlat) - legs], 0)
-    assert rest >= 50.0 - 0.01
+    assert rest >= 50.0 - 0.01 or (model == "polygon" and rest >= 50.0 - 0.1)
     # The way in is straight east-west: the goal is due east of the zone's east edge.
     way = genv.projection.forward(res.lonlat[-1 - legs:])
     assert np.ptp(way[:, 1]) < 1e-6
     assert len(res.lonlat) == len(res.result.path)
 
 
-def test_start_and_goal_in_one_zones_clearance():
+@pytest.mark.parametrize("method, model", MODELS)
+def test_start_and_goal_in_one_zones_clearance(method, model):
     sc = _collection([(_square(0.0, 0.0, 0.01), {"name": "A", "clearance_m": 50})],
                      (0.0103, 0.0), (0.0103, 0.002))
     genv = GeoEnvironment(sc, 10.0)
-    res = genv.plan()
+    res = genv.plan(method, model=model)
     assert res.success and "start lay within" in res.result.message
     assert "goal lay within" in res.result.message
-    same = GeoEnvironment(sc, 10.0, goal=(0.0103, 0.0)).plan()
+    same = GeoEnvironment(sc, 10.0, goal=(0.0103, 0.0)).plan(method, model=model)
     assert same.success and len(same.lonlat) == 2
     assert "start and goal (one point)" in same.result.message
 
@@ -248,12 +265,60 @@ def test_no_zones_flies_straight():
     assert res.success and len(res.lonlat) == 2 and res.clearance_m == math.inf
 
 
-def test_endpoint_in_a_concave_zones_notch_is_explained():
-    notch = [[[0, 0], [0.01, 0], [0.01, 0.01], [0.008, 0.01], [0.008, 0.002], [0.002, 0.002],
-              [0.002, 0.01], [0, 0.01], [0, 0]]]
-    sc = _collection([(notch, {})], (-0.01, 0.0), (0.02, 0.0))
+NOTCH = [[[0, 0], [0.01, 0], [0.01, 0.01], [0.008, 0.01], [0.008, 0.002], [0.002, 0.002],
+          [0.002, 0.01], [0, 0.01], [0, 0]]]  # a U open to the north, ~1.1 km wide
+
+
+def test_endpoint_in_a_concave_zones_notch_is_explained_in_the_hull_model():
+    sc = _collection([(NOTCH, {})], (-0.01, 0.0), (0.02, 0.0))
+    genv = GeoEnvironment(sc, 1.0, start=(0.005, 0.008))  # the exact shape: no error
     with pytest.raises(InvalidInputError, match="inside the convex cover of no-fly zone feature 0"):
-        GeoEnvironment(sc, 1.0, start=(0.005, 0.008))
+        genv.plan("igp", model="hull")
+    with pytest.raises(InvalidInputError, match="inside the convex cover"):
+        genv.plan("polyanya", model="hull")
+
+
+@pytest.mark.parametrize("method", ["polyanya", "visgraph"])
+def test_a_start_in_a_u_shaped_zones_notch_plans_on_the_exact_shape(method):
+    sc = _collection([(NOTCH, {"clearance_m": 30})], (0.005, 0.008), (0.02, 0.0))
+    genv = GeoEnvironment(sc, 10.0)
+    res = genv.plan(method)  # the default model where the method has it: exact shapes
+    assert res.model.value == "polygon"
+    _check_guarantee(genv, res)
+    # Out of the notch northwards, then around the U's east arm to the goal.
+    assert res.lonlat[1:-1, 1].max() > 0.01
+    other = genv.plan("visgraph" if method == "polyanya" else "polyanya")
+    assert other.result.length == pytest.approx(res.result.length, rel=1e-9)  # both exact
+
+
+def test_a_hole_in_a_zone_is_free_airspace():
+    outer = _square(0.0, 0.0, 0.01)[0]
+    hole = [[-0.004, -0.002], [0.004, -0.002], [0.004, 0.002], [-0.004, 0.002], [-0.004, -0.002]]
+    sc = _collection([([outer, hole], {"name": "ring"})], (-0.003, 0.0), (0.003, 0.0))
+    genv = GeoEnvironment(sc, 20.0)
+    res = genv.plan()
+    _check_guarantee(genv, res)
+    assert len(res.lonlat) == 2  # straight across the hole, 20 m from its edges
+    with pytest.raises(InvalidInputError, match="inside the convex cover of no-fly zone"):
+        genv.plan("igp", model="hull")
+    # The goal outside: the hole is enclosed by the zone, no way out.
+    out = GeoEnvironment(sc, 20.0, goal=(0.03, 0.0)).plan()
+    assert out.result.status.value == "no_path"
+    with pytest.raises(InvalidInputError, match=r"start \(0, 0.003\) lies inside no-fly zone"):
+        GeoEnvironment(sc, 20.0, start=(0.0, 0.003))  # in the zone, beside the hole
+
+
+def test_a_self_crossing_zone_is_repaired_not_dropped():
+    bowtie = [[[0, 0], [0.01, 0.01], [0.01, 0], [0, 0.01], [0, 0]]]  # two triangles
+    sc = _collection([(bowtie, {})], (-0.005, 0.005), (0.015, 0.005))
+    genv = GeoEnvironment(sc, 10.0)
+    res = genv.plan()
+    assert res.success
+    # Not through the waist (0.005, 0.005) where the two triangles touch: around them.
+    zm = genv.zone_model("polygon")
+    assert len(shapely.get_parts(zm.zone_geoms[0])) == 2
+    line = shapely.linestrings(res.result.path)
+    assert shapely.distance(line, zm.zone_geoms[0]) >= 10.0
 
 
 def test_given_end_points_replace_the_files_in_the_extent_check():

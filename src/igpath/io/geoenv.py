@@ -5,25 +5,27 @@ least the zone's clearance (its ``clearance_m``, else the global one) *geodesica
 zone. How it is kept:
 
 1. Zone edges are straight in lon/lat (RFC 7946) and so slightly curved in the projection;
-   each is split into pieces that bow about ``EDGE_PIECE_BOW_M`` (1 cm) off their chords, the
-   zone is replaced by the convex hull of the projected pieces, and the largest bow left,
-   ``b_i`` (measured, times 1.5), is added to that zone's clearance.
+   each is split into pieces that bow about ``EDGE_PIECE_BOW_M`` (1 cm) off their chords, and
+   the largest bow left, ``b_i`` (measured, times 1.5), is added to that zone's clearance. The
+   zone's map shape is then, by the obstacle model (:mod:`igpath.io.geomodel`): ``polygon``
+   (the default where the method supports it) the projected pieces themselves — concave,
+   holes free —, ``hull`` (the paper's model) their convex hull. Either way the true zone
+   lies within ``b_i`` of its map shape.
 2. Map distances in the projection exceed true ones by at most ``k`` (the projection's
    largest scale factor over the scenario, :meth:`LocalProjection.max_scale`), so the map
    clearance of zone *i* is ``m_i = c_i·k + ε + b_i`` with ``ε = 1 cm``, half of it for the
    legs (step 4) and half for rounding.
 3. :class:`~igpath.Environment` takes one clearance, so it is built with the smallest,
-   ``α = min m_i``, and every zone with a larger ``m_i`` is first grown by ``m_i − α`` (with
-   :func:`~igpath.geometry.inflate_convex`, which keeps at least that distance). A point
-   outside the doubly grown zone is then at least ``(m_i − α) + α = m_i`` from it. Growing
-   to the largest clearance everywhere would also be safe, but would close gaps between
-   zones that need only a small clearance.
+   ``α = min m_i``, and every zone with a larger ``m_i`` is first grown by ``m_i − α`` (by a
+   growth that keeps at least that distance). A point outside the doubly grown zone is then
+   at least ``(m_i − α) + α = m_i`` from it. Growing to the largest clearance everywhere
+   would also be safe, but would close gaps between zones that need only a small clearance.
 4. After planning, each leg whose geodesic strays more than ``ε/2`` from the planned straight
    map segment is split at its midpoint (the new waypoints lie on the segment, which is free),
-   and the path is checked against every zone's own hull: map distance >= ``c_i·k + ε/2 +
-   b_i``, hence geodesic distance >= ``c_i``.
+   and the path is checked against every zone's own map shape: map distance >= ``c_i·k +
+   ε/2 + b_i``, hence geodesic distance >= ``c_i``.
 5. An end point within a zone's clearance (outside the zone) is the one exception: it is
-   left (reached) by the shortest way that enters no zone's hull, to just outside every
+   left (reached) by the shortest way that enters no zone's map shape, to just outside every
    grown cover (:func:`igpath.endpoints.way_out`); those legs are checked not to enter a
    zone, their clearance is measured with the same bound and reported (``result.message``,
    ``result.stats["reduced_clearance_start"]``, ``clearance_m``), and everything after
@@ -42,28 +44,31 @@ import numpy as np
 import shapely
 
 from ..endpoints import Endpoint, margin_note, way_out
-from ..environment import Environment
 from ..errors import InvalidInputError
-from ..geometry.hull import convex_hull
-from ..geometry.inflation import inflate_convex
-from ..geometry.predicates import INTERIORS_MEET, vector_cross
-from ..obstacles import ObstacleSet
-from ..options import Safety, WorkspaceOptions, convert_field, parse_option
+from ..geometry.predicates import INTERIORS_MEET
+from ..options import (
+    ObstacleModel,
+    QueryOptions,
+    Safety,
+    WorkspaceOptions,
+    convert_field,
+    parse_option,
+)
 from ..planning.base import PlanResult, PlanStatus
 from .geojson import GeoScenario, NoFlyZone, as_lonlat, check_extent
+from .geomodel import (
+    EDGE_ALLOWANCE_M,
+    EDGE_PIECE_BOW_M,
+    ZoneModel,
+    build_zone_model,
+    densify_ring,
+)
 from .projection import LocalProjection
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
 
 __all__ = ["GeoEnvironment", "GeoPlanResult", "EDGE_ALLOWANCE_M", "EDGE_PIECE_BOW_M"]
-
-#: Absolute allowance (metres) added to every map clearance: edge curvature and rounding.
-EDGE_ALLOWANCE_M = 0.01
-
-#: Zone edges are split until each piece's curved image bows about this much (metres) off its
-#: chord; what is left (measured) is added to that zone's clearance.
-EDGE_PIECE_BOW_M = 0.01
 
 _MAX_SPLIT_DEPTH = 20
 
@@ -84,12 +89,15 @@ class GeoPlanResult:
         A lower bound on the geodesic clearance of the route to the nearest zone (metres).
     zone_clearance_m : list of float
         The same bound per zone (``inf`` with no path).
+    model : ObstacleModel
+        The obstacle model the zones were flown in.
     """
 
     result: PlanResult
     lonlat: np.ndarray
     clearance_m: float
     zone_clearance_m: list[float]
+    model: ObstacleModel = ObstacleModel.HULL
 
     @property
     def success(self) -> bool:
@@ -109,6 +117,11 @@ class GeoEnvironment:
     start, goal : array_like, optional
         (lon, lat) degrees, overriding the scenario's.
 
+    Attributes
+    ----------
+    env : Environment
+        The paper's model of the zones (convex covers): see :meth:`zone_model` for either.
+
     Raises
     ------
     InvalidInputError
@@ -124,9 +137,11 @@ class GeoEnvironment:
     >>> sc = parse_geojson({"type": "FeatureCollection", "features": [{"type": "Feature",
     ...     "properties": {}, "geometry": {"type": "Polygon", "coordinates": square}}]})
     >>> genv = GeoEnvironment(sc, 30.0, start=(-0.003, 0.0), goal=(0.007, 0.0))
-    >>> res = genv.plan()
-    >>> res.success, res.clearance_m >= 30.0
-    (True, True)
+    >>> res = genv.plan()  # polyanya, on the zones' exact shapes
+    >>> res.success, res.clearance_m >= 30.0, res.model.value
+    (True, True, 'polygon')
+    >>> genv.plan("igp", model="hull").model.value  # the paper's planner and model
+    'hull'
     """
 
     def __init__(self, scenario: GeoScenario, clearance: float, *, start: Any = None,
@@ -153,71 +168,53 @@ class GeoEnvironment:
         reach = float(self.projection.distance_from_centre(everything).max())
         self.reach_m = reach + max(self.zone_clearance, default=self.clearance) + 1000.0
         self.scale = self.projection.max_scale(self.reach_m)
-        self.zone_hulls: list[list[np.ndarray]] = []  # per zone, per part, map metres
-        self.zone_bulge: list[float] = []  # how far the true edges may lie outside the hulls
-        self._part_zone: list[int] = []
-        for z, zone in enumerate(self.zones):
-            hulls, bulge = [], 0.0
-            for k, ring in enumerate(zone.rings):
-                what = zone.label if len(zone.rings) == 1 else f"{zone.label} (polygon {k})"
-                xy, part_bulge = self._densified(ring)
-                hulls.append(convex_hull(xy, what))
-                bulge = max(bulge, part_bulge)
-                self._part_zone.append(z)
-            self.zone_hulls.append(hulls)
-            self.zone_bulge.append(bulge)
-        self.map_clearance = [c * self.scale + EDGE_ALLOWANCE_M + b
-                              for c, b in zip(self.zone_clearance, self.zone_bulge, strict=True)]
-        alpha = min(self.map_clearance, default=self.clearance * self.scale + EDGE_ALLOWANCE_M)
-        grown: list[np.ndarray] = []
-        for part, z in enumerate(self._part_zone):
-            hull = self.zone_hulls[z][part - self._part_zone.index(z)]
-            extra_m = self.map_clearance[z] - alpha
-            grown.append(inflate_convex(hull, extra_m) if extra_m > 0 else hull)
-        self.env = Environment(grown, clearance=alpha, safety=Safety.INFLATE)
-        self._zone_geoms = [shapely.MultiPolygon([shapely.Polygon(h) for h in hulls])
-                            for hulls in self.zone_hulls]
+        self._models: dict[ObstacleModel, ZoneModel] = {}
+        self._model_ends: dict[ObstacleModel, dict[str, Endpoint]] = {}
+        # The paper's model is built at once (cheap, and what 3-D subclasses read); the exact
+        # shapes on first use.
+        hull = self.zone_model(ObstacleModel.HULL)
+        self.env = hull.env
+        self.zone_bulge = hull.bulge  # how far the true edges may lie outside the hulls
+        self.map_clearance = hull.map_clearance
+        self._part_zone = hull.part_zone
+        self._zone_geoms = hull.zone_geoms
+        self._zone_set = hull.zone_set
         self.start_m = self.projection.forward(self.start)
         self.goal_m = self.projection.forward(self.goal)
-        ws = self.env.workspace
-        self._zone_set = ObstacleSet.from_convex(
-            [h - ws.origin for hulls in self.zone_hulls for h in hulls],
-            [(z,) for z in self._part_zone])
-        self._ends = {"start": self._check_endpoint(self.start, self.start_m, "start"),
-                      "goal": self._check_endpoint(self.goal, self.goal_m, "goal")}
+        self._check_endpoint(self.start, self.start_m, "start")
+        self._check_endpoint(self.goal, self.goal_m, "goal")
+
+    def zone_model(self, model: str | ObstacleModel = ObstacleModel.POLYGON) -> ZoneModel:
+        """Return the zones as ``model`` flies them (built once): see :mod:`igpath.io.geomodel`."""
+        chosen = convert_field(QueryOptions, "model", model)
+        if chosen not in self._models:
+            self._models[chosen] = build_zone_model(chosen, self.zones, self.zone_clearance,
+                                                    self.scale, self.clearance, self._densified)
+        return self._models[chosen]
+
+    def model_for(self, method: str, model: str | ObstacleModel | None = None
+                  ) -> ObstacleModel:
+        """Return the obstacle model a plan uses: ``model``, else the default for ``method``.
+
+        The default is the zones' exact shapes (``polygon``) when the method supports them,
+        else their convex covers (``hull``).
+        """
+        if model is not None:
+            return convert_field(QueryOptions, "model", model)
+        from ..planning.registry import planner_class
+
+        supported = planner_class(method).capabilities.obstacle_models
+        return ObstacleModel.POLYGON if ObstacleModel.POLYGON in supported else ObstacleModel.HULL
+
+    def merged_zones(self, model: str | ObstacleModel = ObstacleModel.HULL) -> list[list[int]]:
+        """Return the groups of zones flown around as one in ``model`` (clearances overlap)."""
+        zm = self.zone_model(model)
+        covers = zm.env.workspace.grown_covers(zm.model)
+        return [zm.zone_of(src) for src in covers.sources if len(src) > 1]
 
     def _densified(self, ring: np.ndarray) -> tuple[np.ndarray, float]:
-        """Project a lon/lat ring, splitting edges whose curved image bows off its chord.
-
-        A lon/lat-straight edge maps to a gently curved line (a 4 km east-west edge at 51° N
-        bows ~0.35 m); the bow grows as the square of the length, so an edge whose midpoint
-        bows ``b`` is cut into ``ceil(sqrt(b / EDGE_PIECE_BOW_M))`` equal pieces (in lon/lat).
-
-        Returns
-        -------
-        xy : numpy.ndarray
-            The piece end points, metres.
-        bulge : float
-            How far the true edges may lie outside the pieces' chords: 1.5 times the largest
-            midpoint bow of a piece (a short piece bows like a parabola, most at its middle).
-        """
-        closed = np.vstack([ring, ring[:1]])
-        p, q = closed[:-1], closed[1:]
-        bow = self._bow(p, q)
-        pieces = np.maximum(1, np.ceil(np.sqrt(bow / EDGE_PIECE_BOW_M))).astype(int)
-        if np.any(pieces > 1):
-            t = [np.arange(n)[:, None] / n for n in pieces.tolist()]
-            p = np.concatenate([p[i] + ti * (q[i] - p[i]) for i, ti in enumerate(t)])
-            q = np.vstack([p[1:], p[:1]])
-            bow = self._bow(p, q)
-        return self.projection.forward(p), 1.5 * float(bow.max())
-
-    def _bow(self, p: np.ndarray, q: np.ndarray) -> np.ndarray:
-        """Map distance from the projected midpoint of each lon/lat edge p–q to its chord."""
-        a, b, m = np.split(self.projection.forward(np.concatenate([p, q, (p + q) / 2])), 3)
-        chord = b - a
-        norm = np.maximum(np.hypot(chord[:, 0], chord[:, 1]), 1e-300)
-        return np.abs(vector_cross(chord, m - a)) / norm
+        """Project a lon/lat ring, edges split (see :func:`~igpath.io.geomodel.densify_ring`)."""
+        return densify_ring(self.projection, ring)
 
     @staticmethod
     def _endpoint(given: Any, from_file: np.ndarray | None, role: str) -> np.ndarray:
@@ -229,61 +226,93 @@ class GeoEnvironment:
                 f"--{role} LON,LAT")
         return from_file
 
-    def zone_of(self, obstacle_sources: Sequence[int]) -> list[int]:
+    def zone_of(self, obstacle_sources: Sequence[int],
+                model: str | ObstacleModel = ObstacleModel.HULL) -> list[int]:
         """Return the zones (indices) behind a prepared obstacle's sources (several if merged)."""
-        return sorted({self._part_zone[i] for i in obstacle_sources})
+        return self.zone_model(model).zone_of(obstacle_sources)
 
-    def _check_endpoint(self, lonlat: np.ndarray, xy: np.ndarray, role: str) -> Endpoint:
-        """Refuse an end point inside a zone (naming it); find the way out of a clearance.
+    def _check_endpoint(self, lonlat: np.ndarray, xy: np.ndarray, role: str) -> None:
+        """Refuse an end point inside a zone, naming it (whatever the obstacle model).
+
+        The zone is its lon/lat polygon, holes free: what the GeoJSON says (RFC 7946).
+        """
+        point = shapely.points(lonlat)
+        for zone in self.zones:
+            if shapely.intersects(_lonlat_shape(zone), point):
+                raise InvalidInputError(f"{_end_text(role, lonlat)} lies inside no-fly zone "
+                                        f"{zone.label}")
+
+    def _ends(self, zm: ZoneModel) -> dict[str, Endpoint]:
+        """Return the start and goal as ``zm`` plans them: checked, ways out of margins found."""
+        if zm.model not in self._model_ends:
+            self._model_ends[zm.model] = {
+                role: self._model_endpoint(zm, lonlat, xy, role)
+                for role, lonlat, xy in (("start", self.start, self.start_m),
+                                         ("goal", self.goal, self.goal_m))}
+        return self._model_ends[zm.model]
+
+    def _model_endpoint(self, zm: ZoneModel, lonlat: np.ndarray, xy: np.ndarray,
+                        role: str) -> Endpoint:
+        """Refuse an end point in a zone's map shape; find the way out of a clearance.
 
         A point within a zone's clearance is left by the shortest way that enters no zone
         (see :func:`igpath.endpoints.way_out`); the returned ``way`` is in the environment's
         local frame, a single row when the point is free.
         """
         point = shapely.points(xy)
-        text = f"{role} ({lonlat[0]:.7g}, {lonlat[1]:.7g})"
-        for z, geom in enumerate(self._zone_geoms):
+        text = _end_text(role, lonlat)
+        for z, geom in enumerate(zm.zone_geoms):
             if float(shapely.distance(point, geom)) > 0.0:
                 continue
             zone = self.zones[z]
-            rings = shapely.MultiPolygon([shapely.Polygon(r) for r in zone.rings])
-            if shapely.intersects(rings, shapely.points(lonlat)):
+            if shapely.intersects(_lonlat_shape(zone), shapely.points(lonlat)):
                 raise InvalidInputError(f"{text} lies inside no-fly zone {zone.label}")
-            raise InvalidInputError(f"{text} lies inside the convex cover of no-fly zone "
-                                    f"{zone.label} (igpath flies around each zone's convex hull)")
-        ws = self.env.workspace
+            if zm.model is ObstacleModel.HULL:
+                raise InvalidInputError(
+                    f"{text} lies inside the convex cover of no-fly zone {zone.label} (the "
+                    "hull model flies around each zone's convex hull; the polygon model "
+                    "flies its exact shape)")
+            raise InvalidInputError(  # within the 1 cm the edges are approximated to
+                f"{text} lies on the edge of no-fly zone {zone.label}")
+        ws = zm.env.workspace
         local = ws.to_local(xy)
-        covers = ws.grown_covers()
+        covers = ws.grown_covers(zm.model)
         inside = covers.containing(local)
         if not len(inside):
             return Endpoint(role, xy, local[None, :].copy())
-        distances = [float(shapely.distance(point, g)) for g in self._zone_geoms]
+        distances = [float(shapely.distance(point, g)) for g in zm.zone_geoms]
         z = int(np.argmin(distances))
         label = f"no-fly zone {self.zones[z].label}"
-        way = way_out(local, covers, self._zone_set, origin=ws.origin,
+        way = way_out(local, covers, zm.zone_set, origin=ws.origin,
                       what=f"{text} lies within the {self.zone_clearance[z]:g} m clearance of "
                            f"{label}")
-        return Endpoint(role, xy, way, label, label, self._geodesic_bound(distances[z], z))
+        return Endpoint(role, xy, way, label, label, self._geodesic_bound(distances[z], z, zm))
 
-    def _geodesic_bound(self, map_distance: float, zone: int) -> float:
+    def _geodesic_bound(self, map_distance: float, zone: int, zm: ZoneModel | None = None
+                        ) -> float:
         """Return a lower bound on the geodesic distance (m) behind a map distance to a zone.
 
         Legs are split until their geodesics stay within ε/2 of the map segments, zone edges
-        lie within ``zone_bulge`` of their hulls, and map distances overstate true ones by at
-        most the scale ``k``.
+        lie within the model's bulge of their map shapes, and map distances overstate true
+        ones by at most the scale ``k``.
         """
-        return max(0.0, (map_distance - EDGE_ALLOWANCE_M / 2 - self.zone_bulge[zone])
-                   / self.scale)
+        bulge = (self.zone_bulge if zm is None else zm.bulge)[zone]
+        return max(0.0, (map_distance - EDGE_ALLOWANCE_M / 2 - bulge) / self.scale)
 
     # -- planning ------------------------------------------------------------------------------
-    def plan(self, method: str = "igp", *, time_limit: float | None = None,
-             **options: Any) -> GeoPlanResult:
+    def plan(self, method: str = "polyanya", *, model: str | ObstacleModel | None = None,
+             time_limit: float | None = None, **options: Any) -> GeoPlanResult:
         """Plan from the start to the goal and return the route in both frames.
 
         Parameters
         ----------
         method : str
-            A registered planner.
+            A registered planner (default ``polyanya``: the exact shortest route).
+        model : {"polygon", "hull"}, optional
+            The zones' exact shapes (``polygon``, holes free) or their convex covers
+            (``hull``, the paper's model). Default: ``polygon`` when the method supports it
+            (``polyanya``, ``visgraph``), else ``hull`` (``igp`` and the other methods of
+            the paper).
         time_limit : float, optional
             Seconds allowed.
         **options
@@ -294,54 +323,62 @@ class GeoEnvironment:
         GeoPlanResult
             SUCCESS only when the route keeps every zone's clearance (see the module
             docstring for how that is checked).
+
+        Raises
+        ------
+        InvalidInputError
+            On a bad method, model or option, or an end point the model cannot leave (inside
+            a zone's convex cover in the hull model, or in a margin enclosed by zones).
         """
-        ws = self.env.workspace
-        start, goal = self._ends["start"], self._ends["goal"]
-        res = self.env.plan(ws.to_world(start.free), ws.to_world(goal.free), method,
-                            time_limit=time_limit, **options)
+        zm = self.zone_model(self.model_for(method, model))
+        ends = self._ends(zm)
+        ws = zm.env.workspace
+        start, goal = ends["start"], ends["goal"]
+        res = zm.env.plan(ws.to_world(start.free), ws.to_world(goal.free), method,
+                          model=zm.model, time_limit=time_limit, **options)
+        none = [math.inf] * len(self.zones)
         if not res.success:
-            return GeoPlanResult(res, np.empty((0, 2)), math.nan, [math.inf] * len(self.zones))
-        path, ways = self._joined(res.path)
+            return GeoPlanResult(res, np.empty((0, 2)), math.nan, none, zm.model)
+        path, ways = self._joined(res.path, zm, ends)
         lonlat = self.projection.inverse(path)
         lonlat[0], lonlat[-1] = self.start, self.goal
         body = path[len(ways["start"]) - 1:len(path) - len(ways["goal"]) + 1]
         line = shapely.linestrings(body) if len(np.unique(body, axis=0)) > 1 else \
             shapely.points(body[0])
-        per_zone = [float(shapely.distance(line, g)) for g in self._zone_geoms]
+        per_zone = [float(shapely.distance(line, g)) for g in zm.zone_geoms]
         if len(ways["start"]) == len(path):  # no move from a margin: nothing else to check
-            per_zone = [math.inf] * len(self.zones)
-        failed_way = self._check_ways(ways, res)
-        if failed_way is not None:
-            return GeoPlanResult(failed_way, np.empty((0, 2)), math.nan, per_zone)
-        for z, d in enumerate(per_zone):
-            need = self.zone_clearance[z] * self.scale + EDGE_ALLOWANCE_M / 2 + self.zone_bulge[z]
-            if d < need:
-                failed = dataclasses.replace(
-                    res, status=PlanStatus.FAILED, path=np.empty((0, 2)), length=math.inf,
-                    min_clearance=math.nan,
-                    message=f"route passes {d:.3f} m (map) from {self.zones[z].label}, "
-                            f"below the {need:.3f} m needed")
-                return GeoPlanResult(failed, np.empty((0, 2)), math.nan, per_zone)
-        if float(np.hypot(path[:, 0], path[:, 1]).max()) > self.reach_m:
-            failed = dataclasses.replace(
-                res, status=PlanStatus.FAILED, path=np.empty((0, 2)), length=math.inf,
-                min_clearance=math.nan, message="route leaves the projected area")
-            return GeoPlanResult(failed, np.empty((0, 2)), math.nan, per_zone)
-        # Geodesics stay within ε/2 of the map segments, zone edges within zone_bulge of
-        # their hulls, and map distances overstate true ones by at most the scale k.
+            per_zone = list(none)
+        failed = self._check_ways(ways, res, zm) or self._check_route(res, path, per_zone, zm)
+        if failed is not None:
+            return GeoPlanResult(failed, np.empty((0, 2)), math.nan, per_zone, zm.model)
+        # Geodesics stay within ε/2 of the map segments, zone edges within the bulge of
+        # their map shapes, and map distances overstate true ones by at most the scale k.
         bound = [(d - EDGE_ALLOWANCE_M / 2 - b) / self.scale
-                 for d, b in zip(per_zone, self.zone_bulge, strict=True)]
-        res, bound = self._with_ways(res, path, ways, per_zone, bound)
-        return GeoPlanResult(res, lonlat, min(bound, default=math.inf), bound)
+                 for d, b in zip(per_zone, zm.bulge, strict=True)]
+        res, bound = self._with_ways(res, path, ways, per_zone, bound, zm, ends)
+        return GeoPlanResult(res, lonlat, min(bound, default=math.inf), bound, zm.model)
 
-    def _joined(self, body: np.ndarray) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    def _check_route(self, res: PlanResult, path: np.ndarray, per_zone: list[float],
+                     zm: ZoneModel) -> PlanResult | None:
+        """Return a FAILED result if the route comes too close to a zone or leaves the map."""
+        for z, d in enumerate(per_zone):
+            need = self.zone_clearance[z] * self.scale + EDGE_ALLOWANCE_M / 2 + zm.bulge[z]
+            if d < need:
+                return _failed(res, f"route passes {d:.3f} m (map) from {self.zones[z].label}, "
+                                    f"below the {need:.3f} m needed")
+        if float(np.hypot(path[:, 0], path[:, 1]).max()) > self.reach_m:
+            return _failed(res, "route leaves the projected area")
+        return None
+
+    def _joined(self, body: np.ndarray, zm: ZoneModel, ends: dict[str, Endpoint]
+                ) -> tuple[np.ndarray, dict[str, np.ndarray]]:
         """Join the ways out of the end points' margins to the planned path, legs split.
 
         Returns the whole path (map metres) and each way as it appears in it (a single point
         when its end point is free): the start's from the start, the goal's to the goal.
         """
-        ws = self.env.workspace
-        start, goal = self._ends["start"], self._ends["goal"]
+        ws = zm.env.workspace
+        start, goal = ends["start"], ends["goal"]
         head = ws.to_world(start.way)
         head[0] = self.start_m
         tail = ws.to_world(goal.way[::-1])
@@ -355,36 +392,35 @@ class GeoEnvironment:
             body = body[:1]
         return np.vstack([head[:-1], body, tail[1:]]), {"start": head, "goal": tail}
 
-    def _check_ways(self, ways: dict[str, np.ndarray], res: PlanResult) -> PlanResult | None:
+    def _check_ways(self, ways: dict[str, np.ndarray], res: PlanResult, zm: ZoneModel
+                    ) -> PlanResult | None:
         """Return a FAILED result if a way out of a margin enters a zone, else None."""
         for role, way in ways.items():
             if len(np.unique(way, axis=0)) < 2:
                 continue
             line = shapely.linestrings(way)
-            for z, geom in enumerate(self._zone_geoms):
+            for z, geom in enumerate(zm.zone_geoms):
                 if shapely.relate_pattern(line, geom, INTERIORS_MEET):
-                    return dataclasses.replace(
-                        res, status=PlanStatus.FAILED, path=np.empty((0, 2)), length=math.inf,
-                        min_clearance=math.nan,
-                        message=f"the way out of the {role}'s margin enters "
-                                f"{self.zones[z].label}")
+                    return _failed(res, f"the way out of the {role}'s margin enters "
+                                        f"{self.zones[z].label}")
         return None
 
     def _with_ways(self, res: PlanResult, path: np.ndarray, ways: dict[str, np.ndarray],
-                   per_zone: list[float], bound: list[float]) -> tuple[PlanResult, list[float]]:
+                   per_zone: list[float], bound: list[float], zm: ZoneModel,
+                   ends: dict[str, Endpoint]) -> tuple[PlanResult, list[float]]:
         """Return the result for the joined path: length, clearance measured on the ways, notes."""
         notes = [res.message] if res.message else []
         stats = dict(res.stats)
         per_zone, bound = list(per_zone), list(bound)
         same = np.array_equal(self.start_m, self.goal_m)
         for role, way in ways.items():
-            end = self._ends[role]
+            end = ends[role]
             if not end.in_margin:
                 continue
             line = shapely.linestrings(way) if len(np.unique(way, axis=0)) > 1 else \
                 shapely.points(way[0])
-            d = [float(shapely.distance(line, g)) for g in self._zone_geoms]
-            measured = [self._geodesic_bound(dz, z) for z, dz in enumerate(d)]
+            d = [float(shapely.distance(line, g)) for g in zm.zone_geoms]
+            measured = [self._geodesic_bound(dz, z, zm) for z, dz in enumerate(d)]
             per_zone = [min(a, b) for a, b in zip(per_zone, d, strict=True)]
             bound = [min(a, b) for a, b in zip(bound, measured, strict=True)]
             stats[f"reduced_clearance_{role}"] = min(measured)
@@ -444,3 +480,19 @@ class GeoEnvironment:
         from ..plotting import plot_geo
 
         return plot_geo(self, results, ax, title=title)
+
+
+def _failed(res: PlanResult, message: str) -> PlanResult:
+    return dataclasses.replace(res, status=PlanStatus.FAILED, path=np.empty((0, 2)),
+                               length=math.inf, min_clearance=math.nan, message=message)
+
+
+def _end_text(role: str, lonlat: np.ndarray) -> str:
+    return f"{role} ({lonlat[0]:.7g}, {lonlat[1]:.7g})"
+
+
+def _lonlat_shape(zone: NoFlyZone) -> shapely.Geometry:
+    """Return a zone as its lon/lat polygons, holes free (edges straight in lon/lat)."""
+    polys = [shapely.Polygon(ring, zone.holes[k] if k < len(zone.holes) else None)
+             for k, ring in enumerate(zone.rings)]
+    return shapely.MultiPolygon(polys) if len(polys) > 1 else polys[0]
