@@ -86,16 +86,21 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     from .io.formats.geozones_reader import GEOZONE_FORMATS
     from .threed.cli import plan_3d_geojson, plan_3d_scenario  # 3-D files are planned there
 
+    model_given = args.model is not None or args.model_alias is not None
     args.model = _model(args)
     spec = reader_for(args.scenario, _FORMAT_NAMES.get(args.format, args.format))
     if spec.name in GEOZONE_FORMATS:
         args.method = args.method or "layered"
         return plan_airspace(args, spec.read)
     refuse_airspace_options(args)
-    args.method = args.method or "igp"
+    method_given, args.method = args.method, args.method or "igp"
     if spec.name == "geojson":
         code = plan_3d_geojson(args)
-        return _cmd_plan_geo(args) if code is None else code
+        if code is not None:
+            return code
+        # 2-D zones: their exact shapes by polyanya unless asked otherwise (GeoEnvironment.plan)
+        args.method = method_given or "polyanya"
+        return _cmd_plan_geo(args, args.model if model_given else None)
     if (code := plan_3d_scenario(args)) is not None:
         return code
     for option in ("start", "goal", *_MISSION_OPTIONS):
@@ -140,14 +145,11 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     return 0 if ok else 1
 
 
-def _cmd_plan_geo(args: argparse.Namespace) -> int:
+def _cmd_plan_geo(args: argparse.Namespace, model: str | None = None) -> int:
     from .io.geoenv import GeoEnvironment
     from .io.geojson import parse_lonlat
     from .io.mission import EndAction, GeoMission
 
-    if args.model != ObstacleModel.HULL.value:
-        raise InvalidInputError("--model: .geojson zones are flown around as convex covers; "
-                                "only 'hull' is supported there")
     outputs = list(args.out or [])
     _check_outputs(outputs, geo=True, plot=args.plot)
     start = parse_lonlat(args.start, "--start") if args.start is not None else None
@@ -156,10 +158,10 @@ def _cmd_plan_geo(args: argparse.Namespace) -> int:
     scenario = reader_for(args.scenario, "geojson").read(args.scenario)
     clearance = DEFAULT_CLEARANCE if args.clearance is None else args.clearance
     genv = GeoEnvironment(scenario, clearance, start=start, goal=goal, safety=args.safety)
-    res = genv.plan(args.method, compare=args.compare, time_limit=args.time_limit)
-    if genv.env.merged:
-        groups = ", ".join("+".join(str(genv.zones[z].feature) for z in genv.zone_of(g))
-                           for g in genv.env.merged)
+    chosen = genv.model_for(args.method, model)
+    res = genv.plan(args.method, model=chosen, compare=args.compare, time_limit=args.time_limit)
+    if merged := genv.merged_zones(chosen):
+        groups = ", ".join("+".join(str(genv.zones[z].feature) for z in g) for g in merged)
         print(f"zones flown around as one (their clearances overlap): features {groups}")
     seconds = res.result.stats.get("seconds", float("nan"))
     if not res.success:
@@ -176,7 +178,7 @@ def _cmd_plan_geo(args: argparse.Namespace) -> int:
     print("  waypoints (lon, lat): "
           + " ".join(f"({lon:.7f}, {lat:.7f})" for lon, lat in res.lonlat))
     mission = GeoMission(res.lonlat, genv.zones, name=scenario.name or Path(args.scenario).stem,
-                         properties={"method": res.result.method,
+                         properties={"method": res.result.method, "model": chosen.value,
                                      "length_m": round(res.result.length, 3),
                                      "clearance_m": clearance,
                                      "min_clearance_m": round(res.clearance_m, 3)

@@ -151,7 +151,9 @@ def plot_geo(genv: GeoEnvironment, results: GeoPlanResult | Sequence[GeoPlanResu
 
     import matplotlib.pyplot as plt
 
-    covers = genv.env.grown_covers
+    results = [results] if hasattr(results, "lonlat") else list(results)
+    # The clearance boundary of the model the routes were flown in (exact shapes or covers).
+    covers = genv.clearance_outlines(next((r.model for r in results if r.success), "hull"))
     if ax is None:
         pts = np.concatenate(covers + [np.vstack([genv.start_m, genv.goal_m])])
         dx, dy = np.ptp(pts, axis=0) + 1e-9
@@ -164,7 +166,6 @@ def plot_geo(genv: GeoEnvironment, results: GeoPlanResult | Sequence[GeoPlanResu
             cx, cy = xy.mean(axis=0)
             ax.annotate(textwrap.fill(zone.name, 14), (cx, cy), fontsize=7, ha="center",
                         va="center")
-    results = [results] if hasattr(results, "lonlat") else list(results)
     for res in results:
         if not res.success:
             continue

@@ -62,6 +62,7 @@ from .geomodel import (
     ZoneModel,
     build_zone_model,
     densify_ring,
+    lonlat_shape,
 )
 from .projection import LocalProjection
 
@@ -226,6 +227,11 @@ class GeoEnvironment:
                 f"--{role} LON,LAT")
         return from_file
 
+    def clearance_outlines(self, model: str | ObstacleModel = ObstacleModel.HULL
+                           ) -> list[np.ndarray]:
+        """Return the rings (map metres) a route in ``model`` keeps outside: the grown zones."""
+        return self.zone_model(model).outlines()
+
     def zone_of(self, obstacle_sources: Sequence[int],
                 model: str | ObstacleModel = ObstacleModel.HULL) -> list[int]:
         """Return the zones (indices) behind a prepared obstacle's sources (several if merged)."""
@@ -238,7 +244,7 @@ class GeoEnvironment:
         """
         point = shapely.points(lonlat)
         for zone in self.zones:
-            if shapely.intersects(_lonlat_shape(zone), point):
+            if shapely.intersects(lonlat_shape(zone), point):
                 raise InvalidInputError(f"{_end_text(role, lonlat)} lies inside no-fly zone "
                                         f"{zone.label}")
 
@@ -265,7 +271,7 @@ class GeoEnvironment:
             if float(shapely.distance(point, geom)) > 0.0:
                 continue
             zone = self.zones[z]
-            if shapely.intersects(_lonlat_shape(zone), shapely.points(lonlat)):
+            if shapely.intersects(lonlat_shape(zone), shapely.points(lonlat)):
                 raise InvalidInputError(f"{text} lies inside no-fly zone {zone.label}")
             if zm.model is ObstacleModel.HULL:
                 raise InvalidInputError(
@@ -490,9 +496,3 @@ def _failed(res: PlanResult, message: str) -> PlanResult:
 def _end_text(role: str, lonlat: np.ndarray) -> str:
     return f"{role} ({lonlat[0]:.7g}, {lonlat[1]:.7g})"
 
-
-def _lonlat_shape(zone: NoFlyZone) -> shapely.Geometry:
-    """Return a zone as its lon/lat polygons, holes free (edges straight in lon/lat)."""
-    polys = [shapely.Polygon(ring, zone.holes[k] if k < len(zone.holes) else None)
-             for k, ring in enumerate(zone.rings)]
-    return shapely.MultiPolygon(polys) if len(polys) > 1 else polys[0]

@@ -33,9 +33,10 @@ from ..geometry.inflation import DEFAULT_ARC_SEGMENTS, inflate_convex, inflate_p
 from ..geometry.predicates import vector_cross
 from ..obstacles import ObstacleSet
 from ..options import ObstacleModel, Safety
+from .geojson import NoFlyZone
 from .projection import LocalProjection
 
-__all__ = ["ZoneModel", "build_zone_model", "densify_ring", "EDGE_ALLOWANCE_M",
+__all__ = ["ZoneModel", "build_zone_model", "densify_ring", "lonlat_shape", "EDGE_ALLOWANCE_M",
            "EDGE_PIECE_BOW_M"]
 
 #: Absolute allowance (metres) added to every map clearance: edge curvature and rounding.
@@ -93,9 +94,16 @@ class ZoneModel:
         """Return the zones (indices) behind an obstacle's sources (several if merged)."""
         return sorted({self.part_zone[i] for i in obstacle_sources})
 
+    def outlines(self) -> list[np.ndarray]:
+        """Return the rings a route keeps outside (the grown zones), map metres."""
+        ws = self.env.workspace
+        rings = shapely.get_rings(np.asarray(ws.grown_covers(self.model).geoms, dtype=object))
+        return [np.asarray(r.coords)[:-1] + ws.origin for r in rings]
 
-def build_zone_model(model: ObstacleModel, zones: Sequence, zone_clearance: Sequence[float],
-                     scale: float, global_clearance: float, densify: Densify) -> ZoneModel:
+
+def build_zone_model(model: ObstacleModel, zones: Sequence[NoFlyZone],
+                     zone_clearance: Sequence[float], scale: float, global_clearance: float,
+                     densify: Densify) -> ZoneModel:
     """Return the zones as ``model`` flies them.
 
     Parameters
@@ -224,3 +232,10 @@ def _bow(projection: LocalProjection, p: np.ndarray, q: np.ndarray) -> np.ndarra
     chord = b - a
     norm = np.maximum(np.hypot(chord[:, 0], chord[:, 1]), 1e-300)
     return np.abs(vector_cross(chord, m - a)) / norm
+
+
+def lonlat_shape(zone: NoFlyZone) -> shapely.Geometry:
+    """Return a zone as its lon/lat polygons, holes free: the zone itself (RFC 7946 edges)."""
+    polys = [shapely.Polygon(ring, zone.holes[k] if k < len(zone.holes) else None)
+             for k, ring in enumerate(zone.rings)]
+    return shapely.MultiPolygon(polys) if len(polys) > 1 else polys[0]
