@@ -219,3 +219,46 @@ def test_a_goal_within_a_zones_clearance_is_flown_and_noted(tmp_path, capsys):
     assert main(["plan", str(scenario), "--start=0.005,0.005", "--goal=0.02,0.005"]) == 2
     assert ("start (0.005, 0.005) lies inside no-fly zone feature 0 ('A')"
             in capsys.readouterr().err)
+
+
+# -- the zones' exact shapes are the default; --method igp --model hull is the paper's model --
+U_ZONE = [[0, 0], [0.01, 0], [0.01, 0.01], [0.008, 0.01], [0.008, 0.002], [0.002, 0.002],
+          [0.002, 0.01], [0, 0.01], [0, 0]]
+
+
+@pytest.fixture
+def u_zone(tmp_path):
+    path = tmp_path / "u.geojson"
+    path.write_text(json.dumps({"type": "FeatureCollection", "features": [
+        {"type": "Feature", "properties": {"name": "U"},
+         "geometry": {"type": "Polygon", "coordinates": [U_ZONE]}}]}))
+    return path
+
+
+@pytest.mark.parametrize("extra, method", [((), "polyanya"), (("--method", "visgraph"), "visgraph"),
+                                           (("--model", "polygon"), "polyanya")])
+def test_a_start_in_a_u_shaped_zones_notch_plans_by_default(tmp_path, capsys, u_zone, extra,
+                                                             method):
+    out = tmp_path / "route.geojson"
+    code = main(["plan", str(u_zone), "--start=0.005,0.008", "--goal=0.02,0.0", "--clearance",
+                 "20", *extra, "-o", str(out)])
+    assert code == 0, capsys.readouterr()
+    route = json.loads(out.read_text())["features"][0]["properties"]
+    assert (route["method"], route["model"]) == (method, "polygon")
+    assert route["min_clearance_m"] >= 20.0
+
+
+@pytest.mark.parametrize("extra", [("--method", "igp", "--model", "hull"), ("--method", "igp"),
+                                   ("--model", "hull")])
+def test_the_hull_model_refuses_a_start_in_the_notch(tmp_path, capsys, u_zone, extra):
+    out = tmp_path / "route.geojson"
+    code = main(["plan", str(u_zone), "--start=0.005,0.008", "--goal=0.02,0.0", *extra,
+                 "-o", str(out)])
+    assert code == 2 and not out.exists()
+    assert "inside the convex cover of no-fly zone feature 0 ('U')" in capsys.readouterr().err
+
+
+def test_igp_on_the_exact_shapes_is_refused_naming_the_model(u_zone, capsys):
+    assert main(["plan", str(u_zone), "--start=-0.01,0.0", "--goal=0.02,0.0", "--method", "igp",
+                 "--model", "polygon"]) == 2
+    assert "model: method 'igp' supports only 'hull'" in capsys.readouterr().err
