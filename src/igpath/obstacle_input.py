@@ -147,8 +147,7 @@ def _gather(raw: Any) -> tuple[ObstacleInput, np.ndarray, np.ndarray] | None:
         else:
             rings.append(as_vertices(item, f"obstacle {index}"))
             ring_owner.append(index)
-    shape_geoms = np.empty(len(shapes), dtype=object)
-    shape_geoms[:] = shapes
+    shape_geoms = np.fromiter(shapes, dtype=object, count=len(shapes))  # no probing of each
     owners = np.asarray(ring_owner, dtype=np.intp), np.asarray(shape_owner, dtype=np.intp)
     exteriors = _exteriors(shape_geoms)
     if exteriors is None:

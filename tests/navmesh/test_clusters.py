@@ -8,7 +8,12 @@ import shapely
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from igpath.navmesh.clusters import boundary_distance, buffer_by_cluster, union_by_cluster
+from igpath.navmesh.clusters import (
+    boundary_distance,
+    buffer_by_cluster,
+    keeps_clear,
+    union_by_cluster,
+)
 
 boxes = st.lists(st.tuples(st.floats(0, 30), st.floats(0, 30), st.floats(0.1, 6),
                            st.floats(0.1, 6)), min_size=0, max_size=12)
@@ -41,3 +46,13 @@ def test_buffer_by_cluster_is_the_buffer_and_keeps_its_distance(spec, radius):
         0, abs=1e-6 * theirs.area)
     assert boundary_distance(ours, union) == pytest.approx(
         shapely.distance(ours.boundary, union), rel=1e-12)
+
+
+@settings(deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(boxes.filter(bool), st.sampled_from([0.3, 1.0]), st.sampled_from([4, 1]),
+       st.floats(0.2, 1.2))
+def test_keeps_clear_answers_like_the_whole_boundary_distance(spec, radius, quad_segs, asked):
+    # quad_segs 1: coarse chords cut well inside the radius, so both answers occur.
+    union = union_by_cluster(as_polys(spec))
+    grown = buffer_by_cluster(union, radius, quad_segs)
+    assert keeps_clear(grown, union, asked) == (shapely.distance(grown.boundary, union) >= asked)

@@ -135,7 +135,7 @@ def inflate_polygon(union: shapely.Geometry, clearance: float, quad_segs: int = 
     >>> bool(shapely.distance(grown.boundary, square) >= 0.5)
     True
     """
-    from ..navmesh.clusters import boundary_distance, buffer_by_cluster
+    from ..navmesh.clusters import buffer_by_cluster, keeps_clear
 
     step = math.pi / (2 * quad_segs)
     radius = clearance / math.cos(0.75 * step) * (1 + 1e-9)
@@ -143,7 +143,7 @@ def inflate_polygon(union: shapely.Geometry, clearance: float, quad_segs: int = 
         # Part by part, unioned per cluster: the same set as one buffer, without merging
         # everything into one geometry (minutes at 1e5 parts).
         grown = buffer_by_cluster(union, radius, quad_segs)
-        if boundary_distance(grown, union) >= clearance:
+        if keeps_clear(grown, union, clearance):
             return grown
         radius *= 1.01
     raise ValueError("could not grow the polygons by the clearance")  # pragma: no cover

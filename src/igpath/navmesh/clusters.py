@@ -14,11 +14,18 @@ import shapely
 
 from .mesh import _components
 
-__all__ = ["union_by_cluster", "buffer_by_cluster", "boundary_distance"]
+__all__ = ["union_by_cluster", "buffer_by_cluster", "boundary_distance", "keeps_clear"]
 
 
-def _parts(geoms: np.ndarray) -> np.ndarray:
-    parts = shapely.get_parts(np.asarray(geoms, dtype=object))
+def _objects(items: list | np.ndarray) -> np.ndarray:
+    """Return ``items`` as a 1-D object array (``np.asarray`` probes every geometry: slow)."""
+    if isinstance(items, np.ndarray):
+        return items.astype(object, copy=False).reshape(-1)
+    return np.fromiter(items, dtype=object, count=len(items))
+
+
+def _parts(geoms: np.ndarray | list) -> np.ndarray:
+    parts = shapely.get_parts(_objects(geoms))
     return parts[shapely.get_type_id(parts) == 3]
 
 
@@ -36,7 +43,7 @@ def union_by_cluster(geoms: np.ndarray | list) -> shapely.Geometry:
         A MultiPolygon (or an empty Polygon when there is nothing), the same point set as
         ``shapely.union_all(geoms)``.
     """
-    polys = _parts(np.asarray(list(geoms), dtype=object)) if len(geoms) else np.empty(0, object)
+    polys = _parts(geoms) if len(geoms) else np.empty(0, object)
     if len(polys) == 0:
         return shapely.Polygon()
     tree = shapely.STRtree(polys)
@@ -53,7 +60,7 @@ def union_by_cluster(geoms: np.ndarray | list) -> shapely.Geometry:
             out.append(polys[order[a]])
         else:
             out.extend(_parts([shapely.union_all(polys[order[a:b]])]))
-    return shapely.multipolygons(np.asarray(out, dtype=object))
+    return shapely.multipolygons(_objects(out))
 
 
 def buffer_by_cluster(geom: shapely.Geometry, radius: float, quad_segs: int
@@ -104,3 +111,33 @@ def boundary_distance(grown: shapely.Geometry, inner: shapely.Geometry) -> float
         _, dist = tree.query_nearest(rings[missing], return_distance=True, all_matches=False)
         near[missing] = dist
     return float(near.min())
+
+
+def keeps_clear(grown: shapely.Geometry, inner: shapely.Geometry, distance: float) -> bool:
+    """Return whether the boundary of ``grown`` keeps ``distance`` from ``inner``.
+
+    The same answer as ``boundary_distance(grown, inner) >= distance``, from the pairs of a
+    grown part and the inner parts inside it only. When every grown part's boundary keeps
+    ``distance`` from its own inner parts, each of those lies in its part with the disc of
+    ``distance`` around it, and the parts' interiors are disjoint: so any other boundary is
+    farther from it than that too.
+
+    Parameters
+    ----------
+    grown, inner : shapely.Geometry
+        Polygonal; ``grown`` as :func:`buffer_by_cluster` returns it.
+    distance : float
+        The distance to keep (> 0).
+
+    Returns
+    -------
+    bool
+    """
+    outer, core = _parts([grown]), _parts([inner])
+    if len(outer) == 0 or len(core) == 0:
+        return True
+    own_outer, own_core = shapely.STRtree(outer).query(core, predicate="intersects")[::-1]
+    if len(np.unique(own_core)) < len(core):  # an inner part outside every grown one
+        return boundary_distance(grown, inner) >= distance
+    rings = shapely.boundary(outer)
+    return bool((shapely.distance(rings[own_outer], core[own_core]) >= distance).all())
