@@ -117,7 +117,12 @@ def test_geojson_results_need_a_geographic_scenario(files, tmp_path, capsys):
     assert "need a geographic scenario" in capsys.readouterr().err
 
 
-def test_geographic_batch_equals_single_plans(tmp_path, capsys):
+@pytest.mark.parametrize("extra, method, model", [
+    ((), "polyanya", None),  # the default: the zones' exact shapes, as igpath plan
+    (("--method", "igp", "--model", "hull"), "igp", "hull"),  # the paper's model
+    (("--method", "visgraph", "--model", "polygon"), "visgraph", "polygon"),
+])
+def test_geographic_batch_equals_single_plans(tmp_path, capsys, extra, method, model):
     qfile = tmp_path / "q.csv"
     qfile.write_text("id,start_lon,start_lat,goal_lon,goal_lat\n"
                      "west-east,-0.5060,51.4720,-0.4180,51.4715\n"
@@ -125,17 +130,28 @@ def test_geographic_batch_equals_single_plans(tmp_path, capsys):
                      "short,-0.5060,51.4720,-0.5050,51.4725\n")
     out = tmp_path / "r.geojson"
     assert main(["batch", str(EXAMPLE), str(qfile), "-o", str(out), "--clearance", "30",
-                 "--workers", "2"]) == 0
+                 "--workers", "2", *extra]) == 0
     data = json.loads(out.read_text())
     assert data["type"] == "FeatureCollection" and len(data["features"]) == 3
     rows = {r.id: r for r in read_results(out)}
     scenario = read_geojson(EXAMPLE)
     for qid, s, g in (("west-east", (-0.5060, 51.4720), (-0.4180, 51.4715)),
                       ("east-west", (-0.4180, 51.4715), (-0.5060, 51.4720))):
-        direct = GeoEnvironment(scenario, 30.0, start=s, goal=g).plan()
+        direct = GeoEnvironment(scenario, 30.0, start=s, goal=g).plan(method, model=model)
         assert rows[qid].status == "success" and rows[qid].length == direct.result.length
         np.testing.assert_array_equal(rows[qid].path, direct.lonlat)
-    assert main(["batch", str(EXAMPLE), str(qfile), "-o", str(tmp_path / "r.csv")]) == 0
+    assert main(["batch", str(EXAMPLE), str(qfile), "-o", str(tmp_path / "r.csv"), *extra]) == 0
+
+
+def test_a_geographic_batch_refuses_igp_on_the_exact_shapes(tmp_path, capsys):
+    qfile = tmp_path / "q.csv"
+    qfile.write_text("id,start_lon,start_lat,goal_lon,goal_lat\n"
+                     "a,-0.5060,51.4720,-0.4180,51.4715\n")
+    out = tmp_path / "r.geojson"
+    assert main(["batch", str(EXAMPLE), str(qfile), "-o", str(out), "--method", "igp",
+                 "--model", "polygon"]) == 2
+    assert "model: method 'igp' supports only 'hull', not 'polygon'" in capsys.readouterr().err
+    assert not out.exists()
 
 
 def _wait_for_rows(path, n, proc, timeout=60.0):

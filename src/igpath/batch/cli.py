@@ -54,7 +54,9 @@ def _cmd_batch(args: argparse.Namespace) -> int:
     try:
         env, geo_clearance = _load(args)
         check_results_path(args.out, geo_clearance is not None)
-        summary = plan_to_file(env, args.queries, args.out, args.method, workers=args.workers,
+        # GeoJSON zones: their exact shapes by polyanya unless asked otherwise (as igpath plan)
+        method = args.method or ("polyanya" if geo_clearance is not None else "igp")
+        summary = plan_to_file(env, args.queries, args.out, method, workers=args.workers,
                                scheduler=args.scheduler, resume=args.resume,
                                progress=progress, model=args.model,
                                time_limit=args.time_limit, clearance=geo_clearance)
@@ -99,7 +101,8 @@ def _add_batch_parser(subparsers: argparse._SubParsersAction) -> argparse.Argume
     p.add_argument("queries", help="query table: .csv or .parquet")
     p.add_argument("-o", "--out", required=True, metavar="RESULTS",
                    help="results file; the suffix picks the format")
-    p.add_argument("--method", default="igp", choices=available_methods())
+    p.add_argument("--method", default=None, choices=available_methods(),
+                   help="planner (default igp; polyanya for a .geojson scenario)")
     p.add_argument("--workers", type=_positive_int, default=None, metavar="N",
                    help="worker processes (default: every core); with --scheduler local, the "
                         "cluster's workers")

@@ -162,7 +162,8 @@ class Prepared:
         assert isinstance(recipe, GeoRecipe)
         kwargs = {k: v for k, v in self._kwargs.items() if k != "model"}
         genv = GeoEnvironment(recipe.scenario, recipe.clearance, start=start, goal=goal)
-        res = genv.plan(recipe.settings.method, **kwargs)
+        # No model given: the zones' exact shapes where the method has them (as igpath plan).
+        res = genv.plan(recipe.settings.method, model=recipe.settings.model, **kwargs)
         return row_from_result(qid, res.result, time.perf_counter() - t0,
                                path=res.lonlat if res.success else None)
 

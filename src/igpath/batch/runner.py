@@ -112,9 +112,11 @@ def make_recipe(env: Any, method: str = "igp", *, model: str | None = None,
             pass  # the planner cannot be built here: every row will say so (FAILED)
         return PlaneRecipe.from_environment(env, settings)
     if isinstance(env, GeoScenario):
-        if settings.model not in (None, "hull"):
-            raise InvalidInputError("model: geographic zones are flown around as convex "
-                                    "covers; only 'hull' is supported there")
+        supported = planner_class(method).capabilities.obstacle_models
+        if settings.model is not None and query.model not in supported:
+            raise InvalidInputError(f"model: method {method!r} supports only "
+                                    f"{', '.join(repr(m.value) for m in supported)}, "
+                                    f"not {settings.model!r}")
         planner_class(method).parse_options(options)
         value = 0.5 if clearance is None else clearance
         if isinstance(value, bool) or not isinstance(value, int | float) or \
