@@ -68,7 +68,7 @@ def resolve_model(model: Any, obstacles: Any = _UNSET, *, stacklevel: int = 3) -
 
 
 class Environment:
-    """Obstacles prepared for planning: convex covers, merged, grown, indexed.
+    """Obstacles prepared for planning: checked now, each obstacle model built on first use.
 
     Parameters
     ----------

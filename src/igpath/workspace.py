@@ -3,12 +3,16 @@
 A :class:`Workspace` holds the three obstacle sets, in the local frame, with their validity
 checkers (:class:`~igpath.obstacles.ObstacleSet`):
 
-* the **input polygons**, as given (``input_polygons``);
-* their **convex covers** (Algorithm 1), merged where they touch (``convex_covers``), and the
-  **grown covers**: the convex covers grown by the clearance in ``inflate`` mode
-  (``grown_covers``), which is what the convex-model planners avoid;
+* the **input polygons**, as given (``input_polygons``), checked when the workspace is built
+  (all at once: :func:`~igpath.obstacle_input.read_obstacles`, the errors Algorithm 1 raises);
+* the **hull model**: their **convex covers** (Algorithm 1), merged where they touch
+  (``covers()``), and the **grown covers**: the convex covers grown by the clearance in
+  ``inflate`` mode (``grown_covers()``), which is what the convex-model planners avoid (built
+  on first use; see :func:`hull_model`);
 * the **polygon model**: the union of the input polygons, holes kept, and that union grown
   by the clearance (built on first use; see :func:`polygon_model`).
+
+A workspace used with one model never builds the other (at 1e5 obstacles each takes seconds).
 
 It also holds the local frame (``origin``), the clearance, the safety mode and the bounds.
 Planners are built from a workspace, an obstacle model and their own options, and see

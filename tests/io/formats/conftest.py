@@ -39,7 +39,9 @@ def planned():
     from igpath.io.geojson import read_geojson
 
     sc = read_geojson(EXAMPLE)
-    res = GeoEnvironment(sc, 30.0).plan()
+    # The paper's planner and model: four waypoints far apart (every one labelled on the map);
+    # the default exact shapes round corners by several waypoints a few metres apart.
+    res = GeoEnvironment(sc, 30.0).plan("igp", model="hull")
     assert res.success
     return sc, res
 

@@ -31,7 +31,7 @@ def test_geojson_route_reads_back(planned, tmp_path):
     assert line["properties"]["end"] == "land"
     assert line["properties"]["altitudes_m"] == [60.0] * len(mission.route)
     assert line["geometry"]["coordinates"] == mission.route.tolist()
-    again = GeoEnvironment(back, 30.0).plan()
+    again = GeoEnvironment(back, 30.0).plan("igp", model="hull")  # as the fixture planned
     np.testing.assert_allclose(again.lonlat, mission.route, atol=1e-9)
 
 
