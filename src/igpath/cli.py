@@ -86,21 +86,23 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     from .io.formats.geozones_reader import GEOZONE_FORMATS
     from .threed.cli import plan_3d_geojson, plan_3d_scenario  # 3-D files are planned there
 
-    model_given = args.model is not None or args.model_alias is not None
+    # Geographic 3-D input defaults to the exact shapes and the layered planner (threed.cli).
+    args.model_given = args.model is not None or args.model_alias is not None
+    args.method_given = args.method is not None
     args.model = _model(args)
     spec = reader_for(args.scenario, _FORMAT_NAMES.get(args.format, args.format))
     if spec.name in GEOZONE_FORMATS:
         args.method = args.method or "layered"
         return plan_airspace(args, spec.read)
     refuse_airspace_options(args)
-    method_given, args.method = args.method, args.method or "igp"
+    args.method = args.method or "igp"
     if spec.name == "geojson":
         code = plan_3d_geojson(args)
         if code is not None:
             return code
         # 2-D zones: their exact shapes by polyanya unless asked otherwise (GeoEnvironment.plan)
-        args.method = method_given or "polyanya"
-        return _cmd_plan_geo(args, args.model if model_given else None)
+        args.method = args.method if args.method_given else "polyanya"
+        return _cmd_plan_geo(args, args.model if args.model_given else None)
     if (code := plan_3d_scenario(args)) is not None:
         return code
     for option in ("start", "goal", *_MISSION_OPTIONS):

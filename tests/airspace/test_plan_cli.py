@@ -63,7 +63,8 @@ def test_the_example_flies_under_the_ring_and_through_the_authorised_zone(path, 
         _row(out, "EXA0002/1")
     assert "ignored   authorised (EXA0004)" in _row(out, "EXA0004")
     assert "avoided" in _row(out, "EXA0001") and "avoided" in _row(out, "EXA0002/0")
-    assert "clearance >= 30.0" in out and f"wrote {out_json}" in out
+    kept = float(out.split("clearance >= ")[1].split(" m")[0])
+    assert kept >= 30.0 and f"wrote {out_json}" in out
     route = _route(out_json)
     assert {p[2] for p in route} == {40.0}
     crossed = _crossed(route, read_zones(path))
@@ -122,7 +123,9 @@ def test_format_overrides_detection(tmp_path, capsys):
     (["--band", "50,10"], "band"),
     (["--altitude", "0"], "--altitude: must be > 0"),
     ([], "--altitude: the default 60 m lies outside --band 0,40; give --altitude"),
-    (["--model", "polygon"], "only --safety inflate and --model hull"),
+    (["--safety", "paper"], "only --safety inflate, and no --compare"),
+    (["--method", "igp"], "--model: method 'igp' flies the zones' convex covers only; give "
+                          "--model hull"),
     (["--method", "nope"], "--method"),
 ])
 def test_bad_input_exits_2_with_one_line_and_writes_nothing(options, message, tmp_path,
@@ -169,10 +172,14 @@ def test_python_m_igpath_plans_the_readme_command(tmp_path):
 def test_the_summary_names_zones_whose_convex_cover_closes_airspace(capsys):
     # At 40 m the ring (with a hole) is flown under: nothing to say. At 60 m it is avoided,
     # as its convex cover: the summary says so.
-    code, out, _ = _plan(capsys, ED269, *FLIGHT, "--at", AT, "--authorised", "EXA0004")
+    code, out, _ = _plan(capsys, ED269, *FLIGHT, "--at", AT, "--authorised", "EXA0004",
+                         "--model", "hull")
     assert code == 0 and "convex covers" not in out
     options = [o if o != "40" else "60" for o in FLIGHT]
     code, out, _ = _plan(capsys, ED269, *options, "--at", AT, "--authorised", "EXA0004")
+    assert code == 0 and "convex covers" not in out  # the exact shapes: nothing closed
+    code, out, _ = _plan(capsys, ED269, *options, "--at", AT, "--authorised", "EXA0004",
+                         "--model", "hull")
     assert code == 0
     note = next(line for line in out.splitlines() if "convex covers" in line)
     assert note.startswith("note: zones are flown around as their convex covers")
@@ -190,5 +197,60 @@ def test_a_concave_zone_is_named_in_the_convex_cover_note(tmp_path, capsys):
     path = tmp_path / "ell.json"
     path.write_text(json.dumps(doc))
     code, out, _ = _plan(capsys, path, "--start", "-0.002,0.002", "--goal", "0.006,0.002",
-                         "--altitude", "40", "--clearance", "10")
+                         "--altitude", "40", "--clearance", "10", "--model", "hull")
     assert code == 0 and "which here also closes: feature 0 (ELL) (concave)" in out
+
+
+# In the power station ring's hole (EXA0002 volume 1, 50-120 m with a hole), outside the
+# circle in its middle: free in the zones' exact shapes, inside the ring's convex cover.
+IN_THE_HOLE = ["--start", "-0.466,51.4725", "--goal", "-0.430,51.4745", "--home-amsl", "25",
+               "--clearance", "30", "--vertical-clearance", "5", "--at", AT,
+               "--authorised", "EXA0004"]
+
+
+def test_the_example_is_flown_as_the_zones_exact_shapes_by_default(tmp_path, capsys):
+    out_json = tmp_path / "route.json"
+    code, out, err = _plan(capsys, ED269, *IN_THE_HOLE, "--altitude", "60", "-o", str(out_json))
+    assert code == 0, err
+    assert "convex covers" not in out and ", layered, " in out
+    route = _route(out_json)
+    # Out of the hole under the ring (its floor 50 m - β 5 m), back up to 60 m at the goal.
+    assert route[0] == [-0.466, 51.4725, 60.0] and route[-1] == [-0.43, 51.4745, 60.0]
+    assert min(p[2] for p in route) == pytest.approx(45.0)
+    zones = read_zones(ED269)
+    ring = zones.zones[1].volumes[1].footprint()
+    core = zones.zones[1].volumes[0].footprint()
+    for a, b in zip(route[:-1], route[1:], strict=True):
+        leg = shapely.LineString([a[:2], b[:2]]) if a[:2] != b[:2] else shapely.Point(a[:2])
+        assert not leg.intersects(shapely.Polygon(core[0]))
+        if min(a[2], b[2]) > 45.0:  # at the ring's altitudes: not into the ring itself
+            assert not leg.intersects(shapely.Polygon(ring[0], ring[1:]))
+
+
+def test_model_hull_is_the_papers_model_and_refuses_a_start_in_the_cover(tmp_path, capsys):
+    plan = tmp_path / "route.plan"
+    code, out, err = _plan(capsys, ED269, *IN_THE_HOLE, "--altitude", "60", "--model", "hull",
+                           "-o", str(plan))
+    assert_refused(code, out, err, plan)
+    assert ("inside the convex cover of no-fly zone feature 1 (EXA0002 'Example power station "
+            "(made-up, stacked floors)') volume 1") in err
+    code, out, err = _plan(capsys, ED269, *FLIGHT, "--at", AT, "--authorised", "EXA0004",
+                           "--method", "igp", "--model", "hull")
+    assert code == 0, err
+    assert ", igp, " in out and "convex covers" not in out  # the ring flown under at 40 m
+
+
+def test_a_start_just_under_a_zones_floor_is_led_down_and_said(tmp_path, capsys):
+    # 3 m under the ring's 50 m floor (β = 5 m): down to 45 m, then the route.
+    out_json = tmp_path / "route.json"
+    code, out, err = _plan(capsys, ED269, *IN_THE_HOLE[2:], "--start", "-0.469,51.47",
+                           "--altitude", "47", "-o", str(out_json))
+    assert code == 0, err
+    note = next(line for line in out.splitlines() if line.startswith("  note: start lay"))
+    assert "within the clearance of no-fly zone feature 1 (EXA0002" in note
+    assert "left by the shortest way (2, downwards); clearance reduced to vertical 3" in note
+    route = _route(out_json)
+    assert route[0] == [-0.469, 51.47, 47.0] and route[1] == [-0.469, 51.47, 45.0]
+    code, out, err = _plan(capsys, ED269, *IN_THE_HOLE[2:], "--start", "-0.469,51.47",
+                           "--altitude", "60")
+    assert code == 2 and "at 60 m lies inside no-fly zone feature 1 (EXA0002" in err
