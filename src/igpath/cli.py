@@ -117,7 +117,9 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     results = [env.plan(scenario.start, goal, args.method, model=args.model,
                         compare=args.compare, time_limit=args.time_limit)
                for goal in scenario.goals]
-    if env.merged:
+    # The convex covers are built only when a hull-model query asked for them (seconds at 1e5).
+    hull = args.model == ObstacleModel.HULL.value
+    if hull and env.merged:
         groups = ", ".join("+".join(map(str, g)) for g in env.merged)
         print(f"merged touching obstacles: {groups}")
     ok = True
@@ -136,7 +138,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
             ok = False
             print(f"goal {_fmt_point(goal)}: {res.status.value} ({res.message}), "
                   f"{seconds * 1e3:.3f} ms")
-    output = PlanOutput(results, scenario.goals, scenario.start, env.convex_covers)
+    output = PlanOutput(results, scenario.goals, scenario.start, env.convex_covers if hull else [])
     for path in args.out or []:
         write_output(path, output)
     if args.plot:

@@ -165,8 +165,8 @@ def build_zone_model(model: ObstacleModel, zones: Sequence[NoFlyZone],
                                            [(z,) for z in part_zone])
     else:
         geoms = [shapely.union_all([shapes[p] for p in parts]) for parts in parts_of]
-        local = np.asarray([shapely.transform(s, lambda xy: xy - origin) for s in shapes],
-                           dtype=object).reshape(-1)
+        local = np.fromiter((shapely.transform(s, lambda xy: xy - origin) for s in shapes),
+                            dtype=object, count=len(shapes))
         zone_set = ObstacleSet(local, [(z,) for z in part_zone])
     return ZoneModel(model, env, geoms, zone_set, part_zone, bulge, map_clearance)
 
