@@ -129,7 +129,8 @@ class Workspace:
     bounds : sequence of 4 floats, optional
         ``[xmin, ymin, xmax, ymax]`` of the flight area (world coordinates).
     arc_segments : int
-        Segments per quarter circle in a grown obstacle's rounded corners.
+        Tangent segments per quarter circle in a grown convex cover's corners (the hull
+        model; the polygon model cuts each corner by one tangent edge).
 
     Attributes
     ----------
@@ -221,7 +222,7 @@ class Workspace:
         """Return the polygon model (covers, grown covers), built on first use."""
         if self._polygon_model is None:
             grow = self.clearance if self.safety is Safety.INFLATE else 0.0
-            built = polygon_model(self._input, self.origin, grow, 2 * self.arc_segments)
+            built = polygon_model(self._input, self.origin, grow)  # tangent corners
             object.__setattr__(self, "_polygon_model", built)  # a cache: still logically immutable
         return self._polygon_model
 
@@ -293,7 +294,7 @@ def hull_model(raw: Iterable[Any], origin: np.ndarray, clearance: float, safety:
 
 def polygon_model(
     raw: Iterable[Any] | ObstacleInput, origin: np.ndarray, clearance: float,
-    quad_segs: int = 4
+    quad_segs: int | None = None
 ) -> tuple[ObstacleSet, ObstacleSet]:
     """Return the original polygons as obstacles: their union, holes kept, grown by α.
 
@@ -306,8 +307,10 @@ def polygon_model(
         The local frame's origin, subtracted from every coordinate.
     clearance : float
         Growth (0 for none).
-    quad_segs : int
-        Segments per quarter circle of the grown corners.
+    quad_segs : int, optional
+        None (default): each convex corner cut by one edge tangent to the clearance circle;
+        an int: rounded corners with that many segments per quarter circle (see
+        :func:`~igpath.geometry.inflation.inflate_polygon`).
 
     Returns
     -------

@@ -138,9 +138,10 @@ def test_wide_scenario_where_the_projection_scale_matters(method, model):
     assert genv.scale > 1 + 1e-4
     res = genv.plan(method, model=model)
     _check_guarantee(genv, res)
-    # The route is tight there: 1 cm allowance, ~1.5 cm for the edges' curvature (hull:
-    # tangent growth), and the polygon growth's radius 0.3 % larger than the clearance.
-    tight = 600.05 if model == "hull" else 600 * 1.003 + 0.05
+    # The route is tight there: 1 cm allowance, ~1.5 cm for the edges' curvature (hull: two
+    # tangent edges per right-angle corner); the polygon model cuts a corner by one tangent
+    # edge, whose ends lie up to 1 / cos(22.5°) farther out.
+    tight = 600.05 if model == "hull" else 600 / math.cos(math.pi / 8) + 0.05
     assert geodesic_clearance(genv, res.lonlat, 0)[0] < tight
 
 

@@ -98,7 +98,7 @@ def inflate_all(
     return [inflate_convex(h, clearance, arc_segments) for h in hulls]
 
 
-def inflate_polygon(union: shapely.Geometry, clearance: float, quad_segs: int = 4
+def inflate_polygon(union: shapely.Geometry, clearance: float, quad_segs: int | None = None
                     ) -> shapely.Geometry:
     """Return ``union`` (any polygons, holes too) grown so that its boundary keeps ``clearance``.
 
@@ -108,8 +108,10 @@ def inflate_polygon(union: shapely.Geometry, clearance: float, quad_segs: int = 
         The polygons, non-empty.
     clearance : float
         The safety threshold α, > 0.
-    quad_segs : int
-        Segments per quarter circle of the grown corners.
+    quad_segs : int, optional
+        None (the default): every convex corner is cut by one edge *tangent* to the circle of
+        radius α around it, as :func:`inflate_convex` does (GEOS's mitre join, limit 1).
+        An int: rounded corners instead, with that many segments per quarter circle.
 
     Returns
     -------
@@ -123,22 +125,27 @@ def inflate_polygon(union: shapely.Geometry, clearance: float, quad_segs: int = 
 
     Notes
     -----
-    GEOS buffers round corners with chords *inside* the circle of the buffer radius, and an
-    arc of angle φ gets round(φ / q) chords (q = π / (2 quad_segs)), so a chord spans at most
-    1.5 q. A buffer of radius α / cos(0.75 q) keeps every chord at least α from the polygon;
-    the result is checked, and grown further in the (unexpected) case it falls short.
+    Tangent corners keep every edge at exactly α (a path along a side keeps α, no more) and
+    add two vertices per convex corner; a corner vertex lies at most α / cos(τ / 4) from the
+    polygon (τ the corner's turn: 1.08 α at a right angle). Rounded corners: GEOS puts the
+    chords *inside* the circle of the buffer radius, and an arc of angle φ gets round(φ / q)
+    chords (q = π / (2 quad_segs)), so a chord spans at most 1.5 q; the radius is enlarged to
+    α / cos(0.75 q) (4.5 % with 4 segments), so the sides keep more than α. Either way the
+    result is checked, and grown further in the (unexpected) case it falls short.
 
     Examples
     --------
     >>> square = shapely.box(0, 0, 1, 1)
     >>> grown = inflate_polygon(square, 0.5)
-    >>> bool(shapely.distance(grown.boundary, square) >= 0.5)
-    True
+    >>> bool(shapely.distance(grown.boundary, square) >= 0.5), len(grown.geoms[0].exterior.coords)
+    (True, 9)
     """
     from ..navmesh.clusters import buffer_by_cluster, keeps_clear
 
-    step = math.pi / (2 * quad_segs)
-    radius = clearance / math.cos(0.75 * step) * (1 + 1e-9)
+    if quad_segs is None:
+        radius = clearance * (1 + 1e-9)
+    else:
+        radius = clearance / math.cos(0.75 * math.pi / (2 * quad_segs)) * (1 + 1e-9)
     for _ in range(8):
         # Part by part, unioned per cluster: the same set as one buffer, without merging
         # everything into one geometry (minutes at 1e5 parts).

@@ -29,7 +29,7 @@ import shapely
 from ..environment import Environment
 from ..errors import InvalidInputError
 from ..geometry.hull import convex_hull
-from ..geometry.inflation import DEFAULT_ARC_SEGMENTS, inflate_convex, inflate_polygon
+from ..geometry.inflation import inflate_convex, inflate_polygon
 from ..geometry.predicates import vector_cross
 from ..obstacles import ObstacleSet
 from ..options import ObstacleModel, Safety
@@ -45,12 +45,6 @@ EDGE_ALLOWANCE_M = 0.01
 #: Zone edges are split until each piece's curved image bows about this much (metres) off its
 #: chord; what is left (measured) is added to that zone's clearance.
 EDGE_PIECE_BOW_M = 0.01
-
-#: Segments per quarter circle of a grown zone polygon's rounded corners. GEOS's chords cut
-#: inside the circle, so the polygon growth enlarges its radius by 1 / cos(0.75·π / (2·n)):
-#: 4.5 % with the planar default (n = 4), 0.3 % with 16 — a route along a zone keeps its
-#: clearance within 0.3 % (a 100 m clearance: 100.3 m), at four times the corner vertices.
-_QUAD_SEGS = 16
 
 #: ``densify(ring) -> (xy, bulge)``: a lon/lat ring projected with its edges split, and how
 #: far the true edges may lie off the pieces' chords (metres).
@@ -151,9 +145,7 @@ def build_zone_model(model: ObstacleModel, zones: Sequence[NoFlyZone],
     alpha = min(map_clearance, default=global_clearance * scale + EDGE_ALLOWANCE_M)
     grown = [_grown(shape, map_clearance[z] - alpha)
              for shape, z in zip(shapes, part_zone, strict=True)]
-    env = Environment(grown, clearance=alpha, safety=Safety.INFLATE,
-                      arc_segments=_QUAD_SEGS // 2 if model is ObstacleModel.POLYGON
-                      else DEFAULT_ARC_SEGMENTS)
+    env = Environment(grown, clearance=alpha, safety=Safety.INFLATE)
     origin = env.workspace.origin
     parts_of: list[list[int]] = [[] for _ in zones]
     for p, z in enumerate(part_zone):
@@ -189,7 +181,7 @@ def _grown(shape: np.ndarray | shapely.Geometry, extra: float) -> np.ndarray | s
         return shape
     if isinstance(shape, np.ndarray):
         return inflate_convex(shape, extra)
-    return inflate_polygon(shape, extra, _QUAD_SEGS)
+    return inflate_polygon(shape, extra)  # tangent corners: every edge at exactly ``extra``
 
 
 def densify_ring(projection: LocalProjection, ring: np.ndarray) -> tuple[np.ndarray, float]:

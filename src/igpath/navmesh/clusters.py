@@ -63,7 +63,7 @@ def union_by_cluster(geoms: np.ndarray | list) -> shapely.Geometry:
     return shapely.multipolygons(_objects(out))
 
 
-def buffer_by_cluster(geom: shapely.Geometry, radius: float, quad_segs: int
+def buffer_by_cluster(geom: shapely.Geometry, radius: float, quad_segs: int | None = None
                       ) -> shapely.Geometry:
     """Return ``shapely.buffer(geom, radius, quad_segs=quad_segs)``, part by part.
 
@@ -73,15 +73,19 @@ def buffer_by_cluster(geom: shapely.Geometry, radius: float, quad_segs: int
         Polygonal.
     radius : float
         Growth (> 0).
-    quad_segs : int
-        Segments per quarter circle.
+    quad_segs : int or None
+        Segments per quarter circle; None for corners cut by one edge tangent to the circle
+        (a mitre join with limit 1).
 
     Returns
     -------
     shapely.Geometry
         A MultiPolygon of the grown parts, those that meet unioned.
     """
-    grown = shapely.buffer(_parts([geom]), radius, quad_segs=quad_segs)
+    if quad_segs is None:
+        grown = shapely.buffer(_parts([geom]), radius, join_style="mitre", mitre_limit=1.0)
+    else:
+        grown = shapely.buffer(_parts([geom]), radius, quad_segs=quad_segs)
     return union_by_cluster(grown)
 
 
