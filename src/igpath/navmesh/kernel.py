@@ -2,40 +2,30 @@
 
 State (``st``): node pool ``nodes_f`` (f), ``nodes_i`` (root, lo vertex, hi vertex,
 triangle, entry edge; triangle -1 is a goal node, -2 a fan across a pinch), ``nodes_p`` (lo
-and hi points), an array binary heap, root pool ``roots_f`` (x, y, g) and ``roots_i`` (vertex,
+and hi points), an array binary heap of node ids (``heap``, with their f in ``heap_f``, the
+state's last array), root pool ``roots_f`` (x, y, g) and ``roots_i`` (vertex,
 parent), the per-vertex best g with its query stamp and tie count, and the counters. Mesh
 (``ms``): vertices, triangles, free adjacency and its edge index, corner flags, free-wedge
 boundary neighbours, pinch index and the fans around pinch vertices. ``q``: goal x, y and the
 tolerance.
 
-Every function is plain Python that numba compiles (``cache=True``, no fast-math, so both
-give identical results) when it is installed and ``IGPATH_NO_NUMBA`` is not set.
+Every function is plain Python that numba compiles (see :mod:`igpath.navmesh.jit`: no
+fast-math, so both give identical results) when it is installed and ``IGPATH_NO_NUMBA`` is
+not set. The open list is :mod:`igpath.navmesh.heap`.
 """
 
 from __future__ import annotations
 
 import math
-import os
-from collections.abc import Callable
 
 import numpy as np
 
+from .heap import heap_pop as _heap_pop
+from .heap import heap_push as _heap_push
+from .jit import JIT
+from .jit import kernel as _kernel
+
 __all__ = ["JIT"]
-
-try:  # numba is optional: the kernel below is plain Python that numba can compile
-    if os.environ.get("IGPATH_NO_NUMBA", "") not in ("", "0"):
-        raise ImportError("disabled by IGPATH_NO_NUMBA")
-    from numba import njit as _njit
-
-    JIT = True
-
-    def _kernel(f: Callable) -> Callable:
-        return _njit(cache=True, nogil=True)(f)
-except ImportError:
-    JIT = False
-
-    def _kernel(f: Callable) -> Callable:
-        return f
 
 #: Relative tolerance of the root pruning: a root reached this much worse than its best is
 #: dropped; within it both are kept (rounding must not discard the only valid one).
@@ -48,56 +38,13 @@ _POPS_PER_CALL = 4096
 # Kernel status codes.
 _EXHAUSTED, _FOUND, _PAUSED, _FULL = 0, 1, 2, 3
 # Counter slots.
-_NODES, _HEAP, _ROOTS, _POPPED, _GENERATED, _QID, _FOUND_ROOT = range(7)
+_NODES, _HEAP, _ROOTS, _POPPED, _GENERATED, _QID, _FOUND_ROOT, _PRUNED = range(8)
 
 
 # -- the kernel --------------------------------------------------------------------------------
 @_kernel
 def _orient(ax: float, ay: float, bx: float, by: float, px: float, py: float) -> float:
     return (bx - ax) * (py - ay) - (by - ay) * (px - ax)
-
-
-@_kernel
-def _less(nodes_f: np.ndarray, a: int, b: int) -> bool:
-    fa, fb = nodes_f[a], nodes_f[b]
-    return fa < fb or (fa == fb and a < b)
-
-
-@_kernel
-def _heap_push(heap: np.ndarray, cnt: np.ndarray, nodes_f: np.ndarray, node: int) -> None:
-    i = cnt[1]
-    cnt[1] = i + 1
-    heap[i] = node
-    while i > 0:
-        parent = (i - 1) // 2
-        if _less(nodes_f, heap[i], heap[parent]):
-            heap[i], heap[parent] = heap[parent], heap[i]
-            i = parent
-        else:
-            break
-
-
-@_kernel
-def _heap_pop(heap: np.ndarray, cnt: np.ndarray, nodes_f: np.ndarray) -> int:
-    top = heap[0]
-    size = cnt[1] - 1
-    cnt[1] = size
-    if size > 0:
-        heap[0] = heap[size]
-        i = 0
-        while True:
-            left = 2 * i + 1
-            if left >= size:
-                break
-            child = left
-            if left + 1 < size and _less(nodes_f, heap[left + 1], heap[left]):
-                child = left + 1
-            if _less(nodes_f, heap[child], heap[i]):
-                heap[i], heap[child] = heap[child], heap[i]
-                i = child
-            else:
-                break
-    return top
 
 
 @_kernel
@@ -155,8 +102,7 @@ def _push(root: int, t: int, e: int, lox: float, loy: float, hix: float, hiy: fl
     if n < 0:
         return
     k = adj_edge[t, e]
-    nodes_f, nodes_i, nodes_p, heap, roots_f, roots_i, cnt = (
-        st[0], st[1], st[2], st[3], st[4], st[5], st[9])
+    nodes_f, nodes_i, nodes_p, roots_f, roots_i, cnt = st[0], st[1], st[2], st[4], st[5], st[9]
     h = _heuristic(roots_f[root, 0], roots_f[root, 1], roots_i[root, 0], n, k, lox, loy,
                    hix, hiy, q[0], q[1], xy, tri)
     node = cnt[0]
@@ -166,19 +112,17 @@ def _push(root: int, t: int, e: int, lox: float, loy: float, hix: float, hiy: fl
     nodes_i[node, 0], nodes_i[node, 1], nodes_i[node, 2] = root, lo_v, hi_v
     nodes_i[node, 3], nodes_i[node, 4] = n, k
     nodes_p[node, 0], nodes_p[node, 1], nodes_p[node, 2], nodes_p[node, 3] = lox, loy, hix, hiy
-    _heap_push(heap, cnt, nodes_f, node)
 
 
 @_kernel
 def _push_goal(root: int, st: tuple, q: np.ndarray) -> None:
     """Queue the goal, reached straight from ``root``."""
-    nodes_f, nodes_i, heap, roots_f, cnt = st[0], st[1], st[3], st[4], st[9]
+    nodes_f, nodes_i, roots_f, cnt = st[0], st[1], st[4], st[9]
     node = cnt[0]
     cnt[0] = node + 1
     nodes_f[node] = roots_f[root, 2] + math.hypot(q[0] - roots_f[root, 0],
                                                   q[1] - roots_f[root, 1])
     nodes_i[node, 0], nodes_i[node, 3] = root, -1
-    _heap_push(heap, cnt, nodes_f, node)
 
 
 @_kernel
@@ -247,7 +191,7 @@ def _bend(root: int, vertex: int, t: int, ms: tuple, st: tuple, q: np.ndarray,
     if new >= 0 and p >= 0:
         # Queue the other fans as nodes of their own (expanded when popped), so that one
         # expansion stays bounded even along a chain of pinches.
-        nodes_f, nodes_i, heap, roots_f, cnt = st[0], st[1], st[3], st[4], st[9]
+        nodes_f, nodes_i, roots_f, cnt = st[0], st[1], st[4], st[9]
         for f in range(fan_ptr[p], fan_ptr[p + 1]):
             if not _in(t, fan_tris[fan_tri_ptr[f]:fan_tri_ptr[f + 1]]):
                 node = cnt[0]
@@ -256,7 +200,6 @@ def _bend(root: int, vertex: int, t: int, ms: tuple, st: tuple, q: np.ndarray,
                                                              q[1] - roots_f[new, 1])
                 nodes_i[node, 0], nodes_i[node, 1] = new, vertex
                 nodes_i[node, 3], nodes_i[node, 4] = -2, f
-                _heap_push(heap, cnt, nodes_f, node)
     return new
 
 
@@ -435,30 +378,60 @@ def _expand(node: int, ms: tuple, st: tuple, q: np.ndarray, goal_tris: np.ndarra
 
 
 @_kernel
+def _queue(st: tuple, first: int) -> None:
+    """Put the nodes made since ``first`` on the heap."""
+    nodes_f, heap, heap_f, cnt = st[0], st[3], st[10], st[9]
+    for node in range(first, cnt[0]):
+        _heap_push(heap, heap_f, cnt, node, nodes_f[node])
+
+
+@_kernel
+def _pruned(node: int, st: tuple) -> bool:
+    """Whether the node's root was since reached more cheaply (root-level pruning)."""
+    nodes_i, roots_f, roots_i, best, stamp, cnt = st[1], st[4], st[5], st[6], st[7], st[9]
+    root = nodes_i[node, 0]
+    rv = roots_i[root, 0]
+    return rv >= 0 and stamp[rv] == cnt[5] and roots_f[root, 2] > best[rv] * (1 + 1e-12)
+
+
+@_kernel
 def _run(ms: tuple, st: tuple, q: np.ndarray, goal_tris: np.ndarray, max_pops: int,
          margin: int) -> int:
-    """Pop up to ``max_pops`` nodes; return a status (and the goal's root in cnt[6])."""
-    nodes_f, nodes_i, heap, roots_f, roots_i, best, stamp, cnt = (
-        st[0], st[1], st[3], st[4], st[5], st[6], st[7], st[9])
+    """Pop up to ``max_pops`` nodes; return a status (and the goal's root in cnt[6]).
+
+    Intermediate pruning (Cui et al., section 5): an interval node whose single successor
+    interval would be popped next anyway (its f is no higher than the heap's top) hands it
+    on at once, without heap traffic, so the expansion order stays A*'s (up to f ties);
+    branching expansions, goals and fans go through the heap.
+    """
+    nodes_i, heap, heap_f, roots_f, cnt = st[1], st[3], st[10], st[4], st[9]
     for _ in range(max_pops):
         if cnt[1] == 0:
             return 0
-        if cnt[0] + margin > len(nodes_f) or cnt[2] + margin > len(roots_f):
+        if cnt[0] + margin > len(st[0]) or cnt[2] + margin > len(roots_f):
             return 3
-        node = _heap_pop(heap, cnt, nodes_f)
-        cnt[3] += 1
-        root = nodes_i[node, 0]
-        rv = roots_i[root, 0]
-        if rv >= 0 and stamp[rv] == cnt[5] and roots_f[root, 2] > best[rv] * (1 + 1e-12):
-            continue
-        kind = nodes_i[node, 3]
-        if kind == -1:
-            cnt[6] = root
-            return 1
-        if kind == -2:  # a fan across a pinch vertex, seen whole from it
-            fan_tri_ptr, fan_tris, f = ms[8], ms[9], nodes_i[node, 4]
-            _expand_from_point(root, fan_tris[fan_tri_ptr[f]:fan_tri_ptr[f + 1]],
-                               nodes_i[node, 1], ms, st, q, goal_tris)
-        else:
-            _expand(node, ms, st, q, goal_tris)
+        node = _heap_pop(heap, heap_f, cnt)
+        while True:
+            cnt[3] += 1
+            if _pruned(node, st):
+                cnt[7] += 1  # _PRUNED
+                break
+            kind = nodes_i[node, 3]
+            if kind == -1:
+                cnt[6] = nodes_i[node, 0]
+                return 1
+            first = cnt[0]
+            if kind == -2:  # a fan across a pinch vertex, seen whole from it
+                fan_tri_ptr, fan_tris, f = ms[8], ms[9], nodes_i[node, 4]
+                _expand_from_point(nodes_i[node, 0], fan_tris[fan_tri_ptr[f]:fan_tri_ptr[f + 1]],
+                                   nodes_i[node, 1], ms, st, q, goal_tris)
+            else:
+                _expand(node, ms, st, q, goal_tris)
+            if (cnt[0] == first + 1 and nodes_i[first, 3] >= 0
+                    and (cnt[1] == 0 or st[0][first] <= heap_f[0])
+                    and cnt[0] + margin <= len(st[0]) and cnt[2] + margin <= len(roots_f)):
+                node = first  # a single successor interval: expand it now
+                continue
+            _queue(st, first)
+            break
     return 2

@@ -153,15 +153,6 @@ def _unique_points(coords: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return s[new], inverse
 
 
-def _unique_edges(u: np.ndarray, v: np.ndarray, n: int) -> np.ndarray:
-    """Return the distinct rows of ``[u, v]`` (points < ``n``), sorted as ``np.unique(axis=0)``.
-
-    One integer key per edge: a 1-D sort, several times faster than a row-wise unique.
-    """
-    key = np.unique(u.astype(np.int64) * n + v)
-    return np.column_stack([key // n, key % n]).astype(np.intp)
-
-
 def _ring_edges(ring: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Return (from, to) point positions of every ring edge (each ring closed)."""
     n = len(ring)
@@ -274,8 +265,10 @@ def build_navmesh(geoms: np.ndarray, box: tuple[float, float, float, float]) -> 
     frm, to = _ring_edges(ring)
     u, v = index[frm], index[to]
     keep = u != v
-    edges = _unique_edges(np.minimum(u[keep], v[keep]), np.maximum(u[keep], v[keep]),
-                          len(points))
+    u, v = np.minimum(u[keep], v[keep]), np.maximum(u[keep], v[keep])
+    # Distinct edges, sorted by (u, v): one int64 key each (np.unique on rows is ~10x slower).
+    key = np.unique(u.astype(np.int64) * len(points) + v)
+    edges = np.column_stack([key // len(points), key % len(points)])
     xy, tri, nb, depth = _triangulate(points, edges)
     free = depth % 2 == 1
     adjacent = np.where(nb >= 0, nb, 0)

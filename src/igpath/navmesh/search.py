@@ -23,7 +23,8 @@ the exact check has the last word, and a rejected goal node just lets the search
 The kernel (:mod:`igpath.navmesh.kernel`) works on flat NumPy arrays (struct-of-arrays node
 and root pools, an array binary heap), so the same code runs compiled by numba when it is
 installed and as plain Python otherwise, with identical results (numba keeps IEEE semantics:
-no fast-math).
+no fast-math). A mesh keeps its last query's pools for the next one. A single successor
+interval that would be popped next anyway is expanded at once (intermediate pruning).
 ``IGPATH_NO_NUMBA=1`` forces the plain-Python path.
 """
 
@@ -44,15 +45,21 @@ from .kernel import (
     _PAUSED,
     _POPPED,
     _POPS_PER_CALL,
+    _PRUNED,
     _QID,
     _ROOTS,
     JIT,
     _expand_from_point,
+    _queue,
     _run,
 )
 from .mesh import NavMesh
 
 __all__ = ["SearchMesh", "SearchResult", "polyanya", "JIT"]
+
+#: The largest node pool a mesh keeps for its next query (~96 bytes a node with its heap
+#: slot and a root per node at most).
+_KEEP_NODES = 1 << 22
 
 
 @dataclass
@@ -66,6 +73,9 @@ class SearchMesh:
     stamp: np.ndarray
     ties: np.ndarray
     queries: int = 0
+    #: The node and root pools of the last query, kept for the next one (the same size or
+    #: larger is needed again: reusing them saves the doubling copies and fresh pages).
+    pools: tuple | None = field(default=None, repr=False)
 
     @classmethod
     def from_mesh(cls, mesh: NavMesh) -> SearchMesh:
@@ -114,9 +124,19 @@ def _new_state(sm: SearchMesh, nodes: int, roots: int) -> tuple:
     sm.queries += 1
     cnt = np.zeros(8, dtype=np.int64)
     cnt[_QID] = sm.queries
-    return (np.empty(nodes), np.empty((nodes, 5), dtype=np.int64), np.empty((nodes, 4)),
-            np.empty(nodes, dtype=np.int64), np.empty((roots, 3)),
-            np.empty((roots, 2), dtype=np.int64), sm.best, sm.stamp, sm.ties, cnt)
+    kept = sm.pools
+    if kept is not None and len(kept[0]) >= nodes and len(kept[4]) >= roots:
+        pools = kept
+    else:
+        pools = (np.empty(nodes), np.empty((nodes, 5), dtype=np.int64), np.empty((nodes, 4)),
+                 np.empty(nodes, dtype=np.int64), np.empty((roots, 3)),
+                 np.empty((roots, 2), dtype=np.int64), np.empty(nodes))
+    return (*pools[:6], sm.best, sm.stamp, sm.ties, cnt, pools[6])
+
+
+def _keep_pools(sm: SearchMesh, st: tuple) -> None:
+    # Up to ~400 MB stay held between queries; a larger search's pools are let go.
+    sm.pools = (*st[:6], st[10]) if len(st[0]) <= _KEEP_NODES else None
 
 
 def _grown(st: tuple) -> tuple:
@@ -127,7 +147,7 @@ def _grown(st: tuple) -> tuple:
         return out
 
     return (bigger(st[0]), bigger(st[1]), bigger(st[2]), bigger(st[3]), bigger(st[4]),
-            bigger(st[5]), *st[6:])
+            bigger(st[5]), *st[6:10], bigger(st[10]))
 
 
 def _path_of(st: tuple, root: int, goal: tuple) -> list:
@@ -182,6 +202,7 @@ def polyanya(sm: SearchMesh, start: tuple, goal: tuple, start_tris: list, goal_t
         sm.ties[start_vertex] = 0
     _expand_from_point(0, np.asarray(start_tris, dtype=np.int64), start_vertex, sm.mesh, st,
                        q, g_tris)
+    _queue(st, 0)
     checked: dict[int, bool] = {0: True}
     rejected = 0
     while True:
@@ -196,9 +217,11 @@ def polyanya(sm: SearchMesh, start: tuple, goal: tuple, start_tris: list, goal_t
         if status == _PAUSED:
             continue
         if status == _EXHAUSTED:
+            _keep_pools(sm, st)
             return SearchResult(None, _stats(st, rejected))
         root = int(st[9][_FOUND_ROOT])
         if _legs_free(st, root, goal, leg_free, checked):
+            _keep_pools(sm, st)
             return SearchResult(_path_of(st, root, goal), _stats(st, rejected))
         rejected += 1
 
@@ -225,4 +248,5 @@ def _legs_free(st: tuple, root: int, goal: tuple, leg_free: Callable, checked: d
 def _stats(st: tuple, rejected: int) -> dict:
     cnt = st[9]
     return {"expanded": int(cnt[_POPPED]), "generated": int(cnt[_GENERATED]),
-            "roots": int(cnt[_ROOTS]), "rejected_goals": rejected, "jit": JIT}
+            "roots": int(cnt[_ROOTS]), "pruned": int(cnt[_PRUNED]), "rejected_goals": rejected,
+            "jit": JIT}
