@@ -257,9 +257,10 @@ def build_navmesh(geoms: np.ndarray, box: tuple[float, float, float, float]) -> 
     xmin, ymin, xmax, ymax = box
     coords, ring = obstacle_rings(geoms)
     corners = np.array([[xmin, ymin], [xmax, ymin], [xmax, ymax], [xmin, ymax]])
-    ring = np.r_[ring + 1, np.zeros(4, dtype=np.intp)] if len(ring) else np.zeros(4, np.intp)
-    order = np.argsort(ring, kind="stable")
-    all_xy, ring = np.concatenate([coords, corners])[order], ring[order]
+    # The box is ring 0, ahead of the obstacles' rings: the points are in ring order as they
+    # come, no sort needed.
+    all_xy = np.concatenate([corners, coords])
+    ring = np.r_[np.zeros(4, dtype=np.intp), ring + 1]
     points, index = _unique_points(all_xy)
     frm, to = _ring_edges(ring)
     u, v = index[frm], index[to]
