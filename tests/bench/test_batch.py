@@ -41,3 +41,9 @@ def test_summary_verdict_follows_the_bars():
     assert summary_table(rows(1.0, 1.05, 0.55), 2)[1] is True
     assert summary_table(rows(1.0, 1.2, 0.6), 2)[1] is False  # 20 % overhead
     assert summary_table(rows(1.0, 1.0, 0.7), 2)[1] is False  # 1.43x
+    # Ratios are taken within a round: a round where the machine ran twice as slow for
+    # every configuration does not move them.
+    drifting = rows(1.0, 1.05, 0.55) + [dict(r, round=1, per_query_ms=2 * r["per_query_ms"])
+                                        for r in rows(1.0, 1.05, 0.55)]
+    table, met = summary_table(drifting, 2)
+    assert met is True and "1.91x" in table and "+5.0%" in table

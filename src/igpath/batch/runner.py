@@ -28,8 +28,9 @@ if TYPE_CHECKING:
 
 __all__ = ["plan_many", "plan_to_file", "BatchSummary", "make_recipe", "make_backend"]
 
-#: Largest chunk of queries sent to a worker at once.
-MAX_CHUNK = 64
+#: Largest chunk of queries sent to a worker at once (~0.1 s of igp queries on a small map:
+#: fewer round trips to the writer, still a fine-grained Ctrl-C and progress bar).
+MAX_CHUNK = 256
 
 
 @dataclass

@@ -4,9 +4,11 @@ One seeded dense 40×40 map (the paper's, :func:`igpath.bench.paper.make_environ
 random queries on it, every end point outside the grown obstacles, so every row is planned.
 The queries are split into rounds; in each round the same queries are planned three ways,
 side by side: ``env.plan`` in a loop (the baseline), then :func:`igpath.batch.plan_to_file`
-to a CSV with each worker count. A round's times include starting the pool and writing the
-file. Reported: rows per second (median over rounds), the speed-up of each worker count over
-one worker, and the overhead per query of the one-worker batch against the loop.
+to a CSV with each worker count, each round starting with another of them. A round's times
+include starting the pool and writing the file. Reported: rows per second (median over
+rounds); the speed-up of each worker count over one worker and the overhead per query of the
+one-worker batch against the loop, both as the median over rounds of the ratio within a
+round (the speed of these VMs drifts over seconds).
 
 Bars (on a 2-core machine): 2 workers at least 1.7× one worker; overhead at most 10 % of the
 query time. The command exits 1 when a bar is missed.
@@ -112,7 +114,7 @@ def run_batch_bench(out: str | Path, *, quick: bool = False, queries: int | None
     queries : int, optional
         Queries in all (default 100,000; 1,200 when quick).
     rounds : int, optional
-        Rounds the queries are split into (default 5; 2 when quick).
+        Rounds the queries are split into (default 10; 2 when quick).
     workers : tuple of int, optional
         Worker counts (default 1, 2 and every core count above, up to 8).
     seed : int
@@ -128,7 +130,7 @@ def run_batch_bench(out: str | Path, *, quick: bool = False, queries: int | None
     from ..batch.local import default_workers
     from .paper import environment_specs, make_environment
 
-    folder, rounds = prepare_run(out, rounds, 2 if quick else 5)
+    folder, rounds = prepare_run(out, rounds, 2 if quick else 10)
     load_at_start = " ".join(f"{v:.2f}" for v in os.getloadavg()) \
         if hasattr(os, "getloadavg") else "n/a"
     total = queries if queries is not None else (1200 if quick else 100_000)
@@ -144,7 +146,10 @@ def run_batch_bench(out: str | Path, *, quick: bool = False, queries: int | None
         if not part:
             break
         configs = [("loop", 0)] + [(f"batch-{w}", w) for w in counts]
-        for name, w in configs:
+        # Each round starts with another configuration: none is always first (these VMs'
+        # speed drifts over seconds), and the ratios below are taken within a round.
+        shift = r % len(configs)
+        for name, w in configs[shift:] + configs[:shift]:
             if name == "loop":
                 seconds, cpu, ok = _loop(env, part)
             else:
@@ -208,7 +213,6 @@ def summary_table(rows: list[dict], cores: int) -> tuple[str, bool]:
                  for c, rs in configs.items()}
     cpu = {c: statistics.median(_num(x.get("cpu_ms_per_query")) for x in rs)
            for c, rs in configs.items()}
-    one = rate.get("batch-1", math.nan)
     # Overhead per round (same queries, one after the other), then the median.
     rounds = {int(r["round"]) for r in rows}
     overheads = []
@@ -217,6 +221,7 @@ def summary_table(rows: list[dict], cores: int) -> tuple[str, bool]:
         if "loop" in by and "batch-1" in by:
             overheads.append(by["batch-1"] / by["loop"] - 1.0)
     overhead = statistics.median(overheads) if overheads else math.nan
+    speedups = _paired_speedups(rows)
     lines = ["| run | workers | rows/s | ms per query (wall) | CPU ms per query (all "
              "processes) | speed-up vs 1 worker | note |",
              "|---|---|---|---|---|---|---|"]
@@ -231,16 +236,28 @@ def summary_table(rows: list[dict], cores: int) -> tuple[str, bool]:
             note = f"bar >= {SPEEDUP_BAR}x"
         elif w > cores:
             note = f"more workers than the {cores} cores"
-        speedup = rate[c] / one if c != "loop" else math.nan
+        speedup = speedups.get(c, math.nan)
         lines.append(f"| {c} | {w or '–'} | {rate[c]:,.0f} | {per_query[c]:.3f} | "
                      f"{cpu[c]:.3f} | {'–' if math.isnan(speedup) else f'{speedup:.2f}x'} | "
                      f"{note} |")
-    two = rate.get("batch-2", math.nan) / one
+    two = speedups.get("batch-2", math.nan)
     met = bool(two >= SPEEDUP_BAR and overhead <= OVERHEAD_BAR)
     verdict = (f"2 workers: {two:.2f}x one worker ({'ok' if two >= SPEEDUP_BAR else 'MISSED'}, "
                f"bar {SPEEDUP_BAR}x); overhead per query {overhead:+.1%} "
                f"({'ok' if overhead <= OVERHEAD_BAR else 'MISSED'}, bar {OVERHEAD_BAR:.0%})")
     return "\n".join(lines) + "\n\n" + verdict, met
+
+
+def _paired_speedups(rows: list[dict]) -> dict[str, float]:
+    """Return, per batch configuration, the median over rounds of its speed-up over batch-1."""
+    ratios: dict[str, list[float]] = {}
+    for k in sorted({int(r["round"]) for r in rows}):
+        by = {str(r["config"]): float(r["per_query_ms"]) for r in rows
+              if int(r["round"]) == k}
+        for c, ms in by.items():
+            if c != "loop" and "batch-1" in by and ms > 0:
+                ratios.setdefault(c, []).append(by["batch-1"] / ms)
+    return {c: statistics.median(v) for c, v in ratios.items()}
 
 
 def _cmd_bench_batch(args: argparse.Namespace) -> int:
@@ -276,7 +293,7 @@ def add_batch_bench_parser(sub: argparse._SubParsersAction) -> argparse.Argument
     b.add_argument("--queries", type=_positive_int, default=None,
                    help="queries in all (default 100,000; 1,200 with --quick)")
     b.add_argument("--rounds", type=_positive_int, default=None,
-                   help="rounds, each planned every way side by side (default 5)")
+                   help="rounds, each planned every way side by side (default 10)")
     b.add_argument("--workers", type=_positive_int, action="append", metavar="N",
                    help="a worker count to run (repeatable; default 1, 2 and up to the cores)")
     b.add_argument("--seed", type=int, default=1)
