@@ -190,3 +190,20 @@ def test_a_batch_that_cannot_start_leaves_an_existing_file_untouched(dense_env, 
     with pytest.raises(igpath.InvalidInputError, match="cannot connect"):
         plan_to_file(dense_env, random_queries(5), out, scheduler="tcp://127.0.0.1:9")
     assert out.read_text() == "precious\n"
+
+
+def test_default_method_is_what_igpath_plan_flies():
+    from pathlib import Path
+
+    from igpath.io.geoenv import GeoEnvironment
+    from igpath.io.geojson import read_geojson
+
+    zones = read_geojson(Path(__file__).parents[2] / "examples" / "heathrow-illustrative.geojson")
+    assert make_recipe(zones).settings.method == "polyanya"  # the zones' exact shapes
+    plane = igpath.Environment([[(2, -1), (4, -1), (4, 1), (2, 1)]], clearance=0.0)
+    assert make_recipe(plane).settings.method == "igp"
+    start, goal = (-0.5060, 51.4720), (-0.4180, 51.4715)
+    row = next(iter(plan_many(zones, [("a", start, goal)], workers=1, clearance=30.0)))
+    direct = GeoEnvironment(zones, 30.0, start=start, goal=goal).plan()
+    assert row.status == "success" and row.length == direct.result.length
+    np.testing.assert_array_equal(row.path, direct.lonlat)

@@ -91,8 +91,7 @@ def _cmd_batch(args: argparse.Namespace) -> int:
         env, geo_clearance = _load(args)
         check_results_path(args.out, geo_clearance is not None)
         # GeoJSON zones: their exact shapes by polyanya unless asked otherwise (as igpath plan)
-        method = args.method or ("polyanya" if geo_clearance is not None else "igp")
-        summary = plan_to_file(env, args.queries, args.out, method, workers=args.workers,
+        summary = plan_to_file(env, args.queries, args.out, args.method, workers=args.workers,
                                scheduler=args.scheduler, resume=args.resume,
                                progress=progress, model=args.model,
                                time_limit=args.time_limit, clearance=geo_clearance,

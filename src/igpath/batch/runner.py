@@ -69,7 +69,7 @@ class BatchSummary:
         return self.written / self.seconds if self.seconds > 0 else math.nan
 
 
-def make_recipe(env: Any, method: str = "igp", *, model: str | None = None,
+def make_recipe(env: Any, method: str | None = None, *, model: str | None = None,
                 time_limit: float | None = None, clearance: float | None = None,
                 **options: Any) -> Recipe:
     """Check the plan settings against ``env`` and return the recipe workers build from.
@@ -79,7 +79,10 @@ def make_recipe(env: Any, method: str = "igp", *, model: str | None = None,
     env : Environment, Environment3D or GeoScenario
         A planar environment, prisms in 3-D (queries from (x, y, z) to (x, y, z)), or
         geographic no-fly zones (then ``clearance`` in metres, default 0.5).
-    method, model, time_limit, **options
+    method : str, optional
+        The planner; default what ``igpath plan`` flies for this input: ``"igp"`` in the
+        plane and in 3-D, ``"polyanya"`` (the zones' exact shapes) for geographic zones.
+    model, time_limit, **options
         As for :meth:`igpath.Environment.plan` (:meth:`igpath.Environment3D.plan`: also
         ``"layered"``, ``climb_cost`` and ``descent_cost``).
     clearance : float, optional
@@ -101,6 +104,8 @@ def make_recipe(env: Any, method: str = "igp", *, model: str | None = None,
     from ..planning.registry import planner_class
     from ..threed.front import Environment3D
 
+    if method is None:  # what igpath plan flies for this input
+        method = "polyanya" if isinstance(env, GeoScenario) else "igp"
     given = {"time_limit": time_limit} | ({} if model is None else {"model": model})
     query = QueryOptions.from_mapping(given)  # the one conversion every entry point uses
     settings = PlanSettings(method, None if model is None else query.model.value,
@@ -181,7 +186,7 @@ def _chunk_size(count: int, workers: int) -> int:
     return max(1, min(MAX_CHUNK, math.ceil(count / (max(workers, 1) * 4))))
 
 
-def plan_many(env: Any, queries: Any, method: str = "igp", *, workers: int | None = None,
+def plan_many(env: Any, queries: Any, method: str | None = None, *, workers: int | None = None,
               scheduler: str | None = None, model: str | None = None,
               time_limit: float | None = None, clearance: float | None = None,
               **options: Any) -> Iterator[BatchRow]:
@@ -195,8 +200,8 @@ def plan_many(env: Any, queries: Any, method: str = "igp", *, workers: int | Non
     queries : path-like, QueryTable or iterable
         A ``.csv``/``.parquet`` query file, or :class:`~igpath.batch.Query` objects, or
         ``(id, start, goal)`` tuples. Ids must be unique.
-    method : str
-        The planner.
+    method : str, optional
+        The planner (default: as :func:`make_recipe`).
     workers : int, optional
         Worker processes (default: every core).
     scheduler : str, optional
@@ -257,7 +262,8 @@ def _sigint_deferred() -> Iterator[None]:
             raise KeyboardInterrupt
 
 
-def plan_to_file(env: Any, queries: Any, out: str | os.PathLike[str], method: str = "igp", *,
+def plan_to_file(env: Any, queries: Any, out: str | os.PathLike[str],
+                 method: str | None = None, *,
                  workers: int | None = None, scheduler: str | None = None,
                  resume: bool = False, progress: Any = None, model: str | None = None,
                  time_limit: float | None = None, clearance: float | None = None,
