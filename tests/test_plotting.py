@@ -51,6 +51,36 @@ def test_plot_environment_only():
     plt.close(ax.figure)
 
 
+U_SHAPE = [(0, 0), (6, 0), (6, 6), (4, 6), (4, 2), (2, 2), (2, 6), (0, 6)]
+RING = shapely.box(10, 0, 16, 6).difference(shapely.box(12, 2, 14, 4))
+
+
+def _patch_area(patch):
+    # The filled area of a patch's path, holes subtracted (its rings are drawn even-odd).
+    polys = [shapely.Polygon(p) for p in patch.get_path().to_polygons() if len(p) >= 3]
+    area = 0.0
+    for p in polys:
+        inside = sum(1 for q in polys if q is not p and q.contains(p))
+        area += -p.area if inside % 2 else p.area
+    return area
+
+
+def test_plot_in_the_polygon_model_draws_notches_and_holes():
+    env = igpath.Environment([U_SHAPE, RING], clearance=0.25, bounds=(-2, -2, 18, 8))
+    res = env.plan((3, 5), (17, 7), "visgraph", model="polygon")  # from inside the notch
+    assert res.success
+    ax = plot(env, res, model="polygon")
+    filled = [p for p in ax.patches if p.get_facecolor()[3] > 0]
+    outlines = [p for p in ax.patches if p.get_facecolor()[3] == 0]
+    assert len(filled) == 2 and len(outlines) == 2  # the two polygons and their growth
+    areas = sorted(_patch_area(p) for p in filled)
+    assert areas == [shapely.Polygon(U_SHAPE).area, RING.area]  # notch and hole left open
+    hull_ax = plot(env, model="hull")
+    assert sorted(_patch_area(p) for p in hull_ax.patches if p.get_facecolor()[3] > 0) == [
+        36.0, 36.0]  # the convex covers fill the notch and the hole
+    plt.close("all")
+
+
 def test_unknown_figure_format_is_an_input_error(tmp_path):
     import pytest
 
@@ -78,6 +108,22 @@ def test_plot_3d_draws_a_plan_and_a_side_view(tmp_path):
     out = tmp_path / "threed.png"
     save_figure(ax, str(out))
     assert out.stat().st_size > 1000
+
+
+def test_plot_3d_in_the_polygon_model_draws_real_footprints():
+    from igpath import Environment3D, Prism
+    from igpath.plotting import plot_3d
+
+    env = Environment3D([Prism(U_SHAPE, top=10), Prism(RING, bottom=20, top=40)],
+                        band=(0, 60), clearance=0.25)
+    res = env.plan((3, 5, 5), (17, 7, 5), "layered", model="polygon")
+    assert res.success
+    plan, _ = plot_3d(env, res, model="polygon").figure.axes
+    assert sorted(round(_patch_area(p), 9) for p in plan.patches) == [
+        shapely.Polygon(U_SHAPE).area, RING.area]
+    plan, _ = plot_3d(env, model="hull").figure.axes
+    assert sorted(round(_patch_area(p), 9) for p in plan.patches) == [36.0, 36.0]
+    plt.close("all")
 
 
 def test_geographic_figures_come_from_the_same_module():

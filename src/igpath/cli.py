@@ -145,7 +145,8 @@ def _cmd_plan(args: argparse.Namespace) -> int:
         from .plotting import plot, save_figure
 
         save_figure(plot(env, results, start=scenario.start, goal=scenario.goals[0],
-                         title=f"{args.method}, clearance {clearance:g}"), args.plot)
+                         title=f"{args.method}, clearance {clearance:g}", model=args.model),
+                    args.plot)
     return 0 if ok else 1
 
 

@@ -21,7 +21,7 @@ if TYPE_CHECKING:
     from .threed.front import Environment3D
 
 __all__ = ["plot", "plot_3d", "plot_geo", "save_figure", "figure_format", "draw_covers",
-           "draw_obstacles", "mark_endpoints", "finish_axes"]
+           "draw_obstacles", "draw_shapes", "mark_endpoints", "finish_axes"]
 
 # Colour, line style and width per method; the exact path is drawn thin and dashed so the
 # paths that coincide with it stay visible.
@@ -47,6 +47,32 @@ def draw_obstacles(ax: Axes, rings: Sequence[np.ndarray], *, facecolor: str = "0
     for ring in rings:
         ax.add_patch(Patch(ring, closed=True, facecolor=facecolor, edgecolor=edgecolor,
                            linewidth=0.8, alpha=alpha))
+
+
+def draw_shapes(ax: Axes, geoms: Sequence[Any], *, facecolor: str = "0.8",
+                edgecolor: str = "0.3", alpha: float = 1.0, linestyle: str = "-") -> None:
+    """Draw shapely polygons with their holes (``facecolor="none"``: outlines only)."""
+    from matplotlib.patches import PathPatch
+    from matplotlib.path import Path as MplPath
+
+    for geom in geoms:
+        for part in getattr(geom, "geoms", [geom]):
+            rings = [part.exterior, *part.interiors]
+            verts = np.concatenate([np.asarray(r.coords)[:, :2] for r in rings])
+            codes = np.concatenate([[MplPath.MOVETO] + [MplPath.LINETO] * (len(r.coords) - 2)
+                                    + [MplPath.CLOSEPOLY] for r in rings])
+            ax.add_patch(PathPatch(MplPath(verts, codes), facecolor=facecolor,
+                                   edgecolor=edgecolor, linewidth=0.8, alpha=alpha,
+                                   linestyle=linestyle))
+
+
+def _world_shapes(env: Environment, model: Any, grown: bool) -> list[Any]:
+    """Return the polygon model's obstacles (or their growth) in world coordinates."""
+    import shapely
+
+    ws = env.workspace
+    shapes = ws.grown_covers(model) if grown else ws.covers(model)
+    return list(shapely.transform(shapes.geoms, lambda xy: xy + ws.origin))
 
 
 def mark_endpoints(ax: Axes, start: Any, goal: Any, *, start_size: float = 6.0,
@@ -87,8 +113,9 @@ def plot(
     start: Any = None,
     goal: Any = None,
     title: str | None = None,
+    model: Any = "hull",
 ) -> Axes:
-    """Draw the obstacles (original and grown covers) and, if given, one or more paths.
+    """Draw the obstacles as the model flies them (and their growth) and one or more paths.
 
     Parameters
     ----------
@@ -96,6 +123,9 @@ def plot(
         The environment.
     result : PlanResult or sequence of them, optional
         Paths to draw (failed results are skipped).
+    model : {"hull", "polygon"}
+        The obstacle model the paths were planned in: the convex covers, or the polygons
+        themselves (holes free).
     ax : matplotlib.axes.Axes, optional
         Where to draw; a new figure when None.
     start, goal : array_like, optional
@@ -109,11 +139,20 @@ def plot(
     """
     import matplotlib.pyplot as plt
 
+    from .options import ObstacleModel, parse_option
+
     if ax is None:
         _, ax = plt.subplots(figsize=(6, 6))
-    if env.workspace.promised_clearance > 0:
-        draw_covers(ax, env.grown_covers)
-    draw_obstacles(ax, env.convex_covers)
+    chosen = parse_option("model", model, ObstacleModel)
+    if chosen is ObstacleModel.POLYGON:
+        if env.workspace.promised_clearance > 0:
+            draw_shapes(ax, _world_shapes(env, chosen, grown=True), facecolor="none",
+                        edgecolor="0.55", linestyle="--")
+        draw_shapes(ax, _world_shapes(env, chosen, grown=False))
+    else:
+        if env.workspace.promised_clearance > 0:
+            draw_covers(ax, env.grown_covers)
+        draw_obstacles(ax, env.convex_covers)
     results = [] if result is None else [result] if hasattr(result, "status") else list(result)
     for res in results:
         if not res.success:
@@ -183,7 +222,8 @@ def plot_geo(genv: GeoEnvironment, results: GeoPlanResult | Sequence[GeoPlanResu
 
 
 def plot_3d(env: Environment3D, result: PlanResult | Sequence[PlanResult] | None = None,
-            axes: Sequence[Axes] | None = None, *, title: str | None = None) -> Axes:
+            axes: Sequence[Axes] | None = None, *, title: str | None = None,
+            model: Any = "hull") -> Axes:
     """Draw a 3-D plan: a plan view (footprints shaded by height) above a side view.
 
     The side view unrolls the first successful path: distance flown horizontally against
@@ -200,6 +240,9 @@ def plot_3d(env: Environment3D, result: PlanResult | Sequence[PlanResult] | None
         ``(plan, side)``; a new figure when None.
     title : str, optional
         The plan view's title.
+    model : {"hull", "polygon"}
+        The obstacle model the paths were planned in: footprints drawn as convex covers, or
+        as themselves (holes free).
 
     Returns
     -------
@@ -210,20 +253,22 @@ def plot_3d(env: Environment3D, result: PlanResult | Sequence[PlanResult] | None
     import shapely
     from matplotlib.patches import Rectangle
 
-    model = env.model
+    from .options import ObstacleModel, parse_option
+
+    space = env.model
+    shapes, owners = space.shapes(parse_option("model", model, ObstacleModel))
     if axes is None:
         _, (top, side) = plt.subplots(2, 1, figsize=(7, 9), height_ratios=[2, 1])
     else:
         top, side = axes
-    finite = [p.top for p in model.prisms if math.isfinite(p.top)]
+    finite = [p.top for p in space.prisms if math.isfinite(p.top)]
     highest = max(finite) if finite else 1.0
     cmap = plt.get_cmap("viridis")
-    assert model.hulls.vertices is not None
-    for ring, owner in zip(model.hulls.vertices, model.hull_owner.tolist(), strict=True):
-        prism = model.prisms[owner]
+    for geom, owner in zip(shapes.geoms, owners.tolist(), strict=True):
+        prism = space.prisms[owner]
         shade = cmap(min(prism.top, highest) / highest if highest > 0 else 1.0)
-        draw_obstacles(top, [ring], facecolor=shade,
-                       alpha=0.35 if math.isfinite(prism.bottom) else 0.8)
+        draw_shapes(top, [geom], facecolor=shade,
+                    alpha=0.35 if math.isfinite(prism.bottom) else 0.8)
     results = [] if result is None else [result] if hasattr(result, "status") else list(result)
     drawn = [r for r in results if r.success]
     for res in drawn:
@@ -231,7 +276,7 @@ def plot_3d(env: Environment3D, result: PlanResult | Sequence[PlanResult] | None
         top.plot(res.path[:, 0], res.path[:, 1], linestyle=style, color=colour, linewidth=width,
                  marker="o", markersize=2.5, label=f"{res.method} (cost {res.cost:.2f})")
     if drawn:
-        _side_view(side, model, drawn, shapely, Rectangle)
+        _side_view(side, space, (shapes.geoms, owners), drawn, shapely, Rectangle)
         mark_endpoints(top, drawn[0].path[0, :2], drawn[0].path[-1, :2])
     finish_axes(top, legend=bool(drawn),
                 title=title or "plan view (footprints shaded by top altitude)")
@@ -241,8 +286,8 @@ def plot_3d(env: Environment3D, result: PlanResult | Sequence[PlanResult] | None
     return top
 
 
-def _side_view(ax: Axes, model: Any, results: Sequence[PlanResult], shapely: Any,
-               rectangle: Any) -> None:
+def _side_view(ax: Axes, model: Any, footprints: tuple[Any, np.ndarray],
+               results: Sequence[PlanResult], shapely: Any, rectangle: Any) -> None:
     """Unroll the first result's track; draw the prisms it passes over or beside."""
     first = results[0].path
     track = shapely.LineString(first[:, :2]) if len(np.unique(first[:, :2], axis=0)) > 1 else None
@@ -251,9 +296,8 @@ def _side_view(ax: Axes, model: Any, results: Sequence[PlanResult], shapely: Any
     floor = lo if math.isfinite(lo) else float(zs.min()) - 10.0
     ceiling = hi if math.isfinite(hi) else float(zs.max()) + 10.0
     if track is not None:
-        for ring, owner in zip(model.hulls.vertices, model.hull_owner.tolist(), strict=True):
+        for poly, owner in zip(footprints[0], footprints[1].tolist(), strict=True):
             prism = model.prisms[owner]
-            poly = shapely.Polygon(ring)
             for grow, style in ((model.alpha, "--"), (0.0, "-")):
                 shape = poly.buffer(grow) if grow > 0 else poly
                 over = shapely.get_parts(track.intersection(shape))

@@ -103,7 +103,8 @@ def plan_3d_scenario(args: argparse.Namespace) -> int | None:
     if args.plot:
         from ..plotting import plot_3d, save_figure
 
-        save_figure(plot_3d(env, results, title=f"{method}, clearance {clearance:g}"),
+        save_figure(plot_3d(env, results, title=f"{method}, clearance {clearance:g}",
+                            model=getattr(args, "model", "hull")),
                     args.plot)
         print(f"wrote {args.plot}")
     return 0 if ok else 1
@@ -317,7 +318,8 @@ def finish_geo_3d(args: argparse.Namespace, genv: Any, zones: Sequence[Any], nam
         from ..plotting import plot_3d, save_figure
 
         save_figure(plot_3d(genv.env3d, r, title=f"{args.method}, clearance {clearance:g} m "
-                                                 "(metres from the scenario's centre)"),
+                                                 "(metres from the scenario's centre)",
+                            model=genv.model),
                     args.plot)
         print(f"wrote {args.plot}")
     return 0
