@@ -3,6 +3,8 @@
 import numpy as np
 import pytest
 import shapely
+from hypothesis import given
+from hypothesis import strategies as st
 
 from igpath import InvalidInputError
 from igpath.geometry.coercion import as_point, as_vertices
@@ -70,3 +72,43 @@ def test_errors_are_value_errors():
     assert issubclass(InvalidInputError, ValueError)
     with pytest.raises(ValueError):
         as_point("x", "start")
+
+
+def _full_checks(value):
+    """as_point with its fast path switched off: the result or the error's text."""
+    from unittest import mock
+
+    from igpath.geometry import coercion
+
+    with mock.patch.object(coercion, "_plain_point", lambda v: None):
+        try:
+            return coercion.as_point(value, "p")
+        except InvalidInputError as exc:
+            return str(exc)
+
+
+def _either(value):
+    try:
+        return as_point(value, "p")
+    except InvalidInputError as exc:
+        return str(exc)
+
+
+_NUMBERS = st.one_of(st.floats(allow_nan=True, allow_infinity=True),
+                     st.integers(min_value=-(10**400), max_value=10**400), st.booleans(),
+                     st.sampled_from([1e12, -1e12, 1e12 * (1 + 2**-52), 5e-324, -0.0]))
+
+
+@given(st.one_of(st.tuples(_NUMBERS, _NUMBERS), st.lists(_NUMBERS, min_size=0, max_size=3),
+                 st.tuples(_NUMBERS, _NUMBERS).map(lambda t: np.array(t, dtype=object)),
+                 st.tuples(st.floats(), st.floats()).map(np.array)))
+def test_the_fast_path_answers_exactly_as_the_full_checks(value):
+    fast, full = _either(value), _full_checks(value)
+    if isinstance(full, str):
+        assert fast == full
+    else:
+        assert isinstance(fast, np.ndarray) and fast.dtype == np.float64
+        np.testing.assert_array_equal(fast, full)
+        assert np.signbit(fast).tolist() == np.signbit(full).tolist()  # -0.0 stays -0.0
+        if isinstance(value, np.ndarray) and value.dtype == np.float64:
+            assert fast is value  # a float64 array is returned itself, as before

@@ -61,6 +61,27 @@ def _has_bool(value: Any, depth: int = 2) -> bool:
     return False
 
 
+def _plain_point(value: Any) -> np.ndarray | None:
+    """Return the common valid point (two plain numbers, or a float64 array) at once, else None.
+
+    Only what the full checks of :func:`as_point` would accept, converted as they convert it
+    (a float64 array is returned itself); anything else (None) goes through those checks.
+    """
+    if type(value) is tuple or type(value) is list:
+        if len(value) != 2:
+            return None
+        x, y = value
+        if (type(x) is float or type(x) is int) and (type(y) is float or type(y) is int) \
+                and abs(x) <= MAX_COORDINATE and abs(y) <= MAX_COORDINATE:  # NaN fails too
+            return np.array((x, y), dtype=np.float64)
+        return None
+    if type(value) is np.ndarray and value.dtype == np.float64 and value.shape == (2,):
+        x, y = float(value[0]), float(value[1])
+        if abs(x) <= MAX_COORDINATE and abs(y) <= MAX_COORDINATE:
+            return value
+    return None
+
+
 def as_point(value: Any, what: str) -> np.ndarray:
     """Return ``value`` as a finite float64 array of shape (2,).
 
@@ -86,6 +107,9 @@ def as_point(value: Any, what: str) -> np.ndarray:
     >>> as_point((1, 2), "start")
     array([1., 2.])
     """
+    fast = _plain_point(value)
+    if fast is not None:
+        return fast
     if hasattr(value, "geom_type") and getattr(value, "geom_type", None) == "Point":
         value = (value.x, value.y)
     arr = _as_float_array(value, what)

@@ -52,6 +52,11 @@ _OPTIONS_3D = ("band", "vertical_clearance", "climb_cost", "descent_cost")
 
 
 def _is_3d_point(value: Any) -> bool:
+    if type(value) is tuple or type(value) is list:
+        if len(value) != 3:  # np.shape's first axis: never (3,); asked on every 2-D query
+            return False
+    elif type(value) is np.ndarray:
+        return value.shape == (3,)
     try:
         return np.shape(value) == (3,)
     except (ValueError, TypeError):  # ragged input: not a point; the 2-D checks name it
