@@ -352,7 +352,9 @@ def polygon_model(
     try:
         grown = inflate_polygon(union, clearance, quad_segs)
     except ValueError:  # pragma: no cover - GEOS would have to change its buffer
-        raise InvalidInputError("clearance: could not grow the polygons by it") from None
+        raise InvalidInputError(f"obstacles: GEOS could not grow the polygons by the clearance "
+                                f"{clearance:g} and keep it (a needle-thin part at these "
+                                "coordinates?)") from None
     return reference, _polygon_set(grown, parts, owners)
 
 

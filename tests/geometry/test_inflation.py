@@ -9,7 +9,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from igpath.geometry.hull import convex_hull, signed_area
-from igpath.geometry.inflation import inflate_convex
+from igpath.geometry.inflation import inflate_convex, inflate_polygon
 
 
 @st.composite
@@ -101,3 +101,34 @@ def test_inflate_polygon_keeps_the_clearance_around_concave_shapes_and_holes(qua
     # It holds the true offset (a fine buffer lies inside it, chords and all).
     fine = shapely.buffer(union, clearance * (1 - 1e-6), quad_segs=64)
     assert shapely.difference(fine, grown).area <= 1e-9 * fine.area
+
+
+# A 50 m sliver, 1e-7 m wide at its base, at UTM-sized coordinates: GEOS's mitre join breaks
+# down at its tip (the grown boundary touches it), so the growth falls back to rounded corners.
+NEEDLE = [(3999999.999999975, 4000000.0000000433), (3999999.676794919, 4000000.159807621),
+          (3999999.890192379, 3999999.590192379), (4000000.000000025, 3999999.9999999567),
+          (4000043.301270189, 4000025.0)]
+
+
+def test_a_needle_far_from_the_origin_is_still_grown_by_the_clearance():
+    needle = shapely.Polygon(NEEDLE)
+    mitred = shapely.buffer(needle, 0.001 * (1 + 1e-9), join_style="mitre", mitre_limit=1.0)
+    assert shapely.distance(mitred.boundary, needle) < 0.001  # the breakdown this is about
+    grown = inflate_polygon(needle, 0.001)
+    assert shapely.distance(grown.boundary, needle) >= 0.001
+    assert grown.contains(needle)
+
+
+def test_a_needle_far_from_the_origin_plans_in_the_polygon_model():
+    import igpath
+
+    env = igpath.Environment([[(0, 0), (1, 0), (0, 1)], NEEDLE], clearance=0.001)
+    start, goal = (3999990.0, 3999990.0), (4000060.0, 4000020.0)
+    lengths = []
+    for method in ("visgraph", "polyanya"):
+        res = env.plan(start, goal, method, model="polygon")
+        assert res.success and res.min_clearance >= 0.001 * (1 - 1e-7)
+        assert shapely.distance(shapely.LineString(res.path), shapely.Polygon(NEEDLE)) >= \
+            0.001 * (1 - 1e-6)
+        lengths.append(res.length)
+    assert lengths[0] == pytest.approx(lengths[1], rel=1e-9)

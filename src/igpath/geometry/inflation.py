@@ -131,7 +131,9 @@ def inflate_polygon(union: shapely.Geometry, clearance: float, quad_segs: int | 
     chords *inside* the circle of the buffer radius, and an arc of angle φ gets round(φ / q)
     chords (q = π / (2 quad_segs)), so a chord spans at most 1.5 q; the radius is enlarged to
     α / cos(0.75 q) (4.5 % with 4 segments), so the sides keep more than α. Either way the
-    result is checked, and grown further in the (unexpected) case it falls short.
+    result is checked; tangent corners that fall short (GEOS's mitre join at the tip of a
+    needle-thin part at large coordinates) are replaced by rounded ones, and rounded ones
+    that fall short are grown further (not expected).
 
     Examples
     --------
@@ -143,9 +145,14 @@ def inflate_polygon(union: shapely.Geometry, clearance: float, quad_segs: int | 
     from ..navmesh.clusters import buffer_by_cluster, keeps_clear
 
     if quad_segs is None:
-        radius = clearance * (1 + 1e-9)
-    else:
-        radius = clearance / math.cos(0.75 * math.pi / (2 * quad_segs)) * (1 + 1e-9)
+        grown = buffer_by_cluster(union, clearance * (1 + 1e-9), None)
+        if keeps_clear(grown, union, clearance):
+            return grown
+        # GEOS's mitre join can break down at the tip of a needle-thin part far from the
+        # origin (the grown boundary touches the polygon) and no larger radius mends it:
+        # the rounded growth does not break there.
+        quad_segs = 2 * DEFAULT_ARC_SEGMENTS
+    radius = clearance / math.cos(0.75 * math.pi / (2 * quad_segs)) * (1 + 1e-9)
     for _ in range(8):
         # Part by part, unioned per cluster: the same set as one buffer, without merging
         # everything into one geometry (minutes at 1e5 parts).
