@@ -144,20 +144,17 @@ def inflate_polygon(union: shapely.Geometry, clearance: float, quad_segs: int | 
     """
     from ..navmesh.clusters import buffer_by_cluster, keeps_clear
 
-    if quad_segs is None:
-        grown = buffer_by_cluster(union, clearance * (1 + 1e-9), None)
-        if keeps_clear(grown, union, clearance):
-            return grown
-        # GEOS's mitre join can break down at the tip of a needle-thin part far from the
-        # origin (the grown boundary touches the polygon) and no larger radius mends it:
-        # the rounded growth does not break there.
-        quad_segs = 2 * DEFAULT_ARC_SEGMENTS
-    radius = clearance / math.cos(0.75 * math.pi / (2 * quad_segs)) * (1 + 1e-9)
-    for _ in range(8):
-        # Part by part, unioned per cluster: the same set as one buffer, without merging
-        # everything into one geometry (minutes at 1e5 parts).
-        grown = buffer_by_cluster(union, radius, quad_segs)
-        if keeps_clear(grown, union, clearance):
-            return grown
-        radius *= 1.01
+    # GEOS's mitre join can break down at the tip of a needle-thin part far from the origin
+    # (the grown boundary touches the polygon, whatever the radius): rounded corners then.
+    joins = [None, 2 * DEFAULT_ARC_SEGMENTS] if quad_segs is None else [quad_segs]
+    for join in joins:
+        radius = clearance * (1 + 1e-9) if join is None else \
+            clearance / math.cos(0.75 * math.pi / (2 * join)) * (1 + 1e-9)
+        for _ in range(8):
+            # Part by part, unioned per cluster: the same set as one buffer, without merging
+            # everything into one geometry (minutes at 1e5 parts).
+            grown = buffer_by_cluster(union, radius, join)
+            if keeps_clear(grown, union, clearance):
+                return grown
+            radius *= 1.01
     raise ValueError("could not grow the polygons by the clearance")  # pragma: no cover
