@@ -14,16 +14,6 @@ from pathlib import Path
 __all__ = ["_add_batch_parser"]
 
 
-def _positive_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be >= 1, got {text!r}")
-    return value
-
-
 def _load(args: argparse.Namespace):
     """Return the environment (or geographic zones) and the clearance asked for."""
     from ..environment import Environment
@@ -68,9 +58,9 @@ def _load_3d(args: argparse.Namespace):
 
 def _refuse_3d_options(args: argparse.Namespace) -> None:
     from ..errors import InvalidInputError
+    from ..threed.cli import defaults_only
 
-    if (args.band, args.vertical_clearance, args.climb_cost, args.descent_cost) != \
-            (None, None, 1.0, 1.0) or args.method == "layered":
+    if not defaults_only(args) or args.method == "layered":
         raise InvalidInputError("--band, --vertical-clearance, --climb-cost, --descent-cost, "
                                 "--method layered: only for 3-D scenarios (prisms)")
 
@@ -124,6 +114,7 @@ def _add_batch_parser(subparsers: argparse._SubParsersAction) -> argparse.Argume
     argparse.ArgumentParser
         The ``batch`` parser.
     """
+    from ..cli_types import positive_int
     from ..options import ObstacleModel, Safety
     from ..planning.registry import available_methods
     from ..threed.cli import add_3d_arguments
@@ -144,7 +135,7 @@ def _add_batch_parser(subparsers: argparse._SubParsersAction) -> argparse.Argume
     p.add_argument("--method", default=None, choices=[*available_methods(), LAYERED],
                    help="the planner (default igp; polyanya for a .geojson scenario; layered: "
                         "3-D scenarios; any other method plans a 3-D query at one cruise level)")
-    p.add_argument("--workers", type=_positive_int, default=None, metavar="N",
+    p.add_argument("--workers", type=positive_int, default=None, metavar="N",
                    help="worker processes (default: every core); with --scheduler local, the "
                         "cluster's workers")
     p.add_argument("--scheduler", default=None, metavar="ADDRESS",

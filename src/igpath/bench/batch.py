@@ -284,17 +284,17 @@ def add_batch_bench_parser(sub: argparse._SubParsersAction) -> argparse.Argument
     -------
     argparse.ArgumentParser
     """
-    from .cli import _positive_int
+    from ..cli_types import positive_int
 
     b = sub.add_parser("batch", help="igpath batch: rows/s with 1, 2, ... workers, overhead "
                                      "vs env.plan in a loop")
     b.add_argument("--out", required=True, metavar="DIR", help="output folder")
     b.add_argument("--quick", action="store_true", help="a small, noisy run (for tests)")
-    b.add_argument("--queries", type=_positive_int, default=None,
+    b.add_argument("--queries", type=positive_int, default=None,
                    help="queries in all (default 100,000; 1,200 with --quick)")
-    b.add_argument("--rounds", type=_positive_int, default=None,
+    b.add_argument("--rounds", type=positive_int, default=None,
                    help="rounds, each planned every way side by side (default 10)")
-    b.add_argument("--workers", type=_positive_int, action="append", metavar="N",
+    b.add_argument("--workers", type=positive_int, action="append", metavar="N",
                    help="a worker count to run (repeatable; default 1, 2 and up to the cores)")
     b.add_argument("--seed", type=int, default=1)
     b.set_defaults(func=_cmd_bench_batch)

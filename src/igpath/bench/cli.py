@@ -12,6 +12,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from ..cli_types import positive_int
+
 __all__ = ["add_bench_parser"]
 
 
@@ -37,14 +39,6 @@ def _positive_float(text: str) -> float:
     return value
 
 
-def _positive_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be >= 1, got {text!r}")
-    return value
 
 
 def _cmd_paper(args: argparse.Namespace) -> int:
@@ -178,20 +172,20 @@ def _add_judged(sub: argparse._SubParsersAction) -> None:
     i = sub.add_parser("igp", help="igp on dense-40/sparse-100 maps; bars: median query <= 1 ms,"
                                    " 100 %% SUCCESS, length ratio median <= 1.01, p95 <= 1.05")
     _common(i, "one map per kind, 8 targets (seconds)", 0)
-    i.add_argument("--seeds", type=_positive_int, default=None,
+    i.add_argument("--seeds", type=positive_int, default=None,
                    help="maps per kind, seeds 0..n-1 (default 5)")
-    i.add_argument("--targets", type=_positive_int, default=None,
+    i.add_argument("--targets", type=positive_int, default=None,
                    help="targets per map (default 50)")
-    i.add_argument("--repeats", type=_positive_int, default=None,
+    i.add_argument("--repeats", type=positive_int, default=None,
                    help="timings per query, fastest kept (default 3)")
     i.set_defaults(func=_cmd_igp)
 
     e = sub.add_parser("exact", help="visgraph speed and memory, 10-500 obstacles, against "
                                      "extremitypathfinder and pyvisgraph where installed")
     _common(e, "two small maps (seconds)", 2024)
-    e.add_argument("--repeats", type=_positive_int, default=None,
+    e.add_argument("--repeats", type=positive_int, default=None,
                    help="preparations per map, median kept (default 5)")
-    e.add_argument("--per-side", type=_positive_int, default=None,
+    e.add_argument("--per-side", type=positive_int, default=None,
                    help="targets per side of the sweep (default 6)")
     e.add_argument("--no-others", dest="others", action="store_false",
                    help="do not run the other exact planners")
@@ -200,25 +194,25 @@ def _add_judged(sub: argparse._SubParsersAction) -> None:
     f = sub.add_parser("fairness", help="grid A* against the pathfinding package on the same "
                                         "grids; bars: within 2x, equal lengths")
     _common(f, "one environment, two targets (seconds)", 11)
-    f.add_argument("--repeats", type=_positive_int, default=None,
+    f.add_argument("--repeats", type=positive_int, default=None,
                    help="timings per query, median kept (default 9)")
     f.set_defaults(func=_cmd_fairness)
 
     g = sub.add_parser("geo", help="lon/lat zone fields 5-340 km across; bars: every route "
                                    "planned, geodesic clearance kept")
     _common(g, "two small fields (seconds)", 11)
-    g.add_argument("--repeats", type=_positive_int, default=None,
+    g.add_argument("--repeats", type=positive_int, default=None,
                    help="repeats per case, median kept (default 3)")
     g.set_defaults(func=_cmd_geo)
 
     lg = sub.add_parser("large", help="10 to 10,000 obstacles; bars at the largest: prepare "
                                       "<= 2 s, igp median <= 20 ms")
     _common(lg, "10 and 100 obstacles (seconds)", 0)
-    lg.add_argument("--sizes", type=_positive_int, nargs="+", default=None,
+    lg.add_argument("--sizes", type=positive_int, nargs="+", default=None,
                     help="obstacle counts (default 10 100 1000 10000)")
-    lg.add_argument("--queries", type=_positive_int, default=None,
+    lg.add_argument("--queries", type=positive_int, default=None,
                     help="igp queries per size (default 50)")
-    lg.add_argument("--other-queries", type=_positive_int, default=10,
+    lg.add_argument("--other-queries", type=positive_int, default=10,
                     help="queries per size for the other methods (default 10)")
     lg.add_argument("--time-limit", type=_positive_float, default=10.0,
                     help="seconds per query (default 10)")
@@ -233,9 +227,9 @@ def _add_judged(sub: argparse._SubParsersAction) -> None:
     k = sub.add_parser("soak", help="100,000 checked queries of every method; bars: no invalid "
                                     "path, no exception, igp/visgraph never FAILED if solvable")
     _common(k, "1,000 queries on 10 scenarios (seconds)", 0)
-    k.add_argument("--queries", type=_positive_int, default=None,
+    k.add_argument("--queries", type=positive_int, default=None,
                    help="queries in total over all methods (default 100,000; 1,000 quick)")
-    k.add_argument("--scenarios", type=_positive_int, default=None,
+    k.add_argument("--scenarios", type=positive_int, default=None,
                    help="random scenarios (default 200; 10 quick)")
     k.add_argument("--time-limit", type=_positive_float, default=5.0,
                    help="seconds per query (default 5)")
@@ -289,18 +283,18 @@ def add_bench_parser(subparsers: argparse._SubParsersAction) -> argparse.Argumen
     p.add_argument("--coverage", type=_coverage, action="append", metavar="C",
                    help="share of the area covered, e.g. 0.2 or 20 (repeatable; "
                         "default: 0.2 and 0.3)")
-    p.add_argument("--repeats", type=_positive_int, default=None,
+    p.add_argument("--repeats", type=positive_int, default=None,
                    help="repeats per query, median kept (default 7; 2 with --quick)")
-    p.add_argument("--targets", type=_positive_int, default=None,
+    p.add_argument("--targets", type=positive_int, default=None,
                    help="targets per environment (default 12; 3 with --quick)")
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--gap", type=_positive_float, action="append", metavar="G",
                    help="smallest distance between obstacles (repeatable; default 3.0, the "
                         "paper's setup where the unit-grid A* reaches every target, and 1.05, "
                         "the 'tight' variant just above twice the clearance 0.5)")
-    p.add_argument("--seeds", type=_positive_int, default=1, metavar="N",
+    p.add_argument("--seeds", type=positive_int, default=1, metavar="N",
                    help="run seeds SEED..SEED+N-1 (in parallel) and summarise over them")
-    p.add_argument("--workers", type=_positive_int, default=None, metavar="N",
+    p.add_argument("--workers", type=positive_int, default=None, metavar="N",
                    help="local worker processes for the seeds (default: every core)")
     p.add_argument("--scheduler", default=None, metavar="ADDRESS",
                    help="run the seeds on Dask: 'local' or tcp://HOST:PORT")
@@ -314,7 +308,7 @@ def add_bench_parser(subparsers: argparse._SubParsersAction) -> argparse.Argumen
     s = sub.add_parser("scale", help="query time vs obstacle count and vs area (log-log)")
     s.add_argument("--out", required=True, metavar="DIR", help="output folder")
     s.add_argument("--quick", action="store_true", help="small sweeps (seconds)")
-    s.add_argument("--repeats", type=_positive_int, default=None,
+    s.add_argument("--repeats", type=positive_int, default=None,
                    help="repeats per query (default 3; 1 with --quick)")
     s.add_argument("--seed", type=int, default=1)
     s.add_argument("--no-plot", action="store_true", help="skip scale.png")
@@ -324,9 +318,9 @@ def add_bench_parser(subparsers: argparse._SubParsersAction) -> argparse.Argumen
                                        "prepare, query, memory (exit 1 on a missed bar)")
     n.add_argument("--out", required=True, metavar="DIR", help="output folder")
     n.add_argument("--quick", action="store_true", help="100 to 1,000 obstacles only")
-    n.add_argument("--size", type=_positive_int, action="append", metavar="N",
+    n.add_argument("--size", type=positive_int, action="append", metavar="N",
                    help="an obstacle count (repeatable; default 100 ... 100,000)")
-    n.add_argument("--queries", type=_positive_int, default=None,
+    n.add_argument("--queries", type=positive_int, default=None,
                    help="cross-map queries per size (default 5; 3 with --quick)")
     n.add_argument("--seed", type=int, default=0)
     n.add_argument("--no-compare", action="store_true",
@@ -338,9 +332,9 @@ def add_bench_parser(subparsers: argparse._SubParsersAction) -> argparse.Argumen
     t = sub.add_parser("threed", help="3-D: layered and single-level planners on a city map")
     t.add_argument("--out", required=True, metavar="DIR", help="output folder")
     t.add_argument("--quick", action="store_true", help="120 buildings, 4 queries (seconds)")
-    t.add_argument("--queries", type=_positive_int, default=None,
+    t.add_argument("--queries", type=positive_int, default=None,
                    help="queries (default 30; 4 with --quick)")
-    t.add_argument("--repeats", type=_positive_int, default=None,
+    t.add_argument("--repeats", type=positive_int, default=None,
                    help="repeats per query (default 3; 1 with --quick)")
     t.add_argument("--seed", type=int, default=1)
     t.set_defaults(func=_cmd_threed)
@@ -349,11 +343,11 @@ def add_bench_parser(subparsers: argparse._SubParsersAction) -> argparse.Argumen
                                      "without the compiled kernels (issue 14's bars)")
     v.add_argument("--out", required=True, metavar="DIR", help="output folder")
     v.add_argument("--quick", action="store_true", help="small maps only (seconds)")
-    v.add_argument("--repeats", type=_positive_int, default=None,
+    v.add_argument("--repeats", type=positive_int, default=None,
                    help="timings per query (default 5; 1 with --quick)")
-    v.add_argument("--seeds", type=_positive_int, default=None, help="maps per kind (3)")
-    v.add_argument("--targets", type=_positive_int, default=None, help="queries per map (20)")
-    v.add_argument("--sizes", type=_positive_int, nargs="*", default=None,
+    v.add_argument("--seeds", type=positive_int, default=None, help="maps per kind (3)")
+    v.add_argument("--targets", type=positive_int, default=None, help="queries per map (20)")
+    v.add_argument("--sizes", type=positive_int, nargs="*", default=None,
                    help="obstacle counts of the large maps (default 500 10000)")
     v.add_argument("--profile", action="store_true",
                    help="also print cProfile's top functions of one igp and visgraph query")

@@ -20,7 +20,7 @@ from ..errors import InvalidInputError
 from ..options import DEFAULT_CLEARANCE
 from ..planning.base import PlanResult
 
-__all__ = ["plan_3d_scenario", "plan_3d_geojson", "add_3d_arguments", "OPTIONS_3D",
+__all__ = ["defaults_only", "plan_3d_scenario", "plan_3d_geojson", "add_3d_arguments", "OPTIONS_3D",
            "check_geo_outputs", "finish_geo_3d", "geo_model"]
 
 #: The ``plan`` options only a 3-D scenario takes (argparse destinations).
@@ -51,7 +51,8 @@ def _fmt(p: np.ndarray) -> str:
     return "(" + ", ".join(f"{v:.6g}" for v in p) + ")"
 
 
-def _defaults_only(args: argparse.Namespace) -> bool:
+def defaults_only(args: argparse.Namespace) -> bool:
+    """Return True if none of the 3-D options (band, β, climb and descent costs) was set."""
     return (getattr(args, "band", None) is None and getattr(args, "vertical_clearance", None)
             is None and getattr(args, "climb_cost", 1.0) == 1.0
             and getattr(args, "descent_cost", 1.0) == 1.0)
@@ -75,7 +76,7 @@ def plan_3d_scenario(args: argparse.Namespace) -> int | None:
 
     data = parse_json(read_text(args.scenario), str(args.scenario))
     if not is_3d_scenario(data):
-        if not _defaults_only(args):
+        if not defaults_only(args):
             raise InvalidInputError("--band, --vertical-clearance, --climb-cost, --descent-cost: "
                                     "only for 3-D scenarios")
         return None
@@ -177,7 +178,7 @@ def plan_3d_geojson(args: argparse.Namespace) -> int | None:
 
     scenario = read_geojson(args.scenario)
     limits = ("lower_m", "upper_m", "height_m")
-    if _defaults_only(args) and not any(z.properties.get(k) is not None
+    if defaults_only(args) and not any(z.properties.get(k) is not None
                                         for z in scenario.zones for k in limits):
         return None
     model = geo_model(args)
