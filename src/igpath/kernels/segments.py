@@ -174,6 +174,24 @@ def _cell_range(lo, hi, origin, cell, count):  # pragma: no cover - compiled
 
 
 @kernel
+def _pieces(ax, ay, bx, by, cell):  # pragma: no cover - compiled
+    """Return how many pieces a–b is walked in over the box grid, and the boxes' pad."""
+    pieces = min(int(math.hypot(bx - ax, by - ay) / cell) + 1, 1 << 20)
+    return pieces, 1e-12 * (abs(ax) + abs(ay) + abs(bx) + abs(by) + cell)
+
+
+@kernel
+def _piece_box(p, pieces, ax, ay, bx, by, pad):  # pragma: no cover - compiled
+    """Return the padded box (lox, hix, loy, hiy) of piece ``p`` of a–b (the last ends at b)."""
+    dx, dy = bx - ax, by - ay
+    t0, t1 = p / pieces, (p + 1) / pieces
+    x0, y0 = ax + t0 * dx, ay + t0 * dy
+    x1 = bx if p == pieces - 1 else ax + t1 * dx
+    y1 = by if p == pieces - 1 else ay + t1 * dy
+    return min(x0, x1) - pad, max(x0, x1) + pad, min(y0, y1) - pad, max(y0, y1) + pad
+
+
+@kernel
 def _fill_index(boxes, grid, nx, ny):  # pragma: no cover - compiled
     counts = np.zeros(nx * ny + 1, dtype=np.int64)
     for k in range(len(boxes)):
@@ -208,19 +226,14 @@ def _candidates(ax, ay, bx, by, boxes, grid, cell_start, cell_items):  # pragma:
     if cell <= 0.0:
         return np.arange(n)
     nx, ny = int(grid[3]), int(grid[4])
-    dx, dy = bx - ax, by - ay
-    pieces = min(int(math.hypot(dx, dy) / cell) + 1, 1 << 20)
-    pad = 1e-12 * (abs(ax) + abs(ay) + abs(bx) + abs(by) + cell)
+    pieces, pad = _pieces(ax, ay, bx, by, cell)
     seen = np.zeros(n, dtype=np.bool_)
     out = np.empty(n, dtype=np.int64)
     found = 0
     for p in range(pieces):
-        t0, t1 = p / pieces, (p + 1) / pieces
-        x0, y0 = ax + t0 * dx, ay + t0 * dy
-        x1 = bx if p == pieces - 1 else ax + t1 * dx
-        y1 = by if p == pieces - 1 else ay + t1 * dy
-        i0, i1 = _cell_range(min(x0, x1) - pad, max(x0, x1) + pad, grid[0], cell, nx)
-        j0, j1 = _cell_range(min(y0, y1) - pad, max(y0, y1) + pad, grid[1], cell, ny)
+        lox, hix, loy, hiy = _piece_box(p, pieces, ax, ay, bx, by, pad)
+        i0, i1 = _cell_range(lox, hix, grid[0], cell, nx)
+        j0, j1 = _cell_range(loy, hiy, grid[1], cell, ny)
         for i in range(i0, i1 + 1):
             for j in range(j0, j1 + 1):
                 c = i * ny + j
@@ -348,17 +361,12 @@ def segment_verdict(ax, ay, bx, by, xs, ys, offsets, boxes, certified, grid, cel
                 verdict = UNSURE
         return verdict
     nx, ny = int(grid[3]), int(grid[4])
-    dx, dy = bx - ax, by - ay
-    pieces = min(int(math.hypot(dx, dy) / cell) + 1, 1 << 20)
-    pad = 1e-12 * (abs(ax) + abs(ay) + abs(bx) + abs(by) + cell)
+    pieces, pad = _pieces(ax, ay, bx, by, cell)
     verdict = FREE
     for p in range(pieces):
-        t0, t1 = p / pieces, (p + 1) / pieces
-        x0, y0 = ax + t0 * dx, ay + t0 * dy
-        x1 = bx if p == pieces - 1 else ax + t1 * dx
-        y1 = by if p == pieces - 1 else ay + t1 * dy
-        i0, i1 = _cell_range(min(x0, x1) - pad, max(x0, x1) + pad, grid[0], cell, nx)
-        j0, j1 = _cell_range(min(y0, y1) - pad, max(y0, y1) + pad, grid[1], cell, ny)
+        lox, hix, loy, hiy = _piece_box(p, pieces, ax, ay, bx, by, pad)
+        i0, i1 = _cell_range(lox, hix, grid[0], cell, nx)
+        j0, j1 = _cell_range(loy, hiy, grid[1], cell, ny)
         for i in range(i0, i1 + 1):
             for j in range(j0, j1 + 1):
                 c = i * ny + j
@@ -366,9 +374,8 @@ def segment_verdict(ax, ay, bx, by, xs, ys, offsets, boxes, certified, grid, cel
                     k = cell_items[q]
                     # Only where this piece can reach the polygon's open box (a polygon
                     # entered by a–b is entered by one of its pieces, tested there).
-                    if (max(x0, x1) + pad <= boxes[k, 0] or min(x0, x1) - pad >= boxes[k, 2]
-                            or max(y0, y1) + pad <= boxes[k, 1]
-                            or min(y0, y1) - pad >= boxes[k, 3]):
+                    if (hix <= boxes[k, 0] or lox >= boxes[k, 2] or hiy <= boxes[k, 1]
+                            or loy >= boxes[k, 3]):
                         continue
                     s = _state(ax, ay, bx, by, xs, ys, offsets, boxes, certified, k)
                     if s == BLOCKED:
@@ -444,18 +451,11 @@ def first_entry(ax, ay, bx, by, xs, ys, offsets, boxes, certified, grid, cell_st
                     best, best_t = k, t
         return best
     nx, ny = int(grid[3]), int(grid[4])
-    dx, dy = bx - ax, by - ay
-    pieces = min(int(math.hypot(dx, dy) / cell) + 1, 1 << 20)
-    pad = 1e-12 * (abs(ax) + abs(ay) + abs(bx) + abs(by) + cell)
+    pieces, pad = _pieces(ax, ay, bx, by, cell)
     for p in range(pieces):
         if best >= 0 and p > math.floor(best_t * pieces) + 1:
             break
-        t0, t1 = p / pieces, (p + 1) / pieces
-        x0, y0 = ax + t0 * dx, ay + t0 * dy
-        x1 = bx if p == pieces - 1 else ax + t1 * dx
-        y1 = by if p == pieces - 1 else ay + t1 * dy
-        lox, hix = min(x0, x1) - pad, max(x0, x1) + pad
-        loy, hiy = min(y0, y1) - pad, max(y0, y1) + pad
+        lox, hix, loy, hiy = _piece_box(p, pieces, ax, ay, bx, by, pad)
         i0, i1 = _cell_range(lox, hix, grid[0], cell, nx)
         j0, j1 = _cell_range(loy, hiy, grid[1], cell, ny)
         for i in range(i0, i1 + 1):
