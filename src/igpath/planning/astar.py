@@ -22,11 +22,12 @@ import heapq
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import shapely
 
+from .. import kernels
 from ..errors import PlanningFailure
 from ..options import OptionsBase, option
 from .base import Capabilities, Deadline, Planner, PlannerOutput, PlanStatus
@@ -43,6 +44,9 @@ __all__ = ["AStarPlanner", "OccupancyGrid", "rasterize", "MAX_CELLS"]
 _SQRT2 = math.sqrt(2.0)
 #: Largest grid built (cells); a finer resolution over a larger area is refused.
 MAX_CELLS = 40_000_000
+#: Largest padded grid the compiled search runs on (13 bytes a cell of per-planner state);
+#: larger grids use the Python search, whose memory follows the cells it expands.
+KERNEL_CELLS = 16_000_000
 # Relative slack when deciding which cells' closed squares hold a point on a cell boundary.
 _EDGE_EPS = 1e-9
 
@@ -207,6 +211,8 @@ class AStarPlanner(Planner):
         self._flat: bytearray | None = None
         self._closed: bytearray | None = None
         self._blocked_count = 0
+        self._padded: np.ndarray | None = None  # the padded grid, flat, for the kernel
+        self._kstate: Any = None  # the compiled search's arrays, made on its first query
         corners = workspace.local_bounds()
         if corners is not None:
             self._build(*corners)
@@ -247,6 +253,8 @@ class AStarPlanner(Planner):
         padded = np.ones((rows + 2, cols + 2), dtype=np.uint8)
         padded[1:-1, 1:-1] = blocked
         self._flat = bytearray(padded.tobytes())
+        self._padded = padded.ravel()
+        self._kstate = None
         # Per-query "closed" marks, allocated once and cleared cell by cell after each
         # query, so a query costs what it expands, not the grid's area.
         self._closed = bytearray(len(self._flat))
@@ -285,8 +293,11 @@ class AStarPlanner(Planner):
         sources = self._free_cells(grid, start, "start", width, stats)
         targets = self._free_cells(grid, goal, "goal", width, stats)
         assert self._closed is not None
-        found = _search(flat, self._closed, width, sources, dict(targets), self.resolution,
-                        deadline, stats)
+        if kernels.enabled() and len(flat) <= KERNEL_CELLS:
+            found = self._compiled_search(width, sources, targets, deadline, stats)
+        else:
+            found = _search(flat, self._closed, width, sources, dict(targets), self.resolution,
+                            deadline, stats)
         if found is None:
             free = rows * cols - stats["blocked"]
             return PlannerOutput(
@@ -299,6 +310,38 @@ class AStarPlanner(Planner):
         path = drop_collinear(np.vstack([start, centres, goal]))
         stats["grid_waypoints"] = len(cells)
         return PlannerOutput(PlanStatus.SUCCESS, path, "", stats)
+
+    def _compiled_search(self, width: int, sources: list[tuple[int, float]],
+                         targets: list[tuple[int, float]], deadline: Deadline,
+                         stats: dict) -> np.ndarray | None:
+        """:func:`_search` compiled (:mod:`igpath.kernels.gridsearch`): the same cells."""
+        from ..kernels import gridsearch as gs
+
+        assert self._padded is not None
+        if self._kstate is None:
+            self._kstate = gs.GridState(len(self._padded))
+        state = self._kstate
+        res = self.resolution
+        src = np.array([c for c, _ in sources], dtype=np.int64)
+        src_cost = np.array([d for _, d in sources], dtype=np.float64)
+        tgt = np.array([c for c, _ in targets], dtype=np.int64)
+        tgt_extra = np.array([d for _, d in targets], dtype=np.float64)
+        # The Python loop checks the deadline every 1024 expansions; so does this one.
+        chunk = 1 << 62 if deadline.limit is None else 1024
+        try:
+            while True:
+                code = gs.search(self._padded, width, src, src_cost, tgt, tgt_extra, res,
+                                 res * _SQRT2, (_SQRT2 - 2.0) * res, *state.arrays(), chunk)
+                if code == gs.PAUSED:
+                    deadline.check()
+                elif code == gs.GROW:
+                    state.grow()
+                else:
+                    break
+            stats["expanded"] = state.expanded
+            return state.route() if code == gs.FOUND else None
+        finally:
+            gs.clear(*state.arrays())
 
     def _free_cells(self, grid: OccupancyGrid, point: np.ndarray, what: str, width: int,
                     stats: dict) -> list[tuple[int, float]]:
