@@ -2,6 +2,9 @@ import math
 
 import numpy as np
 import pytest
+import shapely
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from igpath.bench.oracle import (
     Reference,
@@ -76,3 +79,108 @@ def test_path_exists_without_obstacles_and_at_utm_coordinates():
     walls = [w * 1e3 + utm for w in _frame(3.0, 2.0)]
     assert not path_exists(utm, utm + 5e3, walls, 100.0)
     assert tolerance(walls) > tolerance([SQUARE])
+
+
+# -- the fast paths against plain all-pairs brute force ---------------------------------------
+def _check_path_all_pairs(path, start, goal, reference, clearance, excused=(0, 0)):
+    """check_path written out plainly: every leg against every obstacle."""
+    path = np.asarray(path, dtype=np.float64)
+    if not np.array_equal(path[0], start) or not np.array_equal(path[-1], goal):
+        return "ends"
+    tol = max(reference.tol, tolerance(path, start, goal))
+    legs = [shapely.LineString([a, b]) if not np.array_equal(a, b) else shapely.Point(a)
+            for a, b in zip(path[:-1], path[1:], strict=True)]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        dist = np.array([[shapely.distance(leg, p) for p in reference.polys] for leg in legs])
+    short = dist < max(clearance - tol - 1e-9 * clearance, 0.0)
+    short[:excused[0]] = False
+    short[len(short) - excused[1]:] = False
+    for leg, k in zip(*np.nonzero(short), strict=True):
+        return f"leg {leg} {path[leg].tolist()} -> {path[leg + 1].tolist()} is {dist[leg, k]!r}"
+    for leg, k in zip(*np.nonzero(dist == 0.0), strict=True):
+        core = reference.cores[k]
+        if not core.is_empty and shapely.intersects(legs[leg], core):
+            return f"leg {leg} {path[leg].tolist()} -> {path[leg + 1].tolist()} enters {k}"
+    return None
+
+
+def _random_convex(rng, count, scale=1.0, offset=(0.0, 0.0)):
+    out = []
+    for centre in rng.uniform(0, 20, (count, 2)):
+        pts = centre + rng.uniform(-1.5, 1.5, (8, 2))
+        hull = shapely.convex_hull(shapely.MultiPoint(pts))
+        ring = np.asarray(hull.exterior.coords)[:-1]
+        out.append(np.asarray(offset) + scale * ring)
+    return out
+
+
+@settings(max_examples=25, deadline=None)
+@given(seed=st.integers(0, 100_000), clearance=st.sampled_from([0.0, 0.3, 1.0]),
+       frame=st.sampled_from([(1.0, (0.0, 0.0)), (1e3, (5e5, 4e6)), (1e-3, (0.0, 0.0))]))
+def test_check_path_names_the_same_breach_as_the_all_pairs_check(seed, clearance, frame):
+    scale, offset = frame
+    rng = np.random.default_rng(seed)
+    rings = _random_convex(rng, 6, scale, offset)
+    ref = Reference(rings)
+    corners = np.vstack(rings)
+    for _ in range(4):
+        # Waypoints on obstacle corners (legs along edges and through corners), random
+        # points, and a repeated waypoint (a leg of length zero).
+        pts = [corners[rng.integers(len(corners))] if rng.uniform() < 0.5
+               else np.asarray(offset) + scale * rng.uniform(-2, 22, 2) for _ in range(5)]
+        pts.insert(2, pts[2])
+        path = np.array(pts)
+        excused = (int(rng.integers(0, 2)), int(rng.integers(0, 2)))
+        fast = check_path(path, path[0], path[-1], ref, clearance * scale, excused)
+        slow = _check_path_all_pairs(path, path[0], path[-1], ref, clearance * scale, excused)
+        assert (fast is None) == (slow is None), (fast, slow)
+        if fast is not None:
+            assert fast.split(" is ")[0].split(" enters ")[0] == \
+                slow.split(" is ")[0].split(" enters ")[0]
+
+
+def _brute_shortest(start, goal, polygons):
+    """All vertex pairs and the end points tested with GEOS, then textbook Dijkstra."""
+    nodes = [np.asarray(start, float), np.asarray(goal, float)] + [v for p in polygons for v in p]
+    geoms = [shapely.Polygon(p) for p in polygons]
+
+    def free(p, q):
+        if np.array_equal(p, q):
+            return True
+        line = shapely.LineString([p, q])
+        return not any(shapely.relate_pattern(line, g, "T********") for g in geoms)
+
+    n = len(nodes)
+    dist = [math.inf] * n
+    dist[0] = 0.0
+    done = [False] * n
+    for _ in range(n):
+        u = min((i for i in range(n) if not done[i]), key=lambda i: dist[i])
+        if dist[u] == math.inf:
+            break
+        done[u] = True
+        for v in range(n):
+            if not done[v] and free(nodes[u], nodes[v]):
+                dist[v] = min(dist[v], dist[u] + float(np.hypot(*(nodes[v] - nodes[u]))))
+    return dist[1]
+
+
+@settings(max_examples=10, deadline=None)
+@given(seed=st.integers(0, 100_000))
+def test_the_visibility_oracle_agrees_with_all_pairs_brute_force(seed):
+    rng = np.random.default_rng(seed)
+    rings = [r for r in _random_convex(rng, 8) if r is not None]
+    # Keep them pairwise disjoint (the oracle's promise).
+    kept = []
+    for r in rings:
+        if all(shapely.Polygon(r).distance(shapely.Polygon(k)) > 0.05 for k in kept):
+            kept.append(r)
+    oracle = VisibilityOracle(kept)
+    union = shapely.union_all([shapely.Polygon(r) for r in kept])
+    ends = [p for p in rng.uniform(-2, 22, (12, 2)) if not union.contains(shapely.Point(p))]
+    ends += [kept[0][0]]  # a query from an obstacle's corner
+    starts, goals = np.array(ends[:-1]), np.array(ends[1:])
+    many = oracle.shortest_many(starts, goals)
+    for s, g, length in zip(starts, goals, many, strict=True):
+        assert length == pytest.approx(_brute_shortest(s, g, kept), rel=1e-12)
+        assert oracle.shortest(s, g) == length

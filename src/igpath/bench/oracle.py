@@ -4,6 +4,7 @@
 obstacles (their convex hulls for the hull model): the path starts at the start, ends at the
 goal, no leg enters an obstacle's interior and every leg keeps the clearance. A small
 tolerance scaled to the coordinates absorbs the rounding of the local→world frame shift.
+Only the leg/obstacle pairs an STRtree finds within reach are measured.
 
 ``shortest_free_length`` is a brute-force visibility-graph oracle (all vertex pairs,
 Dijkstra): the length of the shortest path around a set of disjoint polygons, or ``inf``
@@ -21,6 +22,8 @@ from collections.abc import Sequence
 
 import numpy as np
 import shapely
+
+from .interiors import ConvexInteriors
 
 __all__ = ["tolerance", "Reference", "check_path", "shortest_free_length",
            "rejection_is_justified", "VisibilityOracle", "path_exists"]
@@ -66,6 +69,7 @@ class Reference:
         self.cores = np.array([p.buffer(-self.tol) for p in polys], dtype=object)
         shapely.prepare(self.polys)
         shapely.prepare(self.cores)
+        self.tree = shapely.STRtree(self.polys)
 
 
     def clearance_of(self, path: np.ndarray) -> float:
@@ -110,20 +114,27 @@ def check_path(path: np.ndarray, start: np.ndarray, goal: np.ndarray, reference:
     if len(reference.polys) == 0:
         return None
     tol = max(reference.tol, tolerance(path, start, goal))
-    legs = np.array([shapely.LineString([a, b]) if not np.array_equal(a, b) else shapely.Point(a)
-                     for a, b in zip(path[:-1], path[1:], strict=True)], dtype=object)
+    legs = _legs(path)
+    limit = max(clearance - tol - 1e-9 * clearance, 0.0)
+    # Only the pairs within reach can be short or touch: the rest are farther than the
+    # limit by a margin far above any rounding of GEOS's distance test.
     # A leg of length ~1e-167 makes GEOS divide by an underflowed zero; the distance is
     # still right, so the floating-point flag is not an error here.
     with np.errstate(divide="ignore", invalid="ignore"):
-        dist = shapely.distance(legs[:, None], reference.polys[None, :])
-    short = dist < max(clearance - tol - 1e-9 * clearance, 0.0)
-    short[:excused[0]] = False
-    short[len(short) - excused[1]:] = False
-    for leg, k in zip(*np.nonzero(short), strict=True):
+        leg_of, poly_of = reference.tree.query(legs, predicate="dwithin",
+                                               distance=limit * (1 + 1e-9) + tol)
+        order = np.lexsort((poly_of, leg_of))  # leg by leg, obstacle by obstacle
+        leg_of, poly_of = leg_of[order], poly_of[order]
+        dist = shapely.distance(legs[leg_of], reference.polys[poly_of])
+    judged = (leg_of >= excused[0]) & (leg_of < len(legs) - excused[1])
+    for leg, k, d in zip(leg_of[judged & (dist < limit)].tolist(),
+                         poly_of[judged & (dist < limit)].tolist(),
+                         dist[judged & (dist < limit)].tolist(), strict=True):
         a, b = path[leg], path[leg + 1]
-        return (f"leg {leg} {a.tolist()} -> {b.tolist()} is {dist[leg, k]!r} from obstacle "
+        return (f"leg {leg} {a.tolist()} -> {b.tolist()} is {d!r} from obstacle "
                 f"{k}, below the clearance {clearance!r}")
-    for leg, k in zip(*np.nonzero(dist == 0.0), strict=True):
+    for leg, k in zip(leg_of[dist == 0.0].tolist(), poly_of[dist == 0.0].tolist(),
+                      strict=True):
         core = reference.cores[k]
         if not core.is_empty and shapely.intersects(legs[leg], core):
             a, b = path[leg], path[leg + 1]
@@ -131,6 +142,18 @@ def check_path(path: np.ndarray, start: np.ndarray, goal: np.ndarray, reference:
             return (f"leg {leg} {a.tolist()} -> {b.tolist()} enters obstacle {k} "
                     f"(length {depth!r} inside)")
     return None
+
+
+def _legs(path: np.ndarray) -> np.ndarray:
+    """Return the path's legs as Shapely geometries (a point where a leg has length zero)."""
+    a, b = path[:-1], path[1:]
+    same = np.all(a == b, axis=1)
+    legs = np.empty(len(a), dtype=object)
+    if (~same).any():
+        legs[~same] = shapely.linestrings(np.stack([a[~same], b[~same]], axis=1))
+    if same.any():
+        legs[same] = shapely.points(a[same])
+    return legs
 
 
 def rejection_is_justified(point: np.ndarray, reference: Reference, clearance: float,
@@ -157,8 +180,11 @@ class VisibilityOracle:
     Candidate edges are all vertex pairs that are tangent to their polygons at both ends
     (a shortest path only ever leaves a convex polygon along a tangent); a near-degenerate
     tangent test keeps the pair, so the filter can only add candidates, never lose one.
-    Every candidate is then tested with Shapely's exact DE-9IM predicate, and a query adds
-    the start and the goal and runs Dijkstra.
+    Every candidate is then tested for meeting a polygon's interior: in NumPy where a margin
+    far above the rounding decides it (:class:`~igpath.bench.interiors.ConvexInteriors`),
+    else with Shapely's exact DE-9IM predicate. A query adds the start and the goal and
+    runs A* (straight-line heuristic); :meth:`shortest_many` decides many queries' legs in
+    one batch.
 
     Parameters
     ----------
@@ -177,6 +203,7 @@ class VisibilityOracle:
         self._next = first + (local + 1) % np.maximum(size, 1)
         self.geoms = np.array([shapely.Polygon(p) for p in polygons], dtype=object)
         self.tree = shapely.STRtree(self.geoms) if len(self.geoms) else None
+        self._interiors = ConvexInteriors(polygons)
         if len(self.geoms):
             shapely.prepare(self.geoms)
         n = len(self.nodes)
@@ -203,57 +230,121 @@ class VisibilityOracle:
         return s1 * s2 >= -slack
 
     def _free(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """Whether each segment ``a[i]``–``b[i]`` enters no polygon's interior.
+
+        Pairs that may meet are decided by :class:`~igpath.bench.interiors.ConvexInteriors`
+        where it is certain, the rest by Shapely's exact DE-9IM (interiors meet:
+        ``T********``).
+        """
         free = np.ones(len(a), dtype=bool)
         if self.tree is None or len(a) == 0:
             return free
-        same = np.all(a == b, axis=1)
-        lines = np.empty(len(a), dtype=object)
-        if (~same).any():
-            lines[~same] = shapely.linestrings(np.stack([a[~same], b[~same]], axis=1))
-        if same.any():
-            lines[same] = shapely.points(a[same])
-        seg_idx, poly_idx = self.tree.query(lines, predicate="intersects")
-        if len(seg_idx):
-            blocked = shapely.relate_pattern(lines[seg_idx], self.geoms[poly_idx], "T********")
-            free[np.unique(seg_idx[blocked])] = False
+        seg, poly = self._interiors.candidates(a, b)
+        if len(seg) == 0:
+            return free
+        same = np.all(a[seg] == b[seg], axis=1)
+        known_free = np.zeros(len(seg), dtype=bool)
+        known_blocked = np.zeros(len(seg), dtype=bool)
+        real = ~same
+        if real.any():
+            known_free[real], known_blocked[real] = self._interiors.verdict(
+                a[seg[real]], b[seg[real]], poly[real])
+        ask = ~(known_free | known_blocked)
+        blocked = known_blocked
+        if ask.any():
+            sa, sb, sp = a[seg[ask]], b[seg[ask]], poly[ask]
+            lines = np.empty(len(sa), dtype=object)
+            pts = np.all(sa == sb, axis=1)
+            if (~pts).any():
+                lines[~pts] = shapely.linestrings(np.stack([sa[~pts], sb[~pts]], axis=1))
+            if pts.any():
+                lines[pts] = shapely.points(sa[pts])
+            blocked = blocked.copy()
+            blocked[ask] = shapely.relate_pattern(self.geoms[sp], lines, "T********")
+        free[np.unique(seg[blocked])] = False
         return free
 
-    def _visible_from(self, point: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Vertices visible from ``point`` along a tangent, and their distances."""
+    def _visible_from(self, points: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
+        """For each point, the vertices it sees along a tangent, and their distances.
+
+        All points' candidate legs are decided in one :meth:`_free` call.
+        """
         n = len(self.nodes)
         if n == 0:
-            return np.empty(0, dtype=np.intp), np.empty(0)
+            return [(np.empty(0, dtype=np.intp), np.empty(0)) for _ in points]
         idx = np.arange(n)
-        idx = idx[self._tangent(idx, np.broadcast_to(point, (n, 2)))]
-        idx = idx[self._free(np.broadcast_to(point, (len(idx), 2)), self.nodes[idx])]
-        return idx, np.hypot(*(self.nodes[idx] - point).T)
+        owner = np.repeat(np.arange(len(points)), n)
+        node = np.tile(idx, len(points))
+        src = points[owner]
+        keep = self._tangent(node, src)
+        owner, node, src = owner[keep], node[keep], src[keep]
+        keep = self._free(src, self.nodes[node])
+        owner, node, src = owner[keep], node[keep], src[keep]
+        dist = np.hypot(*(self.nodes[node] - src).T)
+        cut = np.searchsorted(owner, np.arange(len(points) + 1))
+        return [(node[cut[k]:cut[k + 1]], dist[cut[k]:cut[k + 1]]) for k in range(len(points))]
 
     def shortest(self, start: np.ndarray, goal: np.ndarray) -> float:
         """Length of the shortest start→goal path entering no polygon (inf if none)."""
-        start, goal = np.asarray(start, float), np.asarray(goal, float)
-        if np.array_equal(start, goal):
-            return 0.0
-        if self._free(start[None, :], goal[None, :])[0]:
-            return float(math.hypot(*(goal - start)))
-        s_idx, s_dist = self._visible_from(start)
-        g_idx, g_dist = self._visible_from(goal)
-        to_goal = dict(zip(g_idx.tolist(), g_dist.tolist(), strict=True))
+        return float(self.shortest_many(np.asarray(start, float)[None, :],
+                                        np.asarray(goal, float)[None, :])[0])
+
+    def shortest_many(self, starts: np.ndarray, goals: np.ndarray) -> np.ndarray:
+        """:meth:`shortest` for many queries, their legs decided in two batched calls.
+
+        Parameters
+        ----------
+        starts, goals : numpy.ndarray
+            Shape (Q, 2).
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape (Q,): each query's shortest length (inf where none).
+        """
+        starts = np.asarray(starts, np.float64).reshape(-1, 2)
+        goals = np.asarray(goals, np.float64).reshape(-1, 2)
+        out = np.full(len(starts), math.inf)
+        same = np.all(starts == goals, axis=1)
+        out[same] = 0.0
+        todo = np.flatnonzero(~same)
+        direct = self._free(starts[todo], goals[todo])
+        out[todo[direct]] = np.hypot(*(goals[todo[direct]] - starts[todo[direct]]).T)
+        todo = todo[~direct]
+        if len(todo) == 0:
+            return out
+        seen = self._visible_from(np.vstack([starts[todo], goals[todo]]))
+        for k, q in enumerate(todo.tolist()):
+            out[q] = self._search(seen[k], seen[len(todo) + k], goals[q])
+        return out
+
+    def _search(self, from_start: tuple[np.ndarray, np.ndarray],
+                to_goal: tuple[np.ndarray, np.ndarray], goal: np.ndarray) -> float:
+        """Shortest start → vertices → goal length, given the start's and goal's legs.
+
+        A* with the straight-line distance to the goal (every leg is a straight segment, so
+        it never overestimates): the search stops once no open entry can beat the best.
+        """
+        last = dict(zip(to_goal[0].tolist(), to_goal[1].tolist(), strict=True))
+        h = np.hypot(*(self.nodes - goal).T).tolist()
         dist: dict[int, float] = {}
-        heap = [(d, v) for v, d in zip(s_idx.tolist(), s_dist.tolist(), strict=True)]
+        heap = [(d + h[v], d, v) for v, d in zip(from_start[0].tolist(),
+                                                 from_start[1].tolist(), strict=True)]
         heapq.heapify(heap)
         best = math.inf
+        adjacency = self.adjacency
         while heap:
-            d, u = heapq.heappop(heap)
-            if d >= best:
+            f, d, u = heapq.heappop(heap)
+            if f >= best:
                 break
             if u in dist:
                 continue
             dist[u] = d
-            if u in to_goal:
-                best = min(best, d + to_goal[u])
-            for v, w in self.adjacency[u]:
+            if u in last and d + last[u] < best:
+                best = d + last[u]
+            for v, w in adjacency[u]:
                 if v not in dist:
-                    heapq.heappush(heap, (d + w, v))
+                    heapq.heappush(heap, (d + w + h[v], d + w, v))
         return best
 
 
