@@ -1,6 +1,6 @@
 import numpy as np
 
-from igpath.bench.soak import make_scenario
+from igpath.bench.soak import BARS, BASELINE, FULL_SIZE, SPEEDUP, make_scenario
 
 from ._judged import check_record, impossible_bar_fails, run
 
@@ -20,6 +20,27 @@ def test_soak_end_to_end(tmp_path, capsys):
         "invalid_paths", "exceptions", "igp_failed_on_solvable", "visgraph_failed_on_solvable"}
     assert code == 0, summary  # the library's promises hold on these seeded scenarios
     assert "| igp |" in capsys.readouterr().out
+    # A small run states its time and that the time bar judges the full run only.
+    assert r["speedup_vs_baseline"] is None and r["baseline"] == BASELINE
+    assert "judges the full run (100,000 queries on 200 scenarios) only" in summary
+
+
+def test_the_time_bar_is_the_recorded_baseline_five_times_faster():
+    assert BASELINE == {"seconds": 345.7, "revision": "8e89e04", "queries": 100_000}
+    assert SPEEDUP == 5.0 and BARS["seconds"] == 69.1
+    assert FULL_SIZE == (BASELINE["queries"], 200)
+
+
+def test_a_run_given_a_time_bar_is_judged_on_its_time(tmp_path):
+    # No run takes less than no time; an ample bar is met.
+    impossible_bar_fails("soak", tmp_path / "a", "seconds", "0", "--queries", "8",
+                         "--scenarios", "1")
+    code, record, summary = run("soak", tmp_path / "b", "--queries", "8", "--scenarios", "1",
+                                "--bar", "seconds=600")
+    check_record(code, record, summary, "soak")
+    bar = next(b for b in record["bars"] if b["key"] == "seconds")
+    assert bar["met"] and bar["limit"] == 600 and bar["value"] == record["results"]["seconds"]
+    assert "345.7 s at 8e89e04" in bar["what"]
 
 
 def test_soak_with_an_impossible_bar_exits_1(tmp_path):

@@ -10,7 +10,12 @@ NO_PATH answers on solvable queries are counted per method. (Among disjoint conv
 path always exists in the plane, so "unsolvable" stays 0 in the hull model.)
 
 Bars: no invalid path, no exception, and no FAILED answer of ``igp`` or ``visgraph`` on a
-solvable query. ``soak.json`` holds the counts and the first invalid paths and exceptions.
+solvable query; and a full-size run (100,000 queries on 200 scenarios) at least 5x faster
+than the run recorded when issue 14 was filed (:data:`BASELINE`: 345.7 s at revision
+8e89e04, so at most 69.1 s). The time is the loop over the scenarios (set-up, queries,
+checks and the oracle; not the imports), the span the baseline measured. Runs of another
+size are not judged on time unless ``--bar seconds=...`` is given. ``soak.json`` holds the
+counts and the first invalid paths and exceptions.
 """
 
 from __future__ import annotations
@@ -34,11 +39,17 @@ from .oracle import Reference, VisibilityOracle, check_path
 from .records import Progress, prepare_run, provenance
 from .report import Bar, bar_limits, write_report
 
-__all__ = ["run_soak", "make_scenario", "BARS", "FULL_SIZE", "QUICK_SIZE"]
+__all__ = ["run_soak", "make_scenario", "BARS", "BASELINE", "FULL_SIZE", "QUICK_SIZE"]
 
-#: Bar keys and limits (counts that must stay at or below the limit).
+#: The full soak's run time when issue 14 was filed: ``python benchmarks/soak.py`` at
+#: revision 8e89e04 (100,000 queries, 200 scenarios, idle 2-core machine).
+BASELINE = {"seconds": 345.7, "revision": "8e89e04", "queries": 100_000}
+#: How much faster than :data:`BASELINE` a full run must be (issue 14).
+SPEEDUP = 5.0
+#: Bar keys and limits (counts, and the full run's seconds, at or below the limit).
 BARS = {"invalid_paths": 0.0, "exceptions": 0.0, "igp_failed_on_solvable": 0.0,
-        "visgraph_failed_on_solvable": 0.0}
+        "visgraph_failed_on_solvable": 0.0,
+        "seconds": round(BASELINE["seconds"] / SPEEDUP, 1)}
 #: (queries in total, scenarios) of a full and of a quick run.
 FULL_SIZE = (100_000, 200)
 QUICK_SIZE = (1_000, 10)
@@ -176,14 +187,18 @@ def _scenario(index: int, seed: int, per: int, methods: Sequence[str], time_limi
     options = {m: ({"resolution": 0.25 * sc["scale"]}
                    if "resolution" in planner_class(m).option_names() else {})
                for m in methods}
-    oracle = VisibilityOracle(env.planning_obstacles().vertices) if use_oracle else None
     rng = np.random.default_rng([seed, index, 1])
-    for s, g in _free_pairs(env, sc["bounds"], per, rng):
-        exists = None
-        if oracle is not None:
-            exists = math.isfinite(oracle.shortest(env.to_local(s), env.to_local(g)))
-            tally.solvable += exists
-            tally.unsolvable += not exists
+    pairs = _free_pairs(env, sc["bounds"], per, rng)
+    solvable: list[bool | None] = [None] * len(pairs)
+    if use_oracle and pairs:
+        # Every query's answer in one batch: the oracle decides all their legs together.
+        oracle = VisibilityOracle(env.planning_obstacles().vertices)
+        lengths = oracle.shortest_many(np.array([env.to_local(s) for s, _ in pairs]),
+                                       np.array([env.to_local(g) for _, g in pairs]))
+        solvable = np.isfinite(lengths).tolist()
+        tally.solvable += sum(solvable)
+        tally.unsolvable += len(solvable) - sum(solvable)
+    for (s, g), exists in zip(pairs, solvable, strict=True):
         for method in methods:
             where = f"scenario {index} (seed {seed}) {method} {s.tolist()} -> {g.tolist()}"
             _query(env, sc, reference, method, options[method], s, g, exists, time_limit,
@@ -235,10 +250,13 @@ def run_soak(out: str | Path, *, quick: bool = False, queries: int | None = None
         _scenario(index, seed, per, methods, time_limit, oracle, tally)
         progress.step(f"scenario {index}")
     total = time.perf_counter() - t_start
+    full = (queries, scenarios) == FULL_SIZE
     header = provenance(benchmark="igpath bench soak", seed=seed, quick=quick,
                         scenarios=scenarios, queries_per_scenario_and_method=per,
                         time_limit_s=time_limit, oracle=oracle, methods=",".join(methods))
-    results = {"queries_run": tally.run, "seconds": total, "solvable": tally.solvable,
+    results = {"queries_run": tally.run, "seconds": total, "baseline": BASELINE,
+               "speedup_vs_baseline": BASELINE["seconds"] / total if full else None,
+               "solvable": tally.solvable,
                "unsolvable": tally.unsolvable, "statuses": tally.statuses,
                "failed_on_solvable": tally.failed_solvable,
                "no_path_on_solvable": tally.no_path_solvable,
@@ -256,6 +274,11 @@ def run_soak(out: str | Path, *, quick: bool = False, queries: int | None = None
         key = f"{m}_failed_on_solvable"
         value = float(tally.failed_solvable[m]) if m in methods and oracle else math.nan
         judged.append(Bar(key, f"{m} FAILED on solvable queries", value, limits[key]))
+    if full or any(b.partition("=")[0].strip() == "seconds" for b in bars or ()):
+        judged.append(Bar("seconds", f"run time ({'full run' if full else 'this run'}; "
+                          f"{BASELINE['seconds']:g} s at {BASELINE['revision']} for "
+                          f"{BASELINE['queries']:,} queries, {SPEEDUP:g}x faster)", total,
+                          limits["seconds"], unit="s"))
     return write_report(folder, "soak", header, results, judged,
                         "Soak: every answer of every method checked", _summary(results, methods))
 
@@ -274,6 +297,15 @@ def _summary(r: dict[str, Any], methods: Sequence[str]) -> str:
                      f"{r['no_path_on_solvable'][m]:,} |")
     lines += ["", f"Slowest query: {1e3 * r['slowest']['seconds']:.1f} ms, "
                   f"{r['slowest']['query']}."]
+    base = r["baseline"]
+    if r["speedup_vs_baseline"] is not None:
+        lines += ["", f"Run time {r['seconds']:.1f} s against {base['seconds']:g} s at "
+                      f"{base['revision']} (issue 14's baseline): "
+                      f"{r['speedup_vs_baseline']:.2f}x faster."]
+    else:
+        lines += ["", f"Run time {r['seconds']:.1f} s; the time bar ({base['seconds']:g} s at "
+                      f"{base['revision']}, {SPEEDUP:g}x faster) judges the full run "
+                      f"({FULL_SIZE[0]:,} queries on {FULL_SIZE[1]} scenarios) only."]
     for what in ("invalid", "exceptions"):
         if r[what]:
             lines += ["", f"First {what}:", "", *(f"- `{x.splitlines()[0]}`" for x in r[what][:5])]
