@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 import igpath
@@ -46,6 +46,10 @@ def _free_points(env, rng, k, lo, hi):
 @settings(max_examples=10, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(seed=st.integers(0, 10_000), res=st.sampled_from([1.0, 0.5, 0.3, 0.25]),
        clearance=st.sampled_from([0.0, 0.5]), count=st.sampled_from([5, 20, 40]))
+# A cell reached again at a lower cost whose f rounds to the same value: Python pops the
+# older (dearer) entry first, by the −g tie-break, and expands the cell with its cost (a
+# decrease-key heap that kept only the newer entry got another path here).
+@example(seed=139, res=0.25, clearance=0.0, count=20)
 def test_compiled_search_is_the_python_search_on_random_grids(seed, res, clearance, count):
     env = igpath.Environment(random_obstacles(30.0, count, seed), clearance=clearance,
                              bounds=[-2, -2, 32, 32])
