@@ -10,6 +10,7 @@ from igpath.bench.oracle import (
     Reference,
     VisibilityOracle,
     check_path,
+    check_paths,
     path_exists,
     shortest_free_length,
     tolerance,
@@ -137,6 +138,29 @@ def test_check_path_names_the_same_breach_as_the_all_pairs_check(seed, clearance
         if fast is not None:
             assert fast.split(" is ")[0].split(" enters ")[0] == \
                 slow.split(" is ")[0].split(" enters ")[0]
+
+
+@settings(max_examples=10, deadline=None)
+@given(seed=st.integers(0, 100_000), clearance=st.sampled_from([0.0, 0.5]))
+def test_check_paths_gives_each_path_the_verdict_of_check_path(seed, clearance):
+    rng = np.random.default_rng(seed)
+    rings = _random_convex(rng, 6)
+    ref = Reference(rings)
+    corners = np.vstack(rings)
+    paths = []
+    for _ in range(12):
+        n = int(rng.integers(2, 6))
+        paths.append(np.array([corners[rng.integers(len(corners))] if rng.uniform() < 0.4
+                               else rng.uniform(-2, 22, 2) for _ in range(n)]))
+    paths.append(np.array([[0.0, 0.0], [np.nan, 1.0], [3.0, 3.0]]))  # a bad path among them
+    paths.append(np.array([[-5.0, 30.0], [10.0, 35.0], [25.0, 30.0]]))  # far above them all
+    starts = [p[0] for p in paths]
+    goals = [p[-1] for p in paths]
+    goals[3] = goals[3] + 1.0  # a path that does not end at its goal
+    one_by_one = [check_path(p, a, b, ref, clearance, (1, 0))
+                  for p, a, b in zip(paths, starts, goals, strict=True)]
+    assert check_paths(paths, starts, goals, ref, clearance, (1, 0)) == one_by_one
+    assert any(v is None for v in one_by_one) and any(v is not None for v in one_by_one)
 
 
 def _brute_shortest(start, goal, polygons):

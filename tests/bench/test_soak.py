@@ -54,3 +54,26 @@ def test_scenarios_are_seeded():
     assert all(np.array_equal(p, q) for p, q in zip(a["obstacles"], b["obstacles"], strict=True))
     other = make_scenario(5, 7)
     assert (other["bounds"], other["count"]) != (a["bounds"], a["count"])
+
+
+def test_a_planner_that_cuts_through_obstacles_is_caught(tmp_path, monkeypatch):
+    import types
+
+    from igpath.bench import soak
+    from igpath.planning.base import PlanStatus
+
+    class Sloppy(soak.Environment):
+        """Every method answers the straight line, through whatever is in the way."""
+
+        def plan(self, start, goal, method=None, **kwargs):
+            path = np.vstack([np.asarray(start, float), np.asarray(goal, float)])
+            return types.SimpleNamespace(status=PlanStatus.SUCCESS, path=path)
+
+    monkeypatch.setattr(soak, "Environment", Sloppy)
+    code = soak.run_soak(tmp_path, queries=50, scenarios=2)
+    record = __import__("json").loads((tmp_path / "soak.json").read_text(encoding="utf-8"))
+    r = record["results"]
+    assert code == 1
+    assert r["invalid_count"] > 0
+    assert all("enters obstacle" in x or "below the clearance" in x for x in r["invalid"])
+    assert r["invalid_count"] <= r["queries_run"]

@@ -25,7 +25,7 @@ import shapely
 
 from .interiors import ConvexInteriors
 
-__all__ = ["tolerance", "Reference", "check_path", "shortest_free_length",
+__all__ = ["tolerance", "Reference", "check_path", "check_paths", "shortest_free_length",
            "rejection_is_justified", "VisibilityOracle", "path_exists"]
 
 _EPS = float(np.finfo(np.float64).eps)
@@ -102,7 +102,62 @@ def check_path(path: np.ndarray, start: np.ndarray, goal: np.ndarray, reference:
         front's ``margin_legs_start``/``_goal``): they must enter no obstacle but need not
         keep the clearance.
     """
-    path = np.asarray(path, dtype=np.float64)
+    return check_paths([path], [start], [goal], reference, clearance, excused)[0]
+
+
+def check_paths(paths: Sequence[np.ndarray], starts: Sequence[np.ndarray],
+                goals: Sequence[np.ndarray], reference: Reference, clearance: float,
+                excused: tuple[int, int] = (0, 0)) -> list[str | None]:
+    """:func:`check_path` for many paths at once: the same verdicts, fewer GEOS calls.
+
+    Parameters
+    ----------
+    paths, starts, goals : sequences of numpy.ndarray
+        One path and its query each.
+    reference, clearance, excused
+        As for :func:`check_path`, shared by every path.
+
+    Returns
+    -------
+    list of str or None
+        Per path, what :func:`check_path` returns.
+    """
+    out: list[str | None] = []
+    todo = []
+    for i, (path, start, goal) in enumerate(zip(paths, starts, goals, strict=True)):
+        path = np.asarray(path, dtype=np.float64)
+        out.append(_ends_breach(path, np.asarray(start), np.asarray(goal)))
+        if out[-1] is None and len(reference.polys):
+            todo.append((i, path, tolerance(path, start, goal)))
+    if not todo:
+        return out
+    legs = _legs(np.vstack([p for _, p, _ in todo]), [len(p) for _, p, _ in todo])
+    sizes = np.array([len(p) - 1 for _, p, _ in todo])
+    first = np.cumsum(sizes) - sizes
+    owner = np.repeat(np.arange(len(todo)), sizes)
+    tol = np.maximum(reference.tol, np.array([t for _, _, t in todo]))
+    limit = np.maximum(clearance - tol - 1e-9 * clearance, 0.0)
+    # Only the pairs within reach can be short or touch: the rest are farther than the
+    # limit by a margin far above any rounding of GEOS's distance test.
+    # A leg of length ~1e-167 makes GEOS divide by an underflowed zero; the distance is
+    # still right, so the floating-point flag is not an error here.
+    with np.errstate(divide="ignore", invalid="ignore"):
+        leg_of, poly_of = reference.tree.query(legs, predicate="dwithin",
+                                               distance=(limit * (1 + 1e-9) + tol)[owner])
+        order = np.lexsort((poly_of, leg_of))  # leg by leg, obstacle by obstacle
+        leg_of, poly_of = leg_of[order], poly_of[order]
+        dist = shapely.distance(legs[leg_of], reference.polys[poly_of])
+    cut = np.searchsorted(owner[leg_of], np.arange(len(todo) + 1))
+    for t, (i, path, _) in enumerate(todo):
+        span = slice(cut[t], cut[t + 1])
+        out[i] = _first_breach(path, leg_of[span] - first[t], poly_of[span], dist[span],
+                               legs[first[t]:first[t] + sizes[t]], float(limit[t]), reference,
+                               clearance, excused)
+    return out
+
+
+def _ends_breach(path: np.ndarray, start: np.ndarray, goal: np.ndarray) -> str | None:
+    """Return what is wrong with the path's shape, values or end points, or None."""
     if path.ndim != 2 or path.shape[1] != 2 or len(path) < 2:
         return f"path has shape {path.shape}"
     if not np.all(np.isfinite(path)):
@@ -111,25 +166,16 @@ def check_path(path: np.ndarray, start: np.ndarray, goal: np.ndarray, reference:
         return f"path begins at {path[0].tolist()}, not at the start {start.tolist()}"
     if not np.array_equal(path[-1], goal):
         return f"path ends at {path[-1].tolist()}, not at the goal {goal.tolist()}"
-    if len(reference.polys) == 0:
-        return None
-    tol = max(reference.tol, tolerance(path, start, goal))
-    legs = _legs(path)
-    limit = max(clearance - tol - 1e-9 * clearance, 0.0)
-    # Only the pairs within reach can be short or touch: the rest are farther than the
-    # limit by a margin far above any rounding of GEOS's distance test.
-    # A leg of length ~1e-167 makes GEOS divide by an underflowed zero; the distance is
-    # still right, so the floating-point flag is not an error here.
-    with np.errstate(divide="ignore", invalid="ignore"):
-        leg_of, poly_of = reference.tree.query(legs, predicate="dwithin",
-                                               distance=limit * (1 + 1e-9) + tol)
-        order = np.lexsort((poly_of, leg_of))  # leg by leg, obstacle by obstacle
-        leg_of, poly_of = leg_of[order], poly_of[order]
-        dist = shapely.distance(legs[leg_of], reference.polys[poly_of])
-    judged = (leg_of >= excused[0]) & (leg_of < len(legs) - excused[1])
-    for leg, k, d in zip(leg_of[judged & (dist < limit)].tolist(),
-                         poly_of[judged & (dist < limit)].tolist(),
-                         dist[judged & (dist < limit)].tolist(), strict=True):
+    return None
+
+
+def _first_breach(path: np.ndarray, leg_of: np.ndarray, poly_of: np.ndarray,
+                  dist: np.ndarray, legs: np.ndarray, limit: float, reference: Reference,
+                  clearance: float, excused: tuple[int, int]) -> str | None:
+    """Return the first leg below the clearance, else the first entering an obstacle."""
+    judged = (leg_of >= excused[0]) & (leg_of < len(legs) - excused[1]) & (dist < limit)
+    for leg, k, d in zip(leg_of[judged].tolist(), poly_of[judged].tolist(),
+                         dist[judged].tolist(), strict=True):
         a, b = path[leg], path[leg + 1]
         return (f"leg {leg} {a.tolist()} -> {b.tolist()} is {d!r} from obstacle "
                 f"{k}, below the clearance {clearance!r}")
@@ -144,9 +190,15 @@ def check_path(path: np.ndarray, start: np.ndarray, goal: np.ndarray, reference:
     return None
 
 
-def _legs(path: np.ndarray) -> np.ndarray:
-    """Return the path's legs as Shapely geometries (a point where a leg has length zero)."""
-    a, b = path[:-1], path[1:]
+def _legs(points: np.ndarray, lengths: Sequence[int]) -> np.ndarray:
+    """Return the legs of paths stacked in ``points`` (``lengths`` waypoints each).
+
+    A leg of length zero is a point.
+    """
+    stop = np.cumsum(lengths)
+    last = np.zeros(len(points), dtype=bool)
+    last[stop - 1] = True  # no leg from a path's last waypoint to the next path's first
+    a, b = points[:-1][~last[:-1]], points[1:][~last[:-1]]
     same = np.all(a == b, axis=1)
     legs = np.empty(len(a), dtype=object)
     if (~same).any():

@@ -35,7 +35,7 @@ from ..errors import InvalidInputError
 from ..generate import random_obstacles
 from ..planning.base import PlanStatus
 from ..planning.registry import available_methods, planner_class
-from .oracle import Reference, VisibilityOracle, check_path
+from .oracle import Reference, VisibilityOracle, check_paths
 from .records import Progress, prepare_run, provenance
 from .report import Bar, bar_limits, write_report
 
@@ -143,10 +143,14 @@ class _Tally:
             self.seconds[m] = 0.0
 
 
-def _query(env: Environment, sc: dict, reference: Reference, method: str, options: dict,
-           s: np.ndarray, g: np.ndarray, exists: bool | None, time_limit: float,
-           tally: _Tally, where: str) -> None:
-    """Plan one query with one method and count what came back."""
+def _query(env: Environment, sc: dict, method: str, options: dict, s: np.ndarray,
+           g: np.ndarray, exists: bool | None, time_limit: float, tally: _Tally, where: str,
+           to_check: list[tuple[np.ndarray, np.ndarray, np.ndarray, str, bool | None]]
+           ) -> None:
+    """Plan one query with one method and count what came back.
+
+    A SUCCESS path goes to ``to_check``: the scenario checks all its paths in one batch.
+    """
     tally.run += 1
     t0 = time.perf_counter()
     try:
@@ -162,11 +166,7 @@ def _query(env: Environment, sc: dict, reference: Reference, method: str, option
     st = res.status.value
     tally.statuses[method][st] = tally.statuses[method].get(st, 0) + 1
     if res.status is PlanStatus.SUCCESS:
-        breach = check_path(res.path, s, g, reference, sc["clearance"])
-        if breach is not None:
-            tally.invalid.append(f"{where}: {breach}")
-        if exists is False:
-            tally.invalid.append(f"{where}: SUCCESS where the oracle finds no path")
+        to_check.append((res.path, s, g, where, exists))
     elif res.status is PlanStatus.FAILED and exists:
         tally.failed_solvable[method] += 1
     elif res.status is PlanStatus.NO_PATH and exists:
@@ -198,11 +198,20 @@ def _scenario(index: int, seed: int, per: int, methods: Sequence[str], time_limi
         solvable = np.isfinite(lengths).tolist()
         tally.solvable += sum(solvable)
         tally.unsolvable += len(solvable) - sum(solvable)
+    to_check: list[tuple[np.ndarray, np.ndarray, np.ndarray, str, bool | None]] = []
     for (s, g), exists in zip(pairs, solvable, strict=True):
         for method in methods:
             where = f"scenario {index} (seed {seed}) {method} {s.tolist()} -> {g.tolist()}"
-            _query(env, sc, reference, method, options[method], s, g, exists, time_limit,
-                   tally, where)
+            _query(env, sc, method, options[method], s, g, exists, time_limit, tally, where,
+                   to_check)
+    # Every SUCCESS path re-checked on the raw obstacles, in query order.
+    breaches = check_paths([c[0] for c in to_check], [c[1] for c in to_check],
+                           [c[2] for c in to_check], reference, sc["clearance"])
+    for (_, _, _, where, exists), breach in zip(to_check, breaches, strict=True):
+        if breach is not None:
+            tally.invalid.append(f"{where}: {breach}")
+        if exists is False:
+            tally.invalid.append(f"{where}: SUCCESS where the oracle finds no path")
 
 
 def run_soak(out: str | Path, *, quick: bool = False, queries: int | None = None,
