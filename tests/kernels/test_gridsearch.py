@@ -109,7 +109,7 @@ def test_a_heap_that_must_grow_gives_the_same_search():
     _ = planner.query(start, goal, Deadline(None))  # builds the kernel's state
     planner._kstate = gridsearch.GridState(len(planner._padded), capacity=16)
     compiled, python = _answers(planner, start, goal)
-    assert len(planner._kstate.hf) > 16  # it did grow
+    assert len(planner._kstate.heap) > 16  # it did grow
     _same(compiled, python)
     assert compiled.stats["expanded"] > 100
 
