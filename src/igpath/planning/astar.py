@@ -31,11 +31,11 @@ from .. import kernels
 from ..errors import PlanningFailure
 from ..options import OptionsBase, option
 from .base import Capabilities, Deadline, Planner, PlannerOutput, PlanStatus
+from .raster import rasterize
 from .registry import register
 from .simplify import drop_collinear
 
 if TYPE_CHECKING:
-    from ..obstacles import ObstacleSet
     from ..options import ObstacleModel
     from ..workspace import Workspace
 
@@ -120,54 +120,6 @@ class OccupancyGrid:
                 if np.all(np.abs(point - centre) <= half * (1 + 1e-12)):
                     out.append((r, c))
         return out
-
-
-def rasterize(obstacles: ObstacleSet, origin: np.ndarray, resolution: float,
-              shape: tuple[int, int]) -> np.ndarray:
-    """Mark every cell whose closed square meets an obstacle.
-
-    Only cells inside some obstacle's bounding box are tested, all in one vectorised
-    ``STRtree.query(..., predicate="intersects")``.
-
-    Parameters
-    ----------
-    obstacles : ObstacleSet
-        The planning obstacles.
-    origin : numpy.ndarray
-        Lower-left corner of cell (0, 0).
-    resolution : float
-        Cell side.
-    shape : (int, int)
-        ``(rows, cols)``.
-
-    Returns
-    -------
-    numpy.ndarray of bool
-        Shape ``shape``; True where blocked.
-    """
-    rows, cols = shape
-    blocked = np.zeros(shape, dtype=bool)
-    if len(obstacles) == 0:
-        return blocked
-    bbox = shapely.bounds(obstacles.geoms)  # (n, 4): xmin, ymin, xmax, ymax
-    lo = np.floor((bbox[:, :2] - origin) / resolution).astype(np.int64) - 1
-    hi = np.floor((bbox[:, 2:] - origin) / resolution).astype(np.int64) + 1
-    lo = np.clip(lo, 0, [cols - 1, rows - 1])
-    hi = np.clip(hi, 0, [cols - 1, rows - 1])
-    candidates = np.zeros(shape, dtype=bool)
-    # One slice assignment per obstacle (not per cell): the union of the bounding boxes.
-    for (c0, r0), (c1, r1) in zip(lo.tolist(), hi.tolist(), strict=True):
-        candidates[r0:r1 + 1, c0:c1 + 1] = True
-    r_idx, c_idx = np.nonzero(candidates)
-    if len(r_idx) == 0:
-        return blocked
-    x0 = origin[0] + c_idx * resolution
-    y0 = origin[1] + r_idx * resolution
-    boxes = shapely.box(x0, y0, x0 + resolution, y0 + resolution)
-    hit_cells, _ = obstacles.tree.query(boxes, predicate="intersects")
-    hit_cells = np.unique(hit_cells)
-    blocked[r_idx[hit_cells], c_idx[hit_cells]] = True
-    return blocked
 
 
 @register
