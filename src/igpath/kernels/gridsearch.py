@@ -10,7 +10,9 @@ strict and total: the entries are popped in the same order whatever the heap's l
 the path, its cells, its length and the ``expanded`` count are those of the Python loop.
 
 The heap is 4-ary, each entry three adjacent float64 (f, −g, and the cell, exact below
-2**53), which measured ~1.4x faster than three separate arrays in a binary heap. Stale
+2**53). The loop lives in one function: numba counts the references to every array handed
+to a helper with an atomic operation, and with a helper per step those took over half the
+time (the helpers left take scalars, or few arrays). Stale
 entries stay on it, as in Python: a cell reached again at a lower cost whose f rounds to
 the same value pops its *older* entry first (the −g tie-break), and is expanded with that
 entry's cost, so a decrease-key heap would not give the same search. The state lives in
@@ -94,92 +96,6 @@ class GridState:
 
 
 @kernel
-def _before(f1, g1, c1, f2, g2, c2):  # pragma: no cover - compiled
-    # Python's tuple order on (f, −g, cell).
-    if f1 != f2:
-        return f1 < f2
-    if g1 != g2:
-        return g1 < g2
-    return c1 < c2
-
-
-@kernel
-def _push(hp, counters, f, neg_g, cell):  # pragma: no cover - compiled
-    # Sift up with a hole (a 4-ary heap): parents move down until the entry's place is found.
-    i = counters[_SIZE]
-    counters[_SIZE] = i + 1
-    while i > 0:
-        up = (i - 1) >> 2
-        if not _before(f, neg_g, cell, hp[up, 0], hp[up, 1], hp[up, 2]):
-            break
-        hp[i, 0], hp[i, 1], hp[i, 2] = hp[up, 0], hp[up, 1], hp[up, 2]
-        i = up
-    hp[i, 0], hp[i, 1], hp[i, 2] = f, neg_g, cell
-
-
-@kernel
-def _pop(hp, counters):  # pragma: no cover - compiled
-    # Remove the least entry and return it; the last entry sifts down from the root.
-    top_f, top_g, top_c = hp[0, 0], hp[0, 1], hp[0, 2]
-    last = counters[_SIZE] - 1
-    counters[_SIZE] = last
-    f, neg_g, cell = hp[last, 0], hp[last, 1], hp[last, 2]
-    i = 0
-    while True:
-        first = 4 * i + 1
-        if first >= last:
-            break
-        best = first
-        for child in range(first + 1, min(first + 4, last)):
-            if _before(hp[child, 0], hp[child, 1], hp[child, 2],
-                       hp[best, 0], hp[best, 1], hp[best, 2]):
-                best = child
-        if not _before(hp[best, 0], hp[best, 1], hp[best, 2], f, neg_g, cell):
-            break
-        hp[i, 0], hp[i, 1], hp[i, 2] = hp[best, 0], hp[best, 1], hp[best, 2]
-        i = best
-    if last > 0:
-        hp[i, 0], hp[i, 1], hp[i, 2] = f, neg_g, cell
-    return top_f, top_g, int(top_c)
-
-
-@kernel
-def _h(i, width, goal_r, goal_c, res, k):  # pragma: no cover - compiled
-    # astar._octile_heuristic: res·(dr + dc) + k·min(dr, dc) to the nearest target cell.
-    r = np.int64(np.uint64(i) // np.uint64(width))
-    c = i - r * width
-    best = np.inf
-    for t in range(len(goal_r)):
-        gr, gc = goal_r[t], goal_c[t]
-        dr = r - gr if r > gr else gr - r
-        dc = c - gc if c > gc else gc - c
-        v = res * (dr + dc) + k * (dr if dr < dc else dc)
-        if v < best:
-            best = v
-    return best
-
-
-@kernel
-def _relax(j, gj, i, g, parent, touched, counters, hp, width, goal_r, goal_c, res,
-           k):  # pragma: no cover - compiled
-    if gj < g[j]:
-        if g[j] == np.inf:
-            touched[counters[_TOUCHED]] = j
-            counters[_TOUCHED] += 1
-        g[j] = gj
-        parent[j] = i
-        _push(hp, counters, gj + _h(j, width, goal_r, goal_c, res, k), -gj, j)
-
-
-@kernel
-def _seed(flat_sources, source_cost, g, parent, touched, counters, hp, width,
-          goal_r, goal_c, res, k):  # pragma: no cover - compiled
-    for s in range(len(flat_sources)):
-        _relax(flat_sources[s], source_cost[s], -1, g, parent, touched, counters, hp,
-               width, goal_r, goal_c, res, k)
-
-
-@kernel
 def _route(parent, last):  # pragma: no cover - compiled
     n = 0
     cell = last
@@ -195,6 +111,101 @@ def _route(parent, last):  # pragma: no cover - compiled
 
 
 @kernel
+def _before(f1, g1, c1, f2, g2, c2):  # pragma: no cover - compiled
+    # Python's tuple order on (f, −g, cell). Scalars only: no array, no reference count.
+    return f1 < f2 or (f1 == f2 and (g1 < g2 or (g1 == g2 and c1 < c2)))
+
+
+@kernel
+def _octile(r, c, goal_r, goal_c, res, k):  # pragma: no cover - compiled
+    # astar._octile_heuristic: res·(dr + dc) + k·min(dr, dc) from cell (r, c) of the padded
+    # grid to the nearest target cell.
+    h = np.inf
+    for t in range(len(goal_r)):
+        dr, dc = abs(r - goal_r[t]), abs(c - goal_c[t])
+        v = res * (dr + dc) + k * (dr if dr < dc else dc)
+        if v < h:
+            h = v
+    return h
+
+
+@kernel
+def _seed(sources, source_cost, width, goal_r, goal_c, res, k, g, parent, touched, counters,
+          pend):  # pragma: no cover - compiled
+    # The sources' entries into ``pend``; returns how many.
+    n = 0
+    for s in range(len(sources)):
+        j, gj = sources[s], source_cost[s]
+        if gj < g[j]:
+            if g[j] == np.inf:
+                touched[counters[_TOUCHED]] = j
+                counters[_TOUCHED] += 1
+            g[j] = gj
+            parent[j] = -1
+            pend[n, 0] = gj + _octile(j // width, j % width, goal_r, goal_c, res, k)
+            pend[n, 1], pend[n, 2] = -gj, j
+            n += 1
+    return n
+
+
+@kernel
+def _heap_push(hp, size, f, ng, cell):  # pragma: no cover - compiled
+    # A 4-ary heap, sift up with a hole; returns the new size.
+    i = size
+    while i > 0:
+        up = (i - 1) >> 2
+        uf, ug, uc = hp[up, 0], hp[up, 1], hp[up, 2]
+        if not _before(f, ng, cell, uf, ug, uc):
+            break
+        hp[i, 0], hp[i, 1], hp[i, 2] = uf, ug, uc
+        i = up
+    hp[i, 0], hp[i, 1], hp[i, 2] = f, ng, cell
+    return size + 1
+
+
+@kernel
+def _heap_pop(hp, size):  # pragma: no cover - compiled
+    # The least entry's −g and cell; the last entry sifts down from the root.
+    neg_g, top = hp[0, 1], hp[0, 2]
+    size -= 1
+    f, ng, cell = hp[size, 0], hp[size, 1], hp[size, 2]
+    i = 0
+    while True:
+        first = 4 * i + 1
+        if first >= size:
+            break
+        best = first
+        bf, bg, bc = hp[first, 0], hp[first, 1], hp[first, 2]
+        for child in range(first + 1, min(first + 4, size)):
+            cf, cg, cc = hp[child, 0], hp[child, 1], hp[child, 2]
+            if _before(cf, cg, cc, bf, bg, bc):
+                best, bf, bg, bc = child, cf, cg, cc
+        if not _before(bf, bg, bc, f, ng, cell):
+            break
+        hp[i, 0], hp[i, 1], hp[i, 2] = bf, bg, bc
+        i = best
+    if size > 0:
+        hp[i, 0], hp[i, 1], hp[i, 2] = f, ng, cell
+    return neg_g, int(top), size
+
+
+@kernel
+def _at_target(i, gi, targets, target_extra, goal_cost, counters, pend
+               ):  # pragma: no cover - compiled
+    # Cell i is a target: the virtual goal's entry, if it is cheaper; returns entries made.
+    for t in range(len(targets)):
+        if targets[t] == i:
+            total = gi + target_extra[t]
+            if total < goal_cost[0]:
+                goal_cost[0] = total
+                counters[_GOAL_PARENT] = i
+                pend[0, 0], pend[0, 1], pend[0, 2] = total, -total, -1
+                return 1
+            return 0
+    return 0
+
+
+@kernel
 def search(flat, width, sources, source_cost, targets, target_extra, res, diag, k,
            hp, g, parent, closed, touched, counters, goal_cost, chunk
            ):  # pragma: no cover - compiled
@@ -202,51 +213,69 @@ def search(flat, width, sources, source_cost, targets, target_extra, res, diag, 
 
     ``flat``: the padded grid (nonzero = blocked); ``targets``/``target_extra``: the goal's
     cells and their distance to the goal point; ``k = (√2 − 2)·res``.
+
+    The expansion is written out here, not in a helper: see the module's notes.
     """
     goal_r = targets // width
     goal_c = targets - goal_r * width
+    # Entries made by one expansion (eight neighbours and the virtual goal), or the seeds,
+    # pushed together at the top of the loop: the heap's order is strict, so pushing them in
+    # any order pops them in the same order.
+    pend = np.empty((max(_ROOM, len(sources)), 3))
+    n_pend = 0
     if counters[_STARTED] == 0:
         counters[_STARTED] = 1
         counters[_GOAL_PARENT] = -1
         goal_cost[0] = np.inf
-        _seed(sources, source_cost, g, parent, touched, counters, hp, width,
-              goal_r, goal_c, res, k)
-    stop = counters[_EXPANDED] + chunk
-    while counters[_SIZE] > 0:
-        if len(hp) - counters[_SIZE] < _ROOM or len(touched) - counters[_TOUCHED] < _ROOM:
-            return GROW
-        if counters[_EXPANDED] >= stop:
-            return PAUSED
-        _, neg_g, i = _pop(hp, counters)
+        n_pend = _seed(sources, source_cost, width, goal_r, goal_c, res, k, g, parent,
+                       touched, counters, pend)
+    size, expanded, n_touched = counters[_SIZE], counters[_EXPANDED], counters[_TOUCHED]
+    stop = expanded + chunk
+    code = NO_PATH
+    while True:
+        for q in range(n_pend):
+            size = _heap_push(hp, size, pend[q, 0], pend[q, 1], pend[q, 2])
+        n_pend = 0
+        if size == 0:
+            code = NO_PATH if counters[_GOAL_PARENT] < 0 else FOUND
+            break
+        if len(hp) - size < _ROOM or len(touched) - n_touched < _ROOM:
+            code = GROW
+            break
+        if expanded >= stop:
+            code = PAUSED
+            break
+        neg_g, i, size = _heap_pop(hp, size)
         if i < 0:  # the virtual goal
-            return FOUND
+            code = FOUND
+            break
         if closed[i]:
             continue
         closed[i] = 1
         gi = -neg_g
-        counters[_EXPANDED] += 1
-        for t in range(len(targets)):
-            if targets[t] == i:
-                total = gi + target_extra[t]
-                if total < goal_cost[0]:
-                    goal_cost[0] = total
-                    counters[_GOAL_PARENT] = i
-                    _push(hp, counters, total, -total, -1)
-                break
-        for d in (1, -1, width, -width):
-            j = i + d
-            if flat[j] or closed[j]:
+        expanded += 1
+        n_pend = _at_target(i, gi, targets, target_extra, goal_cost, counters, pend)
+        # The neighbours reached more cheaply: straight moves, then diagonals, which need
+        # both cells they pass between free (no corner cutting).
+        r0, c0 = i // width, i % width
+        for m in range(8):
+            dr = (0, 0, 1, -1, 1, 1, -1, -1)[m]
+            dc = (1, -1, 0, 0, 1, -1, 1, -1)[m]
+            j = i + dr * width + dc
+            if flat[j] or closed[j] or (m >= 4 and (flat[i + dc] or flat[i + dr * width])):
                 continue
-            _relax(j, gi + res, i, g, parent, touched, counters, hp, width,
-                   goal_r, goal_c, res, k)
-        for d, a, b in ((width + 1, 1, width), (width - 1, -1, width),
-                        (-width + 1, 1, -width), (-width - 1, -1, -width)):
-            j = i + d
-            if flat[j] or closed[j] or flat[i + a] or flat[i + b]:
-                continue
-            _relax(j, gi + diag, i, g, parent, touched, counters, hp, width,
-                   goal_r, goal_c, res, k)
-    return NO_PATH if counters[_GOAL_PARENT] < 0 else FOUND
+            gj = gi + (diag if m >= 4 else res)
+            if gj < g[j]:
+                if g[j] == np.inf:
+                    touched[n_touched] = j
+                    n_touched += 1
+                g[j] = gj
+                parent[j] = i
+                h = _octile(r0 + dr, c0 + dc, goal_r, goal_c, res, k)
+                pend[n_pend, 0], pend[n_pend, 1], pend[n_pend, 2] = gj + h, -gj, j
+                n_pend += 1
+    counters[_SIZE], counters[_EXPANDED], counters[_TOUCHED] = size, expanded, n_touched
+    return code
 
 
 @kernel
