@@ -10,12 +10,12 @@ strict and total: the entries are popped in the same order whatever the heap's l
 the path, its cells, its length and the ``expanded`` count are those of the Python loop.
 
 The heap is 4-ary, each entry three adjacent float64 (f, −g, and the cell, exact below
-2**53). The loop lives in one function: numba counts the references to every array handed
-to a helper with an atomic operation, and with a helper per step those took over half the
-time (the helpers left take scalars, or few arrays). Stale
-entries stay on it, as in Python: a cell reached again at a lower cost whose f rounds to
-the same value pops its *older* entry first (the −g tie-break), and is expanded with that
-entry's cost, so a decrease-key heap would not give the same search. The state lives in
+2**53). Stale entries stay on the heap, as in Python: a cell reached again at a lower cost
+whose f rounds to the same value pops its *older* entry first (the −g tie-break), and is
+expanded with that entry's cost, so a decrease-key heap would not give the same search.
+The loop lives in one function: numba counts the references to every array handed to a
+helper with an atomic operation, and with a helper per step those took over half the time
+(the helpers left take scalars, or few arrays). The state lives in
 caller-owned arrays (:class:`GridState`, kept by the planner between queries and cleared
 cell by cell after each one, so a query costs what it expands, not the grid's area). A
 search pauses every ``chunk`` expansions, for the caller's deadline, or asks for a bigger
