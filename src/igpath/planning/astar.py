@@ -107,17 +107,23 @@ class OccupancyGrid:
         list of (row, col)
         """
         rows, cols = self.shape
-        u = (point - self.origin) / self.resolution
-        eps = _EDGE_EPS * max(1.0, float(np.max(np.abs(u))))
-        cs = sorted({min(max(int(math.floor(u[0] + s)), 0), cols - 1) for s in (-eps, eps)})
-        rs = sorted({min(max(int(math.floor(u[1] + s)), 0), rows - 1) for s in (-eps, eps)})
-        half = 0.5 * self.resolution
+        # Plain floats, in the order of the NumPy expressions they replace (a query calls
+        # this twice; NumPy's per-call overhead on two-element arrays dominated it).
+        res = self.resolution
+        ox, oy = float(self.origin[0]), float(self.origin[1])
+        px, py = float(point[0]), float(point[1])
+        ux, uy = (px - ox) / res, (py - oy) / res
+        eps = _EDGE_EPS * max(1.0, abs(ux), abs(uy))
+        cs = sorted({min(max(math.floor(ux + s), 0), cols - 1) for s in (-eps, eps)})
+        rs = sorted({min(max(math.floor(uy + s), 0), rows - 1) for s in (-eps, eps)})
+        half = 0.5 * res
+        reach = half * (1 + 1e-12)
         out = []
         for r in rs:
             for c in cs:
                 # Keep only cells whose closed square really holds the point.
-                centre = self.origin + self.resolution * np.array([c, r]) + half
-                if np.all(np.abs(point - centre) <= half * (1 + 1e-12)):
+                cx, cy = ox + res * c + half, oy + res * r + half
+                if abs(px - cx) <= reach and abs(py - cy) <= reach:
                     out.append((r, c))
         return out
 
@@ -302,10 +308,13 @@ class AStarPlanner(Planner):
         if not held:  # cannot happen for a point inside the grid; kept as a typed failure
             raise PlanningFailure(f"{what} lies outside the grid", stats)
         out = []
+        half = 0.5 * self.resolution
         for r, c in held:
             if not grid.blocked[r, c]:
-                centre = grid.centres(np.array([r]), np.array([c]))[0]
-                out.append(((r + 1) * width + (c + 1), float(np.hypot(*(point - centre)))))
+                # The cell's centre as OccupancyGrid.centres computes it.
+                dx = point[0] - (grid.origin[0] + c * self.resolution + half)
+                dy = point[1] - (grid.origin[1] + r * self.resolution + half)
+                out.append(((r + 1) * width + (c + 1), float(np.hypot(dx, dy))))
         if out:
             return out
         world = self.workspace.to_world(point)
