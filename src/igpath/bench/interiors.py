@@ -39,8 +39,8 @@ class ConvexInteriors:
 
     def __init__(self, polygons: Sequence[np.ndarray]) -> None:
         k = max((len(p) for p in polygons), default=1)
-        self.verts = np.zeros((len(polygons), k, 2))
-        self.ends = np.zeros((len(polygons), k, 2))  # each edge's end: verts rolled by one
+        verts = np.zeros((len(polygons), k, 2))
+        ends = np.zeros((len(polygons), k, 2))  # each edge's end: the vertices rolled by one
         self.convex = np.zeros(len(polygons), dtype=bool)
         self.boxes = np.zeros((len(polygons), 4))
         self.centres = np.zeros((len(polygons), 2))
@@ -62,15 +62,18 @@ class ConvexInteriors:
             self.convex[i] = bool(np.all(turn > 1e-10 * big * big)
                                   and shapely.is_valid(shapely.Polygon(p)))
             # Pad by repeating the first edge: a repeated edge or vertex adds no constraint.
-            self.verts[i, :len(p)] = p
-            self.verts[i, len(p):] = p[0]
-            self.ends[i, :len(p)] = np.roll(p, -1, axis=0)
-            self.ends[i, len(p):] = p[1]
+            verts[i, :len(p)] = p
+            verts[i, len(p):] = p[0]
+            ends[i, :len(p)] = np.roll(p, -1, axis=0)
+            ends[i, len(p):] = p[1]
             self.boxes[i] = (*p.min(axis=0), *p.max(axis=0))
             centre = 0.5 * (self.boxes[i, :2] + self.boxes[i, 2:])
             self.centres[i] = centre
             # Every vertex (so the polygon) lies in this disc, widened past all rounding.
             self.radii[i] = float(np.hypot(*(p - centre).T).max()) * (1 + 1e-9) + 1e-9 * big
+        # Coordinates apart, so that gathering a pair's polygon is one contiguous row each.
+        self.vx, self.vy = verts[..., 0].copy(), verts[..., 1].copy()
+        self.wx, self.wy = ends[..., 0].copy(), ends[..., 1].copy()
 
     def candidates(self, a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Return the (segment, polygon) index pairs that may meet (the others cannot).
@@ -113,23 +116,23 @@ class ConvexInteriors:
         # 1. The polygon on one closed side of the segment's line (a vertex that *is* an
         # end point is on the line exactly).
         rest = np.flatnonzero(self.convex[poly])
-        vx, vy = self.verts[poly[rest], :, 0], self.verts[poly[rest], :, 1]  # (R, K)
+        vx, vy = self.vx[poly[rest]], self.vy[poly[rest]]  # (R, K)
         ax, ay, bx, by = (c[rest][:, None] for c in (a[:, 0], a[:, 1], b[:, 0], b[:, 1]))
         lc = (bx - ax) * (vy - ay) - (by - ay) * (vx - ax)
-        at_end = ((vx == ax) & (vy == ay)) | ((vx == bx) & (vy == by))
-        done = np.all((lc > m) | at_end, axis=1) | np.all((lc < -m) | at_end, axis=1)
+        on = _exact_zero(lc, ((vx, vy), (vx, vy)), ((ax, ay), (bx, by)))
+        done = np.all((lc > m) | on, axis=1) | np.all((lc < -m) | on, axis=1)
         free[rest[done]] = True
         keep = ~done
         rest, vx, vy = rest[keep], vx[keep], vy[keep]
-        ax, ay, bx, by, at_end = ax[keep], ay[keep], bx[keep], by[keep], at_end[keep]
+        ax, ay, bx, by = ax[keep], ay[keep], bx[keep], by[keep]
         # 2. Both end points on the closed outer side of one edge line (an end point that
         # is an end of the edge has a cross product of exactly zero, computed and true).
-        wx, wy = self.ends[poly[rest], :, 0], self.ends[poly[rest], :, 1]
+        wx, wy = self.wx[poly[rest]], self.wy[poly[rest]]
         ex, ey = wx - vx, wy - vy
         ca = ex * (ay - vy) - ey * (ax - vx)
         cb = ex * (by - vy) - ey * (bx - vx)
-        on_a = ((vx == ax) & (vy == ay)) | ((wx == ax) & (wy == ay))
-        on_b = ((vx == bx) & (vy == by)) | ((wx == bx) & (wy == by))
+        on_a = _exact_zero(ca, ((vx, vy), (wx, wy)), ((ax, ay), (ax, ay)))
+        on_b = _exact_zero(cb, ((vx, vy), (wx, wy)), ((bx, by), (bx, by)))
         done = np.any(((ca < -m) | on_a) & ((cb < -m) | on_b), axis=1)
         free[rest[done]] = True
         keep = ~done
@@ -148,3 +151,20 @@ class ConvexInteriors:
         inside = np.all(ex * (my - vy) - ey * (mx - vx) > m, axis=1)
         blocked[rest[inside]] = True
         return free, blocked
+
+
+def _exact_zero(c: np.ndarray, corners: tuple, points: tuple) -> np.ndarray:
+    """Where ``c`` is zero because a polygon corner *is* the point: zero, computed and true.
+
+    ``corners`` and ``points`` are two (x, y) pairs each: entry (i, k) is marked where
+    ``c[i, k] == 0`` and corner k of row i equals the point of row i, for either pair. Only
+    the (few) exact zeros are compared.
+    """
+    out = np.zeros(c.shape, dtype=bool)
+    rows, cols = np.nonzero(c == 0.0)
+    if len(rows):
+        hit = np.zeros(len(rows), dtype=bool)
+        for (cx, cy), (px, py) in zip(corners, points, strict=True):
+            hit |= ((cx[rows, cols] == px[rows, 0]) & (cy[rows, cols] == py[rows, 0]))
+        out[rows[hit], cols[hit]] = True
+    return out
