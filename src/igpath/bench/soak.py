@@ -310,7 +310,12 @@ def _summary(r: dict[str, Any], methods: Sequence[str]) -> str:
     if r["speedup_vs_baseline"] is not None:
         lines += ["", f"Run time {r['seconds']:.1f} s against {base['seconds']:g} s at "
                       f"{base['revision']} (issue 14's baseline): "
-                      f"{r['speedup_vs_baseline']:.2f}x faster."]
+                      f"{r['speedup_vs_baseline']:.2f}x faster. Both times span the loop over "
+                      "the scenarios (set-up, every query, the oracle and every path check; "
+                      "not the imports); the baseline is `python benchmarks/soak.py` at "
+                      f"{base['revision']} on an idle 2-core machine (4 methods x 125 pairs "
+                      "then, 5 x 100 now; 100,000 queries both). Compare the load average "
+                      "above."]
     else:
         lines += ["", f"Run time {r['seconds']:.1f} s; the time bar ({base['seconds']:g} s at "
                       f"{base['revision']}, {SPEEDUP:g}x faster) judges the full run "
