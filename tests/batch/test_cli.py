@@ -135,11 +135,18 @@ def test_geographic_batch_equals_single_plans(tmp_path, capsys, extra, method, m
     assert data["type"] == "FeatureCollection" and len(data["features"]) == 3
     rows = {r.id: r for r in read_results(out)}
     scenario = read_geojson(EXAMPLE)
+    # The batch projects once, holding the zones and the box of every query's end points.
+    corners = [(-0.5060, 51.4715), (-0.5060, 51.4725), (-0.4180, 51.4715), (-0.4180, 51.4725)]
     for qid, s, g in (("west-east", (-0.5060, 51.4720), (-0.4180, 51.4715)),
                       ("east-west", (-0.4180, 51.4715), (-0.5060, 51.4720))):
-        direct = GeoEnvironment(scenario, 30.0, start=s, goal=g).plan(method, model=model)
+        direct = GeoEnvironment(scenario, 30.0, start=s, goal=g, extent=corners).plan(
+            method, model=model)
         assert rows[qid].status == "success" and rows[qid].length == direct.result.length
         np.testing.assert_array_equal(rows[qid].path, direct.lonlat)
+        # igpath plan's own projection (centred on this query alone) gives the same route
+        # up to the projections' rounding.
+        single = GeoEnvironment(scenario, 30.0, start=s, goal=g).plan(method, model=model)
+        assert rows[qid].length == pytest.approx(single.result.length, rel=1e-8)
     assert main(["batch", str(EXAMPLE), str(qfile), "-o", str(tmp_path / "r.csv"), *extra]) == 0
 
 

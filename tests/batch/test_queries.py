@@ -125,3 +125,12 @@ def test_parquet_queries_when_pyarrow_works(tmp_path):
                              "goal_x": [2.0], "goal_y": [2.0]}), path)
     with pytest.raises(InvalidInputError, match="row 1, column start_y"):
         QueryFile(path)
+
+
+def test_tables_know_the_box_of_their_end_points(tmp_path):
+    path = tmp_path / "q.csv"
+    path.write_text("id,start_lon,start_lat,goal_lon,goal_lat,start_z,goal_z\n"
+                    "a,1,2,3,4,10,20\nb,-5,6,0.5,-7,0,0\n")
+    assert QueryFile(path, geo=True).bounds == (-5.0, -7.0, 3.0, 6.0)
+    listed = QueryList([("a", (1, 2), (3, 4)), ("b", (-5, 6), (0.5, -7))])
+    assert listed.bounds == (-5.0, -7.0, 3.0, 6.0)

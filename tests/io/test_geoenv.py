@@ -349,3 +349,75 @@ def test_plot_has_metre_axes_and_a_scale_bar():
     import matplotlib.pyplot as plt
 
     plt.close(ax.figure)
+
+
+# -- one projection for many end points (a batch) ------------------------------------------------
+#: The corners of a box around the Heathrow example's zones that every end point below lies in.
+CORNERS = [(-0.52, 51.46), (-0.52, 51.49), (-0.40, 51.46), (-0.40, 51.49)]
+
+
+@pytest.mark.parametrize("method, model", MODELS)
+def test_for_ends_equals_an_environment_built_for_those_ends(method, model):
+    scenario = read_geojson(EXAMPLE)
+    base = GeoEnvironment(scenario, 30.0, extent=CORNERS)
+    rng = np.random.default_rng(7)
+    planned = 0
+    for _ in range(6):
+        s = rng.uniform([-0.52, 51.46], [-0.40, 51.49])
+        g = rng.uniform([-0.52, 51.46], [-0.40, 51.49])
+        try:
+            own = GeoEnvironment(scenario, 30.0, start=s, goal=g, extent=CORNERS)
+        except InvalidInputError as exc:  # an end point in a zone: for_ends says the same
+            with pytest.raises(InvalidInputError, match=re.escape(str(exc))):
+                base.for_ends(s, g)
+            continue
+        shared = base.for_ends(s, g)
+        a, b = shared.plan(method, model=model), own.plan(method, model=model)
+        assert a.result.status is b.result.status and a.result.length == b.result.length
+        np.testing.assert_array_equal(a.lonlat, b.lonlat)
+        assert a.zone_clearance_m == b.zone_clearance_m
+        if a.success:
+            planned += 1
+            _check_guarantee(shared, a)
+    assert planned >= 3
+    # The shared zone models were built once, by whichever view needed them first.
+    assert base.zone_model(model) is base.for_ends(*CORNERS[:2]).zone_model(model)
+
+
+def test_for_ends_leads_out_of_a_margin_like_the_constructor():
+    sc = _collection([(_square(0.0, 0.0, 0.01), {"name": "A", "clearance_m": 50})],
+                     (-0.02, 0.0), (0.02, 0.0))
+    box = [(-0.03, -0.01), (-0.03, 0.01), (0.03, -0.01), (0.03, 0.01)]
+    base = GeoEnvironment(sc, 10.0, extent=box)
+    shared = base.for_ends((-0.02, 0.0), (0.0103, 0.0)).plan()
+    own = GeoEnvironment(sc, 10.0, goal=(0.0103, 0.0), extent=box).plan()
+    assert shared.success and shared.result.message == own.result.message
+    assert shared.clearance_m == own.clearance_m and "goal lay within" in own.result.message
+    with pytest.raises(InvalidInputError, match=r"start \(0, 0\) lies inside no-fly zone "
+                                                r"feature 0 \('A'\)"):
+        base.for_ends((0.0, 0.0), (0.02, 0.0))
+
+
+def test_for_ends_refuses_a_point_outside_the_prepared_area():
+    sc = _collection([(_square(0.0, 0.0, 0.01), {"name": "A"})], (-0.02, 0.0), (0.02, 0.0))
+    base = GeoEnvironment(sc, 10.0)
+    with pytest.raises(InvalidInputError, match=r"goal \(0.5, 0\) lies outside the area this "
+                                                r"environment was prepared for .*include it "
+                                                r"in extent"):
+        base.for_ends((-0.02, 0.0), (0.5, 0.0))
+    wide = GeoEnvironment(sc, 10.0, extent=[(-0.6, -0.1), (0.6, 0.1)])
+    assert wide.for_ends((-0.02, 0.0), (0.5, 0.0)).plan().success
+    with pytest.raises(InvalidInputError, match=r"goal: latitude 91"):
+        base.for_ends((-0.02, 0.0), (0.0, 91.0))
+
+
+@pytest.mark.parametrize("extent, message", [
+    ([(0.0, 0.0, 1.0)], r"extent: expected \(lon, lat\) rows, shape \(N, 2\)"),
+    ([], r"extent: expected \(lon, lat\) rows"),
+    ([(0.0, 0.0), (200.0, 0.0)], r"extent point 1: longitude 200"),
+    ([(0.0, 0.0), (100.0, 0.0)], r"local projection holds at most 250 km"),
+])
+def test_bad_extent_is_named(extent, message):
+    sc = _collection([(_square(0.0, 0.0, 0.01), {"name": "A"})], (-0.02, 0.0), (0.02, 0.0))
+    with pytest.raises(InvalidInputError, match=message):
+        GeoEnvironment(sc, 10.0, extent=extent)

@@ -94,11 +94,14 @@ class QueryTable:
         2, or 3 when the table has ``start_z`` and ``goal_z``.
     geo : bool
         Whether the coordinates are lon/lat.
+    bounds : tuple of float
+        ``(min x, min y, max x, max y)`` over every start and goal (lon/lat when ``geo``).
     """
 
     count: int
     dim: int
     geo: bool
+    bounds: tuple[float, float, float, float]
 
     def chunks(self, size: int, skip: set[str] | frozenset[str] = frozenset()
                ) -> Iterator[QueryChunk]:  # pragma: no cover - abstract
@@ -204,6 +207,7 @@ class QueryFile(QueryTable):
             raise InvalidInputError(f"{path}: no such file")
         ids: set[str] = set()
         count = 0
+        boxes = []
         for chunk in self._read(4096):
             for n, qid in enumerate(chunk.ids):
                 if qid in ids:
@@ -211,9 +215,11 @@ class QueryFile(QueryTable):
                         f"{path}: row {count + n + 1}, column id: {qid!r} appears twice")
                 ids.add(qid)
             count += len(chunk)
+            boxes.append(_box(chunk))
         if count == 0:
             raise InvalidInputError(f"{path}: no queries (only a header, or empty)")
         self.count = count
+        self.bounds = _box_of(np.array(boxes))
 
     def chunks(self, size: int, skip: set[str] | frozenset[str] = frozenset()
                ) -> Iterator[QueryChunk]:
@@ -288,6 +294,19 @@ class QueryFile(QueryTable):
             first += batch.num_rows
             if ids:
                 yield QueryChunk(ids, np.array(values, dtype=np.float64))
+
+
+def _box(chunk: QueryChunk) -> list[float]:
+    """Return ``[min x, min y, max x, max y]`` over a chunk's starts and goals."""
+    d = chunk.dim
+    points = np.vstack([chunk.coords[:, :2], chunk.coords[:, d:d + 2]])
+    return [*points.min(axis=0).tolist(), *points.max(axis=0).tolist()]
+
+
+def _box_of(boxes: np.ndarray) -> tuple[float, float, float, float]:
+    """Return the box holding every box of ``boxes`` (rows of :func:`_box`)."""
+    return (float(boxes[:, 0].min()), float(boxes[:, 1].min()), float(boxes[:, 2].max()),
+            float(boxes[:, 3].max()))
 
 
 def _pyarrow_parquet(what: str) -> Any:
@@ -367,6 +386,7 @@ class QueryList(QueryTable):
         self.dim = dim or 2
         self.count = len(ids)
         self._chunk = QueryChunk(ids, np.array(rows, dtype=np.float64))
+        self.bounds = _box_of(np.array([_box(self._chunk)]))
 
     def _names(self, dim: int) -> tuple[str, ...]:
         a0, a1, b0, b1 = query_columns(self.geo)

@@ -22,6 +22,7 @@ from .rows import ERROR, INVALID, BatchRow, failed_row, row_from_result
 
 if TYPE_CHECKING:
     from ..environment import Environment
+    from ..io.geoenv import GeoEnvironment
     from ..io.geojson import GeoScenario
     from ..threed.front import Environment3D
 
@@ -133,19 +134,36 @@ class SpaceRecipe:
 class GeoRecipe:
     """A geographic scenario (no-fly zones in lon/lat), its clearance and the plan settings.
 
-    Each query is planned as ``igpath plan`` plans one: a
-    :class:`~igpath.io.geoenv.GeoEnvironment` for that start and goal (its local projection
-    is centred on the zones and the query's end points), so the rows equal single plans.
+    The zones are projected and prepared once per worker, in one projection that holds the
+    zones and ``extent`` (the box of every query's end points): a row equals
+    ``GeoEnvironment(scenario, clearance, start=..., goal=..., extent=corners).plan(...)``.
+    Where no single projection holds them all accurately (zones and queries too far apart),
+    or without an ``extent``, each query gets its own projection, as ``igpath plan`` does.
     """
 
     scenario: GeoScenario
     clearance: float
     settings: PlanSettings
     key: str = field(default_factory=_new_key)
+    extent: tuple[float, float, float, float] | None = None
     geo = True
 
+    def corners(self) -> np.ndarray | None:
+        """Return the extent's four (lon, lat) corners, or None to project query by query."""
+        if self.extent is None:
+            return None
+        from ..io.geojson import check_extent
+
+        w, s, e, n = self.extent
+        corners = np.array([[w, s], [w, n], [e, s], [e, n]])
+        try:
+            check_extent(self.scenario, [("the queries", corners)], endpoints=False)
+        except InvalidInputError:
+            return None  # too wide for one projection: one per query, as igpath plan
+        return corners
+
     def build(self) -> Prepared:
-        """Return the planner of this recipe (nothing to prepare ahead for lon/lat queries)."""
+        """Return the planner of this recipe (the zones are prepared on the first query)."""
         return Prepared(self, None)
 
 
@@ -169,6 +187,10 @@ class Prepared:
         self.recipe = recipe
         self.env = env
         self._kwargs = recipe.settings.plan_kwargs()
+        # Geographic recipes: the corners every projection holds, and the zones prepared in
+        # that projection (by the first query that builds them).
+        self._corners = recipe.corners() if isinstance(recipe, GeoRecipe) else None
+        self._geo: GeoEnvironment | None = None
         if env is not None:
             self._prepare_planner(env)
 
@@ -205,7 +227,13 @@ class Prepared:
         recipe = self.recipe
         assert isinstance(recipe, GeoRecipe)
         kwargs = {k: v for k, v in self._kwargs.items() if k != "model"}
-        genv = GeoEnvironment(recipe.scenario, recipe.clearance, start=start, goal=goal)
+        if self._geo is not None:
+            genv = self._geo.for_ends(start, goal)
+        else:
+            genv = GeoEnvironment(recipe.scenario, recipe.clearance, start=start, goal=goal,
+                                  extent=self._corners)
+            if self._corners is not None:
+                self._geo = genv  # later queries share its projection and zone models
         # No model given: the zones' exact shapes where the method has them (as igpath plan).
         res = genv.plan(recipe.settings.method, model=recipe.settings.model, **kwargs)
         return row_from_result(qid, res.result, time.perf_counter() - t0,

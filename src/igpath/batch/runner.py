@@ -15,7 +15,7 @@ import time
 from collections import Counter
 from collections.abc import Iterator
 from contextlib import contextmanager
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING, Any
 
 from ..errors import InvalidInputError
@@ -148,11 +148,17 @@ def _check_3d_settings(env: Any, settings: PlanSettings) -> None:
     env.check_settings(settings.method, **options)
 
 
-def _check_dimensions(recipe: Recipe, table: QueryTable) -> None:
-    """Refuse 2-D queries for a 3-D environment before anything is planned."""
+def _for_table(recipe: Recipe, table: QueryTable) -> Recipe:
+    """Check the table against the recipe; give a geographic recipe the queries' extent.
+
+    Refuses 2-D queries for a 3-D environment before anything is planned.
+    """
     if isinstance(recipe, SpaceRecipe) and table.count and table.dim != 3:
         raise InvalidInputError("queries: a 3-D scenario (prisms) needs start_z and goal_z "
                                 "columns")
+    if isinstance(recipe, GeoRecipe):  # one projection for the zones and every query
+        return replace(recipe, extent=table.bounds)
+    return recipe
 
 
 def make_backend(workers: int | None = None, scheduler: str | None = None) -> Any:
@@ -234,7 +240,7 @@ def plan_many(env: Any, queries: Any, method: str | None = None, *, workers: int
     recipe = make_recipe(env, method, model=model, time_limit=time_limit, clearance=clearance,
                          **options)
     table = as_query_table(queries, geo=recipe.geo)
-    _check_dimensions(recipe, table)
+    recipe = _for_table(recipe, table)
     backend = make_backend(workers, scheduler)
     return _rows(backend, recipe, table)
 
@@ -295,7 +301,7 @@ def plan_to_file(env: Any, queries: Any, out: str | os.PathLike[str],
                          **options)
     suffix = check_results_path(out, recipe.geo)
     table = as_query_table(queries, geo=recipe.geo)
-    _check_dimensions(recipe, table)
+    recipe = _for_table(recipe, table)
     backend = make_backend(workers, scheduler)
     t0 = time.perf_counter()
     # A fresh results file is opened when the first rows arrive, so a batch that cannot start

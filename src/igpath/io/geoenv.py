@@ -37,7 +37,6 @@ from __future__ import annotations
 import dataclasses
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -55,7 +54,8 @@ from ..options import (
     parse_option,
 )
 from ..planning.base import PlanResult, PlanStatus
-from .geojson import GeoScenario, NoFlyZone, as_lonlat, check_extent
+from .geojson import GeoScenario, NoFlyZone, as_lonlat, as_lonlat_points, check_extent
+from .geolegs import split_legs
 from .geomodel import (
     EDGE_ALLOWANCE_M,
     EDGE_PIECE_BOW_M,
@@ -64,46 +64,13 @@ from .geomodel import (
     densify_ring,
     lonlat_shape,
 )
+from .georesult import GeoPlanResult
 from .projection import LocalProjection
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
 
 __all__ = ["GeoEnvironment", "GeoPlanResult", "EDGE_ALLOWANCE_M", "EDGE_PIECE_BOW_M"]
-
-_MAX_SPLIT_DEPTH = 20
-
-
-
-@dataclass(frozen=True)
-class GeoPlanResult:
-    """A checked plan in both frames.
-
-    Attributes
-    ----------
-    result : PlanResult
-        The plan in the local frame (metres); its path includes any split waypoints.
-    lonlat : numpy.ndarray
-        The waypoints, (lon, lat) degrees, shape (N, 2); empty unless SUCCESS. The first and
-        last are the start and goal exactly as given.
-    clearance_m : float
-        A lower bound on the geodesic clearance of the route to the nearest zone (metres).
-    zone_clearance_m : list of float
-        The same bound per zone (``inf`` with no path).
-    model : ObstacleModel
-        The obstacle model the zones were flown in.
-    """
-
-    result: PlanResult
-    lonlat: np.ndarray
-    clearance_m: float
-    zone_clearance_m: list[float]
-    model: ObstacleModel = ObstacleModel.HULL
-
-    @property
-    def success(self) -> bool:
-        """True if a checked path was found."""
-        return self.result.status is PlanStatus.SUCCESS
 
 
 class GeoEnvironment:
@@ -117,6 +84,9 @@ class GeoEnvironment:
         The global clearance, metres; a zone's ``clearance_m`` overrides it.
     start, goal : array_like, optional
         (lon, lat) degrees, overriding the scenario's.
+    extent : array_like, optional
+        More (lon, lat) points, shape (N, 2), that the projection must hold accurately: the
+        end points of later :meth:`for_ends` calls (a batch passes its queries' corners).
 
     Attributes
     ----------
@@ -146,7 +116,8 @@ class GeoEnvironment:
     """
 
     def __init__(self, scenario: GeoScenario, clearance: float, *, start: Any = None,
-                 goal: Any = None, safety: str | Safety = Safety.INFLATE) -> None:
+                 goal: Any = None, safety: str | Safety = Safety.INFLATE,
+                 extent: Any = None) -> None:
         if parse_option("safety", safety, Safety) is not Safety.INFLATE:
             raise InvalidInputError(
                 "safety: geographic scenarios use 'inflate' (the clearance is a guarantee)")
@@ -158,16 +129,20 @@ class GeoEnvironment:
                 for role, point, given, feature in (
                     ("start", self.start, start, scenario.start_feature),
                     ("goal", self.goal, goal, scenario.goal_feature))]
-        self.projection: LocalProjection = check_extent(scenario, ends, endpoints=False)
+        served = [] if extent is None else [("extent", as_lonlat_points(extent, "extent"))]
+        self.projection: LocalProjection = check_extent(scenario, ends + served,
+                                                        endpoints=False)
         self.zones: list[NoFlyZone] = list(scenario.zones)
         self.zone_clearance = [z.clearance_m if z.clearance_m is not None else self.clearance
                                for z in self.zones]
         # The projection's scale over everywhere the route may go (the zones grown by their
         # clearance, plus a kilometre).
         everything = np.concatenate([r for z in self.zones for r in z.rings]
-                                    + [np.vstack([self.start, self.goal])])
+                                    + [np.vstack([self.start, self.goal])]
+                                    + [p for _, p in served])
         reach = float(self.projection.distance_from_centre(everything).max())
-        self.reach_m = reach + max(self.zone_clearance, default=self.clearance) + 1000.0
+        self._margin_m = max(self.zone_clearance, default=self.clearance) + 1000.0
+        self.reach_m = reach + self._margin_m
         self.scale = self.projection.max_scale(self.reach_m)
         self._models: dict[ObstacleModel, ZoneModel] = {}
         self._model_ends: dict[ObstacleModel, dict[str, Endpoint]] = {}
@@ -184,6 +159,49 @@ class GeoEnvironment:
         self.goal_m = self.projection.forward(self.goal)
         self._check_endpoint(self.start, self.start_m, "start")
         self._check_endpoint(self.goal, self.goal_m, "goal")
+
+    def for_ends(self, start: Any, goal: Any) -> GeoEnvironment:
+        """Return this environment for another start and goal, sharing everything prepared.
+
+        The projection, the zone models and their planners are shared (a batch prepares
+        them once); the new end points are checked as the constructor checks them. The
+        plans equal those of ``GeoEnvironment(scenario, clearance, start=start, goal=goal,
+        extent=...)`` built with this one's end points and extent.
+
+        Parameters
+        ----------
+        start, goal : array_like
+            (lon, lat) degrees.
+
+        Returns
+        -------
+        GeoEnvironment
+
+        Raises
+        ------
+        InvalidInputError
+            On a bad end point, one inside a zone, or one farther from the projection's
+            centre than this environment was prepared for (give it in ``extent``).
+        """
+        if type(self) is not GeoEnvironment:
+            raise TypeError("for_ends: only for a planar GeoEnvironment")
+        other = object.__new__(GeoEnvironment)
+        other.__dict__.update(self.__dict__)
+        other.start, other.goal = as_lonlat(start, "start"), as_lonlat(goal, "goal")
+        ends = np.vstack([other.start, other.goal])
+        distances = self.projection.distance_from_centre(ends)
+        far = int(np.argmax(distances))
+        if float(distances[far]) + self._margin_m > self.reach_m:
+            raise InvalidInputError(
+                f"{_end_text(('start', 'goal')[far], ends[far])} lies outside the area this "
+                f"environment was prepared for ({float(distances[far]) / 1000:.1f} km from "
+                "its centre); include it in extent")
+        other._model_ends = {}
+        other.start_m = self.projection.forward(other.start)
+        other.goal_m = self.projection.forward(other.goal)
+        other._check_endpoint(other.start, other.start_m, "start")
+        other._check_endpoint(other.goal, other.goal_m, "goal")
+        return other
 
     def zone_model(self, model: str | ObstacleModel = ObstacleModel.POLYGON) -> ZoneModel:
         """Return the zones as ``model`` flies them (built once): see :mod:`igpath.io.geomodel`."""
@@ -392,8 +410,8 @@ class GeoEnvironment:
         if np.array_equal(self.start_m, self.goal_m):  # no move: nothing but the point itself
             path = np.vstack([self.start_m, self.goal_m])
             return path, {"start": path if start.in_margin else head[:1], "goal": tail[-1:]}
-        head, tail = self._split_legs(head), self._split_legs(tail)
-        body = self._split_legs(body)
+        head, tail = split_legs(self.projection, head), split_legs(self.projection, tail)
+        body = split_legs(self.projection, body)
         if len(body) == 2 and np.array_equal(body[0], body[1]):
             body = body[:1]
         return np.vstack([head[:-1], body, tail[1:]]), {"start": head, "goal": tail}
@@ -440,30 +458,6 @@ class GeoEnvironment:
                                   min_clearance=min(per_zone, default=math.inf),
                                   message="; ".join(notes), stats=stats)
         return res, bound
-
-    def _split_legs(self, path: np.ndarray) -> np.ndarray:
-        """Split legs until each one's geodesic stays within ε/2 of its map segment."""
-        out = [path[0]]
-        for a, b in zip(path[:-1], path[1:], strict=True):
-            out.extend(self._split(a, b, 0))
-        return np.array(out)
-
-    def _split(self, a: np.ndarray, b: np.ndarray, depth: int) -> list[np.ndarray]:
-        if depth >= _MAX_SPLIT_DEPTH or self._deviation(a, b) <= EDGE_ALLOWANCE_M / 2:
-            return [b]
-        mid = (a + b) / 2
-        return self._split(a, mid, depth + 1) + self._split(mid, b, depth + 1)
-
-    def _deviation(self, a: np.ndarray, b: np.ndarray) -> float:
-        """Largest map distance from the geodesic a–b (sampled) to the straight segment a–b."""
-        length = float(np.hypot(*(b - a)))
-        if length < 100.0:  # a geodesic bows ~L²/R² off a chord: nothing at this length
-            return 0.0
-        ends = self.projection.inverse(np.vstack([a, b]))
-        inner = self.projection.geodesic_points(ends[0], ends[1], 7)
-        pts = self.projection.forward(inner)
-        seg = shapely.linestrings(np.vstack([a, b]))
-        return float(shapely.distance(shapely.points(pts), seg).max())
 
     # -- drawing -------------------------------------------------------------------------------
     def plot(self, results: GeoPlanResult | Sequence[GeoPlanResult] = (), ax: Axes | None = None,

@@ -38,6 +38,7 @@ __all__ = [
     "parse_geojson",
     "parse_lonlat",
     "as_lonlat",
+    "as_lonlat_points",
     "check_extent",
     "lonlat_position",
     "is_finite_number",
@@ -401,6 +402,22 @@ def as_lonlat(value: Any, what: str) -> np.ndarray:
     """
     p = as_point(value, what)
     return _in_range(float(p[0]), float(p[1]), what)
+
+
+def as_lonlat_points(points: Any, what: str) -> np.ndarray:
+    """Return (lon, lat) rows as a float64 array of shape (N, 2), checking each point.
+
+    Raises
+    ------
+    InvalidInputError
+        If ``points`` is not N >= 1 rows of two numbers, or a point is out of range (the
+        message names ``what`` and the row).
+    """
+    arr = np.asarray(points, dtype=object)
+    if arr.ndim != 2 or arr.shape[1] != 2 or not len(arr):
+        raise InvalidInputError(f"{what}: expected (lon, lat) rows, shape (N, 2), got shape "
+                                f"{arr.shape}")
+    return np.vstack([as_lonlat(p, f"{what} point {i}") for i, p in enumerate(arr)])
 
 
 def check_extent(scenario: GeoScenario, extra: Sequence[tuple[str, np.ndarray]] = (), *,

@@ -34,6 +34,7 @@ from ..errors import InvalidInputError
 from ..geometry.inflation import inflate_polygon
 from ..io.geoenv import EDGE_ALLOWANCE_M, GeoEnvironment
 from ..io.geojson import GeoScenario, NoFlyZone
+from ..io.geolegs import split_legs
 from ..options import ObstacleModel, QueryOptions, convert_field
 from ..planning.base import PlanResult, PlanStatus
 from .ends import End3D, resolve_end
@@ -350,7 +351,8 @@ class GeoEnvironment3D(GeoEnvironment):
             if a[2] != b[2]:
                 out.append(b)
                 continue
-            out.extend(np.array([p[0], p[1], a[2]]) for p in self._split(a[:2], b[:2], 0))
+            pieces = split_legs(self.projection, np.vstack([a[:2], b[:2]]))[1:]
+            out.extend(np.array([p[0], p[1], a[2]]) for p in pieces)
         return np.array(out)
 
     def _zone_distances(self, path: np.ndarray, env: Environment3D,
