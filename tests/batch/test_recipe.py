@@ -1,5 +1,6 @@
 """Recipes: what a worker builds once and plans many queries with."""
 
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import replace
 from pathlib import Path
 
@@ -8,9 +9,12 @@ import pytest
 
 import igpath.io.geoenv as geoenv
 from igpath.batch.queries import QueryChunk, QueryList
+from igpath.batch.recipe import plan_chunk
 from igpath.batch.runner import make_recipe
 from igpath.io.geoenv import GeoEnvironment
 from igpath.io.geojson import read_geojson
+
+from .helpers import direct_row, random_queries
 
 EXAMPLE = Path(__file__).parents[2] / "examples" / "heathrow-illustrative.geojson"
 QUERIES = [("a", (-0.5060, 51.4720), (-0.4180, 51.4715)),
@@ -76,3 +80,18 @@ def test_a_recipe_without_an_extent_projects_query_by_query():
     row = recipe.build().plan_chunk(_chunk(QUERIES[:1]))[0]
     direct = GeoEnvironment(scenario, 30.0, start=QUERIES[0][1], goal=QUERIES[0][2]).plan()
     assert row.length == direct.result.length
+
+
+@pytest.mark.parametrize("method", ["polyanya", "visgraph", "igp"])
+def test_threads_of_one_worker_share_a_prepared_recipe_safely(dense_env, method):
+    # A Dask worker with several threads runs chunks concurrently on one prepared recipe.
+    recipe = make_recipe(dense_env, method)
+    chunks = [_chunk(random_queries(12, seed=k)) for k in range(8)]
+    with ThreadPoolExecutor(4) as pool:
+        results = list(pool.map(lambda c: plan_chunk(recipe, c)[2], chunks))
+    for chunk, rows in zip(chunks, results, strict=True):
+        for row, query in zip(rows, chunk.queries(), strict=True):
+            status, length, path, _ = direct_row(dense_env, query.start, query.goal, method)
+            assert row.status == status and (row.length == length or status != "success")
+            if status == "success":
+                np.testing.assert_array_equal(row.path, path)

@@ -9,6 +9,7 @@ deterministic, so a worker's answers equal the caller's own ``env.plan`` calls b
 
 from __future__ import annotations
 
+import threading
 import time
 import uuid
 from dataclasses import dataclass, field
@@ -191,6 +192,9 @@ class Prepared:
         # that projection (by the first query that builds them).
         self._corners = recipe.corners() if isinstance(recipe, GeoRecipe) else None
         self._geo: GeoEnvironment | None = None
+        # Planners keep per-query scratch state (Polyanya's pools, caches): a Dask worker
+        # running tasks in several threads takes turns on one prepared recipe.
+        self._lock = threading.Lock()
         if env is not None:
             self._prepare_planner(env)
 
@@ -240,23 +244,26 @@ class Prepared:
                                path=res.lonlat if res.success else None)
 
     def plan_chunk(self, chunk: QueryChunk) -> list[BatchRow]:
-        """Plan every query of a chunk, in order."""
+        """Plan every query of a chunk, in order (one chunk at a time per prepared recipe)."""
         d = chunk.dim
-        return [self.plan(qid, row[:d], row[d:])
-                for qid, row in zip(chunk.ids, chunk.coords, strict=True)]
+        with self._lock:
+            return [self.plan(qid, row[:d], row[d:])
+                    for qid, row in zip(chunk.ids, chunk.coords, strict=True)]
 
 
 # One prepared recipe per worker process, found by the recipe's key (a pool initializer or the
 # first Dask task on a worker builds it; later chunks reuse it).
 _PREPARED: dict[str, Prepared] = {}
+_BUILDING = threading.Lock()
 
 
 def prepared_for(recipe: Recipe) -> Prepared:
     """Return this process's prepared planner for ``recipe``, building it on first use."""
-    found = _PREPARED.get(recipe.key)
-    if found is None:
-        _PREPARED.clear()  # one batch at a time per worker: drop the previous one
-        found = _PREPARED[recipe.key] = recipe.build()
+    with _BUILDING:  # threads of one worker build a recipe once, not once each
+        found = _PREPARED.get(recipe.key)
+        if found is None:
+            _PREPARED.clear()  # one batch at a time per worker: drop the previous one
+            found = _PREPARED[recipe.key] = recipe.build()
     return found
 
 
