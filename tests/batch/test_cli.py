@@ -7,11 +7,14 @@ import signal
 import subprocess
 import sys
 import time
+from datetime import UTC, datetime
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from igpath.airspace import read_zones
+from igpath.airspace.planning import AirspaceEnvironment
 from igpath.batch import read_results
 from igpath.cli import main
 from igpath.io.geoenv import GeoEnvironment
@@ -306,3 +309,37 @@ def test_3d_options_and_queries_are_checked_first(tmp_path, capsys, scene, queri
     assert main(["batch", str(scenario), str(qfile), "-o", str(out), *extra]) == 2
     assert match in capsys.readouterr().err
     assert not out.exists()
+
+
+ED269 = Path(__file__).parents[2] / "examples" / "ed269-example.json"
+
+
+def test_a_geozone_file_batch_plans_in_3d_and_writes_3d_routes(tmp_path, capsys):
+    qfile = tmp_path / "q.csv"
+    qfile.write_text("id,start_lon,start_lat,goal_lon,goal_lat,start_z,goal_z\n"
+                     "a,-0.505,51.470,-0.430,51.4745,40,40\n"
+                     "prison,-0.485,51.472,-0.430,51.4745,40,40\n")
+    out = tmp_path / "r.geojson"
+    args = ["batch", str(ED269), str(qfile), "-o", str(out), "--clearance", "30",
+            "--at", "2022-06-18T20:00:00Z", "--authorised", "EXA0004", "--home-amsl", "25",
+            "--vertical-clearance", "5", "--workers", "1"]
+    assert main(args) == 1  # the start inside the prison zone is an invalid row
+    rows = {r.id: r for r in read_results(out)}
+    assert rows["a"].status == "success" and rows["a"].path.shape[1] == 3
+    assert rows["prison"].status == "invalid" and "EXA0001" in rows["prison"].message
+    # The same route as igpath plan (ends at 40 m, the band from the ground to 40 m), up to
+    # the two projections' rounding.
+    single = AirspaceEnvironment(read_zones(ED269).zones, 30.0, start=(-0.505, 51.470),
+                                 goal=(-0.430, 51.4745), altitude=40.0, vertical_clearance=5.0,
+                                 at=datetime(2022, 6, 18, 20, tzinfo=UTC),
+                                 authorised=["EXA0004"], home_amsl_m=25.0).plan()
+    assert rows["a"].cost == pytest.approx(single.result.cost, rel=1e-8)
+    capsys.readouterr()
+    two_d = tmp_path / "q2.csv"
+    two_d.write_text("id,start_lon,start_lat,goal_lon,goal_lat\na,-0.505,51.470,-0.430,51.4745\n")
+    assert main(["batch", str(ED269), str(two_d), "-o", str(tmp_path / "r2.csv")]) == 2
+    assert "is planned in 3-D: give start_z and goal_z" in capsys.readouterr().err
+    assert main(["batch", str(EXAMPLE), str(two_d), "-o", str(tmp_path / "r3.csv"),
+                 "--at", "2022-06-18T20:00:00Z"]) == 2
+    assert "--at: only for ED-269 / ED-318 geozone files" in capsys.readouterr().err
+    assert not (tmp_path / "r2.csv").exists() and not (tmp_path / "r3.csv").exists()

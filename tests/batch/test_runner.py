@@ -6,6 +6,7 @@ import shapely
 
 import igpath
 from igpath.batch import plan_many, plan_to_file, read_results
+from igpath.batch.prepared import Prepared
 from igpath.batch.runner import BatchSummary, make_backend, make_recipe
 
 from .helpers import direct_row, random_queries, write_queries_csv
@@ -62,8 +63,7 @@ def test_timeout_is_a_row(dense_env):
 
 
 def test_a_planner_that_raises_is_an_error_row(dense_env, monkeypatch):
-    recipe = make_recipe(dense_env)
-    prepared = recipe.build()
+    prepared = Prepared.build(make_recipe(dense_env))
 
     def broken(*args, **kwargs):
         raise ZeroDivisionError("a bug")

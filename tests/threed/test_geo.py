@@ -151,3 +151,25 @@ def test_a_drone_beside_a_zone_within_its_clearance_is_led_out_sideways():
     assert "start lay within the clearance of no-fly zone feature 0 ('U')" in res.result.message
     assert res.result.stats["reduced_clearance_start_m"] == pytest.approx(10.0, abs=0.2)
     assert res.lonlat[1][0] < start[0] and res.altitudes_m[1] == 60.0
+
+
+@pytest.mark.parametrize("model", ["polygon", "hull"])
+def test_for_ends_shares_the_zones_and_equals_an_environment_for_those_ends(model):
+    sc = scenario({"height_m": 40})
+    box = [(-0.004, -0.01), (-0.004, 0.01), (0.012, -0.01), (0.012, 0.01)]
+    base = GeoEnvironment3D(sc, 10.0, start=START, goal=GOAL, altitude=60, extent=box,
+                            model=model)
+    for (s, zs), (g, zg) in [((START, 20.0), (GOAL, 30.0)), ((GOAL, 60.0), (START, 10.0)),
+                             (((-0.003, 0.005), 25.0), ((0.011, -0.004), 25.0))]:
+        shared = base.for_ends(s, g, start_altitude=zs, goal_altitude=zg)
+        own = GeoEnvironment3D(sc, 10.0, start=s, goal=g, start_altitude=zs, goal_altitude=zg,
+                               extent=box, model=model)
+        a, b = shared.plan(), own.plan()
+        assert a.success and a.result.cost == b.result.cost
+        np.testing.assert_array_equal(a.lonlat, b.lonlat)
+        np.testing.assert_array_equal(a.altitudes_m, b.altitudes_m)
+        assert shared.environment(shared.model) is base.environment(base.model)
+    with pytest.raises(InvalidInputError, match=r"start \(0.004, 0\) at 20 m lies inside "
+                                                r"no-fly zone feature 0"):
+        base.for_ends((0.004, 0.0), GOAL, start_altitude=20.0)
+    assert base.for_ends((0.004, 0.0), GOAL, start_altitude=55.0).plan().success  # above it

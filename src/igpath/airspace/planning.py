@@ -119,6 +119,8 @@ class AirspaceEnvironment(GeoEnvironment3D):
         conservatively and the selection's notes say so).
     altitude : float
         Both ends' altitude above home (the cruise altitude), metres.
+    start_altitude, goal_altitude : float, optional
+        One end's own altitude above home, overriding ``altitude``.
     band : (float, float), optional
         The flight band above home; default from the ground to ``altitude``.
     vertical_clearance : float, optional
@@ -126,6 +128,9 @@ class AirspaceEnvironment(GeoEnvironment3D):
     model : {"polygon", "hull"}
         The zones' shapes flown: ``polygon`` (default), their exact shapes (concave, holes
         free); ``hull``, their convex covers (the paper's model).
+    extent : array_like, optional
+        More (lon, lat) points the projection must hold (the ends of later
+        :meth:`~igpath.threed.geo.GeoEnvironment3D.for_ends` calls).
 
     Attributes
     ----------
@@ -144,7 +149,8 @@ class AirspaceEnvironment(GeoEnvironment3D):
                  at: datetime | None = None, authorised: Iterable[str] = (),
                  home_amsl_m: float | None = None, altitude: float = DEFAULT_ALTITUDE_M,
                  band: Any = None, vertical_clearance: float | None = None,
-                 model: Any = "polygon") -> None:
+                 model: Any = "polygon", start_altitude: float | None = None,
+                 goal_altitude: float | None = None, extent: Any = None) -> None:
         alpha = convert_field(WorkspaceOptions, "clearance", clearance)
         cruise = as_altitude(altitude, "altitude", allow_inf=False)
         beta = alpha if vertical_clearance is None else as_altitude(
@@ -155,4 +161,6 @@ class AirspaceEnvironment(GeoEnvironment3D):
                                       vertical_margin_m=max(beta, 0.0))
         scenario = selection_scenario(self.selection)
         super().__init__(scenario, alpha, start=start, goal=goal, altitude=cruise,
-                         band=self.selection.band, vertical_clearance=beta, model=model)
+                         start_altitude=start_altitude, goal_altitude=goal_altitude,
+                         band=self.selection.band, vertical_clearance=beta, model=model,
+                         extent=extent)

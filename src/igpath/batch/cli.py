@@ -9,24 +9,32 @@ from __future__ import annotations
 
 import argparse
 import sys
-from pathlib import Path
 
 __all__ = ["_add_batch_parser"]
 
 
 def _load(args: argparse.Namespace):
-    """Return the environment (or geographic zones) and the clearance asked for."""
+    """Return the environment (or geographic zones) and the geographic options asked for.
+
+    The options are None for planar and prism scenarios (they are set on the environment);
+    for GeoJSON zones and geozone files (ED-269 / ED-318) they are the clearance (metres)
+    and the 3-D settings, which apply to queries with altitudes.
+    """
+    from ..airspace.plan_cli import refuse_airspace_options
     from ..environment import Environment
     from ..errors import InvalidInputError
+    from ..io.formats.geozones_reader import GEOZONE_FORMATS
+    from ..io.registry import reader_for
 
-    if Path(args.scenario).suffix.lower() == ".geojson":
-        from ..io.geojson import read_geojson
-
+    spec = reader_for(args.scenario)
+    if spec.name in GEOZONE_FORMATS or spec.name == "geojson":
         if args.safety != "inflate":
             raise InvalidInputError("--safety: geographic scenarios use 'inflate' (the "
                                     "clearance is a guarantee)")
-        _refuse_3d_options(args)
-        return read_geojson(args.scenario), (0.5 if args.clearance is None else args.clearance)
+        if spec.name == "geojson":
+            refuse_airspace_options(args)
+        return spec.read(args.scenario), _geo_options(args, spec.name in GEOZONE_FORMATS)
+    refuse_airspace_options(args)
     from ..io.scenario_json import parse_json, read_scenario, read_text
     from ..threed.scenario import is_3d_scenario
 
@@ -38,6 +46,18 @@ def _load(args: argparse.Namespace):
         scenario.clearance if scenario.clearance is not None else 0.5)
     return Environment(scenario.obstacles, clearance=clearance, safety=args.safety,
                        bounds=scenario.bounds), None
+
+
+def _geo_options(args: argparse.Namespace, geozones: bool) -> dict:
+    """Return a geographic batch's clearance and the 3-D settings given on the command line."""
+    options: dict = {"clearance": 0.5 if args.clearance is None else args.clearance}
+    for name in ("band", "vertical_clearance"):
+        if getattr(args, name) is not None:
+            options[name] = getattr(args, name)
+    if geozones:
+        options.update(at=args.at, authorised=tuple(args.authorised or ()),
+                       home_amsl_m=args.home_amsl)
+    return options
 
 
 def _load_3d(args: argparse.Namespace):
@@ -62,7 +82,8 @@ def _refuse_3d_options(args: argparse.Namespace) -> None:
 
     if not defaults_only(args) or args.method == "layered":
         raise InvalidInputError("--band, --vertical-clearance, --climb-cost, --descent-cost, "
-                                "--method layered: only for 3-D scenarios (prisms)")
+                                "--method layered: only for 3-D scenarios (prisms) and "
+                                "geographic queries with altitudes")
 
 
 def _cost_options(args: argparse.Namespace) -> dict[str, float]:
@@ -78,13 +99,14 @@ def _cmd_batch(args: argparse.Namespace) -> int:
 
     progress = BatchProgress(0)
     try:
-        env, geo_clearance = _load(args)
-        check_results_path(args.out, geo_clearance is not None)
-        # GeoJSON zones: their exact shapes by polyanya unless asked otherwise (as igpath plan)
+        env, geo = _load(args)
+        check_results_path(args.out, geo is not None)
+        # Geographic zones: their exact shapes by polyanya (layered with altitudes) unless
+        # asked otherwise, as igpath plan.
         summary = plan_to_file(env, args.queries, args.out, args.method, workers=args.workers,
                                scheduler=args.scheduler, resume=args.resume,
                                progress=progress, model=args.model,
-                               time_limit=args.time_limit, clearance=geo_clearance,
+                               time_limit=args.time_limit, **(geo or {}),
                                **_cost_options(args))
     except KeyboardInterrupt as exc:
         done = getattr(exc, "summary", None)
@@ -114,6 +136,7 @@ def _add_batch_parser(subparsers: argparse._SubParsersAction) -> argparse.Argume
     argparse.ArgumentParser
         The ``batch`` parser.
     """
+    from ..airspace.plan_cli import add_airspace_arguments
     from ..cli_types import positive_int
     from ..options import ObstacleModel, Safety
     from ..planning.registry import available_methods
@@ -123,18 +146,21 @@ def _add_batch_parser(subparsers: argparse._SubParsersAction) -> argparse.Argume
     p = subparsers.add_parser(
         "batch", help="plan a table of queries on every core (or a Dask cluster)",
         description="Plan every query of QUERIES (CSV or Parquet: id,start_x,start_y,goal_x,"
-                    "goal_y, or id,start_lon,start_lat,goal_lon,goal_lat for a .geojson "
-                    "scenario; start_z and goal_z for a 3-D scenario of prisms) and stream "
-                    "one row per query to RESULTS (.csv, .parquet, or .geojson for "
-                    "geographic scenarios).")
-    p.add_argument("scenario", help="scenario JSON file (2-D, or 3-D with prisms), or a "
-                                    ".geojson of no-fly zones (lon/lat)")
+                    "goal_y, or id,start_lon,start_lat,goal_lon,goal_lat for geographic "
+                    "zones; start_z and goal_z for a 3-D scenario of prisms, or altitudes "
+                    "above home in metres for geographic zones, which a geozone file "
+                    "needs) and stream one row per query to RESULTS (.csv, .parquet, or "
+                    ".geojson for geographic scenarios).")
+    p.add_argument("scenario", help="scenario JSON file (2-D, or 3-D with prisms), a .geojson "
+                                    "of no-fly zones (lon/lat), or an ED-269 / ED-318 "
+                                    "geozone file")
     p.add_argument("queries", help="query table: .csv or .parquet")
     p.add_argument("-o", "--out", required=True, metavar="RESULTS",
                    help="results file; the suffix picks the format")
     p.add_argument("--method", default=None, choices=[*available_methods(), LAYERED],
-                   help="the planner (default igp; polyanya for a .geojson scenario; layered: "
-                        "3-D scenarios; any other method plans a 3-D query at one cruise level)")
+                   help="the planner (default igp; polyanya for geographic zones, layered "
+                        "with altitudes; layered: 3-D scenarios; any other method plans a 3-D "
+                        "query at one cruise level)")
     p.add_argument("--workers", type=positive_int, default=None, metavar="N",
                    help="worker processes (default: every core); with --scheduler local, the "
                         "cluster's workers")
@@ -154,5 +180,6 @@ def _add_batch_parser(subparsers: argparse._SubParsersAction) -> argparse.Argume
     p.add_argument("--time-limit", type=float, default=None, metavar="SECONDS",
                    help="give up on a query after this long (status timeout)")
     add_3d_arguments(p)
+    add_airspace_arguments(p)
     p.set_defaults(func=_cmd_batch)
     return p

@@ -16,8 +16,8 @@ from collections.abc import Callable, Iterable, Iterator
 from typing import Any
 
 from ..errors import InvalidInputError
+from .prepared import Recipe, plan_chunk
 from .queries import QueryChunk
-from .recipe import Recipe, plan_chunk
 
 __all__ = ["DaskBackend"]
 

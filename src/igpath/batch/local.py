@@ -16,8 +16,8 @@ from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from typing import Any
 
+from .prepared import Recipe, plan_chunk, prepared_for
 from .queries import QueryChunk
-from .recipe import Recipe, plan_chunk, prepared_for
 
 __all__ = ["LocalBackend", "default_workers"]
 

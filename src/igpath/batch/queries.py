@@ -96,12 +96,15 @@ class QueryTable:
         Whether the coordinates are lon/lat.
     bounds : tuple of float
         ``(min x, min y, max x, max y)`` over every start and goal (lon/lat when ``geo``).
+    altitudes : tuple of float
+        ``(min z, max z)`` over every start and goal; ``(0.0, 0.0)`` for 2-D queries.
     """
 
     count: int
     dim: int
     geo: bool
     bounds: tuple[float, float, float, float]
+    altitudes: tuple[float, float]
 
     def chunks(self, size: int, skip: set[str] | frozenset[str] = frozenset()
                ) -> Iterator[QueryChunk]:  # pragma: no cover - abstract
@@ -219,7 +222,7 @@ class QueryFile(QueryTable):
         if count == 0:
             raise InvalidInputError(f"{path}: no queries (only a header, or empty)")
         self.count = count
-        self.bounds = _box_of(np.array(boxes))
+        self.bounds, self.altitudes = _box_of(np.array(boxes))
 
     def chunks(self, size: int, skip: set[str] | frozenset[str] = frozenset()
                ) -> Iterator[QueryChunk]:
@@ -297,16 +300,18 @@ class QueryFile(QueryTable):
 
 
 def _box(chunk: QueryChunk) -> list[float]:
-    """Return ``[min x, min y, max x, max y]`` over a chunk's starts and goals."""
+    """Return ``[min x, min y, min z, max x, max y, max z]`` over a chunk's ends (z 0 in 2-D)."""
     d = chunk.dim
-    points = np.vstack([chunk.coords[:, :2], chunk.coords[:, d:d + 2]])
+    points = np.vstack([chunk.coords[:, :d], chunk.coords[:, d:]])
+    if d == 2:
+        points = np.column_stack([points, np.zeros(len(points))])
     return [*points.min(axis=0).tolist(), *points.max(axis=0).tolist()]
 
 
-def _box_of(boxes: np.ndarray) -> tuple[float, float, float, float]:
-    """Return the box holding every box of ``boxes`` (rows of :func:`_box`)."""
-    return (float(boxes[:, 0].min()), float(boxes[:, 1].min()), float(boxes[:, 2].max()),
-            float(boxes[:, 3].max()))
+def _box_of(boxes: np.ndarray) -> tuple[tuple[float, float, float, float], tuple[float, float]]:
+    """Return the (x, y) box and the z range holding every box of ``boxes`` (:func:`_box`)."""
+    lo, hi = boxes[:, :3].min(axis=0).tolist(), boxes[:, 3:].max(axis=0).tolist()
+    return (lo[0], lo[1], hi[0], hi[1]), (lo[2], hi[2])
 
 
 def _pyarrow_parquet(what: str) -> Any:
@@ -386,7 +391,7 @@ class QueryList(QueryTable):
         self.dim = dim or 2
         self.count = len(ids)
         self._chunk = QueryChunk(ids, np.array(rows, dtype=np.float64))
-        self.bounds = _box_of(np.array([_box(self._chunk)]))
+        self.bounds, self.altitudes = _box_of(np.array([_box(self._chunk)]))
 
     def _names(self, dim: int) -> tuple[str, ...]:
         a0, a1, b0, b1 = query_columns(self.geo)

@@ -15,13 +15,16 @@ import time
 from collections import Counter
 from collections.abc import Iterator
 from contextlib import contextmanager
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 from ..errors import InvalidInputError
+from .georecipe import GeoRecipe, geo_recipe
+from .prepared import Recipe
 from .queries import QueryTable, as_query_table
-from .recipe import GeoRecipe, PlaneRecipe, PlanSettings, Recipe, SpaceRecipe
+from .recipe import PlaneRecipe, SpaceRecipe
 from .rows import BatchRow
+from .settings import PlanSettings
 
 if TYPE_CHECKING:
     pass
@@ -76,12 +79,17 @@ def make_recipe(env: Any, method: str | None = None, *, model: str | None = None
 
     Parameters
     ----------
-    env : Environment, Environment3D or GeoScenario
-        A planar environment, prisms in 3-D (queries from (x, y, z) to (x, y, z)), or
-        geographic no-fly zones (then ``clearance`` in metres, default 0.5).
+    env : Environment, Environment3D, GeoScenario or ZoneFile
+        A planar environment, prisms in 3-D (queries from (x, y, z) to (x, y, z)),
+        geographic no-fly zones, or a geozone file's zones (ED-269 / ED-318, read by
+        :func:`igpath.airspace.read_zones`; queries with altitudes). Geographic input takes
+        ``clearance`` in metres (default 0.5) and, for queries with altitudes, ``band``,
+        ``vertical_clearance``, and for geozone files ``at``, ``authorised`` and
+        ``home_amsl_m`` (see :func:`igpath.batch.georecipe.geo_recipe`).
     method : str, optional
         The planner; default what ``igpath plan`` flies for this input: ``"igp"`` in the
-        plane and in 3-D, ``"polyanya"`` (the zones' exact shapes) for geographic zones.
+        plane and in 3-D, ``"polyanya"`` (the zones' exact shapes) for geographic zones,
+        ``"layered"`` for geographic queries with altitudes.
     model, time_limit, **options
         As for :meth:`igpath.Environment.plan` (:meth:`igpath.Environment3D.plan`: also
         ``"layered"``, ``climb_cost`` and ``descent_cost``).
@@ -97,18 +105,18 @@ def make_recipe(env: Any, method: str | None = None, *, model: str | None = None
     InvalidInputError
         On an unknown method, option or model, or a bad time limit.
     """
+    from ..airspace.zones import ZoneFile
     from ..environment import Environment
     from ..errors import PlanningFailure
     from ..io.geojson import GeoScenario
     from ..options import QueryOptions
-    from ..planning.registry import planner_class
     from ..threed.front import Environment3D
 
-    if method is None:  # what igpath plan flies for this input
-        method = "polyanya" if isinstance(env, GeoScenario) else "igp"
+    if method is None and not isinstance(env, GeoScenario | ZoneFile):
+        method = "igp"  # what igpath plan flies here (geographic: see geo_recipe)
     given = {"time_limit": time_limit} | ({} if model is None else {"model": model})
     query = QueryOptions.from_mapping(given)  # the one conversion every entry point uses
-    settings = PlanSettings(method, None if model is None else query.model.value,
+    settings = PlanSettings(method or "", None if model is None else query.model.value,
                             query.time_limit, tuple(sorted(options.items())))
     if isinstance(env, Environment):
         if clearance is not None:
@@ -124,21 +132,11 @@ def make_recipe(env: Any, method: str | None = None, *, model: str | None = None
             raise InvalidInputError("clearance: set it on the Environment3D, not the batch")
         _check_3d_settings(env, settings)
         return SpaceRecipe.from_environment(env, settings)
-    if isinstance(env, GeoScenario):
-        supported = planner_class(method).capabilities.obstacle_models
-        if settings.model is not None and query.model not in supported:
-            raise InvalidInputError(f"model: method {method!r} supports only "
-                                    f"{', '.join(repr(m.value) for m in supported)}, "
-                                    f"not {settings.model!r}")
-        planner_class(method).parse_options(options)
-        value = 0.5 if clearance is None else clearance
-        if isinstance(value, bool) or not isinstance(value, int | float) or \
-                not math.isfinite(value) or value < 0:
-            raise InvalidInputError(f"clearance: must be a finite number >= 0 metres, got "
-                                    f"{value!r}")
-        return GeoRecipe(env, float(value), settings)
-    raise InvalidInputError(f"env: expected an igpath.Environment, an Environment3D or a "
-                            f"GeoScenario, got {type(env).__name__}")
+    if isinstance(env, GeoScenario | ZoneFile):
+        return geo_recipe(env, method, settings, clearance, options)
+    raise InvalidInputError(f"env: expected an igpath.Environment, an Environment3D, a "
+                            f"GeoScenario or a geozone file's ZoneFile, got "
+                            f"{type(env).__name__}")
 
 
 def _check_3d_settings(env: Any, settings: PlanSettings) -> None:
@@ -157,7 +155,7 @@ def _for_table(recipe: Recipe, table: QueryTable) -> Recipe:
         raise InvalidInputError("queries: a 3-D scenario (prisms) needs start_z and goal_z "
                                 "columns")
     if isinstance(recipe, GeoRecipe):  # one projection for the zones and every query
-        return replace(recipe, extent=table.bounds)
+        return recipe.for_table(table)
     return recipe
 
 

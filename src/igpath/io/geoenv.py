@@ -183,9 +183,7 @@ class GeoEnvironment:
             On a bad end point, one inside a zone, or one farther from the projection's
             centre than this environment was prepared for (give it in ``extent``).
         """
-        if type(self) is not GeoEnvironment:
-            raise TypeError("for_ends: only for a planar GeoEnvironment")
-        other = object.__new__(GeoEnvironment)
+        other = object.__new__(type(self))  # subclasses reset their own end state too
         other.__dict__.update(self.__dict__)
         other.start, other.goal = as_lonlat(start, "start"), as_lonlat(goal, "goal")
         ends = np.vstack([other.start, other.goal])

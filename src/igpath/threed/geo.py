@@ -130,6 +130,9 @@ class GeoEnvironment3D(GeoEnvironment):
     model : {"polygon", "hull"}
         The zones' shapes flown by default: ``polygon`` (default), their exact shapes;
         ``hull``, their convex hulls (the paper's model).
+    extent : array_like, optional
+        More (lon, lat) points the projection must hold (see
+        :class:`~igpath.io.geoenv.GeoEnvironment` and :meth:`for_ends`).
 
     Examples
     --------
@@ -148,8 +151,9 @@ class GeoEnvironment3D(GeoEnvironment):
                  goal: Any = None, altitude: float = DEFAULT_ALTITUDE_M,
                  start_altitude: float | None = None, goal_altitude: float | None = None,
                  band: Any = None, vertical_clearance: float | None = None,
-                 model: str | ObstacleModel = ObstacleModel.POLYGON) -> None:
-        super().__init__(scenario, clearance, start=start, goal=goal)
+                 model: str | ObstacleModel = ObstacleModel.POLYGON, extent: Any = None
+                 ) -> None:
+        super().__init__(scenario, clearance, start=start, goal=goal, extent=extent)
         self.model = convert_field(QueryOptions, "model", model)
         self.zone_limits = [zone_limits(z) for z in self.zones]
         self._beta = self.clearance if vertical_clearance is None else vertical_clearance
@@ -162,12 +166,43 @@ class GeoEnvironment3D(GeoEnvironment):
         self._exact: tuple[Environment3D, list[Any], list[float]] | None = None
         zs = altitude if start_altitude is None else start_altitude
         zg = altitude if goal_altitude is None else goal_altitude
-        self._altitudes = {"start": as_altitude(zs, "start altitude", allow_inf=False),
-                           "goal": as_altitude(zg, "goal altitude", allow_inf=False)}
+        self._set_altitudes(zs, zg)
+
+    def _set_altitudes(self, start_altitude: Any, goal_altitude: Any) -> None:
+        """Place the ends at their altitudes and check them in the default model."""
+        self._altitudes = {"start": as_altitude(start_altitude, "start altitude",
+                                                allow_inf=False),
+                           "goal": as_altitude(goal_altitude, "goal altitude", allow_inf=False)}
         self.start_m3 = np.array([*self.start_m, self._altitudes["start"]])
         self.goal_m3 = np.array([*self.goal_m, self._altitudes["goal"]])
         self._ends3: dict[ObstacleModel, tuple[End3D, End3D]] = {}
         self.ends(self.model)  # refuse bad ends now, naming the zone
+
+    def for_ends(self, start: Any, goal: Any, *, start_altitude: float | None = None,
+                 goal_altitude: float | None = None) -> GeoEnvironment3D:
+        """Return this environment for other ends, sharing the projection and the models.
+
+        Parameters
+        ----------
+        start, goal : array_like
+            (lon, lat) degrees.
+        start_altitude, goal_altitude : float, optional
+            Metres above home; default this environment's.
+
+        Returns
+        -------
+        GeoEnvironment3D
+            Plans equal to those of an environment built for these ends with this one's
+            extent (see :meth:`igpath.io.geoenv.GeoEnvironment.for_ends`).
+        """
+        if self.model is ObstacleModel.POLYGON:
+            self._exact_model()  # built here, so that every view shares it
+        other = super().for_ends(start, goal)
+        assert isinstance(other, GeoEnvironment3D)
+        other._set_altitudes(
+            self._altitudes["start"] if start_altitude is None else start_altitude,
+            self._altitudes["goal"] if goal_altitude is None else goal_altitude)
+        return other
 
     def _check_endpoint(self, lonlat: np.ndarray, xy: np.ndarray, role: str) -> None:
         """Skip the 2-D check: in 3-D an end may lie under or over a zone (see ends)."""
