@@ -94,7 +94,9 @@ class ConvexInteriors:
             t = np.clip(np.einsum("ij,ij->i", c, d) / dd, 0.0, 1.0)
         t = np.where(dd > 0, t, 0.0)
         gap = c - t[:, None] * d
-        near = np.einsum("ij,ij->i", gap, gap) <= self.radii[poly] ** 2
+        # Widened once more by the segments' own scale, should they reach far beyond.
+        scale = max(float(np.abs(a).max(initial=0.0)), float(np.abs(b).max(initial=0.0)))
+        near = np.einsum("ij,ij->i", gap, gap) <= (self.radii[poly] + 1e-9 * scale) ** 2
         return seg[near], poly[near]
 
     def verdict(self, a: np.ndarray, b: np.ndarray, poly: np.ndarray
