@@ -32,7 +32,6 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
 
 import numpy as np
 
@@ -162,7 +161,7 @@ def _path_of(st: tuple, root: int, goal: tuple) -> list:
 
 
 def polyanya(sm: SearchMesh, start: tuple, goal: tuple, start_tris: list, goal_tris: list,
-             start_vertex: int, leg_free: Callable[[Any, Any], bool],
+             start_vertex: int, legs_free: Callable[[np.ndarray, np.ndarray], np.ndarray],
              deadline_check: Callable[[], None] = lambda: None) -> SearchResult:
     """Return the shortest path from ``start`` to ``goal`` over the mesh.
 
@@ -176,8 +175,9 @@ def polyanya(sm: SearchMesh, start: tuple, goal: tuple, start_tris: list, goal_t
         The free triangles holding each end point (see :class:`PointLocator`).
     start_vertex : int
         The mesh vertex the start lies on, or -1.
-    leg_free : callable
-        ``leg_free(a, b)``: the exact test that segment a–b enters no obstacle.
+    legs_free : callable
+        ``legs_free(a, b)``: the exact test, for the segments ``a[i]``–``b[i]`` (arrays of
+        shape (K, 2)), that each enters no obstacle (bool array of shape (K,)).
     deadline_check : callable
         Called every few thousand pops; raises to stop the search.
 
@@ -220,29 +220,35 @@ def polyanya(sm: SearchMesh, start: tuple, goal: tuple, start_tris: list, goal_t
             _keep_pools(sm, st)
             return SearchResult(None, _stats(st, rejected))
         root = int(st[9][_FOUND_ROOT])
-        if _legs_free(st, root, goal, leg_free, checked):
+        if _legs_free(st, root, goal, legs_free, checked):
             _keep_pools(sm, st)
             return SearchResult(_path_of(st, root, goal), _stats(st, rejected))
         rejected += 1
 
 
-def _legs_free(st: tuple, root: int, goal: tuple, leg_free: Callable, checked: dict) -> bool:
-    """Whether every leg through ``root`` to the goal passes the exact check (memoised)."""
+def _legs_free(st: tuple, root: int, goal: tuple, legs_free: Callable, checked: dict) -> bool:
+    """Whether every leg through ``root`` to the goal passes the exact check (memoised).
+
+    The legs not checked before go to ``legs_free`` in one batch: a cross-map path has
+    hundreds of legs, and one call per leg cost more than the search at 10,000 obstacles.
+    """
     roots_f, roots_i = st[4], st[5]
-    if not leg_free((roots_f[root, 0], roots_f[root, 1]), goal):
-        return False
     pending = []
     node = root
     while node not in checked:
         pending.append(node)
         node = int(roots_i[node, 1])
+    ends = np.array([root, *pending], dtype=np.int64)
+    froms = np.array([root, *(int(roots_i[r, 1]) for r in pending)], dtype=np.int64)
+    a = roots_f[froms, :2]
+    b = roots_f[ends, :2].copy()
+    b[0] = goal
+    free = np.asarray(legs_free(a, b), dtype=bool)
     ok = checked[node]
-    for r in reversed(pending):
-        if ok:
-            parent = int(roots_i[r, 1])
-            ok = leg_free((roots_f[parent, 0], roots_f[parent, 1]), (roots_f[r, 0], roots_f[r, 1]))
+    for r, leg_ok in zip(reversed(pending), free[:0:-1], strict=True):
+        ok = ok and bool(leg_ok)
         checked[r] = ok
-    return ok
+    return ok and bool(free[0])
 
 
 def _stats(st: tuple, rejected: int) -> dict:

@@ -127,12 +127,12 @@ class PolyanyaPlanner(Planner):
                 "no path: the goal is not reachable from the start (enclosed by obstacles)",
                 {"expanded": 0})
 
-        def leg_free(a: tuple, b: tuple) -> bool:
-            return obstacles.is_free(np.array(a), np.array(b))
+        def legs_free(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+            return ~obstacles.blocked_segments(a, b)
 
         result = polyanya(self._search_mesh, (float(start[0]), float(start[1])),
                           (float(goal[0]), float(goal[1])), s_tris, g_tris, s_vertex,
-                          leg_free, deadline.check)
+                          legs_free, deadline.check)
         if result.path is None:
             raise PlanningFailure(
                 "polyanya: the search ended without a checked path to a reachable goal",
