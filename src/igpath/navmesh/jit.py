@@ -2,7 +2,8 @@
 
 ``kernel`` compiles a function with numba (``cache=True``, no fast-math, so compiled and
 plain Python give identical results) unless numba is missing or ``IGPATH_NO_NUMBA`` is set;
-then it returns the function itself.
+then it returns the function itself. ``inlined`` does the same for the functions on the
+search's hot path, which numba then inlines into their callers (see there why).
 """
 
 from __future__ import annotations
@@ -10,7 +11,7 @@ from __future__ import annotations
 import os
 from collections.abc import Callable
 
-__all__ = ["JIT", "kernel"]
+__all__ = ["JIT", "kernel", "inlined"]
 
 try:  # numba is optional: the kernels are plain Python that numba can compile
     if os.environ.get("IGPATH_NO_NUMBA", "") not in ("", "0"):
@@ -34,9 +35,21 @@ try:  # numba is optional: the kernels are plain Python that numba can compile
     def kernel(f: Callable) -> Callable:
         """Compile ``f`` (see the module docstring)."""
         return _njit(**_FLAGS)(f)
+
+    def inlined(f: Callable) -> Callable:
+        """Compile ``f`` to be inlined (numba's ``inline="always"``) wherever it is called.
+
+        The kernel's functions take the mesh and the search state as tuples of ~20 arrays;
+        a call that LLVM does not inline passes each array's ~8 words one by one (~170
+        arguments). Inlining the per-expansion functions made a query ~1.5x faster (10,000
+        obstacles, same expansions) for ~9 s more of the one-time compilation (14 -> 23 s).
+        """
+        return _njit(inline="always", **_FLAGS)(f)
 except ImportError:
     JIT = False
 
     def kernel(f: Callable) -> Callable:
         """Return ``f`` as it is: numba is not there (or switched off)."""
         return f
+
+    inlined = kernel

@@ -23,6 +23,7 @@ import numpy as np
 from .heap import heap_pop as _heap_pop
 from .heap import heap_push as _heap_push
 from .jit import JIT
+from .jit import inlined as _inlined
 from .jit import kernel as _kernel
 
 __all__ = ["JIT"]
@@ -42,7 +43,7 @@ _NODES, _HEAP, _ROOTS, _POPPED, _GENERATED, _QID, _FOUND_ROOT, _PRUNED = range(8
 
 
 # -- the kernel --------------------------------------------------------------------------------
-@_kernel
+@_inlined
 def _orient(ax: float, ay: float, bx: float, by: float, px: float, py: float) -> float:
     return (bx - ax) * (py - ay) - (by - ay) * (px - ax)
 
@@ -71,7 +72,7 @@ def _new_root(parent: int, vertex: int, xy: np.ndarray, st: tuple) -> int:
     return idx
 
 
-@_kernel
+@_inlined
 def _heuristic(rx: float, ry: float, rv: int, n: int, k: int, lox: float, loy: float,
                hix: float, hiy: float, gx: float, gy: float, xy: np.ndarray,
                tri: np.ndarray) -> float:
@@ -93,7 +94,7 @@ def _heuristic(rx: float, ry: float, rv: int, n: int, k: int, lox: float, loy: f
     return math.hypot(gx - rx, gy - ry)
 
 
-@_kernel
+@_inlined
 def _push(root: int, t: int, e: int, lox: float, loy: float, hix: float, hiy: float,
           lo_v: int, hi_v: int, ms: tuple, st: tuple, q: np.ndarray) -> None:
     """Queue the interval on edge ``e`` of ``t`` (lo nearer its end vertex), entering beyond."""
@@ -125,7 +126,7 @@ def _push_goal(root: int, st: tuple, q: np.ndarray) -> None:
     nodes_i[node, 0], nodes_i[node, 3] = root, -1
 
 
-@_kernel
+@_inlined
 def _in(t: int, tris: np.ndarray) -> bool:
     for x in tris:
         if x == t:
@@ -203,7 +204,7 @@ def _bend(root: int, vertex: int, t: int, ms: tuple, st: tuple, q: np.ndarray,
     return new
 
 
-@_kernel
+@_inlined
 def _chain(rx: float, ry: float, x: float, y: float, at_p0: bool, p0x: float, p0y: float,
            p1x: float, p1y: float, vx: float, vy: float) -> float:
     """Where the ray root→(x, y) leaves the triangle, as a position on the chain p0→v→p1.
@@ -227,7 +228,7 @@ def _chain(rx: float, ry: float, x: float, y: float, at_p0: bool, p0x: float, p0
     return base + min(1.0, max(0.0, s))
 
 
-@_kernel
+@_inlined
 def _at_x(c: float, p0: float, p1: float, v: float) -> float:
     """One coordinate of the point at chain position ``c`` (exact at the vertices)."""
     if c <= 0.0:
@@ -287,7 +288,7 @@ def _expand_fan(root: int, rv: int, t: int, k: int, ms: tuple, st: tuple, q: np.
     _push(root, t, (k + 2) % 3, xy[i0, 0], xy[i0, 1], xy[iv, 0], xy[iv, 1], i0, iv, ms, st, q)
 
 
-@_kernel
+@_inlined
 def _observable(root: int, t: int, k: int, ca: float, cb: float, ms: tuple, st: tuple,
                 q: np.ndarray) -> None:
     """Queue the far chain p0 → v → p1 between the rays (chain positions ca to cb)."""
@@ -328,7 +329,7 @@ def _bent(new: int, t: int, k: int, c: float, side: int, ms: tuple, st: tuple, q
         _bend(new, iv, t, ms, st, q, goal_tris)  # v is seen from the bend only
 
 
-@_kernel
+@_inlined
 def _expand(node: int, ms: tuple, st: tuple, q: np.ndarray, goal_tris: np.ndarray) -> None:
     """Queue the successors of an interval node (see the module docstring)."""
     xy, tri, corner, pinch = ms[0], ms[1], ms[4], ms[6]
