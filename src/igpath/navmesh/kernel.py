@@ -33,6 +33,13 @@ __all__ = ["JIT"]
 _PRUNE_SLACK = 1e-12
 #: At most this many further roots per vertex within the pruning tolerance of its best g.
 _TIES = 3
+#: A single successor interval is expanded at once (no heap traffic) when its f is at most
+#: this much (relative) above the heap's top: the expansion order then strays from A*'s by
+#: at most that much, which cost 4 % more expansions and saved ~14 % of a query's time at
+#: 10,000 obstacles (0 slack: 20 % of the single successors went straight on; unbounded: 20 %
+#: more expansions, running past the optimum along streets). Exact either way: the goal is
+#: only accepted when popped from the heap.
+_DIRECT_SLACK = 2e-3
 #: Pops per kernel call between deadline checks.
 _POPS_PER_CALL = 4096
 
@@ -401,9 +408,10 @@ def _run(ms: tuple, st: tuple, q: np.ndarray, goal_tris: np.ndarray, max_pops: i
     """Pop up to ``max_pops`` nodes; return a status (and the goal's root in cnt[6]).
 
     Intermediate pruning (Cui et al., section 5): an interval node whose single successor
-    interval would be popped next anyway (its f is no higher than the heap's top) hands it
-    on at once, without heap traffic, so the expansion order stays A*'s (up to f ties);
-    branching expansions, goals and fans go through the heap.
+    interval would be popped next or nearly so (its f at most ``_DIRECT_SLACK`` above the
+    heap's top) hands it on at once, without heap traffic; branching expansions, goals and
+    fans go through the heap, and the goal is accepted only when popped, so the path stays
+    the shortest.
     """
     nodes_i, heap, heap_f, roots_f, cnt = st[1], st[3], st[10], st[4], st[9]
     for _ in range(max_pops):
@@ -429,7 +437,7 @@ def _run(ms: tuple, st: tuple, q: np.ndarray, goal_tris: np.ndarray, max_pops: i
             else:
                 _expand(node, ms, st, q, goal_tris)
             if (cnt[0] == first + 1 and nodes_i[first, 3] >= 0
-                    and (cnt[1] == 0 or st[0][first] <= heap_f[0])
+                    and (cnt[1] == 0 or st[0][first] <= heap_f[0] * (1 + 2e-3))  # _DIRECT_SLACK
                     and cnt[0] + margin <= len(st[0]) and cnt[2] + margin <= len(roots_f)):
                 node = first  # a single successor interval: expand it now
                 continue
