@@ -29,3 +29,29 @@ def test_without_numba_a_kernel_is_the_function_itself(monkeypatch):
     finally:
         monkeypatch.delenv("IGPATH_NO_NUMBA")
         importlib.reload(jit)
+
+
+def test_hot_kernels_are_inlined_and_the_rest_are_not():
+    if not jit.JIT:
+        pytest.skip("numba is not installed (or IGPATH_NO_NUMBA): nothing is compiled")
+    from igpath.navmesh import kernel
+
+    assert kernel._expand.targetoptions.get("inline") == "always"
+    assert kernel._push.targetoptions.get("inline") == "always"
+    assert "inline" not in kernel._run.targetoptions  # the entry point is called from Python
+    assert kernel._run.targetoptions.get("_nrt", False) is jit._FLAGS.get("_nrt", True)
+
+
+def test_without_numba_an_inlined_kernel_is_the_function_itself(monkeypatch):
+    import importlib
+
+    monkeypatch.setenv("IGPATH_NO_NUMBA", "1")
+    plain = importlib.reload(jit)
+    try:
+        def f(x):
+            return x + 1
+
+        assert plain.inlined(f) is f
+    finally:
+        monkeypatch.delenv("IGPATH_NO_NUMBA")
+        importlib.reload(jit)

@@ -83,3 +83,43 @@ def test_a_mesh_reuses_its_pools_and_answers_the_same():
         return {k: v for k, v in res.stats.items() if k != "seconds"}  # all but the clock
 
     assert counters(again) == counters(first)
+
+
+def _chain_state(points: list[tuple[float, float]]) -> tuple:
+    """A state whose roots 0, 1, ... form one chain (each root's parent the one before)."""
+    roots_f = np.array([(x, y, 0.0) for x, y in points])
+    roots_i = np.array([(-1, i - 1) for i in range(len(points))], dtype=np.int64)
+    return (None, None, None, None, roots_f, roots_i)
+
+
+def test_the_legs_of_a_path_are_checked_in_one_batch_and_remembered():
+    st = _chain_state([(0, 0), (1, 0), (2, 1), (3, 1)])
+    calls = []
+
+    def legs_free(a, b):
+        calls.append((a.tolist(), b.tolist()))
+        return np.ones(len(a), dtype=bool)
+
+    checked = {0: True}
+    assert search._legs_free(st, 2, (5.0, 5.0), legs_free, checked)
+    # One call: the goal leg first, then every leg not checked before, from the root back.
+    assert calls == [([[2, 1], [1, 0], [0, 0]], [[5, 5], [2, 1], [1, 0]])]
+    assert checked == {0: True, 1: True, 2: True}
+    calls.clear()
+    assert search._legs_free(st, 3, (6.0, 6.0), legs_free, checked)
+    assert calls == [([[3, 1], [2, 1]], [[6, 6], [3, 1]])]  # the chain to root 2 is known
+
+
+def test_a_blocked_leg_rejects_the_path_and_every_root_behind_it():
+    st = _chain_state([(0, 0), (1, 0), (2, 1), (3, 1)])
+    blocked_leg = ((1.0, 0.0), (2.0, 1.0))  # the leg into root 2
+
+    def legs_free(a, b):
+        return np.array([(tuple(p), tuple(q)) != blocked_leg for p, q in zip(a, b, strict=True)])
+
+    checked = {0: True}
+    assert not search._legs_free(st, 3, (5.0, 5.0), legs_free, checked)
+    assert checked == {0: True, 1: True, 2: False, 3: False}
+    # A goal leg that is blocked rejects a path whose chain is clear.
+    assert not search._legs_free(st, 1, (9.0, 9.0), lambda a, b: np.arange(len(a)) > 0,
+                                 checked)
