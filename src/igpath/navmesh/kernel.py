@@ -35,10 +35,10 @@ _PRUNE_SLACK = 1e-12
 _TIES = 3
 #: A single successor interval is expanded at once (no heap traffic) when its f is at most
 #: this much (relative) above the heap's top: the expansion order then strays from A*'s by
-#: at most that much, which cost 4 % more expansions and saved ~14 % of a query's time at
-#: 10,000 obstacles (0 slack: 20 % of the single successors went straight on; unbounded: 20 %
-#: more expansions, running past the optimum along streets). Exact either way: the goal is
-#: only accepted when popped from the heap.
+#: at most that much. At 10,000 obstacles 70 % of the expansions then skip the heap (21 %
+#: with no slack) for 4 % more expansions: ~10-15 % less time. Unbounded, 20 % more
+#: expansions (running past the optimum along streets). Exact either way: the goal is only
+#: accepted when popped from the heap.
 _DIRECT_SLACK = 2e-3
 #: Pops per kernel call between deadline checks.
 _POPS_PER_CALL = 4096
