@@ -24,7 +24,8 @@ The kernel (:mod:`igpath.navmesh.kernel`) works on flat NumPy arrays (struct-of-
 and root pools, an array binary heap), so the same code runs compiled by numba when it is
 installed and as plain Python otherwise, with identical results (numba keeps IEEE semantics:
 no fast-math). A mesh keeps its last query's pools for the next one. A single successor
-interval that would be popped next anyway is expanded at once (intermediate pruning).
+interval that would be popped next, or within 0.2 % of it, is expanded at once (intermediate
+pruning).
 ``IGPATH_NO_NUMBA=1`` forces the plain-Python path.
 """
 
