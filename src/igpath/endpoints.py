@@ -125,11 +125,15 @@ def resolve_endpoint(ws: Workspace, point: object, role: str,
                                     f"{list(ws.bounds)}")
     local = ws.to_local(p)
     reference = ws.covers(model)
+    grown = ws.grown_covers(model)
+    # The usual end point, certified free of both sets by the kernels: the answer the
+    # lookups below give, without building their index arrays.
+    if reference.surely_outside(local) and (grown is reference or grown.surely_outside(local)):
+        return Endpoint(role, p, local[None, :].copy())
     inside = reference.containing(local)
     if len(inside):
         raise InvalidInputError(f"{role}: {p.tolist()} lies inside "
                                 f"{reference.name(int(inside[0]))}")
-    grown = ws.grown_covers(model)
     inside = grown.containing(local)
     if not len(inside):
         return Endpoint(role, p, local[None, :].copy())

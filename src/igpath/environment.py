@@ -57,6 +57,8 @@ def resolve_model(model: Any, obstacles: Any = _UNSET, *, stacklevel: int = 3) -
     -------
     ObstacleModel
     """
+    if model is _UNSET and obstacles is _UNSET:
+        return ObstacleModel.HULL  # the default (what converting it would give), at once
     if obstacles is not _UNSET:
         warnings.warn("the obstacles= option (the obstacle model) is renamed model=; "
                       "obstacles= will be removed in the next release",
@@ -334,14 +336,13 @@ class Environment:
         InvalidInputError
             On a bad start, goal, method, option or time limit.
         """
-        from .threed.front import plan_in_environment, wants_3d  # lazy: threed imports this
-
-        if wants_3d(start, goal, (), options):
-            return plan_in_environment(self, start, goal, method, model=model,
-                                       obstacles=obstacles, time_limit=time_limit,
-                                       compare=compare, **options)
+        threed = _threed()
+        if threed.wants_3d(start, goal, (), options):
+            return threed.plan_in_environment(self, start, goal, method, model=model,
+                                              obstacles=obstacles, time_limit=time_limit,
+                                              compare=compare, **options)
         chosen = resolve_model(model, obstacles)
-        query = QueryOptions(model=chosen, time_limit=time_limit, compare=compare)
+        query = _query_options(chosen, time_limit, compare)
         s = self.endpoint(start, "start", chosen)
         g = self.endpoint(goal, "goal", chosen)
         # Checked before preparing, which can take seconds (a visibility graph, a grid).
@@ -393,9 +394,10 @@ class Environment:
             return _empty_result(out.status, method, out.message or "no path", stats)
         if out.path is None:
             return _empty_result(PlanStatus.FAILED, method, "planner returned no path", stats)
-        local = np.array(out.path, dtype=np.float64)
+        local = np.asarray(out.path, dtype=np.float64)
         if local.ndim == 2 and local.shape[1] == 2 and len(local) >= 2:
-            # Repeated waypoints are dropped; the end points are checked, not patched.
+            # Repeated waypoints are dropped (a copy: the planner's array is not kept); the
+            # end points are checked, not patched.
             local = drop_repeated(local)
         local, legs = join_ways(start, local, goal)
         verdict = check_path(
@@ -406,20 +408,40 @@ class Environment:
             return _empty_result(
                 PlanStatus.FAILED, method, f"invalid path rejected: {verdict.reason}", stats
             )
-        world = ws.to_world(local)
+        world = local + ws.origin
         world[0], world[-1] = start.point, goal.point
         length = path_length(local)
         notes = [out.message] if out.message else []
-        same = bool(start.local[0] == goal.local[0] and start.local[1] == goal.local[1])
-        for end, measured in ((start, verdict.start_clearance), (goal, verdict.goal_clearance)):
-            if end.in_margin:
-                measured = verdict.start_clearance if same else measured
-                if not (same and end is goal):
-                    notes.append(margin_note(end, ws.clearance, measured, same=same))
-                stats[f"reduced_clearance_{end.role}"] = measured
-                stats[f"margin_legs_{end.role}"] = 1 if same else len(end.way) - 1
+        if legs is not None:  # an end point in a margin (None: neither is)
+            _margin_notes(start, goal, verdict, ws.clearance, notes, stats)
         return PlanResult(PlanStatus.SUCCESS, world, length, verdict.min_clearance, method,
                           "; ".join(notes), stats)
+
+
+def _threed() -> Any:
+    """Return :mod:`igpath.threed.front`, imported on first use (it imports this module)."""
+    module = _LAZY.get("threed")
+    if module is None:
+        from .threed import front as module
+
+        _LAZY["threed"] = module
+    return module
+
+
+_LAZY: dict[str, Any] = {}
+# The query options of a plain call (no time limit, no comparison), one per model: built
+# and checked once, shared (they are frozen).
+_PLAIN_QUERY: dict[ObstacleModel, QueryOptions] = {}
+
+
+def _query_options(model: ObstacleModel, time_limit: Any, compare: Any) -> QueryOptions:
+    """Return ``QueryOptions(model=..., time_limit=..., compare=...)``, checked."""
+    if time_limit is None and compare is False:
+        plain = _PLAIN_QUERY.get(model)
+        if plain is None:
+            plain = _PLAIN_QUERY[model] = QueryOptions(model=model)
+        return plain
+    return QueryOptions(model=model, time_limit=time_limit, compare=compare)
 
 
 # Distinct option sets remembered per environment (a sweep may try many).
@@ -434,6 +456,19 @@ def _memo_key(method: str, model: ObstacleModel, options: dict[str, Any]) -> tup
     except TypeError:
         return None
     return key
+
+
+def _margin_notes(start: Endpoint, goal: Endpoint, verdict: Any, clearance: float,
+                  notes: list[str], stats: dict) -> None:
+    """Add the notes and stats on the end points that lay in a clearance margin."""
+    same = bool(start.local[0] == goal.local[0] and start.local[1] == goal.local[1])
+    for end, measured in ((start, verdict.start_clearance), (goal, verdict.goal_clearance)):
+        if end.in_margin:
+            measured = verdict.start_clearance if same else measured
+            if not (same and end is goal):
+                notes.append(margin_note(end, clearance, measured, same=same))
+            stats[f"reduced_clearance_{end.role}"] = measured
+            stats[f"margin_legs_{end.role}"] = 1 if same else len(end.way) - 1
 
 
 def _empty_result(status: PlanStatus, method: str, message: str, stats: dict) -> PlanResult:

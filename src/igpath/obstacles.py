@@ -334,6 +334,17 @@ class ObstacleSet:
             entries[k] = max(float(t), 0.0)
         return entries * math.hypot(d[0], d[1])
 
+    def surely_outside(self, point: np.ndarray) -> bool:
+        """Return True if the kernels certify that no obstacle has ``point`` in its interior.
+
+        False means "ask :meth:`containing`": the point may be inside, on a boundary too
+        close to call, or the kernels are off. Where True, :meth:`containing` is empty.
+        """
+        if len(self.geoms) == 0:
+            return True
+        pack = self.kernel_pack()
+        return pack is not None and pack.free(point, point) is True
+
     def containing(self, point: np.ndarray) -> np.ndarray:
         """Return the indices of obstacles that have ``point`` in their interior."""
         if len(self.geoms) == 0:

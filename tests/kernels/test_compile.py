@@ -85,3 +85,48 @@ def test_use_restores_the_previous_state():
         with kernels.use(True):
             assert kernels.enabled() == kernels.available()
     assert kernels.enabled() == before
+
+
+def test_leaf_kernel_compiles_without_reference_counting():
+    import numpy as np
+
+    from igpath.kernels.compile import leaf_kernel
+
+    def total(a, lo, hi):
+        s = 0.0
+        for i in range(lo, hi):
+            s += a[i]
+        return s
+
+    compiled = leaf_kernel(total)
+    assert compiled.targetoptions.get("_nrt") is False
+    a = np.arange(10.0)
+    a.flags.writeable = False
+    assert compiled(a, 2, 7) == total(a, 2, 7) == 20.0
+
+
+def test_leaf_kernel_falls_back_without_a_cache_and_without_the_option(monkeypatch):
+    import numba
+
+    from igpath.kernels import compile as kc
+
+    real = numba.njit
+    calls = []
+
+    def njit(*args, cache=False, **kw):
+        calls.append((cache, "_nrt" in kw))
+        if cache:
+            raise RuntimeError("cannot cache function 'f': no locator available for file")
+        return real(*args, cache=cache, **kw)
+
+    monkeypatch.setattr(numba, "njit", njit)
+
+    def add(x, y):
+        return x + y
+
+    assert kc.leaf_kernel(add)(2.0, 3.5) == 5.5
+    assert calls == [(True, True), (False, True)]
+    calls.clear()
+    monkeypatch.setattr(kc, "_knows_nrt_option", lambda: False)  # a numba without it
+    assert kc.leaf_kernel(add)(2.0, 3.5) == 5.5
+    assert calls == [(True, False), (False, False)]

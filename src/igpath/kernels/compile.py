@@ -11,7 +11,7 @@ import warnings
 from collections.abc import Callable
 from typing import Any
 
-__all__ = ["kernel"]
+__all__ = ["kernel", "leaf_kernel"]
 
 
 def kernel(func: Callable[..., Any]) -> Callable[..., Any]:
@@ -24,3 +24,33 @@ def kernel(func: Callable[..., Any]) -> Callable[..., Any]:
             return numba.njit(cache=True)(func)
     except RuntimeError:  # "cannot cache function ...: no locator available"
         return numba.njit(cache=False)(func)
+
+
+def leaf_kernel(func: Callable[..., Any]) -> Callable[..., Any]:
+    """Compile ``func`` as :func:`kernel` does, without numba's reference counting.
+
+    For kernels that allocate no arrays (and call only such kernels): numba then treats
+    their array arguments as borrowed, so a call from another kernel costs a few
+    nanoseconds instead of the hundred or so that counting the arrays' references took,
+    and the compiler can inline it. Same operations, same results. A numba without the
+    option compiles it as :func:`kernel` does.
+    """
+    import numba
+
+    if not _knows_nrt_option():
+        return kernel(func)
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", numba.NumbaWarning)
+            return numba.njit(cache=True, _nrt=False)(func)
+    except RuntimeError:  # no writable cache folder (see kernel)
+        return numba.njit(cache=False, _nrt=False)(func)
+
+
+def _knows_nrt_option() -> bool:
+    """Return True if this numba takes the (private) ``_nrt`` option; it checks on first call."""
+    try:
+        from numba.core.cpu import CPUTargetOptions
+    except ImportError:  # pragma: no cover - numba reorganised
+        return False
+    return hasattr(CPUTargetOptions, "_nrt")

@@ -16,7 +16,7 @@ import math
 
 import numpy as np
 
-from .compile import kernel
+from .compile import kernel, leaf_kernel
 from .segments import FREE, UNSURE, first_entry, segment_verdict
 
 __all__ = ["side_detour_indices", "numpy_sum", "polyline_length", "shortcut_passes",
@@ -58,7 +58,7 @@ def numpy_sum(a):  # pragma: no cover - compiled
     return sums[0]
 
 
-@kernel
+@leaf_kernel
 def _block(a, lo, n):  # pragma: no cover - compiled
     # One block of NumPy's pairwise sum: sequential below 8, else 8 lanes combined pairwise.
     if n < 8:
@@ -86,7 +86,7 @@ def _block(a, lo, n):  # pragma: no cover - compiled
     return res
 
 
-@kernel
+@leaf_kernel
 def _sees(px, py, v, i, n):  # pragma: no cover - compiled
     f, p = (i + 1) % n, (i - 1) % n
     ahead_x, ahead_y = v[f, 0] - v[i, 0], v[f, 1] - v[i, 1]

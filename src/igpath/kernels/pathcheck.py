@@ -20,7 +20,7 @@ import math
 
 import numpy as np
 
-from .compile import kernel
+from .compile import kernel, leaf_kernel
 from .segments import BLOCKED, UNSURE, segment_verdict
 
 __all__ = ["nearest_candidates", "candidate_tolerance", "shares_vertex", "path_verdict", "PATH_OK",
@@ -45,7 +45,7 @@ def candidate_tolerance(path, boxes):  # pragma: no cover - compiled
     return 1e-9 * (scale + big + 1.0)
 
 
-@kernel
+@leaf_kernel
 def _point_segment(px, py, ax, ay, bx, by):  # pragma: no cover - compiled
     dx = bx - ax
     dy = by - ay
@@ -58,7 +58,7 @@ def _point_segment(px, py, ax, ay, bx, by):  # pragma: no cover - compiled
     return math.hypot(wx - t * dx, wy - t * dy)
 
 
-@kernel
+@leaf_kernel
 def _crosses(ax, ay, bx, by, cx, cy, dx, dy):  # pragma: no cover - compiled
     # Approximate proper-or-touching crossing; a wrong answer near a touch changes the
     # distance by about the rounding only (both are ~0 there), which the tolerance covers.
@@ -69,7 +69,7 @@ def _crosses(ax, ay, bx, by, cx, cy, dx, dy):  # pragma: no cover - compiled
     return d1 * d2 <= 0.0 and d3 * d4 <= 0.0
 
 
-@kernel
+@leaf_kernel
 def _segment_polygon(ax, ay, bx, by, xs, ys, lo, hi):  # pragma: no cover - compiled
     best = np.inf
     for k in range(lo, hi):
@@ -84,7 +84,7 @@ def _segment_polygon(ax, ay, bx, by, xs, ys, lo, hi):  # pragma: no cover - comp
     return best
 
 
-@kernel
+@leaf_kernel
 def _box_gap(ax, ay, bx, by, box):  # pragma: no cover - compiled
     gx = max(0.0, max(box[0] - max(ax, bx), min(ax, bx) - box[2]))
     gy = max(0.0, max(box[1] - max(ay, by), min(ay, by) - box[3]))
@@ -117,7 +117,7 @@ def nearest_candidates(path, xs, ys, offsets, boxes):  # pragma: no cover - comp
 
 
 
-@kernel
+@leaf_kernel
 def shares_vertex(path, xs, ys, offsets, boxes, grid, cell_start, cell_items
                   ):  # pragma: no cover - compiled
     """Return True if a waypoint of ``path`` is exactly a vertex of some polygon.
@@ -158,7 +158,7 @@ PATH_LEG_BLOCKED = 4
 PATH_UNSURE = 5
 
 
-@kernel
+@leaf_kernel
 def path_verdict(path, start, goal, xs, ys, offsets, boxes, certified, grid, cell_start,
                  cell_items):  # pragma: no cover - compiled
     """Check a polyline's waypoints, its ends and every leg against the packed polygons.

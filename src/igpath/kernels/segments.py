@@ -22,7 +22,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .compile import kernel
+from .compile import kernel, leaf_kernel
 
 __all__ = ["FREE", "BLOCKED", "UNSURE", "orient_sign", "ConvexPack", "pack_convex",
            "segment_polygon_state", "segment_states", "blocked_states", "segment_verdict",
@@ -53,7 +53,7 @@ _ERR = (3.0 + 16.0 * _EPS) * _EPS
 _TINY = 1e-280
 
 
-@kernel
+@leaf_kernel
 def orient_sign(px: float, py: float, qx: float, qy: float, rx: float, ry: float) -> int:
     """Return +1 / -1 / 0, the certified sign of orient(p, q, r), or UNSURE (2)."""
     ux = qx - px
@@ -165,7 +165,7 @@ def _box_index(boxes: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return grid, cell_start, cell_items
 
 
-@kernel
+@leaf_kernel
 def _cell_range(lo, hi, origin, cell, count):  # pragma: no cover - compiled
     # Cells [i0, i1] that the interval [lo, hi] meets (floor is monotone: no cell is missed).
     i0 = int(math.floor((lo - origin) / cell))
@@ -173,14 +173,14 @@ def _cell_range(lo, hi, origin, cell, count):  # pragma: no cover - compiled
     return max(0, min(i0, count - 1)), max(0, min(i1, count - 1))
 
 
-@kernel
+@leaf_kernel
 def _pieces(ax, ay, bx, by, cell):  # pragma: no cover - compiled
     """Return how many pieces a–b is walked in over the box grid, and the boxes' pad."""
     pieces = min(int(math.hypot(bx - ax, by - ay) / cell) + 1, 1 << 20)
     return pieces, 1e-12 * (abs(ax) + abs(ay) + abs(bx) + abs(by) + cell)
 
 
-@kernel
+@leaf_kernel
 def _piece_box(p, pieces, ax, ay, bx, by, pad):  # pragma: no cover - compiled
     """Return the padded box (lox, hix, loy, hiy) of piece ``p`` of a–b (the last ends at b)."""
     dx, dy = bx - ax, by - ay
@@ -246,7 +246,7 @@ def _candidates(ax, ay, bx, by, boxes, grid, cell_start, cell_items):  # pragma:
     return out[:found]
 
 
-@kernel
+@leaf_kernel
 def _certify(xs, ys, offsets, out):  # pragma: no cover - compiled
     # Every corner a certified left turn and one full circle of turning: a strictly convex,
     # counter-clockwise polygon (a star with left turns only winds twice or more).
@@ -261,7 +261,7 @@ def _certify(xs, ys, offsets, out):  # pragma: no cover - compiled
         out[k] = ok and _winds_once(xs, ys, lo, hi)
 
 
-@kernel
+@leaf_kernel
 def _winds_once(xs, ys, lo, hi):  # pragma: no cover - compiled
     # The turning angles of a polygon with left turns only sum to 2π times its winding.
     m = hi - lo
@@ -274,7 +274,7 @@ def _winds_once(xs, ys, lo, hi):  # pragma: no cover - compiled
     return abs(total - 2.0 * np.pi) < 1.0
 
 
-@kernel
+@leaf_kernel
 def segment_polygon_state(ax, ay, bx, by, xs, ys, lo, hi):  # pragma: no cover - compiled
     """Return FREE, BLOCKED or UNSURE: does a–b enter the convex polygon xs/ys[lo:hi]."""
     point = ax == bx and ay == by
@@ -305,7 +305,7 @@ def segment_polygon_state(ax, ay, bx, by, xs, ys, lo, hi):  # pragma: no cover -
     return BLOCKED if edges_cross else UNSURE
 
 
-@kernel
+@leaf_kernel
 def _state(ax, ay, bx, by, xs, ys, offsets, boxes, certified, k):  # pragma: no cover
     # The bounding boxes first: a segment whose box does not overlap the polygon's open box
     # cannot reach its interior.
@@ -341,7 +341,7 @@ def blocked_states(a, b, xs, ys, offsets, boxes, certified, grid, cell_start,
     return out
 
 
-@kernel
+@leaf_kernel
 def segment_verdict(ax, ay, bx, by, xs, ys, offsets, boxes, certified, grid, cell_start,
                     cell_items):  # pragma: no cover - compiled
     """Return BLOCKED if some polygon certainly blocks a–b, FREE if none does, else UNSURE.
@@ -406,7 +406,7 @@ def segment_hits(ax, ay, bx, by, xs, ys, offsets, boxes, certified, grid, cell_s
     return found[:count].copy(), False
 
 
-@kernel
+@leaf_kernel
 def _entry(ax, ay, bx, by, xs, ys, lo, hi):  # pragma: no cover - compiled
     # Cyrus–Beck: the parameter t where a + t (b - a) enters the edges' half-planes, in the
     # same operations as ObstacleSet._entries (so the ordering is the same).
@@ -428,7 +428,7 @@ def _entry(ax, ay, bx, by, xs, ys, lo, hi):  # pragma: no cover - compiled
     return max(t, 0.0)
 
 
-@kernel
+@leaf_kernel
 def first_entry(ax, ay, bx, by, xs, ys, offsets, boxes, certified, grid, cell_start,
                 cell_items):  # pragma: no cover - compiled
     """Return the polygon a–b enters first (least Cyrus–Beck entry), -1 if free, -2 if unsure.

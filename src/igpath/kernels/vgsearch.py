@@ -24,7 +24,7 @@ import math
 
 import numpy as np
 
-from .compile import kernel
+from .compile import leaf_kernel
 from .segments import BLOCKED, FREE, UNSURE, segment_verdict
 
 __all__ = ["FOUND", "NO_PATH", "PAUSED", "GROW", "UNDECIDED", "STRAIGHT", "SearchState",
@@ -105,7 +105,7 @@ class SearchState:
                 self.closed, self.heuristic, self.plo, self.pnode, self.counters)
 
 
-@kernel
+@leaf_kernel
 def _less(hf, hg, hn, hp, hl, i, j):  # pragma: no cover - compiled
     # Python's tuple order on (f, g, node, parent, lazy).
     if hf[i] != hf[j]:
@@ -119,7 +119,7 @@ def _less(hf, hg, hn, hp, hl, i, j):  # pragma: no cover - compiled
     return (not hl[i]) and hl[j]
 
 
-@kernel
+@leaf_kernel
 def _swap(hf, hg, hn, hp, hl, i, j):  # pragma: no cover - compiled
     hf[i], hf[j] = hf[j], hf[i]
     hg[i], hg[j] = hg[j], hg[i]
@@ -128,7 +128,7 @@ def _swap(hf, hg, hn, hp, hl, i, j):  # pragma: no cover - compiled
     hl[i], hl[j] = hl[j], hl[i]
 
 
-@kernel
+@leaf_kernel
 def _push(hf, hg, hn, hp, hl, counters, f, g, node, parent, lazy):  # pragma: no cover
     i = counters[_SIZE]
     hf[i], hg[i], hn[i], hp[i], hl[i] = f, g, node, parent, lazy
@@ -141,7 +141,7 @@ def _push(hf, hg, hn, hp, hl, counters, f, g, node, parent, lazy):  # pragma: no
         i = up
 
 
-@kernel
+@leaf_kernel
 def _pop(hf, hg, hn, hp, hl, counters):  # pragma: no cover - compiled
     # Move the least entry to the slot just past the heap, and return that slot.
     last = counters[_SIZE] - 1
@@ -161,7 +161,7 @@ def _pop(hf, hg, hn, hp, hl, counters):  # pragma: no cover - compiled
     return last
 
 
-@kernel
+@leaf_kernel
 def _tangent(px, py, nodes, to_prev, to_next, i):  # pragma: no cover - compiled
     # visibility.tangent_mask for one node: the same decision, with np.hypot (slow) only
     # where the cheap bounds of its tolerance cannot settle it.
@@ -181,7 +181,7 @@ def _tangent(px, py, nodes, to_prev, to_next, i):  # pragma: no cover - compiled
     return not ((a > tol and b < -tol) or (a < -tol and b > tol))
 
 
-@kernel
+@leaf_kernel
 def _h(i, nodes, gx, gy, heuristic):  # pragma: no cover - compiled
     # The distance from node i to the goal, computed once per query when first needed.
     v = heuristic[i]
@@ -191,7 +191,7 @@ def _h(i, nodes, gx, gy, heuristic):  # pragma: no cover - compiled
     return v
 
 
-@kernel
+@leaf_kernel
 def _pending_push(plo, pnode, counters, lo, node):  # pragma: no cover - compiled
     i = counters[_PENDING]
     plo[i], pnode[i] = lo, node
@@ -205,7 +205,7 @@ def _pending_push(plo, pnode, counters, lo, node):  # pragma: no cover - compile
         i = up
 
 
-@kernel
+@leaf_kernel
 def _pending_pop(plo, pnode, counters):  # pragma: no cover - compiled
     last = counters[_PENDING] - 1
     node = pnode[0]
@@ -226,7 +226,7 @@ def _pending_pop(plo, pnode, counters):  # pragma: no cover - compiled
     return node
 
 
-@kernel
+@leaf_kernel
 def _link_start(sx, sy, gx, gy, nodes, to_prev, to_next, plo, pnode, counters
                 ):  # pragma: no cover - compiled
     # The start's tangent nodes, keyed by a certain lower bound of their f (sqrt, not
@@ -239,7 +239,7 @@ def _link_start(sx, sy, gx, gy, nodes, to_prev, to_next, plo, pnode, counters
             _pending_push(plo, pnode, counters, lo if math.isfinite(lo) else 0.0, i)
 
 
-@kernel
+@leaf_kernel
 def _release(sx, sy, gx, gy, nodes, hf, hg, hn, hp, hl, heuristic, plo, pnode, counters
              ):  # pragma: no cover - compiled
     # Put the start's links on the heap while one may precede the heap's least entry: every
@@ -251,7 +251,7 @@ def _release(sx, sy, gx, gy, nodes, hf, hg, hn, hp, hl, heuristic, plo, pnode, c
               True)
 
 
-@kernel
+@leaf_kernel
 def _expand(node, g, gx, gy, nodes, to_prev, to_next, heuristic, ptr, dst, weight,
             hf, hg, hn, hp, hl, best, closed, counters):  # pragma: no cover - compiled
     goal_node = len(nodes)
@@ -269,7 +269,7 @@ def _expand(node, g, gx, gy, nodes, to_prev, to_next, heuristic, ptr, dst, weigh
                   node, False)
 
 
-@kernel
+@leaf_kernel
 def search(sx, sy, gx, gy, nodes, to_prev, to_next, ptr, dst, weight,
            xs, ys, offsets, boxes, certified, grid, cell_start, cell_items,
            hf, hg, hn, hp, hl, best, parent, closed, heuristic, plo, pnode, counters,

@@ -67,6 +67,7 @@ from typing import TYPE_CHECKING, Any, ClassVar
 import numpy as np
 
 from ..errors import PlanningFailure, PlanningTimeout
+from ..kernels import switch as kernel_switch  # light: numba is imported only when used
 from ..options import NoOptions, ObstacleModel, OptionsBase
 
 if TYPE_CHECKING:
@@ -177,14 +178,18 @@ def path_length(path: np.ndarray) -> float:
     float
         ``np.hypot(*np.diff(path, axis=0).T).sum()``, bit for bit.
     """
-    from ..kernels import switch  # light; numba is imported by the kernel only
+    if kernel_switch.enabled():
+        compiled = _LAZY.get("polyline_length")
+        if compiled is None:  # imported on first use: it imports numba
+            from ..kernels.detours import polyline_length as compiled
 
-    if switch.enabled():
-        from ..kernels.detours import polyline_length
-
-        return float(polyline_length(np.ascontiguousarray(path, dtype=np.float64)))
+            _LAZY["polyline_length"] = compiled
+        return float(compiled(np.ascontiguousarray(path, dtype=np.float64)))
     legs = np.diff(path, axis=0)
     return float(np.hypot(legs[:, 0], legs[:, 1]).sum())
+
+
+_LAZY: dict[str, Any] = {}
 
 
 def optimal_length_of(exact: PlanResult) -> float | None:

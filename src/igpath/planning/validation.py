@@ -116,12 +116,24 @@ def check_path(
     return _measured(path, start, moving, reference, required_clearance)
 
 
+def _kernels() -> Any:
+    """Return :mod:`igpath.kernels.pathcheck`, imported on first use (it imports numba)."""
+    module = _LAZY.get("pathcheck")
+    if module is None:
+        from ..kernels import pathcheck as module
+
+        _LAZY["pathcheck"] = module
+    return module
+
+
+_LAZY: dict[str, Any] = {}
+
+
 def _check_compiled(path: np.ndarray, start: np.ndarray, goal: np.ndarray,
                     obstacles: ObstacleSet, reference: ObstacleSet, pack: Any,
                     required_clearance: float, origin: np.ndarray | None) -> PathCheck | None:
     """:func:`check_path`'s checks in one compiled call; None when GEOS must check the legs."""
-    from ..kernels import pathcheck as pc
-
+    pc = _kernels()
     start = np.asarray(start, dtype=np.float64)
     goal = np.asarray(goal, dtype=np.float64)
     if start.shape != (2,) or goal.shape != (2,):
@@ -182,16 +194,15 @@ def _clearance(path: np.ndarray, reference: ObstacleSet) -> float:
     pack = reference.kernel_pack() if len(reference) else None
     if pack is None:
         return reference.distance(shapely.linestrings(path))
-    from ..kernels.pathcheck import nearest_candidates, shares_vertex
-
+    pc = _kernels()
     path = np.ascontiguousarray(path)
-    if shares_vertex(path, pack.xs, pack.ys, pack.offsets, pack.boxes, pack.grid,
+    if pc.shares_vertex(path, pack.xs, pack.ys, pack.offsets, pack.boxes, pack.grid,
                      pack.cell_start, pack.cell_items):
         return 0.0  # what GEOS gives for geometries sharing a point, without asking it
     line = shapely.linestrings(path)
     if len(reference) > _KERNEL_DISTANCE_UP_TO:
         return reference.distance(line)  # many obstacles: the tree's nearest search pays
-    near = nearest_candidates(path, pack.xs, pack.ys, pack.offsets, pack.boxes)
+    near = pc.nearest_candidates(path, pack.xs, pack.ys, pack.offsets, pack.boxes)
     if len(near) == 1:  # the usual case: one GEOS call on one geometry
         return float(shapely.distance(line, reference.geoms[int(near[0])]))
     return float(shapely.distance(line, reference.geoms[near]).min())
