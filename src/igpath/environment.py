@@ -30,6 +30,7 @@ from .planning.base import (
     PlanStatus,
     optimal_length_of,
     path_length,
+    plan_result,
 )
 from .planning.registry import exact_methods, planner_class
 from .planning.simplify import drop_repeated
@@ -414,8 +415,8 @@ class Environment:
         notes = [out.message] if out.message else []
         if legs is not None:  # an end point in a margin (None: neither is)
             _margin_notes(start, goal, verdict, ws.clearance, notes, stats)
-        return PlanResult(PlanStatus.SUCCESS, world, length, verdict.min_clearance, method,
-                          "; ".join(notes), stats)
+        return plan_result(PlanStatus.SUCCESS, world, length, verdict.min_clearance, method,
+                           "; ".join(notes), stats)
 
 
 def _threed() -> Any:
@@ -472,7 +473,7 @@ def _margin_notes(start: Endpoint, goal: Endpoint, verdict: Any, clearance: floa
 
 
 def _empty_result(status: PlanStatus, method: str, message: str, stats: dict) -> PlanResult:
-    return PlanResult(status, np.empty((0, 2)), math.inf, math.nan, method, message, stats)
+    return plan_result(status, np.empty((0, 2)), math.inf, math.nan, method, message, stats)
 
 
 def plan(

@@ -113,3 +113,21 @@ def test_shares_vertex_finds_vertices_through_the_box_index():
         v = polys[k][rng.integers(len(polys[k]))]
         assert shares_vertex(np.array([[-50.0, -50.0], v, [200.0, 3.0]]), *args)
         assert not shares_vertex(np.array([[-50.0, -50.0], v + 1e-9, [200.0, 3.0]]), *args)
+
+
+@given(st.integers(0, 10_000))
+def test_the_fused_verdict_is_the_verdict_and_the_vertex_test(seed):
+    from igpath.kernels import pathcheck as pc
+
+    rng = np.random.default_rng(seed)
+    polys = [convex_hull(c + rng.uniform(-2, 2, (6, 2))) for c in rng.uniform(0, 30, (8, 2))]
+    obs = _set([p for p in polys if len(p) >= 3])
+    pack = obs.kernel_pack()
+    pool = np.vstack([np.concatenate(polys), rng.uniform(-3, 33, (6, 2))])
+    path = np.ascontiguousarray(pool[rng.integers(0, len(pool), rng.integers(2, 6))])
+    start, goal = path[0].copy(), (path[-1] if rng.random() < 0.9 else pool[0]).copy()
+    code, leg, moving, shares = pc.path_verdict_vertex(path, start, goal, *pack)
+    assert (code, leg, moving) == pc.path_verdict(path, start, goal, *pack)
+    assert shares == (code == pc.PATH_OK and moving and pc.shares_vertex(
+        path, pack.xs, pack.ys, pack.offsets, pack.boxes, pack.grid, pack.cell_start,
+        pack.cell_items))

@@ -1,10 +1,13 @@
 """The planner interface: capabilities, one failure route, the raw output type, the registry."""
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
 import pytest
 import shapely
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import igpath
 from igpath import InvalidInputError, ObstacleModel, PlanStatus
@@ -187,3 +190,24 @@ def test_the_recipe_in_the_docstring_builds_a_working_planner(monkeypatch):
     with pytest.raises(InvalidInputError, match="^checks: expected a whole number >= 1"):
         env.plan((0, 0), (10, 0), "straight", checks=True)
     assert cls.option_names() == ["checks"]
+
+
+@given(status=st.sampled_from(list(PlanStatus)),
+       length=st.floats(allow_nan=True, allow_infinity=True),
+       clearance=st.floats(allow_nan=True, allow_infinity=True),
+       method=st.text(max_size=8), message=st.text(max_size=8),
+       stats=st.dictionaries(st.text(max_size=4), st.integers(), max_size=3))
+@settings(max_examples=50)
+def test_plan_result_builds_what_the_constructor_builds(status, length, clearance, method,
+                                                         message, stats):
+    path = np.arange(6.0).reshape(3, 2)
+    fast = base.plan_result(status, path, length, clearance, method, message, stats)
+    slow = base.PlanResult(status, path, length, clearance, method, message, stats)
+    assert type(fast) is base.PlanResult
+    assert list(vars(fast)) == [f.name for f in dataclasses.fields(base.PlanResult)]
+    for f in dataclasses.fields(base.PlanResult):
+        a, b = getattr(fast, f.name), getattr(slow, f.name)
+        assert a is b or a == b or (a != a and b != b), f.name  # NaN: the same NaN given
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        fast.length = 1.0  # type: ignore[misc]
+    assert dataclasses.replace(fast, method="x").method == "x"

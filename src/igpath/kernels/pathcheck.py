@@ -23,8 +23,8 @@ import numpy as np
 from .compile import kernel, leaf_kernel
 from .segments import BLOCKED, UNSURE, segment_verdict
 
-__all__ = ["nearest_candidates", "candidate_tolerance", "shares_vertex", "path_verdict", "PATH_OK",
-           "PATH_NOT_FINITE", "PATH_BAD_START", "PATH_BAD_GOAL", "PATH_LEG_BLOCKED",
+__all__ = ["nearest_candidates", "candidate_tolerance", "shares_vertex", "path_verdict",
+           "path_verdict_vertex", "PATH_OK", "PATH_NOT_FINITE", "PATH_BAD_START", "PATH_BAD_GOAL", "PATH_LEG_BLOCKED",
            "PATH_UNSURE"]
 
 
@@ -189,3 +189,20 @@ def path_verdict(path, start, goal, xs, ys, offsets, boxes, certified, grid, cel
         if verdict == UNSURE:
             unsure = True
     return (PATH_UNSURE if unsure else PATH_OK), -1, moving
+
+
+@leaf_kernel
+def path_verdict_vertex(path, start, goal, xs, ys, offsets, boxes, certified, grid,
+                        cell_start, cell_items):  # pragma: no cover - compiled
+    """:func:`path_verdict` and, for a moving path found free, :func:`shares_vertex`.
+
+    For a checker whose clearance is measured to the same polygons the legs are checked
+    against (clearance 0, or the paper's mode): one call instead of two. Returns
+    ``(code, leg, moving, shares)``; ``shares`` is False unless the code is ``PATH_OK``.
+    """
+    code, leg, moving = path_verdict(path, start, goal, xs, ys, offsets, boxes, certified,
+                                     grid, cell_start, cell_items)
+    shares = False
+    if code == PATH_OK and moving:
+        shares = shares_vertex(path, xs, ys, offsets, boxes, grid, cell_start, cell_items)
+    return code, leg, moving, shares

@@ -85,10 +85,10 @@ class SearchState:
         self.pnode = ints[2 * c + n:2 * c + 2 * n]
         self.counters = ints[2 * c + 2 * n:]
         self.hl, self.closed = flags[:c], flags[c:]
-        self.best.fill(np.inf)
-        self.heuristic.fill(-1.0)
-        self.parent.fill(-1)
-        self.closed.fill(False)
+        self.counters.fill(0)  # not started: search() fills the per-node arrays first
+
+    def reset(self) -> None:
+        """Make the state a fresh one again, for the next query (the heap keeps its size)."""
         self.counters.fill(0)
 
     def grow(self) -> None:
@@ -281,6 +281,11 @@ def search(sx, sy, gx, gy, nodes, to_prev, to_next, ptr, dst, weight,
     pack = (xs, ys, offsets, boxes, certified, grid, cell_start, cell_items)
     if counters[_STARTED] == 0:
         counters[_STARTED] = 1
+        for i in range(len(best)):  # a fresh (or reset) state: nothing reached yet
+            best[i] = np.inf
+            heuristic[i] = -1.0
+            parent[i] = -1
+            closed[i] = False
         counters[_CHECKS] = 1
         verdict = segment_verdict(sx, sy, gx, gy, *pack)
         if verdict != BLOCKED:

@@ -77,6 +77,7 @@ if TYPE_CHECKING:
 __all__ = [
     "PlanStatus",
     "PlanResult",
+    "plan_result",
     "PlannerOutput",
     "Planner",
     "Capabilities",
@@ -163,6 +164,21 @@ class PlanResult:
         if self.optimal_length == 0.0:
             return 1.0
         return self.length / self.optimal_length
+
+
+def plan_result(status: PlanStatus, path: np.ndarray, length: float, min_clearance: float,
+                method: str, message: str, stats: dict[str, Any]) -> PlanResult:
+    """Return ``PlanResult(status, path, length, min_clearance, method, message, stats)``.
+
+    The same object, built without the frozen dataclass's per-field ``__setattr__`` calls
+    (the front builds one per query, and they were microseconds of it); every other field
+    takes its default, ``cost`` the length, as :meth:`PlanResult.__post_init__` sets it.
+    """
+    result = object.__new__(PlanResult)
+    result.__dict__.update(status=status, path=path, length=length, min_clearance=min_clearance,
+                           method=method, message=message, stats=stats, optimal_length=None,
+                           cost=length, climb=0.0, descent=0.0)
+    return result
 
 
 def path_length(path: np.ndarray) -> float:

@@ -138,7 +138,14 @@ def _check_compiled(path: np.ndarray, start: np.ndarray, goal: np.ndarray,
     goal = np.asarray(goal, dtype=np.float64)
     if start.shape != (2,) or goal.shape != (2,):
         return None  # the general path's comparisons say why
-    code, leg, moving = pc.path_verdict(np.ascontiguousarray(path), start, goal, *pack)
+    path = np.ascontiguousarray(path)
+    clearance = None
+    if reference is obstacles:  # the clearance's first step in the same call
+        code, leg, moving, shares = pc.path_verdict_vertex(path, start, goal, *pack)
+        if shares:
+            clearance = 0.0  # what _clearance gives for a waypoint on a vertex
+    else:
+        code, leg, moving = pc.path_verdict(path, start, goal, *pack)
     if code == pc.PATH_UNSURE:
         return None
     if code == pc.PATH_NOT_FINITE:
@@ -149,7 +156,7 @@ def _check_compiled(path: np.ndarray, start: np.ndarray, goal: np.ndarray,
         return PathCheck(False, "path does not end at the goal", math.nan)
     if code == pc.PATH_LEG_BLOCKED:
         return _blocked_leg(path, leg, obstacles, origin)
-    return _measured(path, start, moving, reference, required_clearance)
+    return _measured(path, start, moving, reference, required_clearance, clearance)
 
 
 def _blocked_leg(path: np.ndarray, leg: int, obstacles: ObstacleSet,
@@ -168,9 +175,14 @@ def _blocked_leg(path: np.ndarray, leg: int, obstacles: ObstacleSet,
 
 
 def _measured(path: np.ndarray, start: np.ndarray, moving: bool, reference: ObstacleSet,
-              required_clearance: float) -> PathCheck:
-    """Return the verdict on a path with free legs: its clearance against the promise."""
-    if moving:
+              required_clearance: float, clearance: float | None = None) -> PathCheck:
+    """Return the verdict on a path with free legs: its clearance against the promise.
+
+    ``clearance``: already measured (by the compiled check), else None.
+    """
+    if clearance is not None:
+        pass
+    elif moving:
         clearance = _clearance(path, reference)
     else:
         clearance = reference.distance(shapely.points(start))

@@ -152,6 +152,9 @@ class VisibilityGraphPlanner(Planner):
         # Heap pushes one expansion may need: the largest degree, and the goal's link.
         self._room = int(np.diff(self._csr[0]).max(initial=0)) + 2
         self._lists: list[list[tuple]] | None = None
+        # Search states of the compiled query, kept between queries (allocating one costs
+        # more than a small map's search).
+        self._states: list[Any] = []
 
     # -- prepare -------------------------------------------------------------------------------
     def _build_csr(self, left: np.ndarray, right: np.ndarray
@@ -201,11 +204,22 @@ class VisibilityGraphPlanner(Planner):
         None when a link check is too close to call for the certified kernel: the Python
         search (:meth:`_python_query`, which asks GEOS) answers then, identically.
         """
-        from ..kernels import vgsearch as vg
-
+        vg = _vgsearch()
         n = len(self.nodes)
+        try:  # a state left by an earlier query (each query takes its own: threads may share)
+            state = self._states.pop()
+            state.reset()
+        except IndexError:
+            state = vg.SearchState(n, vg.capacity_for(n))
+        try:
+            return self._search(vg, state, start, goal, deadline, pack)
+        finally:
+            self._states.append(state)
+
+    def _search(self, vg: Any, state: Any, start: np.ndarray, goal: np.ndarray,
+                deadline: Deadline, pack: Any) -> PlannerOutput | None:
+        """Run the compiled search in ``state`` (see :meth:`_compiled_query`)."""
         ptr, dst, weight = self._csr
-        state = vg.SearchState(n, vg.capacity_for(n))
         sx, sy, gx, gy = float(start[0]), float(start[1]), float(goal[0]), float(goal[1])
         # No time limit: one call. Else a pause before the first expansion and then every
         # _DEADLINE_EVERY expansions, where the Python loop checks the deadline.
@@ -309,3 +323,16 @@ class VisibilityGraphPlanner(Planner):
             chain.append(node)
             node = int(parent[node])
         return np.vstack([start, self.nodes[chain[::-1]], goal])
+
+
+def _vgsearch() -> Any:
+    """Return :mod:`igpath.kernels.vgsearch`, imported on first use (it imports numba)."""
+    module = _LAZY.get("vgsearch")
+    if module is None:
+        from ..kernels import vgsearch as module
+
+        _LAZY["vgsearch"] = module
+    return module
+
+
+_LAZY: dict[str, Any] = {}
