@@ -24,8 +24,8 @@ from .compile import kernel, leaf_kernel
 from .segments import BLOCKED, UNSURE, segment_verdict
 
 __all__ = ["nearest_candidates", "candidate_tolerance", "shares_vertex", "path_verdict",
-           "path_verdict_vertex", "PATH_OK", "PATH_NOT_FINITE", "PATH_BAD_START", "PATH_BAD_GOAL", "PATH_LEG_BLOCKED",
-           "PATH_UNSURE"]
+           "path_verdict_vertex", "PATH_OK", "PATH_NOT_FINITE", "PATH_BAD_START",
+           "PATH_BAD_GOAL", "PATH_LEG_BLOCKED", "PATH_UNSURE"]
 
 
 @kernel
