@@ -100,8 +100,9 @@ class IGPPlanner(Planner):
             if self.replan:
                 inner = self._join(start, detours, goal, 0, budget, deadline, stats)
             else:
-                inner = [p for seg in detours for p in seg]
-            path = np.vstack([start, *inner, goal]) if inner else np.vstack([start, goal])
+                inner = detours
+            # Blocks of waypoints, not rows: one concatenation (vstack of rows cost more).
+            path = np.concatenate([start[None, :], *inner, goal[None, :]])
             if self.replan and self._shift > 0.0:
                 # Step 3 can only find work with the paper's shift, which moves detours off
                 # their covers. Without it every leg is known free already: each link was
@@ -119,7 +120,10 @@ class IGPPlanner(Planner):
 
     def _replan_link(self, a: np.ndarray, b: np.ndarray, depth: int, budget: WorkBudget,
                      deadline: Deadline, stats: dict) -> list[np.ndarray]:
-        """Waypoints strictly between ``a`` and ``b`` of a sub-plan of the blocked link a–b."""
+        """Waypoints strictly between ``a`` and ``b`` of a sub-plan of the blocked link a–b.
+
+        In blocks (arrays of shape (K, 2)), in order, as :meth:`_join` returns them.
+        """
         if depth > self.max_depth:
             raise PlanningFailure(f"re-planning recursion deeper than {self.max_depth}")
         stats["replans"] += 1
@@ -130,19 +134,25 @@ class IGPPlanner(Planner):
 
     def _join(self, a: np.ndarray, detours: list[np.ndarray], b: np.ndarray, depth: int,
               budget: WorkBudget, deadline: Deadline, stats: dict) -> list[np.ndarray]:
-        """Join ``a``, the detours and ``b``, re-planning every blocked link between them."""
+        """Join ``a``, the detours and ``b``, re-planning every blocked link between them.
+
+        Returns the waypoints strictly between ``a`` and ``b``, in blocks (the detours and
+        the sub-plans, arrays of shape (K, 2)) in order.
+        """
         if not detours:  # the loop found a–b free (exactly, as the link test would)
             return []
         pieces = [*detours, b[None, :]]
         ends = np.array([a] + [seg[-1] for seg in detours])
         firsts = np.array([seg[0] for seg in pieces])
         blocked = self.obstacles.blocked_segments(ends, firsts)
+        if not blocked.any():
+            return list(detours)
         out: list[np.ndarray] = []
         for seg, previous, first, is_blocked in zip(pieces, ends, firsts, blocked, strict=True):
             if is_blocked:
                 out.extend(self._replan_link(previous, first, depth + 1, budget, deadline,
                                              stats))
-            out.extend(seg)
+            out.append(seg)
         out.pop()  # that is b itself
         return out
 
@@ -159,8 +169,7 @@ class IGPPlanner(Planner):
             for i in range(len(path) - 1):
                 if i in blocked:
                     sub = self._replan_link(path[i], path[i + 1], 1, budget, deadline, stats)
-                    if sub:
-                        pieces.append(np.array(sub))
+                    pieces.extend(sub)
                 pieces.append(path[i + 1 : i + 2])
             path = np.vstack(pieces)
         raise PlanningFailure(f"legs still blocked after {_LEG_CHECK_ROUNDS} re-planning rounds")
