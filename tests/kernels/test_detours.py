@@ -135,3 +135,25 @@ def test_expired_deadline_stops_the_compiled_loop():
     s, t = cases[0]
     with pytest.raises(PlanningTimeout):
         detours_between(s, t, obstacles, shorter_side, Deadline(1e-12), WorkBudget(100))
+
+
+@given(st.integers(0, 10_000), st.sampled_from([(15, 30.0), (80, 60.0)]))
+def test_the_loops_link_states_are_the_batched_link_test(seed, size):
+    from igpath.planning.base import Deadline
+    from igpath.planning.detour_loop import WorkBudget, detours_and_links
+    from igpath.planning.single_obstacle import shorter_side
+
+    obstacles, cases = _loop_cases(seed, *size)
+    for s, t in cases:
+        detours, links = detours_and_links(s, t, obstacles, shorter_side, Deadline(None),
+                                           WorkBudget(1000))
+        if not detours:
+            assert links is None
+            continue
+        if links is None:  # handed to the Python loop, which leaves the links to the caller
+            continue
+        ends = np.array([s] + [seg[-1] for seg in detours])
+        firsts = np.array([seg[0] for seg in detours] + [t])
+        with kernels.use(False):
+            want = obstacles.blocked_segments(ends, firsts)
+        np.testing.assert_array_equal(links, want)

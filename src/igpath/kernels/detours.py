@@ -190,29 +190,34 @@ def detour_loop(sx, sy, tx, ty, budget, xs, ys, offsets, boxes, certified, grid,
     :func:`side_detour_indices`, the shorter taken (the right one on a tie, as ``min``
     does). ``budget``: detours still allowed.
 
-    Returns ``(code, points, ends, spent)``: the detours' waypoints one after another,
-    where each detour ends in ``points``, and the detours counted.
+    Returns ``(code, points, ends, spent, links)``: the detours' waypoints one after
+    another, where each detour ends in ``points``, the detours counted, and (when done with
+    at least one detour) the certified state of each link the re-planning pass tests: S to
+    the first detour, each detour's last point to the next one's first, the last to T.
     """
     points = np.empty((0, 2))
     ends = np.empty(LOOP_MAX, dtype=np.int64)
     states = np.empty((LOOP_MAX, 3))
+    none = np.empty(0, dtype=np.int8)
     cx, cy = sx, sy
     found = 0
     while True:
         k = first_entry(cx, cy, tx, ty, xs, ys, offsets, boxes, certified, grid, cell_start,
                         cell_items)
         if k == -1:
-            return LOOP_DONE, points, ends[:found], found
+            links = _link_states(sx, sy, tx, ty, points, ends, found, xs, ys, offsets, boxes,
+                                 certified, grid, cell_start, cell_items)
+            return LOOP_DONE, points, ends[:found], found, links
         if k < 0 or found == LOOP_MAX or found >= budget:
-            return LOOP_ASK_PYTHON, points, ends[:found], found
+            return LOOP_ASK_PYTHON, points, ends[:found], found, none
         for j in range(found):
             if states[j, 0] == k and states[j, 1] == cx and states[j, 2] == cy:
-                return LOOP_ASK_PYTHON, points, ends[:found], found
+                return LOOP_ASK_PYTHON, points, ends[:found], found, none
         states[found, 0], states[found, 1], states[found, 2] = k, cx, cy
         v = _polygon(xs, ys, offsets[k], offsets[k + 1])
         right, right_len, left, left_len = side_detour_indices(cx, cy, tx, ty, v)
         if len(right) == 0 and len(left) == 0:
-            return LOOP_ASK_PYTHON, points, ends[:found], found
+            return LOOP_ASK_PYTHON, points, ends[:found], found, none
         chosen = right if len(right) and (len(left) == 0 or right_len <= left_len) else left
         grown = np.empty((len(points) + len(chosen), 2))
         for j in range(len(points)):  # loops, not slice assignment: it compiles much faster
@@ -224,6 +229,25 @@ def detour_loop(sx, sy, tx, ty, budget, xs, ys, offsets, boxes, certified, grid,
         ends[found] = len(points)
         found += 1
         cx, cy = points[len(points) - 1, 0], points[len(points) - 1, 1]
+
+
+@kernel
+def _link_states(sx, sy, tx, ty, points, ends, found, xs, ys, offsets, boxes, certified, grid,
+                 cell_start, cell_items):  # pragma: no cover - compiled
+    # The links between S, the detours and T, each by segment_verdict (none without detours).
+    links = np.empty(found + 1 if found else 0, dtype=np.int8)
+    px, py = sx, sy
+    for j in range(len(links)):
+        if j < found:
+            first = ends[j - 1] if j > 0 else 0
+            qx, qy = points[first, 0], points[first, 1]
+        else:
+            qx, qy = tx, ty
+        links[j] = segment_verdict(px, py, qx, qy, xs, ys, offsets, boxes, certified, grid,
+                                   cell_start, cell_items)
+        if j < found:
+            px, py = points[ends[j] - 1, 0], points[ends[j] - 1, 1]
+    return links
 
 
 @kernel

@@ -17,7 +17,8 @@ from ..obstacles import ObstacleSet
 from .base import Deadline
 from .single_obstacle import Detour, Side, shorter_side, side_detours
 
-__all__ = ["SideChooser", "WorkBudget", "default_work_limit", "detours_between", "shift_detour"]
+__all__ = ["SideChooser", "WorkBudget", "default_work_limit", "detours_between",
+           "detours_and_links", "shift_detour"]
 
 #: Picks one of the (right, left) detours given S and T; None when neither is feasible.
 SideChooser = Callable[[np.ndarray, np.ndarray, Detour | None, Detour | None], Detour | None]
@@ -89,6 +90,19 @@ def detours_between(
     budget: WorkBudget,
     shift: float = 0.0,
 ) -> list[np.ndarray]:
+    """Run the detour loop from ``s`` to ``t``; see :func:`detours_and_links` (its detours)."""
+    return detours_and_links(s, t, obstacles, choose, deadline, budget, shift)[0]
+
+
+def detours_and_links(
+    s: np.ndarray,
+    t: np.ndarray,
+    obstacles: ObstacleSet,
+    choose: SideChooser,
+    deadline: Deadline,
+    budget: WorkBudget,
+    shift: float = 0.0,
+) -> tuple[list[np.ndarray], np.ndarray | None]:
     """Run the detour loop from ``s`` to ``t``; return the detours' waypoint arrays in order.
 
     Parameters
@@ -109,8 +123,13 @@ def detours_between(
 
     Returns
     -------
-    list of numpy.ndarray
+    detours : list of numpy.ndarray
         One (K, 2) array per obstacle passed; empty when s–t is free.
+    blocked_links : numpy.ndarray of bool or None
+        When the compiled loop ran and passed obstacles: whether each link from ``s``
+        through the detours to ``t`` (``s`` to the first detour's first point, each
+        detour's last point to the next one's first, the last one to ``t``) is blocked,
+        exactly as ``obstacles.blocked_segments`` answers; None otherwise.
 
     Raises
     ------
@@ -126,7 +145,7 @@ def detours_between(
             compiled = _compiled_detours(s, t, pack, budget)
             if compiled is not None:
                 deadline.check()
-                return compiled
+                return compiled[0], _exact_links(s, t, compiled[0], compiled[1], obstacles)
     segments: list[np.ndarray] = []
     current = s
     seen: set[tuple[int, float, float]] = set()
@@ -134,7 +153,7 @@ def detours_between(
         deadline.check()
         index = obstacles.first_blocking(current, t)
         if index is None:
-            return segments
+            return segments, None
         state = (index, float(current[0]), float(current[1]))
         if state in seen:
             raise PlanningFailure(f"detour loop cycles at {obstacles.name(index)}")
@@ -155,19 +174,41 @@ def detours_between(
 
 
 def _compiled_detours(s: np.ndarray, t: np.ndarray, pack: Any, budget: WorkBudget
-                      ) -> list[np.ndarray] | None:
+                      ) -> tuple[list[np.ndarray], np.ndarray] | None:
     """Run the loop in one compiled call (:func:`igpath.kernels.detours.detour_loop`).
 
-    The same detours as the Python loop; None (the budget untouched) where the kernel
-    hands the query back: the Python loop then decides, or raises the error that says why.
-    The compiled loop does not look at the clock; it makes at most ``LOOP_MAX`` detours.
+    The same detours as the Python loop, and the certified states of their links (see
+    :func:`detours_and_links`); None (the budget untouched) where the kernel hands the
+    query back: the Python loop then decides, or raises the error that says why. The
+    compiled loop does not look at the clock; it makes at most ``LOOP_MAX`` detours.
     """
-    from ..kernels.detours import LOOP_DONE, detour_loop
+    kernels = _LAZY.get("detours")
+    if kernels is None:  # imported on first use: it imports numba
+        from ..kernels import detours as kernels
 
-    code, points, ends, spent = detour_loop(float(s[0]), float(s[1]), float(t[0]),
-                                            float(t[1]), budget.limit - budget.used, *pack)
-    if code != LOOP_DONE:
+        _LAZY["detours"] = kernels
+    code, points, ends, spent, links = kernels.detour_loop(
+        float(s[0]), float(s[1]), float(t[0]), float(t[1]), budget.limit - budget.used, *pack)
+    if code != kernels.LOOP_DONE:
         return None
     budget.used += int(spent)
     bounds = [0, *ends.tolist()]
-    return [points[bounds[j]:bounds[j + 1]] for j in range(len(bounds) - 1)]
+    return [points[bounds[j]:bounds[j + 1]] for j in range(len(bounds) - 1)], links
+
+
+_LAZY: dict[str, Any] = {}
+
+
+def _exact_links(s: np.ndarray, t: np.ndarray, detours: list[np.ndarray], states: np.ndarray,
+                 obstacles: ObstacleSet) -> np.ndarray | None:
+    """Return which links are blocked, from the kernel's states; GEOS decides unsure ones."""
+    if not detours:
+        return None
+    from ..kernels.segments import BLOCKED, UNSURE  # loaded already: the kernels ran
+
+    blocked = states == BLOCKED
+    for j in np.flatnonzero(states == UNSURE).tolist():
+        a = s if j == 0 else detours[j - 1][-1]
+        b = t if j == len(detours) else detours[j][0]
+        blocked[j] = len(obstacles.exact_blocking(a, b)) > 0
+    return blocked

@@ -23,7 +23,7 @@ import numpy as np
 from ..errors import PlanningFailure, PlanningTimeout
 from ..options import OptionsBase, Safety, option
 from .base import Capabilities, Deadline, Planner, PlannerOutput, PlanStatus
-from .detour_loop import WorkBudget, default_work_limit, detours_between
+from .detour_loop import WorkBudget, default_work_limit, detours_and_links
 from .registry import register
 from .simplify import shortcut as shortcut_path
 from .single_obstacle import shorter_side
@@ -94,11 +94,11 @@ class IGPPlanner(Planner):
         budget = WorkBudget(limit)
         stats = {"replans": 0, "leg_rounds": 0}
         try:
-            detours = detours_between(
+            detours, links = detours_and_links(
                 start, goal, obstacles, shorter_side, deadline, budget, self._shift
             )
             if self.replan:
-                inner = self._join(start, detours, goal, 0, budget, deadline, stats)
+                inner = self._join(start, detours, goal, 0, budget, deadline, stats, links)
             else:
                 inner = detours
             # Blocks of waypoints, not rows: one concatenation (vstack of rows cost more).
@@ -127,24 +127,29 @@ class IGPPlanner(Planner):
         if depth > self.max_depth:
             raise PlanningFailure(f"re-planning recursion deeper than {self.max_depth}")
         stats["replans"] += 1
-        detours = detours_between(
+        detours, links = detours_and_links(
             a, b, self.obstacles, shorter_side, deadline, budget, self._shift
         )
-        return self._join(a, detours, b, depth, budget, deadline, stats)
+        return self._join(a, detours, b, depth, budget, deadline, stats, links)
 
     def _join(self, a: np.ndarray, detours: list[np.ndarray], b: np.ndarray, depth: int,
-              budget: WorkBudget, deadline: Deadline, stats: dict) -> list[np.ndarray]:
+              budget: WorkBudget, deadline: Deadline, stats: dict,
+              links: np.ndarray | None = None) -> list[np.ndarray]:
         """Join ``a``, the detours and ``b``, re-planning every blocked link between them.
 
+        ``links``: which links are blocked, when the detour loop has decided it already
+        (:func:`~igpath.planning.detour_loop.detours_and_links`); else tested here.
         Returns the waypoints strictly between ``a`` and ``b``, in blocks (the detours and
         the sub-plans, arrays of shape (K, 2)) in order.
         """
         if not detours:  # the loop found a–b free (exactly, as the link test would)
             return []
+        if links is not None and not links.any():
+            return list(detours)
         pieces = [*detours, b[None, :]]
         ends = np.array([a] + [seg[-1] for seg in detours])
         firsts = np.array([seg[0] for seg in pieces])
-        blocked = self.obstacles.blocked_segments(ends, firsts)
+        blocked = self.obstacles.blocked_segments(ends, firsts) if links is None else links
         if not blocked.any():
             return list(detours)
         out: list[np.ndarray] = []
