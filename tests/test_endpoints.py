@@ -15,7 +15,7 @@ from hypothesis import strategies as st
 
 import igpath
 from igpath import InvalidInputError, ObstacleModel
-from igpath.endpoints import way_out
+from igpath.endpoints import Endpoint, way_out
 from igpath.generate import random_convex_polygon
 from igpath.planning.registry import planner_class
 
@@ -246,3 +246,63 @@ def test_a_bent_way_is_the_shortest_against_brute_force(point):
     near = samples[np.hypot(*(samples - point).T) < 1.2]
     brute = min(oracle.shortest(point, q) for q in near)
     assert brute - 0.005 <= length <= brute + 1e-6
+
+
+@given(st.floats(-1e6, 1e6), st.floats(-1e6, 1e6), st.sampled_from(["start", "goal"]))
+def test_free_endpoint_builds_what_the_constructor_builds(x, y, role):
+    import dataclasses
+
+    from igpath.endpoints import free_endpoint
+
+    point = np.array([x, y])
+    local = point - np.array([3.0, -2.0])
+    fast = free_endpoint(role, point, local.copy())
+    slow = Endpoint(role, point, local[None, :].copy())
+    assert type(fast) is Endpoint
+    assert list(vars(fast)) == [f.name for f in dataclasses.fields(Endpoint)]
+    for f in dataclasses.fields(Endpoint):
+        a, b = getattr(fast, f.name), getattr(slow, f.name)
+        if isinstance(a, np.ndarray):
+            assert a.shape == b.shape and a.dtype == b.dtype and np.array_equal(a, b)
+        else:
+            assert a is b or a == b, f.name
+    assert not fast.in_margin and np.array_equal(fast.free, slow.free)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        fast.role = "x"  # type: ignore[misc]
+
+
+def _endpoint_or_error(ws, point, role, model):
+    from igpath.endpoints import resolve_endpoint
+
+    try:
+        end = resolve_endpoint(ws, point, role, model)
+    except InvalidInputError as exc:
+        return str(exc)
+    return (end.role, end.point.tolist(), end.way.tolist(), end.cover, end.nearest,
+            None if math.isnan(end.distance) else end.distance)
+
+
+@given(st.integers(0, 10_000), st.sampled_from([0.0, 0.5]),
+       st.sampled_from(["uniform", "vertex", "edge"]),
+       st.sampled_from([ObstacleModel.HULL, ObstacleModel.POLYGON]))
+def test_the_certified_free_end_point_is_the_looked_up_one(seed, clearance, where, model):
+    # The kernels' shortcut for a free end point gives what the lookups (GEOS) give: the
+    # same end point, or the same error for a point inside or near an obstacle.
+    from igpath import kernels
+
+    rng = np.random.default_rng(seed)
+    polys = [random_convex_polygon(rng, rng.uniform(0, 30, 2), 3.0, 6) for _ in range(6)]
+    env = igpath.Environment(polys, clearance=clearance, bounds=(-5, -5, 35, 35))
+    ws = env.workspace
+    verts = np.concatenate([np.asarray(p) for p in polys])
+    for _ in range(8):
+        if where == "uniform":
+            p = rng.uniform(-6, 36, 2)
+        elif where == "vertex":
+            p = verts[rng.integers(len(verts))].copy()
+        else:
+            i = rng.integers(len(verts) - 1)
+            p = verts[i] + rng.random() * (verts[i + 1] - verts[i])
+        with kernels.use(False):
+            want = _endpoint_or_error(ws, p, "start", model)
+        assert _endpoint_or_error(ws, p, "start", model) == want

@@ -27,7 +27,7 @@ from .options import ObstacleModel
 from .planning.validation import MarginLegs
 from .workspace import Workspace
 
-__all__ = ["Endpoint", "resolve_endpoint", "way_out", "join_ways", "margin_note"]
+__all__ = ["Endpoint", "free_endpoint", "resolve_endpoint", "way_out", "join_ways", "margin_note"]
 
 # Doublings of the outward step past the boundary (from a few ulps): plenty for any rounding.
 _MAX_STEPS = 64
@@ -87,6 +87,18 @@ class Endpoint:
         return float(np.hypot(d[:, 0], d[:, 1]).sum())
 
 
+def free_endpoint(role: str, point: np.ndarray, local: np.ndarray) -> Endpoint:
+    """Return ``Endpoint(role, point, local[None, :])`` for a free point (no way out).
+
+    The same object, built without the frozen dataclass's per-field ``__setattr__``
+    calls (two per query); ``local`` (a fresh array) becomes the one-row way.
+    """
+    end = object.__new__(Endpoint)
+    end.__dict__.update(role=role, point=point, way=local.reshape(1, 2), cover="", nearest="",
+                        distance=math.nan)
+    return end
+
+
 def resolve_endpoint(ws: Workspace, point: object, role: str,
                      model: ObstacleModel = ObstacleModel.HULL, *, margin: bool = True
                      ) -> Endpoint:
@@ -129,7 +141,7 @@ def resolve_endpoint(ws: Workspace, point: object, role: str,
     # The usual end point, certified free of both sets by the kernels: the answer the
     # lookups below give, without building their index arrays.
     if reference.surely_outside(local) and (grown is reference or grown.surely_outside(local)):
-        return Endpoint(role, p, local[None, :].copy())
+        return free_endpoint(role, p, local)
     inside = reference.containing(local)
     if len(inside):
         raise InvalidInputError(f"{role}: {p.tolist()} lies inside "

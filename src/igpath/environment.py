@@ -374,10 +374,11 @@ class Environment:
         try:
             planner = self._prepared(cls, method, query.model, options)
             t0 = time.perf_counter()  # preparing is not part of the query's time
-            if start.free[0] == goal.free[0] and start.free[1] == goal.free[1]:
-                out = PlannerOutput(PlanStatus.SUCCESS, np.vstack([start.free, goal.free]))
+            a, b = start.free, goal.free
+            if a[0] == b[0] and a[1] == b[1]:
+                out = PlannerOutput(PlanStatus.SUCCESS, np.vstack([a, b]))
             else:
-                out = planner.query(start.free, goal.free, Deadline(query.time_limit))
+                out = planner.query(a, b, Deadline(query.time_limit))
         except PlanningTimeout as exc:
             return _empty_result(PlanStatus.TIMEOUT, method, str(exc),
                                  {**exc.stats, "seconds": time.perf_counter() - t0})
@@ -451,7 +452,8 @@ _MEMO_SIZE = 256
 
 def _memo_key(method: str, model: ObstacleModel, options: dict[str, Any]) -> tuple | None:
     """Return a key for a set of options, or None when a value cannot be a key."""
-    key = (method, model, tuple(sorted((k, type(v), v) for k, v in options.items())))
+    key = (method, model, tuple(sorted((k, type(v), v) for k, v in options.items()))
+           if options else ())
     try:
         hash(key)
     except TypeError:

@@ -137,3 +137,16 @@ def test_no_move_in_a_margin(box, grown):
     path = np.array([NEAR, NEAR])
     verdict = check_path(path, NEAR, NEAR, grown, box, 0.5, margin_legs=MarginLegs(start=path))
     assert verdict.ok and verdict.min_clearance == pytest.approx(0.25)
+
+
+@pytest.mark.parametrize("clearance", [0.0, 1.5, math.inf])
+def test_a_passed_verdict_is_the_constructors(clearance):
+    import dataclasses
+
+    from igpath.planning.validation import PathCheck, _passed
+
+    fast, slow = _passed(clearance), PathCheck(True, "", clearance)
+    assert list(vars(fast)) == [f.name for f in dataclasses.fields(PathCheck)]
+    for f in dataclasses.fields(PathCheck):
+        a, b = getattr(fast, f.name), getattr(slow, f.name)
+        assert a is b or a == b, f.name

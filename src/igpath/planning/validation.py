@@ -192,7 +192,15 @@ def _measured(path: np.ndarray, start: np.ndarray, moving: bool, reference: Obst
             f"clearance {clearance:.6g} is below the promised {required_clearance:.6g}",
             clearance,
         )
-    return PathCheck(True, "", clearance)
+    return _passed(clearance)
+
+
+def _passed(clearance: float) -> PathCheck:
+    """Return ``PathCheck(True, "", clearance)``, without the frozen dataclass's setattrs."""
+    verdict = object.__new__(PathCheck)
+    verdict.__dict__.update(ok=True, reason="", min_clearance=clearance,
+                            start_clearance=math.nan, goal_clearance=math.nan)
+    return verdict
 
 
 def _clearance(path: np.ndarray, reference: ObstacleSet) -> float:

@@ -322,7 +322,7 @@ class VisibilityGraphPlanner(Planner):
         while node >= 0:
             chain.append(node)
             node = int(parent[node])
-        return np.vstack([start, self.nodes[chain[::-1]], goal])
+        return np.concatenate([start[None, :], self.nodes[chain[::-1]], goal[None, :]])
 
 
 def _vgsearch() -> Any:
