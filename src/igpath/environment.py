@@ -29,8 +29,8 @@ from .planning.base import (
     PlanResult,
     PlanStatus,
     optimal_length_of,
-    path_length,
     plan_result,
+    world_path,
 )
 from .planning.registry import exact_methods, planner_class
 from .planning.simplify import drop_repeated
@@ -410,9 +410,7 @@ class Environment:
             return _empty_result(
                 PlanStatus.FAILED, method, f"invalid path rejected: {verdict.reason}", stats
             )
-        world = local + ws.origin
-        world[0], world[-1] = start.point, goal.point
-        length = path_length(local)
+        world, length = world_path(local, ws.origin, start.point, goal.point)
         notes = [out.message] if out.message else []
         if legs is not None:  # an end point in a margin (None: neither is)
             _margin_notes(start, goal, verdict, ws.clearance, notes, stats)

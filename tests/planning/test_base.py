@@ -211,3 +211,21 @@ def test_plan_result_builds_what_the_constructor_builds(status, length, clearanc
     with pytest.raises(dataclasses.FrozenInstanceError):
         fast.length = 1.0  # type: ignore[misc]
     assert dataclasses.replace(fast, method="x").method == "x"
+
+
+@given(st.lists(st.tuples(st.floats(-1e6, 1e6), st.floats(-1e6, 1e6)), min_size=2,
+                max_size=40),
+       st.tuples(st.floats(-1e7, 1e7), st.floats(-1e7, 1e7)))
+@settings(max_examples=60)
+def test_world_path_is_the_same_with_and_without_kernels(points, origin):
+    from igpath import kernels
+
+    local = np.array(points, dtype=np.float64)
+    origin = np.array(origin)
+    first, last = local[0] + origin + 0.25, local[-1] + origin - 0.5
+    got, length = base.world_path(local, origin, first, last)
+    with kernels.use(False):
+        want, want_length = base.world_path(local, origin, first, last)
+    np.testing.assert_array_equal(got, want)
+    assert length == want_length == base.path_length(local)
+    assert got.dtype == np.float64 and got.flags.c_contiguous

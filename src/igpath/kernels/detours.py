@@ -19,7 +19,8 @@ import numpy as np
 from .compile import kernel, leaf_kernel
 from .segments import FREE, UNSURE, first_entry, segment_verdict
 
-__all__ = ["side_detour_indices", "numpy_sum", "polyline_length", "shortcut_passes",
+__all__ = ["side_detour_indices", "numpy_sum", "polyline_length", "world_path",
+           "shortcut_passes",
            "detour_loop", "LOOP_DONE",
            "LOOP_ASK_PYTHON", "LOOP_MAX"]
 
@@ -257,6 +258,22 @@ def polyline_length(path):  # pragma: no cover - compiled
     for i in range(len(path) - 1):
         legs[i] = np.hypot(path[i + 1, 0] - path[i, 0], path[i + 1, 1] - path[i, 1])
     return numpy_sum(legs)
+
+
+@kernel
+def world_path(local, origin, first, last):  # pragma: no cover - compiled
+    """Return ``local + origin`` with its ends set to ``first``, ``last``, and the length.
+
+    The length is :func:`polyline_length` of ``local``: the front's result in one call.
+    """
+    world = np.empty_like(local)
+    for i in range(len(local)):
+        world[i, 0] = local[i, 0] + origin[0]
+        world[i, 1] = local[i, 1] + origin[1]
+    n = len(local) - 1
+    world[0, 0], world[0, 1] = first[0], first[1]
+    world[n, 0], world[n, 1] = last[0], last[1]
+    return world, polyline_length(local)
 
 
 @kernel

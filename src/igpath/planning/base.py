@@ -78,6 +78,7 @@ __all__ = [
     "PlanStatus",
     "PlanResult",
     "plan_result",
+    "world_path",
     "PlannerOutput",
     "Planner",
     "Capabilities",
@@ -206,6 +207,44 @@ def path_length(path: np.ndarray) -> float:
 
 
 _LAZY: dict[str, Any] = {}
+
+
+def world_path(local: np.ndarray, origin: np.ndarray, first: np.ndarray, last: np.ndarray
+               ) -> tuple[np.ndarray, float]:
+    """Return a local path in world coordinates, its ends set exactly, and its length.
+
+    Parameters
+    ----------
+    local : numpy.ndarray
+        Waypoints, local frame, float64, shape (N, 2), N >= 2.
+    origin : numpy.ndarray
+        The frame's origin.
+    first, last : numpy.ndarray
+        The end points as given (world), written over the converted ends.
+
+    Returns
+    -------
+    world : numpy.ndarray
+        ``local + origin`` with ``world[0], world[-1] = first, last``.
+    length : float
+        :func:`path_length` of ``local``.
+    """
+    if kernel_switch.enabled() and _plain_points(origin, first, last):
+        compiled = _LAZY.get("world_path")
+        if compiled is None:  # imported on first use: it imports numba
+            from ..kernels.detours import world_path as compiled
+
+            _LAZY["world_path"] = compiled
+        world, length = compiled(np.ascontiguousarray(local), origin, first, last)
+        return world, float(length)
+    world = local + origin
+    world[0], world[-1] = first, last
+    return world, path_length(local)
+
+
+def _plain_points(*points: np.ndarray) -> bool:
+    return all(type(p) is np.ndarray and p.dtype == np.float64 and p.shape == (2,)
+               for p in points)
 
 
 def optimal_length_of(exact: PlanResult) -> float | None:

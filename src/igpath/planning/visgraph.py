@@ -237,7 +237,8 @@ class VisibilityGraphPlanner(Planner):
         counters = state.counters
         stats = {"expanded": int(counters[1]), "checks": int(counters[2])}
         if code == vg.STRAIGHT:
-            return PlannerOutput(PlanStatus.SUCCESS, np.vstack([start, goal]), "", stats)
+            return PlannerOutput(PlanStatus.SUCCESS, np.array((start, goal), dtype=np.float64),
+                                 "", stats)
         if code == vg.FOUND:
             return PlannerOutput(PlanStatus.SUCCESS,
                                  self._path(start, goal, state.parent, int(counters[3])), "",
