@@ -24,10 +24,11 @@ from .errors import InvalidInputError
 from .geometry.coercion import as_point
 from .obstacles import ObstacleSet
 from .options import ObstacleModel
-from .planning.validation import MarginLegs
+from .planning.validation import MarginLegs, PathCheck
 from .workspace import Workspace
 
-__all__ = ["Endpoint", "free_endpoint", "resolve_endpoint", "way_out", "join_ways", "margin_note"]
+__all__ = ["Endpoint", "free_endpoint", "resolve_endpoint", "way_out", "join_ways",
+           "margin_note", "margin_notes"]
 
 # Doublings of the outward step past the boundary (from a few ulps): plenty for any rounding.
 _MAX_STEPS = 64
@@ -396,6 +397,22 @@ def margin_note(end: Endpoint, clearance: float, measured: float, unit: str = ""
     how = "left by the shortest way" if end.role == "start" else "reached by the shortest way in"
     return (f"{end.role} lay {where}; {how} ({end.way_length:.3g}{unit}); "
             f"clearance reduced to {measured:.3g}{unit}")
+
+
+def margin_notes(start: Endpoint, goal: Endpoint, verdict: PathCheck, clearance: float,
+                  notes: list[str], stats: dict) -> None:
+    """Add the notes and stats :meth:`Environment.plan` reports on end points in a margin.
+
+    ``verdict`` is the path check, with the clearances measured along their ways.
+    """
+    same = bool(start.local[0] == goal.local[0] and start.local[1] == goal.local[1])
+    for end, measured in ((start, verdict.start_clearance), (goal, verdict.goal_clearance)):
+        if end.in_margin:
+            measured = verdict.start_clearance if same else measured
+            if not (same and end is goal):
+                notes.append(margin_note(end, clearance, measured, same=same))
+            stats[f"reduced_clearance_{end.role}"] = measured
+            stats[f"margin_legs_{end.role}"] = 1 if same else len(end.way) - 1
 
 
 def join_ways(start: Endpoint, body: np.ndarray, goal: Endpoint

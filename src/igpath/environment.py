@@ -17,11 +17,18 @@ from typing import Any
 
 import numpy as np
 
-from .endpoints import Endpoint, join_ways, margin_note, resolve_endpoint
+from .endpoints import Endpoint, join_ways, margin_notes, resolve_endpoint
 from .errors import InvalidInputError, PlanningFailure, PlanningTimeout
 from .geometry.inflation import DEFAULT_ARC_SEGMENTS
 from .obstacles import ObstacleSet
-from .options import DEFAULT_CLEARANCE, ObstacleModel, QueryOptions, Safety, convert_field
+from .options import (
+    DEFAULT_CLEARANCE,
+    ObstacleModel,
+    QueryOptions,
+    Safety,
+    convert_field,
+    query_options,
+)
 from .planning.base import (
     Deadline,
     Planner,
@@ -29,6 +36,7 @@ from .planning.base import (
     PlanResult,
     PlanStatus,
     optimal_length_of,
+    options_key,
     plan_result,
     world_path,
 )
@@ -266,7 +274,7 @@ class Environment:
         Many queries repeat the same options: a checked set is remembered, keyed by each
         value's type as well (1 == True, but only True is a flag).
         """
-        key = _memo_key(method, model, options)
+        key = options_key(method, model, options)
         if key is not None and key in self._checked:
             return self._checked[key]
         cls = planner_class(method)
@@ -343,7 +351,7 @@ class Environment:
                                               obstacles=obstacles, time_limit=time_limit,
                                               compare=compare, **options)
         chosen = resolve_model(model, obstacles)
-        query = _query_options(chosen, time_limit, compare)
+        query = query_options(chosen, time_limit, compare)
         s = self.endpoint(start, "start", chosen)
         g = self.endpoint(goal, "goal", chosen)
         # Checked before preparing, which can take seconds (a visibility graph, a grid).
@@ -398,8 +406,7 @@ class Environment:
             return _empty_result(PlanStatus.FAILED, method, "planner returned no path", stats)
         local = np.asarray(out.path, dtype=np.float64)
         if local.ndim == 2 and local.shape[1] == 2 and len(local) >= 2:
-            # Repeated waypoints are dropped (a copy: the planner's array is not kept); the
-            # end points are checked, not patched.
+            # Repeated waypoints dropped (a copy); the end points are checked, not patched.
             local = drop_repeated(local)
         local, legs = join_ways(start, local, goal)
         verdict = check_path(
@@ -407,69 +414,30 @@ class Environment:
             ws.promised_clearance, ws.origin, margin_legs=legs,
         )
         if not verdict.ok:
-            return _empty_result(
-                PlanStatus.FAILED, method, f"invalid path rejected: {verdict.reason}", stats
-            )
+            return _empty_result(PlanStatus.FAILED, method,
+                                 f"invalid path rejected: {verdict.reason}", stats)
         world, length = world_path(local, ws.origin, start.point, goal.point)
         notes = [out.message] if out.message else []
         if legs is not None:  # an end point in a margin (None: neither is)
-            _margin_notes(start, goal, verdict, ws.clearance, notes, stats)
+            margin_notes(start, goal, verdict, ws.clearance, notes, stats)
         return plan_result(PlanStatus.SUCCESS, world, length, verdict.min_clearance, method,
                            "; ".join(notes), stats)
 
 
 def _threed() -> Any:
     """Return :mod:`igpath.threed.front`, imported on first use (it imports this module)."""
-    module = _LAZY.get("threed")
-    if module is None:
-        from .threed import front as module
+    if "threed" not in _LAZY:
+        from .threed import front
 
-        _LAZY["threed"] = module
-    return module
+        _LAZY["threed"] = front
+    return _LAZY["threed"]
 
 
 _LAZY: dict[str, Any] = {}
-# The query options of a plain call (no time limit, no comparison), one per model: built
-# and checked once, shared (they are frozen).
-_PLAIN_QUERY: dict[ObstacleModel, QueryOptions] = {}
-
-
-def _query_options(model: ObstacleModel, time_limit: Any, compare: Any) -> QueryOptions:
-    """Return ``QueryOptions(model=..., time_limit=..., compare=...)``, checked."""
-    if time_limit is None and compare is False:
-        plain = _PLAIN_QUERY.get(model)
-        if plain is None:
-            plain = _PLAIN_QUERY[model] = QueryOptions(model=model)
-        return plain
-    return QueryOptions(model=model, time_limit=time_limit, compare=compare)
 
 
 # Distinct option sets remembered per environment (a sweep may try many).
 _MEMO_SIZE = 256
-
-
-def _memo_key(method: str, model: ObstacleModel, options: dict[str, Any]) -> tuple | None:
-    """Return a key for a set of options, or None when a value cannot be a key."""
-    key = (method, model, tuple(sorted((k, type(v), v) for k, v in options.items()))
-           if options else ())
-    try:
-        hash(key)
-    except TypeError:
-        return None
-    return key
-
-
-def _margin_notes(start: Endpoint, goal: Endpoint, verdict: Any, clearance: float,
-                  notes: list[str], stats: dict) -> None:
-    """Add the notes and stats on the end points that lay in a clearance margin."""
-    same = bool(start.local[0] == goal.local[0] and start.local[1] == goal.local[1])
-    for end, measured in ((start, verdict.start_clearance), (goal, verdict.goal_clearance)):
-        if end.in_margin:
-            measured = verdict.start_clearance if same else measured
-            if not (same and end is goal):
-                notes.append(margin_note(end, clearance, measured, same=same))
-            stats[f"reduced_clearance_{end.role}"] = measured
-            stats[f"margin_legs_{end.role}"] = 1 if same else len(end.way) - 1
 
 
 def _empty_result(status: PlanStatus, method: str, message: str, stats: dict) -> PlanResult:

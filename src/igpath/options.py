@@ -385,6 +385,18 @@ class QueryOptions(OptionsBase):
         False, "flag", doc="also compute the exact optimum on the same obstacles")
 
 
+_PLAIN_QUERY: dict[ObstacleModel, QueryOptions] = {}
+
+
+def query_options(model: ObstacleModel, time_limit: Any, compare: Any) -> QueryOptions:
+    """Return the QueryOptions; a plain query's is built once per model and shared (frozen)."""
+    if time_limit is not None or compare is not False:
+        return QueryOptions(model=model, time_limit=time_limit, compare=compare)
+    if model not in _PLAIN_QUERY:
+        _PLAIN_QUERY[model] = QueryOptions(model=model)
+    return _PLAIN_QUERY[model]
+
+
 # -- thin forms of convert, for single values --------------------------------------------------
 def check_choice(name: str, value: object, choices: list[str] | tuple[str, ...]) -> str:
     """Return ``value`` if it is one of ``choices``, else raise an error listing them.

@@ -78,6 +78,7 @@ __all__ = [
     "PlanStatus",
     "PlanResult",
     "plan_result",
+    "options_key",
     "world_path",
     "PlannerOutput",
     "Planner",
@@ -245,6 +246,20 @@ def world_path(local: np.ndarray, origin: np.ndarray, first: np.ndarray, last: n
 def _plain_points(*points: np.ndarray) -> bool:
     return all(type(p) is np.ndarray and p.dtype == np.float64 and p.shape == (2,)
                for p in points)
+
+
+def options_key(method: str, model: ObstacleModel, options: Mapping[str, Any]) -> tuple | None:
+    """Return a key for a method's set of options, or None when a value cannot be a key.
+
+    Each value's type is part of it (1 == True, but only True is a flag).
+    """
+    key = (method, model, tuple(sorted((k, type(v), v) for k, v in options.items()))
+           if options else ())
+    try:
+        hash(key)
+    except TypeError:
+        return None
+    return key
 
 
 def optimal_length_of(exact: PlanResult) -> float | None:
