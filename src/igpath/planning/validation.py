@@ -139,11 +139,9 @@ def _check_compiled(path: np.ndarray, start: np.ndarray, goal: np.ndarray,
     if start.shape != (2,) or goal.shape != (2,):
         return None  # the general path's comparisons say why
     path = np.ascontiguousarray(path)
-    clearance = None
-    if reference is obstacles:  # the clearance's first step in the same call
+    shares = None
+    if reference is obstacles:  # the clearance's vertex test in the same call
         code, leg, moving, shares = pc.path_verdict_vertex(path, start, goal, *pack)
-        if shares:
-            clearance = 0.0  # what _clearance gives for a waypoint on a vertex
     else:
         code, leg, moving = pc.path_verdict(path, start, goal, *pack)
     if code == pc.PATH_UNSURE:
@@ -156,7 +154,7 @@ def _check_compiled(path: np.ndarray, start: np.ndarray, goal: np.ndarray,
         return PathCheck(False, "path does not end at the goal", math.nan)
     if code == pc.PATH_LEG_BLOCKED:
         return _blocked_leg(path, leg, obstacles, origin)
-    return _measured(path, start, moving, reference, required_clearance, clearance)
+    return _measured(path, start, moving, reference, required_clearance, shares)
 
 
 def _blocked_leg(path: np.ndarray, leg: int, obstacles: ObstacleSet,
@@ -175,15 +173,14 @@ def _blocked_leg(path: np.ndarray, leg: int, obstacles: ObstacleSet,
 
 
 def _measured(path: np.ndarray, start: np.ndarray, moving: bool, reference: ObstacleSet,
-              required_clearance: float, clearance: float | None = None) -> PathCheck:
+              required_clearance: float, shares: bool | None = None) -> PathCheck:
     """Return the verdict on a path with free legs: its clearance against the promise.
 
-    ``clearance``: already measured (by the compiled check), else None.
+    ``shares``: whether a waypoint is a vertex of ``reference``, when the compiled check
+    has found it out already (see :func:`_clearance`).
     """
-    if clearance is not None:
-        pass
-    elif moving:
-        clearance = _clearance(path, reference)
+    if moving:
+        clearance = _clearance(path, reference, shares)
     else:
         clearance = reference.distance(shapely.points(start))
     if required_clearance > 0 and clearance < required_clearance * (1 - CLEARANCE_TOLERANCE):
@@ -203,11 +200,12 @@ def _passed(clearance: float) -> PathCheck:
     return verdict
 
 
-def _clearance(path: np.ndarray, reference: ObstacleSet) -> float:
+def _clearance(path: np.ndarray, reference: ObstacleSet, shares: bool | None = None) -> float:
     """GEOS's distance from the polyline ``path`` to the nearest obstacle of ``reference``.
 
     With the kernels on: 0 without asking GEOS when a waypoint is an obstacle vertex (GEOS
-    gives exactly 0 then); else a float64 pass picks the few obstacles that can be nearest
+    gives exactly 0 then; ``shares`` says so when known, else it is looked up); else a
+    float64 pass picks the few obstacles that can be nearest
     (:mod:`igpath.kernels.pathcheck`) and GEOS measures only those: the same value as
     asking GEOS about every obstacle.
     """
@@ -216,8 +214,10 @@ def _clearance(path: np.ndarray, reference: ObstacleSet) -> float:
         return reference.distance(shapely.linestrings(path))
     pc = _kernels()
     path = np.ascontiguousarray(path)
-    if pc.shares_vertex(path, pack.xs, pack.ys, pack.offsets, pack.boxes, pack.grid,
-                     pack.cell_start, pack.cell_items):
+    if shares is None:
+        shares = pc.shares_vertex(path, pack.xs, pack.ys, pack.offsets, pack.boxes, pack.grid,
+                                  pack.cell_start, pack.cell_items)
+    if shares:
         return 0.0  # what GEOS gives for geometries sharing a point, without asking it
     line = shapely.linestrings(path)
     if len(reference) > _KERNEL_DISTANCE_UP_TO:
