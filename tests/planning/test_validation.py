@@ -5,7 +5,10 @@ import math
 import numpy as np
 import pytest
 import shapely
+from hypothesis import given
+from hypothesis import strategies as st
 
+from igpath.geometry.hull import convex_hull
 from igpath.geometry.inflation import inflate_convex
 from igpath.obstacles import ObstacleSet, convex_covers
 from igpath.planning.validation import MarginLegs, check_path
@@ -150,3 +153,21 @@ def test_a_passed_verdict_is_the_constructors(clearance):
     for f in dataclasses.fields(PathCheck):
         a, b = getattr(fast, f.name), getattr(slow, f.name)
         assert a is b or a == b, f.name
+
+
+@given(st.integers(0, 100_000), st.sampled_from([1e-3, 1.0, 1e4]),
+       st.sampled_from([0.0, 4.0e6]), st.booleans())
+def test_the_scalar_distance_is_the_array_distance(seed, scale, offset, prepared):
+    # The checker's clearance asks GEOS through the geometry's scalar method: the value the
+    # vectorised shapely.distance gives, bit for bit (touching and crossing paths too).
+    rng = np.random.default_rng(seed)
+    poly = shapely.Polygon(offset + scale * convex_hull(rng.uniform(0, 10, (7, 2))))
+    if prepared:
+        shapely.prepare(poly)
+    path = offset + scale * rng.uniform(-5, 15, (int(rng.integers(2, 6)), 2))
+    if seed % 3 == 0:  # a waypoint on an edge
+        c = shapely.get_coordinates(poly)
+        k = int(rng.integers(len(c) - 1))
+        path[int(rng.integers(len(path)))] = c[k] + rng.random() * (c[k + 1] - c[k])
+    line = shapely.linestrings(path)
+    assert line.distance(poly) == shapely.distance(line, poly)

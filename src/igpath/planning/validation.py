@@ -223,8 +223,8 @@ def _clearance(path: np.ndarray, reference: ObstacleSet, shares: bool | None = N
     if len(reference) > _KERNEL_DISTANCE_UP_TO:
         return reference.distance(line)  # many obstacles: the tree's nearest search pays
     near = pc.nearest_candidates(path, pack.xs, pack.ys, pack.offsets, pack.boxes)
-    if len(near) == 1:  # the usual case: one GEOS call on one geometry
-        return float(shapely.distance(line, reference.geoms[int(near[0])]))
+    if len(near) == 1:  # the usual case: one GEOS call on one geometry (its scalar form)
+        return float(line.distance(reference.geoms[int(near[0])]))
     return float(shapely.distance(line, reference.geoms[near]).min())
 
 
