@@ -114,3 +114,22 @@ def test_a_pocket_left_through_narrow_gaps():
         ref = env.plan((5, 5), (30, 30), "visgraph")
     assert res.success and len(res.path) > 2
     assert res.status is ref.status and np.array_equal(res.path, ref.path)
+
+
+@given(st.integers(0, 10_000))
+def test_the_compiled_path_walk_is_the_python_one(seed):
+    # A random parent forest over the nodes: every chain walked back from a node.
+    rng = np.random.default_rng(seed)
+    env = _env(seed % 5, 10, 30.0, 0.0)
+    planner = env.planner("visgraph")
+    n = len(planner.nodes)
+    order = rng.permutation(n)
+    parent = np.full(n, -1, dtype=np.int64)
+    for k in range(1, n):  # each node's parent comes earlier in the order: no cycles
+        if rng.random() < 0.8:
+            parent[order[k]] = order[int(rng.integers(k))]
+    start, goal = rng.uniform(-5, 35, 2), rng.uniform(-5, 35, 2)
+    last = int(order[int(rng.integers(n))])
+    got = vgsearch.walk_path(float(start[0]), float(start[1]), float(goal[0]), float(goal[1]),
+                             planner.nodes, parent, last)
+    np.testing.assert_array_equal(got, planner._path(start, goal, parent, last))

@@ -24,11 +24,11 @@ import math
 
 import numpy as np
 
-from .compile import leaf_kernel
+from .compile import kernel, leaf_kernel
 from .segments import BLOCKED, FREE, UNSURE, segment_verdict
 
 __all__ = ["FOUND", "NO_PATH", "PAUSED", "GROW", "UNDECIDED", "STRAIGHT", "SearchState",
-           "search"]
+           "search", "walk_path"]
 
 FOUND = 0
 NO_PATH = 1
@@ -323,6 +323,24 @@ def search(sx, sy, gx, gy, nodes, to_prev, to_next, ptr, dst, weight,
         _expand(node, g, gx, gy, nodes, to_prev, to_next, heuristic, ptr, dst, weight,
                 hf, hg, hn, hp, hl, best, closed, counters)
     return NO_PATH
+
+
+@kernel
+def walk_path(sx, sy, gx, gy, nodes, parent, last):  # pragma: no cover - compiled
+    """Return the path the search found: start, the nodes back from ``last`` reversed, goal."""
+    count = 0
+    node = last
+    while node >= 0:
+        count += 1
+        node = parent[node]
+    path = np.empty((count + 2, 2))
+    path[0, 0], path[0, 1] = sx, sy
+    node = last
+    for k in range(count, 0, -1):
+        path[k, 0], path[k, 1] = nodes[node, 0], nodes[node, 1]
+        node = parent[node]
+    path[count + 1, 0], path[count + 1, 1] = gx, gy
+    return path
 
 
 def capacity_for(n: int) -> int:

@@ -239,10 +239,9 @@ class VisibilityGraphPlanner(Planner):
         if code == vg.STRAIGHT:
             return PlannerOutput(PlanStatus.SUCCESS, np.array((start, goal), dtype=np.float64),
                                  "", stats)
-        if code == vg.FOUND:
-            return PlannerOutput(PlanStatus.SUCCESS,
-                                 self._path(start, goal, state.parent, int(counters[3])), "",
-                                 stats)
+        if code == vg.FOUND:  # the path walked back in the kernel: what _path gives
+            path = vg.walk_path(sx, sy, gx, gy, self.nodes, state.parent, int(counters[3]))
+            return PlannerOutput(PlanStatus.SUCCESS, path, "", stats)
         if code == vg.NO_PATH:
             return PlannerOutput(PlanStatus.NO_PATH, None, _NO_PATH, stats)
         return None  # UNDECIDED
