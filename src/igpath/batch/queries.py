@@ -94,11 +94,17 @@ class QueryTable:
         2, or 3 when the table has ``start_z`` and ``goal_z``.
     geo : bool
         Whether the coordinates are lon/lat.
+    bounds : tuple of float
+        ``(min x, min y, max x, max y)`` over every start and goal (lon/lat when ``geo``).
+    altitudes : tuple of float
+        ``(min z, max z)`` over every start and goal; ``(0.0, 0.0)`` for 2-D queries.
     """
 
     count: int
     dim: int
     geo: bool
+    bounds: tuple[float, float, float, float]
+    altitudes: tuple[float, float]
 
     def chunks(self, size: int, skip: set[str] | frozenset[str] = frozenset()
                ) -> Iterator[QueryChunk]:  # pragma: no cover - abstract
@@ -204,6 +210,7 @@ class QueryFile(QueryTable):
             raise InvalidInputError(f"{path}: no such file")
         ids: set[str] = set()
         count = 0
+        boxes = []
         for chunk in self._read(4096):
             for n, qid in enumerate(chunk.ids):
                 if qid in ids:
@@ -211,9 +218,11 @@ class QueryFile(QueryTable):
                         f"{path}: row {count + n + 1}, column id: {qid!r} appears twice")
                 ids.add(qid)
             count += len(chunk)
+            boxes.append(_box(chunk))
         if count == 0:
             raise InvalidInputError(f"{path}: no queries (only a header, or empty)")
         self.count = count
+        self.bounds, self.altitudes = _box_of(np.array(boxes))
 
     def chunks(self, size: int, skip: set[str] | frozenset[str] = frozenset()
                ) -> Iterator[QueryChunk]:
@@ -288,6 +297,21 @@ class QueryFile(QueryTable):
             first += batch.num_rows
             if ids:
                 yield QueryChunk(ids, np.array(values, dtype=np.float64))
+
+
+def _box(chunk: QueryChunk) -> list[float]:
+    """Return ``[min x, min y, min z, max x, max y, max z]`` over a chunk's ends (z 0 in 2-D)."""
+    d = chunk.dim
+    points = np.vstack([chunk.coords[:, :d], chunk.coords[:, d:]])
+    if d == 2:
+        points = np.column_stack([points, np.zeros(len(points))])
+    return [*points.min(axis=0).tolist(), *points.max(axis=0).tolist()]
+
+
+def _box_of(boxes: np.ndarray) -> tuple[tuple[float, float, float, float], tuple[float, float]]:
+    """Return the (x, y) box and the z range holding every box of ``boxes`` (:func:`_box`)."""
+    lo, hi = boxes[:, :3].min(axis=0).tolist(), boxes[:, 3:].max(axis=0).tolist()
+    return (lo[0], lo[1], hi[0], hi[1]), (lo[2], hi[2])
 
 
 def _pyarrow_parquet(what: str) -> Any:
@@ -367,6 +391,7 @@ class QueryList(QueryTable):
         self.dim = dim or 2
         self.count = len(ids)
         self._chunk = QueryChunk(ids, np.array(rows, dtype=np.float64))
+        self.bounds, self.altitudes = _box_of(np.array([_box(self._chunk)]))
 
     def _names(self, dim: int) -> tuple[str, ...]:
         a0, a1, b0, b1 = query_columns(self.geo)
