@@ -229,3 +229,15 @@ def test_world_path_is_the_same_with_and_without_kernels(points, origin):
     np.testing.assert_array_equal(got, want)
     assert length == want_length == base.path_length(local)
     assert got.dtype == np.float64 and got.flags.c_contiguous
+
+
+def test_success_output_builds_what_the_constructor_builds():
+    path = np.arange(6.0).reshape(3, 2)
+    stats = {"expanded": 3}
+    fast, slow = base.success_output(path, stats), PlannerOutput(PlanStatus.SUCCESS, path, "",
+                                                                  stats)
+    assert type(fast) is PlannerOutput
+    assert list(vars(fast)) == [f.name for f in dataclasses.fields(PlannerOutput)]
+    for f in dataclasses.fields(PlannerOutput):
+        assert getattr(fast, f.name) is getattr(slow, f.name) or (
+            getattr(fast, f.name) == getattr(slow, f.name)), f.name

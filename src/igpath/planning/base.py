@@ -78,6 +78,7 @@ __all__ = [
     "PlanStatus",
     "PlanResult",
     "plan_result",
+    "success_output",
     "options_key",
     "world_path",
     "PlannerOutput",
@@ -181,6 +182,16 @@ def plan_result(status: PlanStatus, path: np.ndarray, length: float, min_clearan
                            method=method, message=message, stats=stats, optimal_length=None,
                            cost=length, climb=0.0, descent=0.0)
     return result
+
+
+def success_output(path: np.ndarray, stats: dict[str, Any]) -> PlannerOutput:
+    """Return ``PlannerOutput(PlanStatus.SUCCESS, path, "", stats)``, built fast.
+
+    As :func:`plan_result` builds a result: the planners return one per query.
+    """
+    out = object.__new__(PlannerOutput)
+    out.__dict__.update(status=PlanStatus.SUCCESS, path=path, message="", stats=stats)
+    return out
 
 
 def path_length(path: np.ndarray) -> float:

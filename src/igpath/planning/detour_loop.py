@@ -204,10 +204,15 @@ def _exact_links(s: np.ndarray, t: np.ndarray, detours: list[np.ndarray], states
     """Return which links are blocked, from the kernel's states; GEOS decides unsure ones."""
     if not detours:
         return None
-    from ..kernels.segments import BLOCKED, UNSURE  # loaded already: the kernels ran
+    segments = _LAZY.get("segments")
+    if segments is None:  # loaded already (the kernels ran): only the name is looked up
+        from ..kernels import segments
 
-    blocked = states == BLOCKED
-    for j in np.flatnonzero(states == UNSURE).tolist():
+        _LAZY["segments"] = segments
+    blocked = states == segments.BLOCKED
+    if not (states == segments.UNSURE).any():
+        return blocked
+    for j in np.flatnonzero(states == segments.UNSURE).tolist():
         a = s if j == 0 else detours[j - 1][-1]
         b = t if j == len(detours) else detours[j][0]
         blocked[j] = len(obstacles.exact_blocking(a, b)) > 0

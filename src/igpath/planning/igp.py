@@ -22,7 +22,7 @@ import numpy as np
 
 from ..errors import PlanningFailure, PlanningTimeout
 from ..options import OptionsBase, Safety, option
-from .base import Capabilities, Deadline, Planner, PlannerOutput, PlanStatus
+from .base import Capabilities, Deadline, Planner, PlannerOutput, success_output
 from .detour_loop import WorkBudget, default_work_limit, detours_and_links
 from .registry import register
 from .simplify import shortcut as shortcut_path
@@ -116,7 +116,7 @@ class IGPPlanner(Planner):
         except (PlanningFailure, PlanningTimeout) as exc:
             stats["iterations"] = budget.used
             raise exc.with_stats(stats) from None
-        return PlannerOutput(PlanStatus.SUCCESS, path, "", stats)
+        return success_output(path, stats)
 
     def _replan_link(self, a: np.ndarray, b: np.ndarray, depth: int, budget: WorkBudget,
                      deadline: Deadline, stats: dict) -> list[np.ndarray]:

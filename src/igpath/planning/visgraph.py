@@ -20,7 +20,7 @@ import shapely
 
 from ..errors import PlanningFailure
 from ..options import ObstacleModel, OptionsBase, option
-from .base import Capabilities, Deadline, Planner, PlannerOutput, PlanStatus
+from .base import Capabilities, Deadline, Planner, PlannerOutput, PlanStatus, success_output
 from .registry import register
 from .visibility import (  # noqa: F401  (re-exported)
     VisibilityGraph,
@@ -237,11 +237,10 @@ class VisibilityGraphPlanner(Planner):
         counters = state.counters
         stats = {"expanded": int(counters[1]), "checks": int(counters[2])}
         if code == vg.STRAIGHT:
-            return PlannerOutput(PlanStatus.SUCCESS, np.array((start, goal), dtype=np.float64),
-                                 "", stats)
+            return success_output(np.array((start, goal), dtype=np.float64), stats)
         if code == vg.FOUND:  # the path walked back in the kernel: what _path gives
             path = vg.walk_path(sx, sy, gx, gy, self.nodes, state.parent, int(counters[3]))
-            return PlannerOutput(PlanStatus.SUCCESS, path, "", stats)
+            return success_output(path, stats)
         if code == vg.NO_PATH:
             return PlannerOutput(PlanStatus.NO_PATH, None, _NO_PATH, stats)
         return None  # UNDECIDED
