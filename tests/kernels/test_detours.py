@@ -156,4 +156,4 @@ def test_the_loops_link_states_are_the_batched_link_test(seed, size):
         firsts = np.array([seg[0] for seg in detours] + [t])
         with kernels.use(False):
             want = obstacles.blocked_segments(ends, firsts)
-        np.testing.assert_array_equal(links, want)
+        assert links == want.tolist()

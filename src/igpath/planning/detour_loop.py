@@ -102,7 +102,7 @@ def detours_and_links(
     deadline: Deadline,
     budget: WorkBudget,
     shift: float = 0.0,
-) -> tuple[list[np.ndarray], np.ndarray | None]:
+) -> tuple[list[np.ndarray], list[bool] | None]:
     """Run the detour loop from ``s`` to ``t``; return the detours' waypoint arrays in order.
 
     Parameters
@@ -125,7 +125,7 @@ def detours_and_links(
     -------
     detours : list of numpy.ndarray
         One (K, 2) array per obstacle passed; empty when s–t is free.
-    blocked_links : numpy.ndarray of bool or None
+    blocked_links : list of bool or None
         When the compiled loop ran and passed obstacles: whether each link from ``s``
         through the detours to ``t`` (``s`` to the first detour's first point, each
         detour's last point to the next one's first, the last one to ``t``) is blocked,
@@ -200,8 +200,11 @@ _LAZY: dict[str, Any] = {}
 
 
 def _exact_links(s: np.ndarray, t: np.ndarray, detours: list[np.ndarray], states: np.ndarray,
-                 obstacles: ObstacleSet) -> np.ndarray | None:
-    """Return which links are blocked, from the kernel's states; GEOS decides unsure ones."""
+                 obstacles: ObstacleSet) -> list[bool] | None:
+    """Return which links are blocked, from the kernel's states; GEOS decides unsure ones.
+
+    A list: a handful of links, for which Python's comparisons cost less than NumPy's.
+    """
     if not detours:
         return None
     segments = _LAZY.get("segments")
@@ -209,11 +212,11 @@ def _exact_links(s: np.ndarray, t: np.ndarray, detours: list[np.ndarray], states
         from ..kernels import segments
 
         _LAZY["segments"] = segments
-    blocked = states == segments.BLOCKED
-    if not (states == segments.UNSURE).any():
-        return blocked
-    for j in np.flatnonzero(states == segments.UNSURE).tolist():
-        a = s if j == 0 else detours[j - 1][-1]
-        b = t if j == len(detours) else detours[j][0]
-        blocked[j] = len(obstacles.exact_blocking(a, b)) > 0
+    codes = states.tolist()
+    blocked = [code == segments.BLOCKED for code in codes]
+    for j, code in enumerate(codes):
+        if code == segments.UNSURE:
+            a = s if j == 0 else detours[j - 1][-1]
+            b = t if j == len(detours) else detours[j][0]
+            blocked[j] = len(obstacles.exact_blocking(a, b)) > 0
     return blocked

@@ -134,7 +134,7 @@ class IGPPlanner(Planner):
 
     def _join(self, a: np.ndarray, detours: list[np.ndarray], b: np.ndarray, depth: int,
               budget: WorkBudget, deadline: Deadline, stats: dict,
-              links: np.ndarray | None = None) -> list[np.ndarray]:
+              links: list[bool] | None = None) -> list[np.ndarray]:
         """Join ``a``, the detours and ``b``, re-planning every blocked link between them.
 
         ``links``: which links are blocked, when the detour loop has decided it already
@@ -144,14 +144,17 @@ class IGPPlanner(Planner):
         """
         if not detours:  # the loop found a–b free (exactly, as the link test would)
             return []
-        if links is not None and not links.any():
+        if links is not None and not any(links):
             return list(detours)
         pieces = [*detours, b[None, :]]
         ends = np.array([a] + [seg[-1] for seg in detours])
         firsts = np.array([seg[0] for seg in pieces])
-        blocked = self.obstacles.blocked_segments(ends, firsts) if links is None else links
-        if not blocked.any():
-            return list(detours)
+        if links is None:
+            blocked = self.obstacles.blocked_segments(ends, firsts).tolist()
+            if not any(blocked):
+                return list(detours)
+        else:
+            blocked = links
         out: list[np.ndarray] = []
         for seg, previous, first, is_blocked in zip(pieces, ends, firsts, blocked, strict=True):
             if is_blocked:
