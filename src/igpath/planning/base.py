@@ -241,7 +241,8 @@ def world_path(local: np.ndarray, origin: np.ndarray, first: np.ndarray, last: n
     length : float
         :func:`path_length` of ``local``.
     """
-    if kernel_switch.enabled() and _plain_points(origin, first, last):
+    if kernel_switch.enabled() and _plain_point(origin) and _plain_point(first) \
+            and _plain_point(last):
         compiled = _LAZY.get("world_path")
         if compiled is None:  # imported on first use: it imports numba
             from ..kernels.detours import world_path as compiled
@@ -254,9 +255,8 @@ def world_path(local: np.ndarray, origin: np.ndarray, first: np.ndarray, last: n
     return world, path_length(local)
 
 
-def _plain_points(*points: np.ndarray) -> bool:
-    return all(type(p) is np.ndarray and p.dtype == np.float64 and p.shape == (2,)
-               for p in points)
+def _plain_point(p: np.ndarray) -> bool:
+    return type(p) is np.ndarray and p.dtype == np.float64 and p.shape == (2,)
 
 
 def options_key(method: str, model: ObstacleModel, options: Mapping[str, Any]) -> tuple | None:
