@@ -67,7 +67,7 @@ class SearchState:
     """
 
     __slots__ = ("hf", "hg", "hn", "hp", "hl", "best", "parent", "closed", "heuristic",
-                 "plo", "pnode", "counters")
+                 "plo", "pnode", "counters", "_arrays")
 
     def __init__(self, n: int, capacity: int) -> None:
         # Three blocks cut into the arrays: one allocation per dtype, not twelve (a query's
@@ -86,6 +86,7 @@ class SearchState:
         self.counters = ints[2 * c + 2 * n:]
         self.hl, self.closed = flags[:c], flags[c:]
         self.counters.fill(0)  # not started: search() fills the per-node arrays first
+        self._arrays = self._collect()
 
     def reset(self) -> None:
         """Make the state a fresh one again, for the next query (the heap keeps its size)."""
@@ -98,9 +99,13 @@ class SearchState:
             new = np.empty(2 * len(old), dtype=old.dtype)
             new[:len(old)] = old
             setattr(self, name, new)
+        self._arrays = self._collect()
 
     def arrays(self) -> tuple[np.ndarray, ...]:
         """Return the arrays in the order :func:`search` takes them."""
+        return self._arrays
+
+    def _collect(self) -> tuple[np.ndarray, ...]:
         return (self.hf, self.hg, self.hn, self.hp, self.hl, self.best, self.parent,
                 self.closed, self.heuristic, self.plo, self.pnode, self.counters)
 

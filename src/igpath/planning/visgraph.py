@@ -155,6 +155,8 @@ class VisibilityGraphPlanner(Planner):
         # Search states of the compiled query, kept between queries (allocating one costs
         # more than a small map's search).
         self._states: list[Any] = []
+        # The search's graph arguments with the pack they were made for (see _search).
+        self._graph_args: tuple[Any, tuple] | None = None
 
     # -- prepare -------------------------------------------------------------------------------
     def _build_csr(self, left: np.ndarray, right: np.ndarray
@@ -219,14 +221,16 @@ class VisibilityGraphPlanner(Planner):
     def _search(self, vg: Any, state: Any, start: np.ndarray, goal: np.ndarray,
                 deadline: Deadline, pack: Any) -> PlannerOutput | None:
         """Run the compiled search in ``state`` (see :meth:`_compiled_query`)."""
-        ptr, dst, weight = self._csr
+        graph = self._graph_args
+        if graph is None or graph[0] is not pack:  # the graph's arrays and the pack, once
+            graph = self._graph_args = (pack, (self.nodes, self._to_prev, self._to_next,
+                                               *self._csr, *pack))
         sx, sy, gx, gy = float(start[0]), float(start[1]), float(goal[0]), float(goal[1])
         # No time limit: one call. Else a pause before the first expansion and then every
         # _DEADLINE_EVERY expansions, where the Python loop checks the deadline.
         chunk = 1 << 62 if deadline.limit is None else 0
         while True:
-            code = vg.search(sx, sy, gx, gy, self.nodes, self._to_prev, self._to_next, ptr,
-                             dst, weight, *pack, *state.arrays(), chunk, self._room)
+            code = vg.search(sx, sy, gx, gy, *graph[1], *state.arrays(), chunk, self._room)
             if code == vg.PAUSED:
                 deadline.check()
                 chunk = _DEADLINE_EVERY
@@ -234,12 +238,12 @@ class VisibilityGraphPlanner(Planner):
                 state.grow()
             else:
                 break
-        counters = state.counters
-        stats = {"expanded": int(counters[1]), "checks": int(counters[2])}
+        counters = state.counters.tolist()
+        stats = {"expanded": counters[1], "checks": counters[2]}
         if code == vg.STRAIGHT:
             return success_output(np.array((start, goal), dtype=np.float64), stats)
         if code == vg.FOUND:  # the path walked back in the kernel: what _path gives
-            path = vg.walk_path(sx, sy, gx, gy, self.nodes, state.parent, int(counters[3]))
+            path = vg.walk_path(sx, sy, gx, gy, self.nodes, state.parent, counters[3])
             return success_output(path, stats)
         if code == vg.NO_PATH:
             return PlannerOutput(PlanStatus.NO_PATH, None, _NO_PATH, stats)
