@@ -24,10 +24,11 @@ from .errors import InvalidInputError
 from .geometry.coercion import as_point
 from .obstacles import ObstacleSet
 from .options import ObstacleModel
-from .planning.validation import MarginLegs
+from .planning.validation import MarginLegs, PathCheck
 from .workspace import Workspace
 
-__all__ = ["Endpoint", "resolve_endpoint", "way_out", "join_ways", "margin_note"]
+__all__ = ["Endpoint", "free_endpoint", "resolve_endpoint", "way_out", "join_ways",
+           "margin_note", "margin_notes"]
 
 # Doublings of the outward step past the boundary (from a few ulps): plenty for any rounding.
 _MAX_STEPS = 64
@@ -87,6 +88,18 @@ class Endpoint:
         return float(np.hypot(d[:, 0], d[:, 1]).sum())
 
 
+def free_endpoint(role: str, point: np.ndarray, local: np.ndarray) -> Endpoint:
+    """Return ``Endpoint(role, point, local[None, :])`` for a free point (no way out).
+
+    The same object, built without the frozen dataclass's per-field ``__setattr__``
+    calls (two per query); ``local`` (a fresh array) becomes the one-row way.
+    """
+    end = object.__new__(Endpoint)
+    end.__dict__.update(role=role, point=point, way=local.reshape(1, 2), cover="", nearest="",
+                        distance=math.nan)
+    return end
+
+
 def resolve_endpoint(ws: Workspace, point: object, role: str,
                      model: ObstacleModel = ObstacleModel.HULL, *, margin: bool = True
                      ) -> Endpoint:
@@ -125,11 +138,15 @@ def resolve_endpoint(ws: Workspace, point: object, role: str,
                                     f"{list(ws.bounds)}")
     local = ws.to_local(p)
     reference = ws.covers(model)
+    grown = ws.grown_covers(model)
+    # The usual end point, certified free of both sets by the kernels: the answer the
+    # lookups below give, without building their index arrays.
+    if reference.surely_outside(local) and (grown is reference or grown.surely_outside(local)):
+        return free_endpoint(role, p, local)
     inside = reference.containing(local)
     if len(inside):
         raise InvalidInputError(f"{role}: {p.tolist()} lies inside "
                                 f"{reference.name(int(inside[0]))}")
-    grown = ws.grown_covers(model)
     inside = grown.containing(local)
     if not len(inside):
         return Endpoint(role, p, local[None, :].copy())
@@ -380,6 +397,22 @@ def margin_note(end: Endpoint, clearance: float, measured: float, unit: str = ""
     how = "left by the shortest way" if end.role == "start" else "reached by the shortest way in"
     return (f"{end.role} lay {where}; {how} ({end.way_length:.3g}{unit}); "
             f"clearance reduced to {measured:.3g}{unit}")
+
+
+def margin_notes(start: Endpoint, goal: Endpoint, verdict: PathCheck, clearance: float,
+                  notes: list[str], stats: dict) -> None:
+    """Add the notes and stats :meth:`Environment.plan` reports on end points in a margin.
+
+    ``verdict`` is the path check, with the clearances measured along their ways.
+    """
+    same = bool(start.local[0] == goal.local[0] and start.local[1] == goal.local[1])
+    for end, measured in ((start, verdict.start_clearance), (goal, verdict.goal_clearance)):
+        if end.in_margin:
+            measured = verdict.start_clearance if same else measured
+            if not (same and end is goal):
+                notes.append(margin_note(end, clearance, measured, same=same))
+            stats[f"reduced_clearance_{end.role}"] = measured
+            stats[f"margin_legs_{end.role}"] = 1 if same else len(end.way) - 1
 
 
 def join_ways(start: Endpoint, body: np.ndarray, goal: Endpoint

@@ -17,11 +17,18 @@ from typing import Any
 
 import numpy as np
 
-from .endpoints import Endpoint, join_ways, margin_note, resolve_endpoint
+from .endpoints import Endpoint, join_ways, margin_notes, resolve_endpoint
 from .errors import InvalidInputError, PlanningFailure, PlanningTimeout
 from .geometry.inflation import DEFAULT_ARC_SEGMENTS
 from .obstacles import ObstacleSet
-from .options import DEFAULT_CLEARANCE, ObstacleModel, QueryOptions, Safety, convert_field
+from .options import (
+    DEFAULT_CLEARANCE,
+    ObstacleModel,
+    QueryOptions,
+    Safety,
+    convert_field,
+    query_options,
+)
 from .planning.base import (
     Deadline,
     Planner,
@@ -29,7 +36,9 @@ from .planning.base import (
     PlanResult,
     PlanStatus,
     optimal_length_of,
-    path_length,
+    options_key,
+    plan_result,
+    world_path,
 )
 from .planning.registry import exact_methods, planner_class
 from .planning.simplify import drop_repeated
@@ -57,6 +66,8 @@ def resolve_model(model: Any, obstacles: Any = _UNSET, *, stacklevel: int = 3) -
     -------
     ObstacleModel
     """
+    if model is _UNSET and obstacles is _UNSET:
+        return ObstacleModel.HULL  # the default (what converting it would give), at once
     if obstacles is not _UNSET:
         warnings.warn("the obstacles= option (the obstacle model) is renamed model=; "
                       "obstacles= will be removed in the next release",
@@ -263,7 +274,7 @@ class Environment:
         Many queries repeat the same options: a checked set is remembered, keyed by each
         value's type as well (1 == True, but only True is a flag).
         """
-        key = _memo_key(method, model, options)
+        key = options_key(method, model, options)
         if key is not None and key in self._checked:
             return self._checked[key]
         cls = planner_class(method)
@@ -334,14 +345,13 @@ class Environment:
         InvalidInputError
             On a bad start, goal, method, option or time limit.
         """
-        from .threed.front import plan_in_environment, wants_3d  # lazy: threed imports this
-
-        if wants_3d(start, goal, (), options):
-            return plan_in_environment(self, start, goal, method, model=model,
-                                       obstacles=obstacles, time_limit=time_limit,
-                                       compare=compare, **options)
+        threed = _threed()
+        if threed.wants_3d(start, goal, (), options):
+            return threed.plan_in_environment(self, start, goal, method, model=model,
+                                              obstacles=obstacles, time_limit=time_limit,
+                                              compare=compare, **options)
         chosen = resolve_model(model, obstacles)
-        query = QueryOptions(model=chosen, time_limit=time_limit, compare=compare)
+        query = query_options(chosen, time_limit, compare)
         s = self.endpoint(start, "start", chosen)
         g = self.endpoint(goal, "goal", chosen)
         # Checked before preparing, which can take seconds (a visibility graph, a grid).
@@ -372,10 +382,11 @@ class Environment:
         try:
             planner = self._prepared(cls, method, query.model, options)
             t0 = time.perf_counter()  # preparing is not part of the query's time
-            if start.free[0] == goal.free[0] and start.free[1] == goal.free[1]:
-                out = PlannerOutput(PlanStatus.SUCCESS, np.vstack([start.free, goal.free]))
+            a, b = start.free, goal.free
+            if a[0] == b[0] and a[1] == b[1]:
+                out = PlannerOutput(PlanStatus.SUCCESS, np.vstack([a, b]))
             else:
-                out = planner.query(start.free, goal.free, Deadline(query.time_limit))
+                out = planner.query(a, b, Deadline(query.time_limit))
         except PlanningTimeout as exc:
             return _empty_result(PlanStatus.TIMEOUT, method, str(exc),
                                  {**exc.stats, "seconds": time.perf_counter() - t0})
@@ -393,9 +404,9 @@ class Environment:
             return _empty_result(out.status, method, out.message or "no path", stats)
         if out.path is None:
             return _empty_result(PlanStatus.FAILED, method, "planner returned no path", stats)
-        local = np.array(out.path, dtype=np.float64)
+        local = np.asarray(out.path, dtype=np.float64)
         if local.ndim == 2 and local.shape[1] == 2 and len(local) >= 2:
-            # Repeated waypoints are dropped; the end points are checked, not patched.
+            # Repeated waypoints dropped (a copy); the end points are checked, not patched.
             local = drop_repeated(local)
         local, legs = join_ways(start, local, goal)
         verdict = check_path(
@@ -403,41 +414,34 @@ class Environment:
             ws.promised_clearance, ws.origin, margin_legs=legs,
         )
         if not verdict.ok:
-            return _empty_result(
-                PlanStatus.FAILED, method, f"invalid path rejected: {verdict.reason}", stats
-            )
-        world = ws.to_world(local)
-        world[0], world[-1] = start.point, goal.point
-        length = path_length(local)
+            return _empty_result(PlanStatus.FAILED, method,
+                                 f"invalid path rejected: {verdict.reason}", stats)
+        world, length = world_path(local, ws.origin, start.point, goal.point)
         notes = [out.message] if out.message else []
-        same = bool(start.local[0] == goal.local[0] and start.local[1] == goal.local[1])
-        for end, measured in ((start, verdict.start_clearance), (goal, verdict.goal_clearance)):
-            if end.in_margin:
-                measured = verdict.start_clearance if same else measured
-                if not (same and end is goal):
-                    notes.append(margin_note(end, ws.clearance, measured, same=same))
-                stats[f"reduced_clearance_{end.role}"] = measured
-                stats[f"margin_legs_{end.role}"] = 1 if same else len(end.way) - 1
-        return PlanResult(PlanStatus.SUCCESS, world, length, verdict.min_clearance, method,
-                          "; ".join(notes), stats)
+        if legs is not None:  # an end point in a margin (None: neither is)
+            margin_notes(start, goal, verdict, ws.clearance, notes, stats)
+        return plan_result(PlanStatus.SUCCESS, world, length, verdict.min_clearance, method,
+                           "; ".join(notes), stats)
+
+
+def _threed() -> Any:
+    """Return :mod:`igpath.threed.front`, imported on first use (it imports this module)."""
+    if "threed" not in _LAZY:
+        from .threed import front
+
+        _LAZY["threed"] = front
+    return _LAZY["threed"]
+
+
+_LAZY: dict[str, Any] = {}
 
 
 # Distinct option sets remembered per environment (a sweep may try many).
 _MEMO_SIZE = 256
 
 
-def _memo_key(method: str, model: ObstacleModel, options: dict[str, Any]) -> tuple | None:
-    """Return a key for a set of options, or None when a value cannot be a key."""
-    key = (method, model, tuple(sorted((k, type(v), v) for k, v in options.items())))
-    try:
-        hash(key)
-    except TypeError:
-        return None
-    return key
-
-
 def _empty_result(status: PlanStatus, method: str, message: str, stats: dict) -> PlanResult:
-    return PlanResult(status, np.empty((0, 2)), math.inf, math.nan, method, message, stats)
+    return plan_result(status, np.empty((0, 2)), math.inf, math.nan, method, message, stats)
 
 
 def plan(

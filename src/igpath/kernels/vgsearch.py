@@ -24,11 +24,11 @@ import math
 
 import numpy as np
 
-from .compile import kernel
+from .compile import kernel, leaf_kernel
 from .segments import BLOCKED, FREE, UNSURE, segment_verdict
 
 __all__ = ["FOUND", "NO_PATH", "PAUSED", "GROW", "UNDECIDED", "STRAIGHT", "SearchState",
-           "search"]
+           "search", "walk_path"]
 
 FOUND = 0
 NO_PATH = 1
@@ -67,7 +67,7 @@ class SearchState:
     """
 
     __slots__ = ("hf", "hg", "hn", "hp", "hl", "best", "parent", "closed", "heuristic",
-                 "plo", "pnode", "counters")
+                 "plo", "pnode", "counters", "_arrays")
 
     def __init__(self, n: int, capacity: int) -> None:
         # Three blocks cut into the arrays: one allocation per dtype, not twelve (a query's
@@ -85,10 +85,11 @@ class SearchState:
         self.pnode = ints[2 * c + n:2 * c + 2 * n]
         self.counters = ints[2 * c + 2 * n:]
         self.hl, self.closed = flags[:c], flags[c:]
-        self.best.fill(np.inf)
-        self.heuristic.fill(-1.0)
-        self.parent.fill(-1)
-        self.closed.fill(False)
+        self.counters.fill(0)  # not started: search() fills the per-node arrays first
+        self._arrays = self._collect()
+
+    def reset(self) -> None:
+        """Make the state a fresh one again, for the next query (the heap keeps its size)."""
         self.counters.fill(0)
 
     def grow(self) -> None:
@@ -98,14 +99,18 @@ class SearchState:
             new = np.empty(2 * len(old), dtype=old.dtype)
             new[:len(old)] = old
             setattr(self, name, new)
+        self._arrays = self._collect()
 
     def arrays(self) -> tuple[np.ndarray, ...]:
         """Return the arrays in the order :func:`search` takes them."""
+        return self._arrays
+
+    def _collect(self) -> tuple[np.ndarray, ...]:
         return (self.hf, self.hg, self.hn, self.hp, self.hl, self.best, self.parent,
                 self.closed, self.heuristic, self.plo, self.pnode, self.counters)
 
 
-@kernel
+@leaf_kernel
 def _less(hf, hg, hn, hp, hl, i, j):  # pragma: no cover - compiled
     # Python's tuple order on (f, g, node, parent, lazy).
     if hf[i] != hf[j]:
@@ -119,7 +124,7 @@ def _less(hf, hg, hn, hp, hl, i, j):  # pragma: no cover - compiled
     return (not hl[i]) and hl[j]
 
 
-@kernel
+@leaf_kernel
 def _swap(hf, hg, hn, hp, hl, i, j):  # pragma: no cover - compiled
     hf[i], hf[j] = hf[j], hf[i]
     hg[i], hg[j] = hg[j], hg[i]
@@ -128,7 +133,7 @@ def _swap(hf, hg, hn, hp, hl, i, j):  # pragma: no cover - compiled
     hl[i], hl[j] = hl[j], hl[i]
 
 
-@kernel
+@leaf_kernel
 def _push(hf, hg, hn, hp, hl, counters, f, g, node, parent, lazy):  # pragma: no cover
     i = counters[_SIZE]
     hf[i], hg[i], hn[i], hp[i], hl[i] = f, g, node, parent, lazy
@@ -141,7 +146,7 @@ def _push(hf, hg, hn, hp, hl, counters, f, g, node, parent, lazy):  # pragma: no
         i = up
 
 
-@kernel
+@leaf_kernel
 def _pop(hf, hg, hn, hp, hl, counters):  # pragma: no cover - compiled
     # Move the least entry to the slot just past the heap, and return that slot.
     last = counters[_SIZE] - 1
@@ -161,7 +166,7 @@ def _pop(hf, hg, hn, hp, hl, counters):  # pragma: no cover - compiled
     return last
 
 
-@kernel
+@leaf_kernel
 def _tangent(px, py, nodes, to_prev, to_next, i):  # pragma: no cover - compiled
     # visibility.tangent_mask for one node: the same decision, with np.hypot (slow) only
     # where the cheap bounds of its tolerance cannot settle it.
@@ -181,7 +186,7 @@ def _tangent(px, py, nodes, to_prev, to_next, i):  # pragma: no cover - compiled
     return not ((a > tol and b < -tol) or (a < -tol and b > tol))
 
 
-@kernel
+@leaf_kernel
 def _h(i, nodes, gx, gy, heuristic):  # pragma: no cover - compiled
     # The distance from node i to the goal, computed once per query when first needed.
     v = heuristic[i]
@@ -191,7 +196,7 @@ def _h(i, nodes, gx, gy, heuristic):  # pragma: no cover - compiled
     return v
 
 
-@kernel
+@leaf_kernel
 def _pending_push(plo, pnode, counters, lo, node):  # pragma: no cover - compiled
     i = counters[_PENDING]
     plo[i], pnode[i] = lo, node
@@ -205,7 +210,7 @@ def _pending_push(plo, pnode, counters, lo, node):  # pragma: no cover - compile
         i = up
 
 
-@kernel
+@leaf_kernel
 def _pending_pop(plo, pnode, counters):  # pragma: no cover - compiled
     last = counters[_PENDING] - 1
     node = pnode[0]
@@ -226,7 +231,7 @@ def _pending_pop(plo, pnode, counters):  # pragma: no cover - compiled
     return node
 
 
-@kernel
+@leaf_kernel
 def _link_start(sx, sy, gx, gy, nodes, to_prev, to_next, plo, pnode, counters
                 ):  # pragma: no cover - compiled
     # The start's tangent nodes, keyed by a certain lower bound of their f (sqrt, not
@@ -239,7 +244,7 @@ def _link_start(sx, sy, gx, gy, nodes, to_prev, to_next, plo, pnode, counters
             _pending_push(plo, pnode, counters, lo if math.isfinite(lo) else 0.0, i)
 
 
-@kernel
+@leaf_kernel
 def _release(sx, sy, gx, gy, nodes, hf, hg, hn, hp, hl, heuristic, plo, pnode, counters
              ):  # pragma: no cover - compiled
     # Put the start's links on the heap while one may precede the heap's least entry: every
@@ -251,7 +256,7 @@ def _release(sx, sy, gx, gy, nodes, hf, hg, hn, hp, hl, heuristic, plo, pnode, c
               True)
 
 
-@kernel
+@leaf_kernel
 def _expand(node, g, gx, gy, nodes, to_prev, to_next, heuristic, ptr, dst, weight,
             hf, hg, hn, hp, hl, best, closed, counters):  # pragma: no cover - compiled
     goal_node = len(nodes)
@@ -269,7 +274,7 @@ def _expand(node, g, gx, gy, nodes, to_prev, to_next, heuristic, ptr, dst, weigh
                   node, False)
 
 
-@kernel
+@leaf_kernel
 def search(sx, sy, gx, gy, nodes, to_prev, to_next, ptr, dst, weight,
            xs, ys, offsets, boxes, certified, grid, cell_start, cell_items,
            hf, hg, hn, hp, hl, best, parent, closed, heuristic, plo, pnode, counters,
@@ -281,6 +286,11 @@ def search(sx, sy, gx, gy, nodes, to_prev, to_next, ptr, dst, weight,
     pack = (xs, ys, offsets, boxes, certified, grid, cell_start, cell_items)
     if counters[_STARTED] == 0:
         counters[_STARTED] = 1
+        for i in range(len(best)):  # a fresh (or reset) state: nothing reached yet
+            best[i] = np.inf
+            heuristic[i] = -1.0
+            parent[i] = -1
+            closed[i] = False
         counters[_CHECKS] = 1
         verdict = segment_verdict(sx, sy, gx, gy, *pack)
         if verdict != BLOCKED:
@@ -318,6 +328,24 @@ def search(sx, sy, gx, gy, nodes, to_prev, to_next, ptr, dst, weight,
         _expand(node, g, gx, gy, nodes, to_prev, to_next, heuristic, ptr, dst, weight,
                 hf, hg, hn, hp, hl, best, closed, counters)
     return NO_PATH
+
+
+@kernel
+def walk_path(sx, sy, gx, gy, nodes, parent, last):  # pragma: no cover - compiled
+    """Return the path the search found: start, the nodes back from ``last`` reversed, goal."""
+    count = 0
+    node = last
+    while node >= 0:
+        count += 1
+        node = parent[node]
+    path = np.empty((count + 2, 2))
+    path[0, 0], path[0, 1] = sx, sy
+    node = last
+    for k in range(count, 0, -1):
+        path[k, 0], path[k, 1] = nodes[node, 0], nodes[node, 1]
+        node = parent[node]
+    path[count + 1, 0], path[count + 1, 1] = gx, gy
+    return path
 
 
 def capacity_for(n: int) -> int:

@@ -67,6 +67,7 @@ from typing import TYPE_CHECKING, Any, ClassVar
 import numpy as np
 
 from ..errors import PlanningFailure, PlanningTimeout
+from ..kernels import switch as kernel_switch  # light: numba is imported only when used
 from ..options import NoOptions, ObstacleModel, OptionsBase
 
 if TYPE_CHECKING:
@@ -76,6 +77,10 @@ if TYPE_CHECKING:
 __all__ = [
     "PlanStatus",
     "PlanResult",
+    "plan_result",
+    "success_output",
+    "options_key",
+    "world_path",
     "PlannerOutput",
     "Planner",
     "Capabilities",
@@ -164,6 +169,31 @@ class PlanResult:
         return self.length / self.optimal_length
 
 
+def plan_result(status: PlanStatus, path: np.ndarray, length: float, min_clearance: float,
+                method: str, message: str, stats: dict[str, Any]) -> PlanResult:
+    """Return ``PlanResult(status, path, length, min_clearance, method, message, stats)``.
+
+    The same object, built without the frozen dataclass's per-field ``__setattr__`` calls
+    (the front builds one per query, and they were microseconds of it); every other field
+    takes its default, ``cost`` the length, as :meth:`PlanResult.__post_init__` sets it.
+    """
+    result = object.__new__(PlanResult)
+    result.__dict__.update(status=status, path=path, length=length, min_clearance=min_clearance,
+                           method=method, message=message, stats=stats, optimal_length=None,
+                           cost=length, climb=0.0, descent=0.0)
+    return result
+
+
+def success_output(path: np.ndarray, stats: dict[str, Any]) -> PlannerOutput:
+    """Return ``PlannerOutput(PlanStatus.SUCCESS, path, "", stats)``, built fast.
+
+    As :func:`plan_result` builds a result: the planners return one per query.
+    """
+    out = object.__new__(PlannerOutput)
+    out.__dict__.update(status=PlanStatus.SUCCESS, path=path, message="", stats=stats)
+    return out
+
+
 def path_length(path: np.ndarray) -> float:
     """Return a polyline's length, summed as NumPy sums it (compiled with the kernels on).
 
@@ -177,14 +207,70 @@ def path_length(path: np.ndarray) -> float:
     float
         ``np.hypot(*np.diff(path, axis=0).T).sum()``, bit for bit.
     """
-    from ..kernels import switch  # light; numba is imported by the kernel only
+    if kernel_switch.enabled():
+        compiled = _LAZY.get("polyline_length")
+        if compiled is None:  # imported on first use: it imports numba
+            from ..kernels.detours import polyline_length as compiled
 
-    if switch.enabled():
-        from ..kernels.detours import polyline_length
-
-        return float(polyline_length(np.ascontiguousarray(path, dtype=np.float64)))
+            _LAZY["polyline_length"] = compiled
+        return float(compiled(np.ascontiguousarray(path, dtype=np.float64)))
     legs = np.diff(path, axis=0)
     return float(np.hypot(legs[:, 0], legs[:, 1]).sum())
+
+
+_LAZY: dict[str, Any] = {}
+
+
+def world_path(local: np.ndarray, origin: np.ndarray, first: np.ndarray, last: np.ndarray
+               ) -> tuple[np.ndarray, float]:
+    """Return a local path in world coordinates, its ends set exactly, and its length.
+
+    Parameters
+    ----------
+    local : numpy.ndarray
+        Waypoints, local frame, float64, shape (N, 2), N >= 2.
+    origin : numpy.ndarray
+        The frame's origin.
+    first, last : numpy.ndarray
+        The end points as given (world), written over the converted ends.
+
+    Returns
+    -------
+    world : numpy.ndarray
+        ``local + origin`` with ``world[0], world[-1] = first, last``.
+    length : float
+        :func:`path_length` of ``local``.
+    """
+    if kernel_switch.enabled() and _plain_point(origin) and _plain_point(first) \
+            and _plain_point(last):
+        compiled = _LAZY.get("world_path")
+        if compiled is None:  # imported on first use: it imports numba
+            from ..kernels.detours import world_path as compiled
+
+            _LAZY["world_path"] = compiled
+        world, length = compiled(np.ascontiguousarray(local), origin, first, last)
+        return world, float(length)
+    world = local + origin
+    world[0], world[-1] = first, last
+    return world, path_length(local)
+
+
+def _plain_point(p: np.ndarray) -> bool:
+    return type(p) is np.ndarray and p.dtype == np.float64 and p.shape == (2,)
+
+
+def options_key(method: str, model: ObstacleModel, options: Mapping[str, Any]) -> tuple | None:
+    """Return a key for a method's set of options, or None when a value cannot be a key.
+
+    Each value's type is part of it (1 == True, but only True is a flag).
+    """
+    key = (method, model, tuple(sorted((k, type(v), v) for k, v in options.items()))
+           if options else ())
+    try:
+        hash(key)
+    except TypeError:
+        return None
+    return key
 
 
 def optimal_length_of(exact: PlanResult) -> float | None:

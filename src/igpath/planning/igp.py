@@ -22,8 +22,8 @@ import numpy as np
 
 from ..errors import PlanningFailure, PlanningTimeout
 from ..options import OptionsBase, Safety, option
-from .base import Capabilities, Deadline, Planner, PlannerOutput, PlanStatus
-from .detour_loop import WorkBudget, default_work_limit, detours_between
+from .base import Capabilities, Deadline, Planner, PlannerOutput, success_output
+from .detour_loop import WorkBudget, default_work_limit, detours_and_links
 from .registry import register
 from .simplify import shortcut as shortcut_path
 from .single_obstacle import shorter_side
@@ -94,14 +94,15 @@ class IGPPlanner(Planner):
         budget = WorkBudget(limit)
         stats = {"replans": 0, "leg_rounds": 0}
         try:
-            detours = detours_between(
+            detours, links = detours_and_links(
                 start, goal, obstacles, shorter_side, deadline, budget, self._shift
             )
             if self.replan:
-                inner = self._join(start, detours, goal, 0, budget, deadline, stats)
+                inner = self._join(start, detours, goal, 0, budget, deadline, stats, links)
             else:
-                inner = [p for seg in detours for p in seg]
-            path = np.vstack([start, *inner, goal]) if inner else np.vstack([start, goal])
+                inner = detours
+            # Blocks of waypoints, not rows: one concatenation (vstack of rows cost more).
+            path = np.concatenate([start[None, :], *inner, goal[None, :]])
             if self.replan and self._shift > 0.0:
                 # Step 3 can only find work with the paper's shift, which moves detours off
                 # their covers. Without it every leg is known free already: each link was
@@ -115,34 +116,51 @@ class IGPPlanner(Planner):
         except (PlanningFailure, PlanningTimeout) as exc:
             stats["iterations"] = budget.used
             raise exc.with_stats(stats) from None
-        return PlannerOutput(PlanStatus.SUCCESS, path, "", stats)
+        return success_output(path, stats)
 
     def _replan_link(self, a: np.ndarray, b: np.ndarray, depth: int, budget: WorkBudget,
                      deadline: Deadline, stats: dict) -> list[np.ndarray]:
-        """Waypoints strictly between ``a`` and ``b`` of a sub-plan of the blocked link a–b."""
+        """Waypoints strictly between ``a`` and ``b`` of a sub-plan of the blocked link a–b.
+
+        In blocks (arrays of shape (K, 2)), in order, as :meth:`_join` returns them.
+        """
         if depth > self.max_depth:
             raise PlanningFailure(f"re-planning recursion deeper than {self.max_depth}")
         stats["replans"] += 1
-        detours = detours_between(
+        detours, links = detours_and_links(
             a, b, self.obstacles, shorter_side, deadline, budget, self._shift
         )
-        return self._join(a, detours, b, depth, budget, deadline, stats)
+        return self._join(a, detours, b, depth, budget, deadline, stats, links)
 
     def _join(self, a: np.ndarray, detours: list[np.ndarray], b: np.ndarray, depth: int,
-              budget: WorkBudget, deadline: Deadline, stats: dict) -> list[np.ndarray]:
-        """Join ``a``, the detours and ``b``, re-planning every blocked link between them."""
+              budget: WorkBudget, deadline: Deadline, stats: dict,
+              links: list[bool] | None = None) -> list[np.ndarray]:
+        """Join ``a``, the detours and ``b``, re-planning every blocked link between them.
+
+        ``links``: which links are blocked, when the detour loop has decided it already
+        (:func:`~igpath.planning.detour_loop.detours_and_links`); else tested here.
+        Returns the waypoints strictly between ``a`` and ``b``, in blocks (the detours and
+        the sub-plans, arrays of shape (K, 2)) in order.
+        """
         if not detours:  # the loop found a–b free (exactly, as the link test would)
             return []
+        if links is not None and not any(links):
+            return list(detours)
         pieces = [*detours, b[None, :]]
         ends = np.array([a] + [seg[-1] for seg in detours])
         firsts = np.array([seg[0] for seg in pieces])
-        blocked = self.obstacles.blocked_segments(ends, firsts)
+        if links is None:
+            blocked = self.obstacles.blocked_segments(ends, firsts).tolist()
+            if not any(blocked):
+                return list(detours)
+        else:
+            blocked = links
         out: list[np.ndarray] = []
         for seg, previous, first, is_blocked in zip(pieces, ends, firsts, blocked, strict=True):
             if is_blocked:
                 out.extend(self._replan_link(previous, first, depth + 1, budget, deadline,
                                              stats))
-            out.extend(seg)
+            out.append(seg)
         out.pop()  # that is b itself
         return out
 
@@ -159,8 +177,7 @@ class IGPPlanner(Planner):
             for i in range(len(path) - 1):
                 if i in blocked:
                     sub = self._replan_link(path[i], path[i + 1], 1, budget, deadline, stats)
-                    if sub:
-                        pieces.append(np.array(sub))
+                    pieces.extend(sub)
                 pieces.append(path[i + 1 : i + 2])
             path = np.vstack(pieces)
         raise PlanningFailure(f"legs still blocked after {_LEG_CHECK_ROUNDS} re-planning rounds")

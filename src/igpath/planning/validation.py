@@ -116,17 +116,34 @@ def check_path(
     return _measured(path, start, moving, reference, required_clearance)
 
 
+def _kernels() -> Any:
+    """Return :mod:`igpath.kernels.pathcheck`, imported on first use (it imports numba)."""
+    module = _LAZY.get("pathcheck")
+    if module is None:
+        from ..kernels import pathcheck as module
+
+        _LAZY["pathcheck"] = module
+    return module
+
+
+_LAZY: dict[str, Any] = {}
+
+
 def _check_compiled(path: np.ndarray, start: np.ndarray, goal: np.ndarray,
                     obstacles: ObstacleSet, reference: ObstacleSet, pack: Any,
                     required_clearance: float, origin: np.ndarray | None) -> PathCheck | None:
     """:func:`check_path`'s checks in one compiled call; None when GEOS must check the legs."""
-    from ..kernels import pathcheck as pc
-
+    pc = _kernels()
     start = np.asarray(start, dtype=np.float64)
     goal = np.asarray(goal, dtype=np.float64)
     if start.shape != (2,) or goal.shape != (2,):
         return None  # the general path's comparisons say why
-    code, leg, moving = pc.path_verdict(np.ascontiguousarray(path), start, goal, *pack)
+    path = np.ascontiguousarray(path)
+    shares = None
+    if reference is obstacles:  # the clearance's vertex test in the same call
+        code, leg, moving, shares = pc.path_verdict_vertex(path, start, goal, *pack)
+    else:
+        code, leg, moving = pc.path_verdict(path, start, goal, *pack)
     if code == pc.PATH_UNSURE:
         return None
     if code == pc.PATH_NOT_FINITE:
@@ -137,7 +154,7 @@ def _check_compiled(path: np.ndarray, start: np.ndarray, goal: np.ndarray,
         return PathCheck(False, "path does not end at the goal", math.nan)
     if code == pc.PATH_LEG_BLOCKED:
         return _blocked_leg(path, leg, obstacles, origin)
-    return _measured(path, start, moving, reference, required_clearance)
+    return _measured(path, start, moving, reference, required_clearance, shares)
 
 
 def _blocked_leg(path: np.ndarray, leg: int, obstacles: ObstacleSet,
@@ -156,10 +173,14 @@ def _blocked_leg(path: np.ndarray, leg: int, obstacles: ObstacleSet,
 
 
 def _measured(path: np.ndarray, start: np.ndarray, moving: bool, reference: ObstacleSet,
-              required_clearance: float) -> PathCheck:
-    """Return the verdict on a path with free legs: its clearance against the promise."""
+              required_clearance: float, shares: bool | None = None) -> PathCheck:
+    """Return the verdict on a path with free legs: its clearance against the promise.
+
+    ``shares``: whether a waypoint is a vertex of ``reference``, when the compiled check
+    has found it out already (see :func:`_clearance`).
+    """
     if moving:
-        clearance = _clearance(path, reference)
+        clearance = _clearance(path, reference, shares)
     else:
         clearance = reference.distance(shapely.points(start))
     if required_clearance > 0 and clearance < required_clearance * (1 - CLEARANCE_TOLERANCE):
@@ -168,32 +189,42 @@ def _measured(path: np.ndarray, start: np.ndarray, moving: bool, reference: Obst
             f"clearance {clearance:.6g} is below the promised {required_clearance:.6g}",
             clearance,
         )
-    return PathCheck(True, "", clearance)
+    return _passed(clearance)
 
 
-def _clearance(path: np.ndarray, reference: ObstacleSet) -> float:
+def _passed(clearance: float) -> PathCheck:
+    """Return ``PathCheck(True, "", clearance)``, without the frozen dataclass's setattrs."""
+    verdict = object.__new__(PathCheck)
+    verdict.__dict__.update(ok=True, reason="", min_clearance=clearance,
+                            start_clearance=math.nan, goal_clearance=math.nan)
+    return verdict
+
+
+def _clearance(path: np.ndarray, reference: ObstacleSet, shares: bool | None = None) -> float:
     """GEOS's distance from the polyline ``path`` to the nearest obstacle of ``reference``.
 
     With the kernels on: 0 without asking GEOS when a waypoint is an obstacle vertex (GEOS
-    gives exactly 0 then); else a float64 pass picks the few obstacles that can be nearest
+    gives exactly 0 then; ``shares`` says so when known, else it is looked up); else a
+    float64 pass picks the few obstacles that can be nearest
     (:mod:`igpath.kernels.pathcheck`) and GEOS measures only those: the same value as
     asking GEOS about every obstacle.
     """
     pack = reference.kernel_pack() if len(reference) else None
     if pack is None:
         return reference.distance(shapely.linestrings(path))
-    from ..kernels.pathcheck import nearest_candidates, shares_vertex
-
+    pc = _kernels()
     path = np.ascontiguousarray(path)
-    if shares_vertex(path, pack.xs, pack.ys, pack.offsets, pack.boxes, pack.grid,
-                     pack.cell_start, pack.cell_items):
+    if shares is None:
+        shares = pc.shares_vertex(path, pack.xs, pack.ys, pack.offsets, pack.boxes, pack.grid,
+                                  pack.cell_start, pack.cell_items)
+    if shares:
         return 0.0  # what GEOS gives for geometries sharing a point, without asking it
     line = shapely.linestrings(path)
     if len(reference) > _KERNEL_DISTANCE_UP_TO:
         return reference.distance(line)  # many obstacles: the tree's nearest search pays
-    near = nearest_candidates(path, pack.xs, pack.ys, pack.offsets, pack.boxes)
-    if len(near) == 1:  # the usual case: one GEOS call on one geometry
-        return float(shapely.distance(line, reference.geoms[int(near[0])]))
+    near = pc.nearest_candidates(path, pack.xs, pack.ys, pack.offsets, pack.boxes)
+    if len(near) == 1:  # the usual case: one GEOS call on one geometry (its scalar form)
+        return float(line.distance(reference.geoms[int(near[0])]))
     return float(shapely.distance(line, reference.geoms[near]).min())
 
 

@@ -20,7 +20,7 @@ import shapely
 
 from ..errors import PlanningFailure
 from ..options import ObstacleModel, OptionsBase, option
-from .base import Capabilities, Deadline, Planner, PlannerOutput, PlanStatus
+from .base import Capabilities, Deadline, Planner, PlannerOutput, PlanStatus, success_output
 from .registry import register
 from .visibility import (  # noqa: F401  (re-exported)
     VisibilityGraph,
@@ -152,6 +152,11 @@ class VisibilityGraphPlanner(Planner):
         # Heap pushes one expansion may need: the largest degree, and the goal's link.
         self._room = int(np.diff(self._csr[0]).max(initial=0)) + 2
         self._lists: list[list[tuple]] | None = None
+        # Search states of the compiled query, kept between queries (allocating one costs
+        # more than a small map's search).
+        self._states: list[Any] = []
+        # The search's graph arguments with the pack they were made for (see _search).
+        self._graph_args: tuple[Any, tuple] | None = None
 
     # -- prepare -------------------------------------------------------------------------------
     def _build_csr(self, left: np.ndarray, right: np.ndarray
@@ -201,18 +206,31 @@ class VisibilityGraphPlanner(Planner):
         None when a link check is too close to call for the certified kernel: the Python
         search (:meth:`_python_query`, which asks GEOS) answers then, identically.
         """
-        from ..kernels import vgsearch as vg
-
+        vg = _vgsearch()
         n = len(self.nodes)
-        ptr, dst, weight = self._csr
-        state = vg.SearchState(n, vg.capacity_for(n))
+        try:  # a state left by an earlier query (each query takes its own: threads may share)
+            state = self._states.pop()
+            state.reset()
+        except IndexError:
+            state = vg.SearchState(n, vg.capacity_for(n))
+        try:
+            return self._search(vg, state, start, goal, deadline, pack)
+        finally:
+            self._states.append(state)
+
+    def _search(self, vg: Any, state: Any, start: np.ndarray, goal: np.ndarray,
+                deadline: Deadline, pack: Any) -> PlannerOutput | None:
+        """Run the compiled search in ``state`` (see :meth:`_compiled_query`)."""
+        graph = self._graph_args
+        if graph is None or graph[0] is not pack:  # the graph's arrays and the pack, once
+            graph = self._graph_args = (pack, (self.nodes, self._to_prev, self._to_next,
+                                               *self._csr, *pack))
         sx, sy, gx, gy = float(start[0]), float(start[1]), float(goal[0]), float(goal[1])
         # No time limit: one call. Else a pause before the first expansion and then every
         # _DEADLINE_EVERY expansions, where the Python loop checks the deadline.
         chunk = 1 << 62 if deadline.limit is None else 0
         while True:
-            code = vg.search(sx, sy, gx, gy, self.nodes, self._to_prev, self._to_next, ptr,
-                             dst, weight, *pack, *state.arrays(), chunk, self._room)
+            code = vg.search(sx, sy, gx, gy, *graph[1], *state.arrays(), chunk, self._room)
             if code == vg.PAUSED:
                 deadline.check()
                 chunk = _DEADLINE_EVERY
@@ -220,14 +238,13 @@ class VisibilityGraphPlanner(Planner):
                 state.grow()
             else:
                 break
-        counters = state.counters
-        stats = {"expanded": int(counters[1]), "checks": int(counters[2])}
+        counters = state.counters.tolist()
+        stats = {"expanded": counters[1], "checks": counters[2]}
         if code == vg.STRAIGHT:
-            return PlannerOutput(PlanStatus.SUCCESS, np.vstack([start, goal]), "", stats)
-        if code == vg.FOUND:
-            return PlannerOutput(PlanStatus.SUCCESS,
-                                 self._path(start, goal, state.parent, int(counters[3])), "",
-                                 stats)
+            return success_output(np.array((start, goal), dtype=np.float64), stats)
+        if code == vg.FOUND:  # the path walked back in the kernel: what _path gives
+            path = vg.walk_path(sx, sy, gx, gy, self.nodes, state.parent, counters[3])
+            return success_output(path, stats)
         if code == vg.NO_PATH:
             return PlannerOutput(PlanStatus.NO_PATH, None, _NO_PATH, stats)
         return None  # UNDECIDED
@@ -308,4 +325,17 @@ class VisibilityGraphPlanner(Planner):
         while node >= 0:
             chain.append(node)
             node = int(parent[node])
-        return np.vstack([start, self.nodes[chain[::-1]], goal])
+        return np.concatenate([start[None, :], self.nodes[chain[::-1]], goal[None, :]])
+
+
+def _vgsearch() -> Any:
+    """Return :mod:`igpath.kernels.vgsearch`, imported on first use (it imports numba)."""
+    module = _LAZY.get("vgsearch")
+    if module is None:
+        from ..kernels import vgsearch as module
+
+        _LAZY["vgsearch"] = module
+    return module
+
+
+_LAZY: dict[str, Any] = {}
