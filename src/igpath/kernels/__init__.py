@@ -11,6 +11,6 @@ takes its Shapely/GEOS path.
 
 from __future__ import annotations
 
-from .switch import available, enabled, use
+from .switch import available, enabled, kernel_module, use
 
-__all__ = ["available", "enabled", "use"]
+__all__ = ["available", "enabled", "use", "kernel_module"]

@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import importlib
 import os
 from collections.abc import Iterator
 from contextlib import contextmanager
 from functools import lru_cache
+from types import ModuleType
 
-__all__ = ["available", "enabled", "use"]
+__all__ = ["available", "enabled", "use", "kernel_module"]
 
 _state = {"on": os.environ.get("IGPATH_KERNELS", "1").strip().lower() not in ("0", "false",
                                                                              "no", "off")}
@@ -50,3 +52,19 @@ def use(flag: bool) -> Iterator[None]:
         yield
     finally:
         _state["on"] = before
+
+
+_MODULES: dict[str, ModuleType] = {}
+
+
+def kernel_module(name: str) -> ModuleType:
+    """Return the kernels module ``name`` (``"pathcheck"``, ...), imported on first use.
+
+    The kernel modules import numba, so callers import them only when the kernels run; the
+    per-query cost after the first is one dictionary lookup (an import statement in a hot
+    function costs several times more).
+    """
+    module = _MODULES.get(name)
+    if module is None:
+        module = _MODULES[name] = importlib.import_module(f"{__package__}.{name}")
+    return module

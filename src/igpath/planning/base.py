@@ -208,17 +208,10 @@ def path_length(path: np.ndarray) -> float:
         ``np.hypot(*np.diff(path, axis=0).T).sum()``, bit for bit.
     """
     if kernel_switch.enabled():
-        compiled = _LAZY.get("polyline_length")
-        if compiled is None:  # imported on first use: it imports numba
-            from ..kernels.detours import polyline_length as compiled
-
-            _LAZY["polyline_length"] = compiled
+        compiled = kernel_switch.kernel_module("detours").polyline_length
         return float(compiled(np.ascontiguousarray(path, dtype=np.float64)))
     legs = np.diff(path, axis=0)
     return float(np.hypot(legs[:, 0], legs[:, 1]).sum())
-
-
-_LAZY: dict[str, Any] = {}
 
 
 def world_path(local: np.ndarray, origin: np.ndarray, first: np.ndarray, last: np.ndarray
@@ -243,11 +236,7 @@ def world_path(local: np.ndarray, origin: np.ndarray, first: np.ndarray, last: n
     """
     if kernel_switch.enabled() and _plain_point(origin) and _plain_point(first) \
             and _plain_point(last):
-        compiled = _LAZY.get("world_path")
-        if compiled is None:  # imported on first use: it imports numba
-            from ..kernels.detours import world_path as compiled
-
-            _LAZY["world_path"] = compiled
+        compiled = kernel_switch.kernel_module("detours").world_path
         world, length = compiled(np.ascontiguousarray(local), origin, first, last)
         return world, float(length)
     world = local + origin

@@ -13,6 +13,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import PlanningFailure
+from ..kernels.switch import kernel_module
 from ..obstacles import ObstacleSet
 from .base import Deadline
 from .single_obstacle import Detour, Side, shorter_side, side_detours
@@ -182,11 +183,7 @@ def _compiled_detours(s: np.ndarray, t: np.ndarray, pack: Any, budget: WorkBudge
     query back: the Python loop then decides, or raises the error that says why. The
     compiled loop does not look at the clock; it makes at most ``LOOP_MAX`` detours.
     """
-    kernels = _LAZY.get("detours")
-    if kernels is None:  # imported on first use: it imports numba
-        from ..kernels import detours as kernels
-
-        _LAZY["detours"] = kernels
+    kernels = kernel_module("detours")
     code, points, ends, spent, links = kernels.detour_loop(
         float(s[0]), float(s[1]), float(t[0]), float(t[1]), budget.limit - budget.used, *pack)
     if code != kernels.LOOP_DONE:
@@ -194,9 +191,6 @@ def _compiled_detours(s: np.ndarray, t: np.ndarray, pack: Any, budget: WorkBudge
     budget.used += int(spent)
     bounds = [0, *ends.tolist()]
     return [points[bounds[j]:bounds[j + 1]] for j in range(len(bounds) - 1)], links
-
-
-_LAZY: dict[str, Any] = {}
 
 
 def _exact_links(s: np.ndarray, t: np.ndarray, detours: list[np.ndarray], states: np.ndarray,
@@ -207,11 +201,7 @@ def _exact_links(s: np.ndarray, t: np.ndarray, detours: list[np.ndarray], states
     """
     if not detours:
         return None
-    segments = _LAZY.get("segments")
-    if segments is None:  # loaded already (the kernels ran): only the name is looked up
-        from ..kernels import segments
-
-        _LAZY["segments"] = segments
+    segments = kernel_module("segments")  # loaded already (the kernels ran)
     codes = states.tolist()
     blocked = [code == segments.BLOCKED for code in codes]
     for j, code in enumerate(codes):

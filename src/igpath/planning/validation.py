@@ -9,6 +9,7 @@ from typing import Any
 import numpy as np
 import shapely
 
+from ..kernels.switch import kernel_module
 from ..obstacles import ObstacleSet
 
 __all__ = ["PathCheck", "MarginLegs", "check_path", "CLEARANCE_TOLERANCE"]
@@ -118,15 +119,7 @@ def check_path(
 
 def _kernels() -> Any:
     """Return :mod:`igpath.kernels.pathcheck`, imported on first use (it imports numba)."""
-    module = _LAZY.get("pathcheck")
-    if module is None:
-        from ..kernels import pathcheck as module
-
-        _LAZY["pathcheck"] = module
-    return module
-
-
-_LAZY: dict[str, Any] = {}
+    return kernel_module("pathcheck")
 
 
 def _check_compiled(path: np.ndarray, start: np.ndarray, goal: np.ndarray,

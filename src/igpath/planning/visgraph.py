@@ -19,6 +19,7 @@ import numpy as np
 import shapely
 
 from ..errors import PlanningFailure
+from ..kernels.switch import kernel_module
 from ..options import ObstacleModel, OptionsBase, option
 from .base import Capabilities, Deadline, Planner, PlannerOutput, PlanStatus, success_output
 from .registry import register
@@ -330,12 +331,4 @@ class VisibilityGraphPlanner(Planner):
 
 def _vgsearch() -> Any:
     """Return :mod:`igpath.kernels.vgsearch`, imported on first use (it imports numba)."""
-    module = _LAZY.get("vgsearch")
-    if module is None:
-        from ..kernels import vgsearch as module
-
-        _LAZY["vgsearch"] = module
-    return module
-
-
-_LAZY: dict[str, Any] = {}
+    return kernel_module("vgsearch")
