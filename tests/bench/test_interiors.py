@@ -1,6 +1,7 @@
 """The NumPy interior test against GEOS's exact predicate, on segments that graze."""
 
 import numpy as np
+import pytest
 import shapely
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -61,12 +62,29 @@ def test_the_numpy_interior_test_never_contradicts_geos(seed, frame):
                                    geoms[poly], "T********")
     assert not (free & truth).any()
     assert not (blocked & ~truth).any()
-    assert (free | blocked).mean() > 0.9  # it decides nearly all, or it would be no help
     # The candidates drop only pairs that cannot meet.
     kept = set(zip(*test.candidates(a, b), strict=True))
     dropped = [i for i, pair in enumerate(zip(seg.tolist(), poly.tolist(), strict=True))
                if pair not in kept]
     assert not truth[dropped].any()
+
+
+@pytest.mark.parametrize("scale, offset", [(1.0, (0.0, 0.0)), (1e3, (5e5, 4e6)),
+                                           (1e-3, (0.0, 0.0))])
+def test_the_numpy_test_decides_nearly_all_segments_between_random_points(scale, offset):
+    # Grazing segments are often too close to call (GEOS decides them); segments between
+    # random points, the soak's usual case, are nearly all decided, or it would be no help.
+    decided = []
+    for seed in range(20):
+        rng = np.random.default_rng(seed)
+        rings = _random_convex(rng, 5, scale, offset)
+        lo, hi = np.vstack(rings).min(axis=0), np.vstack(rings).max(axis=0)
+        p, q = lo + rng.uniform(size=(2, 200, 2)) * (hi - lo)
+        seg, poly = np.meshgrid(np.arange(len(p)), np.arange(len(rings)), indexing="ij")
+        free, blocked = ConvexInteriors(rings).verdict(p[seg.ravel()], q[seg.ravel()],
+                                                       poly.ravel())
+        decided.append((free | blocked).mean())
+    assert np.mean(decided) > 0.95
 
 
 def test_a_polygon_that_is_not_strictly_convex_is_left_to_geos():
