@@ -115,3 +115,15 @@ def test_bad_flight_settings_are_refused(kwargs, match):
     settings = {"altitude": 40.0, **kwargs}
     with pytest.raises(InvalidInputError, match=match):
         AirspaceEnvironment(read_zones(EXAMPLE).zones, 30.0, start=START, goal=GOAL, **settings)
+
+
+def test_the_default_band_reaches_the_highest_end():
+    zones = _zones(_volume(50, 120, SQUARE))
+    env = AirspaceEnvironment(zones, 10.0, start=(-0.003, 0.0), goal=(0.007, 0.0), altitude=40,
+                              start_altitude=90, vertical_clearance=5)
+    assert env.selection.band == (0.0, 90.0) and env.selection.decisions[0].avoided
+    res = env.plan()
+    assert res.success and res.altitudes_m[0] == 90.0 and res.altitudes_m[-1] == 40.0
+    with pytest.raises(InvalidInputError, match="start altitude"):
+        AirspaceEnvironment(zones, 10.0, start=(-0.003, 0.0), goal=(0.007, 0.0),
+                            start_altitude=float("nan"))

@@ -412,7 +412,7 @@ def test_for_ends_refuses_a_point_outside_the_prepared_area():
 
 
 @pytest.mark.parametrize("extent, message", [
-    ([(0.0, 0.0, 1.0)], r"extent: expected \(lon, lat\) rows, shape \(N, 2\)"),
+    ([(0.0, 0.0, 1.0)], r"extent point 0: expected a 2-D point \(x, y\), got shape \(3,\)"),
     ([], r"extent: expected \(lon, lat\) rows"),
     ([(0.0, 0.0), (200.0, 0.0)], r"extent point 1: longitude 200"),
     ([(0.0, 0.0), (100.0, 0.0)], r"local projection holds at most 250 km"),
@@ -420,4 +420,25 @@ def test_for_ends_refuses_a_point_outside_the_prepared_area():
 def test_bad_extent_is_named(extent, message):
     sc = _collection([(_square(0.0, 0.0, 0.01), {"name": "A"})], (-0.02, 0.0), (0.02, 0.0))
     with pytest.raises(InvalidInputError, match=message):
+        GeoEnvironment(sc, 10.0, extent=extent)
+
+
+def test_for_ends_refuses_what_the_constructor_refuses_across_the_antimeridian():
+    x0 = 179.99
+    sq = [[[x0, -.002], [x0 + .004, -.002], [x0 + .004, .002], [x0, .002], [x0, -.002]]]
+    sc = _collection([(sq, {})], (179.985, 0.0), (179.998, 0.0))
+    box = [(179.98, -0.01), (179.999, 0.01)]
+    base = GeoEnvironment(sc, 10.0, extent=box)
+    with pytest.raises(InvalidInputError, match="straddles the antimeridian"):
+        GeoEnvironment(sc, 10.0, goal=(-179.9999, 0.0), extent=box)
+    with pytest.raises(InvalidInputError, match=r"goal \(-179.9999, 0\) lies outside the area"):
+        base.for_ends((179.985, 0.0), (-179.9999, 0.0))
+    with pytest.raises(InvalidInputError, match=r"start \(179.97, 0\) lies outside the area"):
+        base.for_ends((179.97, 0.0), (179.998, 0.0))  # near, but outside the prepared box
+
+
+@pytest.mark.parametrize("extent", [[("0.1", "0.2")], [(True, 0.0)]])
+def test_extent_points_are_checked_like_end_points(extent):
+    sc = _collection([(_square(0.0, 0.0, 0.01), {"name": "A"})], (-0.02, 0.0), (0.02, 0.0))
+    with pytest.raises(InvalidInputError, match="extent point 0"):
         GeoEnvironment(sc, 10.0, extent=extent)

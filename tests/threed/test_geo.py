@@ -11,6 +11,7 @@ from pyproj import Geod
 
 from igpath import InvalidInputError
 from igpath.io.geojson import parse_geojson
+from igpath.options import ObstacleModel
 from igpath.threed.geo import GeoEnvironment3D, zone_limits
 
 GEOD = Geod(ellps="WGS84")
@@ -173,3 +174,14 @@ def test_for_ends_shares_the_zones_and_equals_an_environment_for_those_ends(mode
                                                 r"no-fly zone feature 0"):
         base.for_ends((0.004, 0.0), GOAL, start_altitude=20.0)
     assert base.for_ends((0.004, 0.0), GOAL, start_altitude=55.0).plan().success  # above it
+
+
+def test_views_of_a_hull_environment_share_the_exact_model_built_by_one():
+    sc = scenario({"height_m": 40})
+    box = [(-0.004, -0.01), (-0.004, 0.01), (0.012, -0.01), (0.012, 0.01)]
+    base = GeoEnvironment3D(sc, 10.0, start=START, goal=GOAL, altitude=20, extent=box,
+                            model="hull")
+    first = base.for_ends(START, GOAL, start_altitude=20.0, goal_altitude=30.0)
+    assert first.plan(model="polygon").success
+    second = base.for_ends(GOAL, START)
+    assert second.environment(ObstacleModel.POLYGON) is first.environment(ObstacleModel.POLYGON)

@@ -122,7 +122,8 @@ class AirspaceEnvironment(GeoEnvironment3D):
     start_altitude, goal_altitude : float, optional
         One end's own altitude above home, overriding ``altitude``.
     band : (float, float), optional
-        The flight band above home; default from the ground to ``altitude``.
+        The flight band above home; default from the ground to the highest end
+        (``altitude``, unless ``start_altitude`` or ``goal_altitude`` is higher).
     vertical_clearance : float, optional
         β, metres; default the clearance.
     model : {"polygon", "hull"}
@@ -155,7 +156,10 @@ class AirspaceEnvironment(GeoEnvironment3D):
         cruise = as_altitude(altitude, "altitude", allow_inf=False)
         beta = alpha if vertical_clearance is None else as_altitude(
             vertical_clearance, "vertical clearance", allow_inf=False)
-        flight_band = (0.0, cruise) if band is None else band
+        ends = [as_altitude(z, f"{role} altitude", allow_inf=False)
+                for role, z in (("start", start_altitude), ("goal", goal_altitude))
+                if z is not None]
+        flight_band = (0.0, max([cruise, *ends])) if band is None else band
         self.selection = select_zones(zones, at=at, authorised=authorised,
                                       home_amsl_m=home_amsl_m, band=flight_band,
                                       vertical_margin_m=max(beta, 0.0))

@@ -140,6 +140,7 @@ class GeoEnvironment:
         everything = np.concatenate([r for z in self.zones for r in z.rings]
                                     + [np.vstack([self.start, self.goal])]
                                     + [p for _, p in served])
+        self._box = (everything.min(axis=0), everything.max(axis=0))  # lon/lat, for for_ends
         reach = float(self.projection.distance_from_centre(everything).max())
         self._margin_m = max(self.zone_clearance, default=self.clearance) + 1000.0
         self.reach_m = reach + self._margin_m
@@ -164,9 +165,11 @@ class GeoEnvironment:
         """Return this environment for another start and goal, sharing everything prepared.
 
         The projection, the zone models and their planners are shared (a batch prepares
-        them once); the new end points are checked as the constructor checks them. The
-        plans equal those of ``GeoEnvironment(scenario, clearance, start=start, goal=goal,
-        extent=...)`` built with this one's end points and extent.
+        them once); the new end points are checked as the constructor checks them, and must
+        lie in the (lon, lat) box of the zones, this environment's end points and its
+        ``extent``. When this environment's own end points lie in the box of the zones and
+        the extent too (as a batch's first query does), the plans equal those of
+        ``GeoEnvironment(scenario, clearance, start=start, goal=goal, extent=extent)``.
 
         Parameters
         ----------
@@ -180,20 +183,23 @@ class GeoEnvironment:
         Raises
         ------
         InvalidInputError
-            On a bad end point, one inside a zone, or one farther from the projection's
-            centre than this environment was prepared for (give it in ``extent``).
+            On a bad end point, one inside a zone, or one outside the area this environment
+            was prepared for (give it in ``extent``).
         """
         other = object.__new__(type(self))  # subclasses reset their own end state too
         other.__dict__.update(self.__dict__)
         other.start, other.goal = as_lonlat(start, "start"), as_lonlat(goal, "goal")
         ends = np.vstack([other.start, other.goal])
         distances = self.projection.distance_from_centre(ends)
-        far = int(np.argmax(distances))
-        if float(distances[far]) + self._margin_m > self.reach_m:
-            raise InvalidInputError(
-                f"{_end_text(('start', 'goal')[far], ends[far])} lies outside the area this "
-                f"environment was prepared for ({float(distances[far]) / 1000:.1f} km from "
-                "its centre); include it in extent")
+        lo, hi = self._box
+        for k, role in enumerate(("start", "goal")):
+            inside = bool(np.all(ends[k] >= lo) and np.all(ends[k] <= hi))
+            if not inside or float(distances[k]) + self._margin_m > self.reach_m:
+                raise InvalidInputError(
+                    f"{_end_text(role, ends[k])} lies outside the area this environment was "
+                    f"prepared for (the box of its zones, end points and extent; "
+                    f"{float(distances[k]) / 1000:.1f} km from its centre); include it in "
+                    "extent")
         other._model_ends = {}
         other.start_m = self.projection.forward(other.start)
         other.goal_m = self.projection.forward(other.goal)

@@ -413,11 +413,13 @@ def as_lonlat_points(points: Any, what: str) -> np.ndarray:
         If ``points`` is not N >= 1 rows of two numbers, or a point is out of range (the
         message names ``what`` and the row).
     """
-    arr = np.asarray(points, dtype=object)
-    if arr.ndim != 2 or arr.shape[1] != 2 or not len(arr):
-        raise InvalidInputError(f"{what}: expected (lon, lat) rows, shape (N, 2), got shape "
-                                f"{arr.shape}")
-    return np.vstack([as_lonlat(p, f"{what} point {i}") for i, p in enumerate(arr)])
+    try:
+        rows = list(points)
+    except TypeError:
+        raise InvalidInputError(f"{what}: expected (lon, lat) rows, got {points!r}") from None
+    if not rows:
+        raise InvalidInputError(f"{what}: expected (lon, lat) rows, shape (N, 2), got none")
+    return np.vstack([as_lonlat(p, f"{what} point {i}") for i, p in enumerate(rows)])
 
 
 def check_extent(scenario: GeoScenario, extra: Sequence[tuple[str, np.ndarray]] = (), *,

@@ -163,7 +163,9 @@ class GeoEnvironment3D(GeoEnvironment):
         self.env3d = Environment3D(prisms, band=band, clearance=self.env.clearance,
                                    vertical_clearance=self._beta)
         self.env3d.model.labels = self._labels()
-        self._exact: tuple[Environment3D, list[Any], list[float]] | None = None
+        # The exact shapes' model, built on first use; a dict so that every view of this
+        # environment (for_ends) shares it.
+        self._exact: dict[str, tuple[Environment3D, list[Any], list[float]]] = {}
         zs = altitude if start_altitude is None else start_altitude
         zg = altitude if goal_altitude is None else goal_altitude
         self._set_altitudes(zs, zg)
@@ -195,8 +197,6 @@ class GeoEnvironment3D(GeoEnvironment):
             Plans equal to those of an environment built for these ends with this one's
             extent (see :meth:`igpath.io.geoenv.GeoEnvironment.for_ends`).
         """
-        if self.model is ObstacleModel.POLYGON:
-            self._exact_model()  # built here, so that every view shares it
         other = super().for_ends(start, goal)
         assert isinstance(other, GeoEnvironment3D)
         other._set_altitudes(
@@ -216,7 +216,7 @@ class GeoEnvironment3D(GeoEnvironment):
 
     def _exact_model(self) -> tuple[Environment3D, list[Any], list[float]]:
         """Return the exact shapes' 3-D environment, each zone's polygons and edge bulge."""
-        if self._exact is None:
+        if "model" not in self._exact:
             alpha = self.env.clearance
             quad = 2 * self.env.workspace.arc_segments
             prisms, shapes, bulges = [], [[] for _ in self.zones], list(self.zone_bulge)
@@ -244,8 +244,8 @@ class GeoEnvironment3D(GeoEnvironment):
                                 vertical_clearance=self._beta)
             env.model.labels = self._labels()
             geoms = [shapely.union_all(g) for g in shapes]
-            self._exact = (env, geoms, bulges)
-        return self._exact
+            self._exact["model"] = (env, geoms, bulges)
+        return self._exact["model"]
 
     def _labels(self) -> list[str]:
         """Each prism's zone, as messages name it."""
