@@ -132,3 +132,36 @@ def test_a_needle_far_from_the_origin_plans_in_the_polygon_model():
             0.001 * (1 - 1e-6)
         lengths.append(res.length)
     assert lengths[0] == pytest.approx(lengths[1], rel=1e-9)
+
+
+#: A C-shaped wall (scale 1e-3) whose slit, 8.1e-5 wide, closes when grown by 1e-4: GEOS's
+#: mitre join filled the closed-off cavity here (found by the contract suite in CI).
+C_SLIT = [[0.009348672513996747, 0.005813138608064009],
+          [0.014186861391935993, 0.010651327486003254],
+          [0.012447732263607679, 0.012390456614331568],
+          [0.012094178873014404, 0.012036903223738295],
+          [0.013479754610749444, 0.010651327486003254],
+          [0.009348672513996747, 0.006520245389250556],
+          [0.006520245389250556, 0.009348672513996747],
+          [0.010651327486003254, 0.013479754610749444],
+          [0.012036903223738295, 0.012094178873014404],
+          [0.01239045661433157, 0.012447732263607679],
+          [0.010651327486003254, 0.014186861391935993],
+          [0.005813138608064009, 0.009348672513996747]]
+
+
+def test_growth_keeps_the_cavity_a_closing_slit_encloses():
+    wall = shapely.Polygon(C_SLIT)
+    grown = inflate_polygon(wall, 1e-4)
+    inside = shapely.Point(0.01, 0.01)  # 2e-3 from the wall, in the cavity
+    assert not grown.contains(inside)
+    assert shapely.distance(grown.boundary, wall) >= 1e-4
+    exact = wall.buffer(1e-4, quad_segs=64)  # the true offset, nearly: about the same area
+    assert grown.area <= exact.area * 1.05 and not exact.contains(inside)
+
+
+def test_growth_of_an_l_keeps_its_tangent_corners():
+    ell = shapely.Polygon([(0, 0), (2, 0), (2, 1), (1, 1), (1, 2), (0, 2)])
+    grown = inflate_polygon(ell, 0.1)
+    assert len(shapely.get_parts(grown)) == 1
+    assert shapely.get_num_coordinates(grown) == 12  # 11 vertices, closed: not rounded

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 import shapely
@@ -11,6 +13,7 @@ from hypothesis import strategies as st
 from igpath.navmesh.clusters import (
     boundary_distance,
     buffer_by_cluster,
+    grows_no_more,
     keeps_clear,
     union_by_cluster,
 )
@@ -56,3 +59,13 @@ def test_keeps_clear_answers_like_the_whole_boundary_distance(spec, radius, quad
     union = union_by_cluster(as_polys(spec))
     grown = buffer_by_cluster(union, radius, quad_segs)
     assert keeps_clear(grown, union, asked) == (shapely.distance(grown.boundary, union) >= asked)
+
+
+def test_grows_no_more_flags_a_grown_part_that_filled_free_space():
+    ring = shapely.Polygon([(0, 0), (4, 0), (4, 4), (0, 4), (0, 3), (3, 3), (3, 1), (0, 1)])
+    honest = buffer_by_cluster(ring, 0.2, None)
+    assert grows_no_more(honest, ring, 0.2)
+    filled = shapely.box(-0.2, -0.2, 4.2, 4.2)  # the C's opening filled in
+    assert not grows_no_more(filled, ring, 0.2)
+    two = shapely.MultiPolygon([ring, shapely.box(10, 10, 11, 11)])
+    assert grows_no_more(buffer_by_cluster(two, 0.3, 8), two, 0.3 / math.cos(math.pi / 32))

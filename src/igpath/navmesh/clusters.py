@@ -145,3 +145,37 @@ def keeps_clear(grown: shapely.Geometry, inner: shapely.Geometry, distance: floa
         return boundary_distance(grown, inner) >= distance
     rings = shapely.boundary(outer)
     return bool((shapely.distance(rings[own_outer], core[own_core]) >= distance).all())
+
+
+def grows_no_more(grown: shapely.Geometry, inner: shapely.Geometry, radius: float) -> bool:
+    """Return whether no grown part holds more area than growing its inner parts can add.
+
+    Growing a polygon of area A, perimeter L and n vertices by r (any join: mitre, bevel or
+    round, corners within ~1.5 r) gives at most A + L·r + 2·n·r² (overlaps only take area
+    away). A part above that bound has filled space it should have left free: GEOS's mitre
+    join can fill the cavity that growth closes off (a C-shape whose slit closes), where
+    rounded corners keep it as a hole.
+
+    Parameters
+    ----------
+    grown, inner : shapely.Geometry
+        Polygonal; ``grown`` as :func:`buffer_by_cluster` returns it from ``inner``.
+    radius : float
+        The growth (> 0).
+
+    Returns
+    -------
+    bool
+    """
+    outer, core = _parts([grown]), _parts([inner])
+    if len(outer) == 0 or len(core) == 0:
+        return True
+    own_outer, own_core = shapely.STRtree(outer).query(core, predicate="intersects")[::-1]
+    each = (shapely.area(core) + shapely.length(core) * radius
+            + 2.0 * shapely.get_num_coordinates(core) * radius**2)
+    bound = np.zeros(len(outer))
+    # An inner part meets its own grown part only (the grown parts' interiors are disjoint).
+    first = np.full(len(core), -1)
+    first[own_core[::-1]] = own_outer[::-1]
+    np.add.at(bound, first[first >= 0], each[first >= 0])
+    return bool((shapely.area(outer) <= bound * (1 + 1e-9)).all())
