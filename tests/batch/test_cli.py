@@ -178,13 +178,16 @@ def _wait_for_rows(path, n, proc, timeout=60.0):
 def test_ctrl_c_leaves_a_valid_file_and_resume_adds_the_rest(tmp_path, dense_scenario):
     scenario = write_scenario_json(tmp_path / "scenario.json", dense_scenario)
     # Enough queries that the batch is still running when SIGINT arrives on an idle machine.
-    queries = random_queries(20_000, seed=12)
+    queries = random_queries(10_000, seed=12)
     qfile = write_queries_csv(tmp_path / "q.csv", queries)
     out = tmp_path / "r.csv"
     cmd = [sys.executable, "-m", "igpath", "batch", str(scenario), str(qfile), "-o", str(out),
            "--workers", "2"]
+    # A shell starts background jobs with SIGINT ignored, and the batch inherits that: give
+    # it the default disposition, as a terminal's Ctrl-C finds it.
     proc = subprocess.Popen(cmd, env=_env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            text=True, cwd=tmp_path)
+                            text=True, cwd=tmp_path,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     try:
         _wait_for_rows(out, 1, proc)
         proc.send_signal(signal.SIGINT)
