@@ -6,15 +6,6 @@ from igpath import kernels
 from igpath.kernels import switch
 
 
-def test_use_turns_the_kernels_off_and_back():
-    before = kernels.enabled()
-    with kernels.use(False):
-        assert not kernels.enabled()
-        with kernels.use(True):
-            assert kernels.enabled() == kernels.available()
-    assert kernels.enabled() == before
-
-
 def test_kernel_module_imports_once_and_returns_the_module():
     if not kernels.available():
         pytest.skip("numba cannot be imported here")

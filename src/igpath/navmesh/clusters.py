@@ -117,6 +117,19 @@ def boundary_distance(grown: shapely.Geometry, inner: shapely.Geometry) -> float
     return float(near.min())
 
 
+def _own_pairs(grown: shapely.Geometry, inner: shapely.Geometry
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None:
+    """Return the grown parts, the inner parts and the (grown, inner) pairs that meet.
+
+    None when either side has no polygon.
+    """
+    outer, core = _parts([grown]), _parts([inner])
+    if len(outer) == 0 or len(core) == 0:
+        return None
+    own_outer, own_core = shapely.STRtree(outer).query(core, predicate="intersects")[::-1]
+    return outer, core, own_outer, own_core
+
+
 def keeps_clear(grown: shapely.Geometry, inner: shapely.Geometry, distance: float) -> bool:
     """Return whether the boundary of ``grown`` keeps ``distance`` from ``inner``.
 
@@ -137,10 +150,10 @@ def keeps_clear(grown: shapely.Geometry, inner: shapely.Geometry, distance: floa
     -------
     bool
     """
-    outer, core = _parts([grown]), _parts([inner])
-    if len(outer) == 0 or len(core) == 0:
+    pairs = _own_pairs(grown, inner)
+    if pairs is None:
         return True
-    own_outer, own_core = shapely.STRtree(outer).query(core, predicate="intersects")[::-1]
+    outer, core, own_outer, own_core = pairs
     if len(np.unique(own_core)) < len(core):  # an inner part outside every grown one
         return boundary_distance(grown, inner) >= distance
     rings = shapely.boundary(outer)
@@ -167,10 +180,10 @@ def grows_no_more(grown: shapely.Geometry, inner: shapely.Geometry, radius: floa
     -------
     bool
     """
-    outer, core = _parts([grown]), _parts([inner])
-    if len(outer) == 0 or len(core) == 0:
+    pairs = _own_pairs(grown, inner)
+    if pairs is None:
         return True
-    own_outer, own_core = shapely.STRtree(outer).query(core, predicate="intersects")[::-1]
+    outer, core, own_outer, own_core = pairs
     each = (shapely.area(core) + shapely.length(core) * radius
             + 2.0 * shapely.get_num_coordinates(core) * radius**2)
     bound = np.zeros(len(outer))
