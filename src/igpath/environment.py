@@ -279,10 +279,7 @@ class Environment:
             return self._checked[key]
         cls = planner_class(method)
         caps = cls.capabilities
-        if model not in caps.obstacle_models:
-            supported = ", ".join(repr(m.value) for m in caps.obstacle_models)
-            raise InvalidInputError(
-                f"model: method {method!r} supports only {supported}, not {model.value!r}")
+        cls.check_model(model)
         if caps.needs_bounds and self.workspace.bounds is None:
             raise InvalidInputError(f"bounds: method {method!r} needs the flight area's bounds")
         checked = cls, cls.parse_options(options)

@@ -6,6 +6,7 @@ import matplotlib
 import numpy as np
 import pytest
 import shapely
+from _zones import zone_collection
 from pyproj import Geod
 
 from igpath import InvalidInputError
@@ -110,13 +111,7 @@ def _square(lon, lat, half_deg):
              [lon - half_deg, lat - half_deg / 2]]]
 
 
-def _collection(zones, start, goal):
-    feats = [{"type": "Feature", "properties": props,
-              "geometry": {"type": "Polygon", "coordinates": coords}} for coords, props in zones]
-    feats += [{"type": "Feature", "properties": {"role": role},
-               "geometry": {"type": "Point", "coordinates": list(p)}}
-              for role, p in (("start", start), ("goal", goal))]
-    return parse_geojson({"type": "FeatureCollection", "features": feats})
+_collection = zone_collection
 
 
 def _strip(west, east, lat, half_lat):

@@ -3,23 +3,18 @@
 import numpy as np
 import pytest
 import shapely
+from _zones import zone_collection
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from igpath import InvalidInputError, ObstacleModel
 from igpath.io.geoenv import GeoEnvironment
-from igpath.io.geojson import parse_geojson
 
 POLY, HULL = ObstacleModel.POLYGON, ObstacleModel.HULL
 
 
 def _scenario(zones, start=(-0.03, 0.0), goal=(0.03, 0.0)):
-    feats = [{"type": "Feature", "properties": props,
-              "geometry": {"type": "Polygon", "coordinates": coords}} for coords, props in zones]
-    feats += [{"type": "Feature", "properties": {"role": role},
-               "geometry": {"type": "Point", "coordinates": list(p)}}
-              for role, p in (("start", start), ("goal", goal))]
-    return parse_geojson({"type": "FeatureCollection", "features": feats})
+    return zone_collection(zones, start, goal)
 
 
 def _closed(points):

@@ -241,3 +241,12 @@ def test_success_output_builds_what_the_constructor_builds():
     for f in dataclasses.fields(PlannerOutput):
         assert getattr(fast, f.name) is getattr(slow, f.name) or (
             getattr(fast, f.name) == getattr(slow, f.name)), f.name
+
+
+def test_check_model_names_the_models_a_planner_supports():
+    from igpath.planning.registry import planner_class
+
+    planner_class("visgraph").check_model(ObstacleModel.POLYGON)  # supported: no error
+    with pytest.raises(InvalidInputError,
+                       match=r"model: method 'igp' supports only 'hull', not 'polygon'"):
+        planner_class("igp").check_model(ObstacleModel.POLYGON)

@@ -262,12 +262,9 @@ def geo_recipe(zones: Any, method: str | None, settings: PlanSettings,
     plain = {k: v for k, v in options.items() if k not in _COSTS}
     chosen = method or (LAYERED if geozones else "polyanya")
     if chosen != LAYERED:  # a 2-D method's options are checked now (3-D ones by for_table)
-        supported = planner_class(chosen).capabilities.obstacle_models
-        if settings.model is not None and \
-                convert_field(QueryOptions, "model", settings.model) not in supported:
-            raise InvalidInputError(f"model: method {chosen!r} supports only "
-                                    f"{', '.join(repr(m.value) for m in supported)}, "
-                                    f"not {settings.model!r}")
+        if settings.model is not None:
+            planner_class(chosen).check_model(convert_field(QueryOptions, "model",
+                                                            settings.model))
         planner_class(chosen).parse_options(plain)
     settings = replace(settings, method=chosen, options=tuple(sorted(options.items())))
     return GeoRecipe(zones, float(value), settings, space=space, method_given=method is not None)

@@ -66,7 +66,7 @@ from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
 
-from ..errors import PlanningFailure, PlanningTimeout
+from ..errors import InvalidInputError, PlanningFailure, PlanningTimeout
 from ..kernels import switch as kernel_switch  # light: numba is imported only when used
 from ..options import NoOptions, ObstacleModel, OptionsBase
 
@@ -398,6 +398,14 @@ class Planner(ABC):
     def option_names(cls) -> list[str]:
         """Return the option names, in declaration order."""
         return cls.Options.names()
+
+    @classmethod
+    def check_model(cls, model: ObstacleModel) -> None:
+        """Raise InvalidInputError unless the planner plans around ``model``'s obstacles."""
+        if model not in cls.capabilities.obstacle_models:
+            supported = ", ".join(repr(m.value) for m in cls.capabilities.obstacle_models)
+            raise InvalidInputError(f"model: method {cls.name!r} supports only {supported}, "
+                                    f"not {model.value!r}")
 
     @classmethod
     def parse_options(cls, options: Mapping[str, Any]) -> OptionsBase:

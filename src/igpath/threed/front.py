@@ -185,10 +185,7 @@ class Environment3D:
             return chosen, costs, self.layered_planner(chosen, **options)
         cls = planner_class(method)
         cls.parse_options(options)
-        if chosen not in cls.capabilities.obstacle_models:
-            supported = ", ".join(repr(m.value) for m in cls.capabilities.obstacle_models)
-            raise InvalidInputError(f"model: method {method!r} supports only {supported}, "
-                                    f"not {chosen.value!r}")
+        cls.check_model(chosen)
         return chosen, costs, None
 
     def plan(self, start: Any, goal: Any, method: str = LAYERED, *, climb_cost: float = 1.0,
