@@ -6,24 +6,24 @@ goal, no leg enters an obstacle's interior and every leg keeps the clearance. A 
 tolerance scaled to the coordinates absorbs the rounding of the local→world frame shift.
 Only the leg/obstacle pairs an STRtree finds within reach are measured.
 
-``shortest_free_length`` is a brute-force visibility-graph oracle (all vertex pairs,
-Dijkstra): the length of the shortest path around a set of disjoint polygons, or ``inf``
-when none exists. It tells whether a path exists, so a planner's FAILED can be counted
-against queries that were solvable. ``path_exists`` answers the same question for the
-``polygon`` model (concave obstacles, holes, enclosed goals) from the free space's connected
-components, in plain Shapely on the raw polygons.
+``shortest_free_length`` and :class:`VisibilityOracle` (:mod:`igpath.bench.visibility`,
+re-exported here) are a brute-force visibility-graph oracle: the length of the shortest path
+around a set of disjoint polygons, or ``inf`` when none exists, and whether a path exists at
+all, so a planner's FAILED can be counted against queries that were solvable.
+``path_exists`` answers the same question for the ``polygon`` model (concave obstacles,
+holes, enclosed goals) from the free space's connected components, in plain Shapely on the
+raw polygons.
 """
 
 from __future__ import annotations
 
-import heapq
 import math
 from collections.abc import Sequence
 
 import numpy as np
 import shapely
 
-from .interiors import ConvexInteriors
+from .visibility import VisibilityOracle, shortest_free_length
 
 __all__ = ["tolerance", "Reference", "check_path", "check_paths", "shortest_free_length",
            "rejection_is_justified", "VisibilityOracle", "path_exists"]
@@ -224,196 +224,6 @@ def rejection_is_justified(point: np.ndarray, reference: Reference, clearance: f
         if clearance > 0 and poly.distance(p) < 1.09 * clearance + tol:
             return True
     return any(shapely.Polygon(c).buffer(tol).contains(p) for c in merged_covers)
-
-
-class VisibilityOracle:
-    """Brute-force visibility graph around disjoint convex polygons, built once, queried often.
-
-    Candidate edges are all vertex pairs that are tangent to their polygons at both ends
-    (a shortest path only ever leaves a convex polygon along a tangent); a near-degenerate
-    tangent test keeps the pair, so the filter can only add candidates, never lose one.
-    Every candidate is then tested for meeting a polygon's interior: in NumPy where a margin
-    far above the rounding decides it (:class:`~igpath.bench.interiors.ConvexInteriors`),
-    else with Shapely's exact DE-9IM predicate. A query adds the start and the goal and
-    runs A* (straight-line heuristic); :meth:`shortest_many` decides many queries' legs in
-    one batch.
-
-    Parameters
-    ----------
-    polygons : sequence of numpy.ndarray
-        Pairwise disjoint convex polygons, counter-clockwise.
-    """
-
-    def __init__(self, polygons: Sequence[np.ndarray]) -> None:
-        polygons = [np.asarray(p, dtype=np.float64) for p in polygons]
-        self.nodes = np.vstack(polygons) if polygons else np.empty((0, 2))
-        sizes = np.array([len(p) for p in polygons], dtype=np.intp)
-        first = np.repeat(np.cumsum(sizes) - sizes, sizes)
-        local = np.arange(len(self.nodes)) - first
-        size = np.repeat(sizes, sizes)
-        self._prev = first + (local - 1) % np.maximum(size, 1)
-        self._next = first + (local + 1) % np.maximum(size, 1)
-        self.geoms = np.array([shapely.Polygon(p) for p in polygons], dtype=object)
-        self.tree = shapely.STRtree(self.geoms) if len(self.geoms) else None
-        self._interiors = ConvexInteriors(polygons)
-        if len(self.geoms):
-            shapely.prepare(self.geoms)
-        n = len(self.nodes)
-        ii, jj = np.triu_indices(n, k=1)
-        keep = self._tangent(ii, self.nodes[jj]) & self._tangent(jj, self.nodes[ii])
-        ii, jj = ii[keep], jj[keep]
-        free = self._free(self.nodes[ii], self.nodes[jj])
-        ii, jj = ii[free], jj[free]
-        w = np.hypot(*(self.nodes[jj] - self.nodes[ii]).T)
-        self.adjacency: list[list[tuple[int, float]]] = [[] for _ in range(n)]
-        for a, b, d in zip(ii.tolist(), jj.tolist(), w.tolist(), strict=True):
-            self.adjacency[a].append((b, d))
-            self.adjacency[b].append((a, d))
-
-    def _tangent(self, at: np.ndarray, other: np.ndarray) -> np.ndarray:
-        """Whether the line from vertex ``at`` to ``other`` has both neighbours on one side."""
-        u = self.nodes[at]
-        w = other - u
-        p, q = self.nodes[self._prev[at]] - u, self.nodes[self._next[at]] - u
-        s1 = w[:, 0] * p[:, 1] - w[:, 1] * p[:, 0]
-        s2 = w[:, 0] * q[:, 1] - w[:, 1] * q[:, 0]
-        scale = np.hypot(*w.T) * np.maximum(np.hypot(*p.T), np.hypot(*q.T))
-        slack = 1e-9 * scale * scale
-        return s1 * s2 >= -slack
-
-    def _free(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-        """Whether each segment ``a[i]``–``b[i]`` enters no polygon's interior.
-
-        Pairs that may meet are decided by :class:`~igpath.bench.interiors.ConvexInteriors`
-        where it is certain, the rest by Shapely's exact DE-9IM (interiors meet:
-        ``T********``).
-        """
-        free = np.ones(len(a), dtype=bool)
-        if self.tree is None or len(a) == 0:
-            return free
-        seg, poly = self._interiors.candidates(a, b)
-        if len(seg) == 0:
-            return free
-        same = np.all(a[seg] == b[seg], axis=1)
-        known_free = np.zeros(len(seg), dtype=bool)
-        known_blocked = np.zeros(len(seg), dtype=bool)
-        real = ~same
-        if real.any():
-            known_free[real], known_blocked[real] = self._interiors.verdict(
-                a[seg[real]], b[seg[real]], poly[real])
-        ask = ~(known_free | known_blocked)
-        blocked = known_blocked
-        if ask.any():
-            sa, sb, sp = a[seg[ask]], b[seg[ask]], poly[ask]
-            lines = np.empty(len(sa), dtype=object)
-            pts = np.all(sa == sb, axis=1)
-            if (~pts).any():
-                lines[~pts] = shapely.linestrings(np.stack([sa[~pts], sb[~pts]], axis=1))
-            if pts.any():
-                lines[pts] = shapely.points(sa[pts])
-            blocked = blocked.copy()
-            blocked[ask] = shapely.relate_pattern(self.geoms[sp], lines, "T********")
-        free[np.unique(seg[blocked])] = False
-        return free
-
-    def _visible_from(self, points: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
-        """For each point, the vertices it sees along a tangent, and their distances.
-
-        All points' candidate legs are decided in one :meth:`_free` call.
-        """
-        n = len(self.nodes)
-        if n == 0:
-            return [(np.empty(0, dtype=np.intp), np.empty(0)) for _ in points]
-        idx = np.arange(n)
-        owner = np.repeat(np.arange(len(points)), n)
-        node = np.tile(idx, len(points))
-        src = points[owner]
-        keep = self._tangent(node, src)
-        owner, node, src = owner[keep], node[keep], src[keep]
-        keep = self._free(src, self.nodes[node])
-        owner, node, src = owner[keep], node[keep], src[keep]
-        dist = np.hypot(*(self.nodes[node] - src).T)
-        cut = np.searchsorted(owner, np.arange(len(points) + 1))
-        return [(node[cut[k]:cut[k + 1]], dist[cut[k]:cut[k + 1]]) for k in range(len(points))]
-
-    def shortest(self, start: np.ndarray, goal: np.ndarray) -> float:
-        """Length of the shortest start→goal path entering no polygon (inf if none)."""
-        return float(self.shortest_many(np.asarray(start, float)[None, :],
-                                        np.asarray(goal, float)[None, :])[0])
-
-    def shortest_many(self, starts: np.ndarray, goals: np.ndarray) -> np.ndarray:
-        """:meth:`shortest` for many queries, their legs decided in two batched calls.
-
-        Parameters
-        ----------
-        starts, goals : numpy.ndarray
-            Shape (Q, 2).
-
-        Returns
-        -------
-        numpy.ndarray
-            Shape (Q,): each query's shortest length (inf where none).
-        """
-        starts = np.asarray(starts, np.float64).reshape(-1, 2)
-        goals = np.asarray(goals, np.float64).reshape(-1, 2)
-        out = np.full(len(starts), math.inf)
-        same = np.all(starts == goals, axis=1)
-        out[same] = 0.0
-        todo = np.flatnonzero(~same)
-        direct = self._free(starts[todo], goals[todo])
-        out[todo[direct]] = np.hypot(*(goals[todo[direct]] - starts[todo[direct]]).T)
-        todo = todo[~direct]
-        if len(todo) == 0:
-            return out
-        seen = self._visible_from(np.vstack([starts[todo], goals[todo]]))
-        for k, q in enumerate(todo.tolist()):
-            out[q] = self._search(seen[k], seen[len(todo) + k], goals[q])
-        return out
-
-    def _search(self, from_start: tuple[np.ndarray, np.ndarray],
-                to_goal: tuple[np.ndarray, np.ndarray], goal: np.ndarray) -> float:
-        """Shortest start → vertices → goal length, given the start's and goal's legs.
-
-        A* with the straight-line distance to the goal (every leg is a straight segment, so
-        it never overestimates): the search stops once no open entry can beat the best.
-        """
-        last = dict(zip(to_goal[0].tolist(), to_goal[1].tolist(), strict=True))
-        h = np.hypot(*(self.nodes - goal).T).tolist()
-        dist: dict[int, float] = {}
-        heap = [(d + h[v], d, v) for v, d in zip(from_start[0].tolist(),
-                                                 from_start[1].tolist(), strict=True)]
-        heapq.heapify(heap)
-        best = math.inf
-        adjacency = self.adjacency
-        while heap:
-            f, d, u = heapq.heappop(heap)
-            if f >= best:
-                break
-            if u in dist:
-                continue
-            dist[u] = d
-            if u in last and d + last[u] < best:
-                best = d + last[u]
-            for v, w in adjacency[u]:
-                if v not in dist:
-                    heapq.heappush(heap, (d + w + h[v], d + w, v))
-        return best
-
-
-def shortest_free_length(start: np.ndarray, goal: np.ndarray,
-                         polygons: Sequence[np.ndarray]) -> float:
-    """Length of the shortest start→goal path that enters no polygon's interior (inf if none).
-
-    A one-off :class:`VisibilityOracle` query.
-
-    Parameters
-    ----------
-    start, goal : numpy.ndarray
-        Shape (2,), outside every polygon's interior.
-    polygons : sequence of numpy.ndarray
-        Pairwise disjoint polygons.
-    """
-    return VisibilityOracle(polygons).shortest(start, goal)
 
 
 def path_exists(start: np.ndarray, goal: np.ndarray, obstacles: Sequence[np.ndarray],

@@ -193,9 +193,8 @@ def _scenario(index: int, seed: int, per: int, methods: Sequence[str], time_limi
     if use_oracle and pairs:
         # Every query's answer in one batch: the oracle decides all their legs together.
         oracle = VisibilityOracle(env.planning_obstacles().vertices)
-        lengths = oracle.shortest_many(np.array([env.to_local(s) for s, _ in pairs]),
-                                       np.array([env.to_local(g) for _, g in pairs]))
-        solvable = np.isfinite(lengths).tolist()
+        solvable = oracle.solvable_many(np.array([env.to_local(s) for s, _ in pairs]),
+                                        np.array([env.to_local(g) for _, g in pairs])).tolist()
         tally.solvable += sum(solvable)
         tally.unsolvable += len(solvable) - sum(solvable)
     to_check: list[tuple[np.ndarray, np.ndarray, np.ndarray, str, bool | None]] = []
