@@ -101,7 +101,7 @@ def test_no_path_is_the_same_with_and_without_the_kernel():
     _same(compiled, python)
 
 
-def test_a_heap_that_must_grow_gives_the_same_search():
+def test_a_queue_that_must_grow_gives_the_same_search():
     env = igpath.Environment(random_obstacles(40.0, 30, 5), clearance=0.0,
                              bounds=[-1, -1, 41, 41])
     planner = env.planner("astar", resolution=0.25)
@@ -109,9 +109,30 @@ def test_a_heap_that_must_grow_gives_the_same_search():
     _ = planner.query(start, goal, Deadline(None))  # builds the kernel's state
     planner._kstate = gridsearch.GridState(len(planner._padded), capacity=16)
     compiled, python = _answers(planner, start, goal)
-    assert len(planner._kstate.heap) > 16  # it did grow
+    assert len(planner._kstate.stack) > 18 and len(planner._kstate.pool) > 18  # it did grow
     _same(compiled, python)
     assert compiled.stats["expanded"] > 100
+
+
+@pytest.mark.parametrize("window", [1e-3, 1e6])
+def test_any_bucket_width_gives_the_same_search(monkeypatch, window):
+    # 1e-3 cells: entries fall beyond the buckets' window and the Python search answers;
+    # 1e6 cells: every entry shares one bucket and most go through the side heap.
+    env = igpath.Environment(random_obstacles(30.0, 25, 9), clearance=0.25,
+                             bounds=[-1, -1, 31, 31])
+    planner = env.planner("astar", resolution=0.5)
+    points = _free_points(env, np.random.default_rng(4), 6, 0, 30)
+    legs = list(zip(points[:-1], points[1:], strict=True))
+    before = [planner.query(a, b, Deadline(None)) for a, b in legs]
+    monkeypatch.setattr(gridsearch, "WINDOW", window)
+    wide = []
+    real_search = astar._search
+    monkeypatch.setattr(astar, "_search", lambda *a: wide.append(1) or real_search(*a))
+    for (a, b), was in zip(legs, before, strict=True):
+        compiled, python = _answers(planner, a, b)
+        _same(compiled, python)
+        _same(compiled, was)
+    assert (len(wide) > len(before)) is (window < 1)  # the fallback ran only when narrow
 
 
 def test_the_deadline_stops_the_compiled_search_and_leaves_no_state():
@@ -141,7 +162,7 @@ def test_the_deadline_stops_the_compiled_search_and_leaves_no_state():
     assert deadline.calls == 2
     state = planner._kstate
     assert not state.closed.any() and np.isinf(state.g).all() and (state.parent == -1).all()
-    assert not state.counters.any()
+    assert not state.counters.any() and (state.head == -1).all() and not state.count.any()
     res = env.plan((5.5, 100.5), (15.5, 100.5), "astar", time_limit=1e-6)
     assert res.status is igpath.PlanStatus.TIMEOUT
     compiled, python = _answers(planner, start, goal)

@@ -271,7 +271,7 @@ class AStarPlanner(Planner):
 
     def _compiled_search(self, width: int, sources: list[tuple[int, float]],
                          targets: list[tuple[int, float]], deadline: Deadline,
-                         stats: dict) -> np.ndarray | None:
+                         stats: dict) -> np.ndarray | list[int] | None:
         """:func:`_search` compiled (:mod:`igpath.kernels.gridsearch`): the same cells."""
         from ..kernels import gridsearch as gs
 
@@ -286,10 +286,12 @@ class AStarPlanner(Planner):
         tgt_extra = np.array([d for _, d in targets], dtype=np.float64)
         # The Python loop checks the deadline every 1024 expansions; so does this one.
         chunk = 1 << 62 if deadline.limit is None else 1024
+        inv_delta = gs.BUCKETS / (gs.WINDOW * res)
         try:
             while True:
                 code = gs.search(self._padded, width, src, src_cost, tgt, tgt_extra, res,
-                                 res * _SQRT2, (_SQRT2 - 2.0) * res, *state.arrays(), chunk)
+                                 res * _SQRT2, (_SQRT2 - 2.0) * res, inv_delta,
+                                 *state.arrays(), chunk)
                 if code == gs.PAUSED:
                     deadline.check()
                 elif code == gs.GROW:
@@ -297,6 +299,10 @@ class AStarPlanner(Planner):
                 else:
                     break
             stats["expanded"] = state.expanded
+            if code == gs.WIDE:  # an f beyond the buckets' window (not seen): the reference
+                assert self._flat is not None and self._closed is not None
+                return _search(self._flat, self._closed, width, sources, dict(targets), res,
+                               deadline, stats)
             return state.route() if code == gs.FOUND else None
         finally:
             gs.clear(*state.arrays())
