@@ -120,9 +120,14 @@ class GridState:
         """Cells expanded so far in this query."""
         return int(self.counters[_EXPANDED])
 
+    @property
+    def goal_cell(self) -> int:
+        """The last cell of the route, after :data:`FOUND` (its ``parent`` links lead back)."""
+        return int(self.counters[_GOAL_PARENT])
+
     def route(self) -> np.ndarray:
         """Return the cells from a source to the goal's cell, after :data:`FOUND`."""
-        return _route(self.parent, int(self.counters[_GOAL_PARENT]))
+        return _route(self.parent, self.goal_cell)
 
 
 @kernel

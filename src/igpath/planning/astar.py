@@ -252,28 +252,29 @@ class AStarPlanner(Planner):
         targets = self._free_cells(grid, goal, "goal", width, stats)
         assert self._closed is not None
         if kernels.enabled() and len(flat) <= KERNEL_CELLS:
-            found = self._compiled_search(width, sources, targets, deadline, stats)
+            found = self._compiled_search(width, sources, targets, deadline, stats, start,
+                                          goal)
         else:
-            found = _search(flat, self._closed, width, sources, dict(targets), self.resolution,
-                            deadline, stats)
+            cells = _search(flat, self._closed, width, sources, dict(targets),
+                            self.resolution, deadline, stats)
+            found = None if cells is None else _waypoints(grid, cells, width, start, goal)
         if found is None:
             free = rows * cols - stats["blocked"]
             return PlannerOutput(
                 PlanStatus.NO_PATH, None,
                 f"no path on the {cols}x{rows} grid at resolution {self.resolution:g} "
                 f"({stats['expanded']} of {free} free cells reachable from the start)", stats)
-        cells = np.asarray(found, dtype=np.int64)
-        r_idx, c_idx = np.divmod(cells, width)
-        centres = grid.centres(r_idx - 1, c_idx - 1)
-        path = drop_collinear(np.vstack([start, centres, goal]))
-        stats["grid_waypoints"] = len(cells)
+        path, stats["grid_waypoints"] = found
         return PlannerOutput(PlanStatus.SUCCESS, path, "", stats)
 
     def _compiled_search(self, width: int, sources: list[tuple[int, float]],
-                         targets: list[tuple[int, float]], deadline: Deadline,
-                         stats: dict) -> np.ndarray | list[int] | None:
-        """:func:`_search` compiled (:mod:`igpath.kernels.gridsearch`): the same cells."""
-        from ..kernels import gridsearch as gs
+                         targets: list[tuple[int, float]], deadline: Deadline, stats: dict,
+                         start: np.ndarray, goal: np.ndarray) -> tuple[np.ndarray, int] | None:
+        """:func:`_search` and :func:`_waypoints` compiled: the same cells, the same path.
+
+        See :mod:`igpath.kernels.gridsearch` and :mod:`igpath.kernels.gridpath`.
+        """
+        gs = kernels.kernel_module("gridsearch")
 
         assert self._padded is not None
         if self._kstate is None:
@@ -299,11 +300,18 @@ class AStarPlanner(Planner):
                 else:
                     break
             stats["expanded"] = state.expanded
+            grid = self._grid
+            assert grid is not None
             if code == gs.WIDE:  # an f beyond the buckets' window (not seen): the reference
                 assert self._flat is not None and self._closed is not None
-                return _search(self._flat, self._closed, width, sources, dict(targets), res,
-                               deadline, stats)
-            return state.route() if code == gs.FOUND else None
+                cells = _search(self._flat, self._closed, width, sources, dict(targets), res,
+                                deadline, stats)
+                return None if cells is None else _waypoints(grid, cells, width, start, goal)
+            if code != gs.FOUND:
+                return None
+            return kernels.kernel_module("gridpath").grid_path(
+                state.parent, state.goal_cell, width, float(grid.origin[0]),
+                float(grid.origin[1]), res, start, goal)
         finally:
             gs.clear(*state.arrays())
 
@@ -397,6 +405,15 @@ def _search(flat: bytearray, closed: bytearray, width: int, sources: list[tuple[
             closed[i] = 0
     stats["expanded"] = expanded
     return None if goal_parent < 0 else _walk_back(parent, goal_parent)
+
+
+def _waypoints(grid: OccupancyGrid, cells: list[int], width: int, start: np.ndarray,
+               goal: np.ndarray) -> tuple[np.ndarray, int]:
+    """Return the path start → the cells' centres → goal, cleaned, and the cell count."""
+    found = np.asarray(cells, dtype=np.int64)
+    r_idx, c_idx = np.divmod(found, width)
+    centres = grid.centres(r_idx - 1, c_idx - 1)
+    return drop_collinear(np.vstack([start, centres, goal])), len(found)
 
 
 def _seed(sources: list[tuple[int, float]], h: Callable[[int], float]
