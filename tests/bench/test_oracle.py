@@ -208,3 +208,24 @@ def test_the_visibility_oracle_agrees_with_all_pairs_brute_force(seed):
     for s, g, length in zip(starts, goals, many, strict=True):
         assert length == pytest.approx(_brute_shortest(s, g, kept), rel=1e-12)
         assert oracle.shortest(s, g) == length
+
+
+def test_check_paths_describes_odd_paths_among_usual_ones():
+    ref = Reference([SQUARE])
+    good = np.array([[0.0, 5.0], [6.0, 5.0]])
+    through = np.array([[0.0, 0.0], [6.0, 0.0]])
+    paths = [good, np.array([[0.0, 5.0]]), np.array([1.0, 2.0, 3.0]), good, good, through,
+             good.astype(np.int64)]
+    starts = [good[0], good[0], good[0], [0.0, 5.0], np.array([0.0, 5.0, 0.0]), through[0],
+              np.array([0, 5])]
+    goals = [good[-1], good[-1], good[-1], good[-1], good[-1], through[-1], good[-1]]
+    verdicts = check_paths(paths, starts, goals, ref, 0.0)
+    assert verdicts[0] is None and verdicts[3] is None and verdicts[6] is None
+    assert verdicts[1] == "path has shape (1, 2)"
+    assert verdicts[2] == "path has shape (3,)"
+    assert verdicts[4].startswith("path begins at [0.0, 5.0], not at the start")
+    assert verdicts[5].startswith("leg 0 [0.0, 0.0] -> [6.0, 0.0] enters obstacle 0")
+    assert verdicts == [check_path(p, a, b, ref, 0.0)
+                        for p, a, b in zip(paths, starts, goals, strict=True)]
+    with pytest.raises(ValueError, match="differ in number"):
+        check_paths(paths, starts[:-1], goals, ref, 0.0)

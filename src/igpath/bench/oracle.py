@@ -110,6 +110,9 @@ def check_paths(paths: Sequence[np.ndarray], starts: Sequence[np.ndarray],
                 excused: tuple[int, int] = (0, 0)) -> list[str | None]:
     """:func:`check_path` for many paths at once: the same verdicts, fewer GEOS calls.
 
+    The paths are stacked and judged together (end points, tolerances, the legs' distances
+    and core tests in one call each); only a breach is described path by path.
+
     Parameters
     ----------
     paths, starts, goals : sequences of numpy.ndarray
@@ -122,20 +125,27 @@ def check_paths(paths: Sequence[np.ndarray], starts: Sequence[np.ndarray],
     list of str or None
         Per path, what :func:`check_path` returns.
     """
-    out: list[str | None] = []
-    todo = []
-    for i, (path, start, goal) in enumerate(zip(paths, starts, goals, strict=True)):
-        path = np.asarray(path, dtype=np.float64)
-        out.append(_ends_breach(path, np.asarray(start), np.asarray(goal)))
-        if out[-1] is None and len(reference.polys):
-            todo.append((i, path, tolerance(path, start, goal)))
-    if not todo:
+    arrays = [np.asarray(p, dtype=np.float64) for p in paths]
+    starts = [np.asarray(a) for a in starts]
+    goals = [np.asarray(b) for b in goals]
+    if not len(arrays) == len(starts) == len(goals):
+        raise ValueError("check_paths: paths, starts and goals differ in number")
+    out: list[str | None] = [None] * len(arrays)
+    todo = _ends_all_right(arrays, starts, goals, out)
+    if not todo or not len(reference.polys):
         return out
-    legs = _legs(np.vstack([p for _, p, _ in todo]), [len(p) for _, p, _ in todo])
-    sizes = np.array([len(p) - 1 for _, p, _ in todo])
+    chosen = [arrays[i] for i in todo]
+    points = np.vstack(chosen)
+    lengths = np.array([len(p) for p in chosen])
+    sizes = lengths - 1
     first = np.cumsum(sizes) - sizes
     owner = np.repeat(np.arange(len(todo)), sizes)
-    tol = np.maximum(reference.tol, np.array([t for _, _, t in todo]))
+    legs = _legs(points, lengths)
+    # tolerance(path, start, goal) for every path at once (the same maxima, so the same).
+    row_max = np.maximum.reduceat(np.abs(points).max(axis=1), np.cumsum(lengths) - lengths)
+    ends_max = np.maximum(np.abs(np.array([starts[i] for i in todo], dtype=np.float64)),
+                          np.abs(np.array([goals[i] for i in todo], dtype=np.float64))).max(1)
+    tol = np.maximum(reference.tol, 1e3 * _EPS * np.maximum(np.maximum(row_max, ends_max), 1.0))
     limit = np.maximum(clearance - tol - 1e-9 * clearance, 0.0)
     # Only the pairs within reach can be short or touch: the rest are farther than the
     # limit by a margin far above any rounding of GEOS's distance test.
@@ -147,13 +157,58 @@ def check_paths(paths: Sequence[np.ndarray], starts: Sequence[np.ndarray],
         order = np.lexsort((poly_of, leg_of))  # leg by leg, obstacle by obstacle
         leg_of, poly_of = leg_of[order], poly_of[order]
         dist = shapely.distance(legs[leg_of], reference.polys[poly_of])
-    cut = np.searchsorted(owner[leg_of], np.arange(len(todo) + 1))
-    for t, (i, path, _) in enumerate(todo):
-        span = slice(cut[t], cut[t + 1])
-        out[i] = _first_breach(path, leg_of[span] - first[t], poly_of[span], dist[span],
-                               legs[first[t]:first[t] + sizes[t]], float(limit[t]), reference,
-                               clearance, excused)
+    path_of = owner[leg_of]
+    leg_in = leg_of - first[path_of]
+    # The first leg below the clearance, path by path.
+    short = np.flatnonzero((leg_in >= excused[0]) & (leg_in < sizes[path_of] - excused[1])
+                           & (dist < limit[path_of]))
+    taken = np.zeros(len(todo), dtype=bool)
+    for q in short.tolist():
+        t = int(path_of[q])
+        if not taken[t]:
+            taken[t] = True
+            leg, path = int(leg_in[q]), chosen[t]
+            out[todo[t]] = (f"leg {leg} {path[leg].tolist()} -> {path[leg + 1].tolist()} is "
+                            f"{dist[q]!r} from obstacle {int(poly_of[q])}, below the "
+                            f"clearance {clearance!r}")
+    # Else the first leg touching an obstacle that enters its core (an empty core meets
+    # nothing).
+    touch = np.flatnonzero((dist == 0.0) & ~taken[path_of])
+    enters = touch[shapely.intersects(legs[leg_of[touch]], reference.cores[poly_of[touch]])]
+    for q in enters.tolist():
+        t = int(path_of[q])
+        if not taken[t]:
+            taken[t] = True
+            leg, k, path = int(leg_in[q]), int(poly_of[q]), chosen[t]
+            depth = shapely.intersection(legs[leg_of[q]], reference.polys[k]).length
+            out[todo[t]] = (f"leg {leg} {path[leg].tolist()} -> {path[leg + 1].tolist()} "
+                            f"enters obstacle {k} (length {depth!r} inside)")
     return out
+
+
+def _ends_all_right(paths: list[np.ndarray], starts: list[np.ndarray],
+                    goals: list[np.ndarray], out: list[str | None]) -> list[int]:
+    """Return the paths whose shape, values and end points are right; describe the others.
+
+    The usual paths (N x 2, N >= 2, end points of shape (2,)) are judged together; a path
+    found wrong, or unusual, is described by :func:`_ends_breach` into ``out``.
+    """
+    usual = [i for i, (p, a, b) in enumerate(zip(paths, starts, goals, strict=True))
+             if p.ndim == 2 and p.shape[1] == 2 and len(p) >= 2 and a.shape == b.shape == (2,)]
+    fine = np.zeros(len(paths), dtype=bool)
+    if usual:
+        stacked = np.vstack([paths[i] for i in usual])
+        lengths = np.array([len(paths[i]) for i in usual])
+        heads = np.cumsum(lengths) - lengths
+        finite = np.logical_and.reduceat(np.isfinite(stacked).all(axis=1), heads)
+        begin = np.all(stacked[heads] == np.array([starts[i] for i in usual]), axis=1)
+        end = np.all(stacked[heads + lengths - 1] == np.array([goals[i] for i in usual]),
+                     axis=1)
+        fine[np.array(usual)[finite & begin & end]] = True
+    for i in np.flatnonzero(~fine).tolist():
+        out[i] = _ends_breach(paths[i], starts[i], goals[i])
+        fine[i] = out[i] is None
+    return np.flatnonzero(fine).tolist()
 
 
 def _ends_breach(path: np.ndarray, start: np.ndarray, goal: np.ndarray) -> str | None:
@@ -166,27 +221,6 @@ def _ends_breach(path: np.ndarray, start: np.ndarray, goal: np.ndarray) -> str |
         return f"path begins at {path[0].tolist()}, not at the start {start.tolist()}"
     if not np.array_equal(path[-1], goal):
         return f"path ends at {path[-1].tolist()}, not at the goal {goal.tolist()}"
-    return None
-
-
-def _first_breach(path: np.ndarray, leg_of: np.ndarray, poly_of: np.ndarray,
-                  dist: np.ndarray, legs: np.ndarray, limit: float, reference: Reference,
-                  clearance: float, excused: tuple[int, int]) -> str | None:
-    """Return the first leg below the clearance, else the first entering an obstacle."""
-    judged = (leg_of >= excused[0]) & (leg_of < len(legs) - excused[1]) & (dist < limit)
-    for leg, k, d in zip(leg_of[judged].tolist(), poly_of[judged].tolist(),
-                         dist[judged].tolist(), strict=True):
-        a, b = path[leg], path[leg + 1]
-        return (f"leg {leg} {a.tolist()} -> {b.tolist()} is {d!r} from obstacle "
-                f"{k}, below the clearance {clearance!r}")
-    for leg, k in zip(leg_of[dist == 0.0].tolist(), poly_of[dist == 0.0].tolist(),
-                      strict=True):
-        core = reference.cores[k]
-        if not core.is_empty and shapely.intersects(legs[leg], core):
-            a, b = path[leg], path[leg + 1]
-            depth = shapely.intersection(legs[leg], reference.polys[k]).length
-            return (f"leg {leg} {a.tolist()} -> {b.tolist()} enters obstacle {k} "
-                    f"(length {depth!r} inside)")
     return None
 
 
