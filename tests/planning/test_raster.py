@@ -82,11 +82,11 @@ def test_convex_polygons_need_geos_only_near_ties():
     geoms = _polygons(np.random.default_rng(3), 6, snap=False)
     ring = raster._strictly_convex_ring(geoms[0], 1e-10 * 400)
     assert ring is not None
-    x0, y0 = np.meshgrid(np.arange(0.0, 20.0, 0.5), np.arange(0.0, 20.0, 0.5))
-    x0, y0 = x0.ravel(), y0.ravel()
-    meets, sure = raster._convex_meets(ring, np.array(geoms[0].bounds), x0, y0, x0 + 0.5,
-                                       y0 + 0.5, 1e-10 * 400)
-    assert sure.mean() > 0.99
+    side = np.arange(0.0, 20.0, 0.5)  # the columns' x and the rows' y
+    meets, sure = raster._convex_meets(ring, np.array(geoms[0].bounds), side, side,
+                                       side + 0.5, side + 0.5, 1e-10 * 400)
+    assert meets.shape == sure.shape == (40, 40) and sure.mean() > 0.99
+    x0, y0 = np.meshgrid(side, side)
     truth = shapely.intersects(geoms[0], shapely.box(x0, y0, x0 + 0.5, y0 + 0.5))
     np.testing.assert_array_equal(meets[sure], truth[sure])
 

@@ -59,10 +59,9 @@ def rasterize(obstacles: ObstacleSet, origin: np.ndarray, resolution: float,
               float(np.abs(origin).max()) + resolution * max(rows, cols))
     margin = 1e-10 * big * big
     for i, ((c0, r0), (c1, r1)) in enumerate(zip(lo.tolist(), hi.tolist(), strict=True)):
-        r_idx, c_idx = np.mgrid[r0:r1 + 1, c0:c1 + 1].reshape(2, -1)
-        # The cells' corners exactly as their boxes would be built.
-        x0 = origin[0] + c_idx * resolution
-        y0 = origin[1] + r_idx * resolution
+        # The cells' sides exactly as their boxes would be built: x per column, y per row.
+        x0 = origin[0] + np.arange(c0, c1 + 1) * resolution
+        y0 = origin[1] + np.arange(r0, r1 + 1) * resolution
         x1, y1 = x0 + resolution, y0 + resolution
         ring = _strictly_convex_ring(geoms[i], margin)
         if ring is None:
@@ -70,15 +69,25 @@ def rasterize(obstacles: ObstacleSet, origin: np.ndarray, resolution: float,
         else:
             meets, sure = _convex_meets(ring, bbox[i], x0, y0, x1, y1, margin)
             if not sure.all():
-                ask = ~sure
-                meets[ask] = _geos_meets(geoms[i], x0[ask], y0[ask], x1[ask], y1[ask])
-        blocked[r_idx[meets], c_idx[meets]] = True
+                ask = np.nonzero(~sure)
+                meets[ask] = _geos_meets(geoms[i], x0[ask[1]], y0[ask[0]], x1[ask[1]],
+                                         y1[ask[0]], grid=False)
+        blocked[r0:r1 + 1, c0:c1 + 1] |= meets
     return blocked
 
 
 def _geos_meets(geom: shapely.Geometry, x0: np.ndarray, y0: np.ndarray, x1: np.ndarray,
-                y1: np.ndarray) -> np.ndarray:
-    """GEOS's exact answer: which closed boxes meet ``geom``."""
+                y1: np.ndarray, grid: bool = True) -> np.ndarray:
+    """GEOS's exact answer: which closed boxes meet ``geom``.
+
+    With ``grid`` the boxes are every row (``y0``, ``y1``) by every column (``x0``, ``x1``),
+    shape (rows, cols); else box k is ``x0[k], y0[k], x1[k], y1[k]``.
+    """
+    if grid:
+        rows, cols = len(y0), len(x0)
+        x0, x1 = np.tile(x0, rows), np.tile(x1, rows)
+        y0, y1 = np.repeat(y0, cols), np.repeat(y1, cols)
+        return shapely.intersects(geom, shapely.box(x0, y0, x1, y1)).reshape(rows, cols)
     return shapely.intersects(geom, shapely.box(x0, y0, x1, y1))
 
 
@@ -100,20 +109,26 @@ def _strictly_convex_ring(geom: shapely.Geometry, margin: float) -> np.ndarray |
 def _convex_meets(ring: np.ndarray, box: np.ndarray, x0: np.ndarray, y0: np.ndarray,
                   x1: np.ndarray, y1: np.ndarray, margin: float
                   ) -> tuple[np.ndarray, np.ndarray]:
-    """Return ``(meets, sure)`` per cell for a strictly convex counter-clockwise ring."""
+    """Return ``(meets, sure)`` per cell (rows by columns) for a strictly convex ccw ring.
+
+    Each edge's cross product with a corner, ``ex·(y − vy) − ey·(x − vx)``, is a term of
+    the corner's row minus a term of its column; subtraction rounds monotonically, so the
+    largest over a cell's four corners is the largest row term minus the least column term,
+    the same float as the largest of the four products.
+    """
     # The x and y axes: exact comparisons of the boxes.
-    apart = (x1 < box[0]) | (x0 > box[2]) | (y1 < box[1]) | (y0 > box[3])
+    apart = (((x1 < box[0]) | (x0 > box[2]))[None, :]
+             | ((y1 < box[1]) | (y0 > box[3]))[:, None])
     vx, vy = ring[:, 0], ring[:, 1]
     ex, ey = np.roll(vx, -1) - vx, np.roll(vy, -1) - vy
-    # Each edge's cross product with each corner; the obstacle lies on the positive side.
-    most = np.full((len(x0), len(ring)), -np.inf)
-    least = np.full((len(x0), len(ring)), np.inf)
-    for cx, cy in ((x0, y0), (x1, y0), (x1, y1), (x0, y1)):
-        c = ex[None, :] * (cy[:, None] - vy[None, :]) - ey[None, :] * (cx[:, None] - vx[None, :])
-        np.maximum(most, c, out=most)
-        np.minimum(least, c, out=least)
-    outside = np.any(most < -margin, axis=1)       # all four corners beyond one edge line
-    overlap = np.all(most > margin, axis=1)        # no edge separates, past the margin
+    # The obstacle lies on the positive side of every edge.
+    row = np.maximum(ex[:, None] * (y0[None, :] - vy[:, None]),
+                     ex[:, None] * (y1[None, :] - vy[:, None]))          # (edges, rows)
+    col = np.minimum(ey[:, None] * (x0[None, :] - vx[:, None]),
+                     ey[:, None] * (x1[None, :] - vx[:, None]))          # (edges, cols)
+    most = row[:, :, None] - col[:, None, :]                             # (edges, rows, cols)
+    outside = np.any(most < -margin, axis=0)       # all four corners beyond one edge line
+    overlap = np.all(most > margin, axis=0)        # no edge separates, past the margin
     meets = ~apart & overlap
     sure = apart | outside | meets
     return meets, sure
