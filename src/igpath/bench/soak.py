@@ -29,13 +29,14 @@ from pathlib import Path
 from typing import Any, TextIO
 
 import numpy as np
+import shapely
 
 from ..environment import Environment
 from ..errors import InvalidInputError
 from ..generate import random_obstacles
 from ..planning.base import PlanStatus
 from ..planning.registry import available_methods, planner_class
-from .oracle import Reference, VisibilityOracle, check_paths
+from .oracle import Reference, VisibilityOracle, check_paths, tolerance
 from .records import Progress, prepare_run, provenance
 from .report import Bar, bar_limits, write_report
 
@@ -103,19 +104,36 @@ def make_scenario(index: int, seed: int) -> dict[str, Any]:
             "scale": scale, "offset": offset.tolist(), "count": len(world), "area": area}
 
 
-def _free_pairs(env: Environment, bounds: tuple, count: int, rng: np.random.Generator
-                ) -> list[tuple[np.ndarray, np.ndarray]]:
-    """``count`` random start/goal pairs outside every obstacle's clearance zone."""
+def _free_pairs(env: Environment, bounds: tuple, count: int, rng: np.random.Generator,
+                obstacles: Sequence[np.ndarray] = ()) -> list[tuple[np.ndarray, np.ndarray]]:
+    """``count`` random start/goal pairs outside every obstacle's clearance zone.
+
+    ``env.check_endpoint`` decides each point. A point well inside one of ``obstacles``
+    (the raw rings, world coordinates: inside its hull, so refused) is skipped without
+    asking, which changes no answer (refusing a point costs more than accepting one).
+    """
     lo, hi = np.array(bounds[:2]), np.array(bounds[2:])
+    hulls = [shapely.convex_hull(shapely.Polygon(o)) for o in obstacles]
+    # Well inside: farther in than any rounding of the world → local frame shift.
+    cores = [h.buffer(-tolerance(list(obstacles), lo, hi)) for h in hulls]
+    inside = shapely.union_all(cores) if cores else shapely.Polygon()
+    shapely.prepare(inside)
     points: list[np.ndarray] = []
     tries = 0
     while len(points) < 2 * count and tries < 200 * count:
-        tries += 1
-        p = lo + rng.uniform(size=2) * (hi - lo)
-        try:
-            points.append(env.check_endpoint(p, "point"))
-        except InvalidInputError:
-            continue
+        # The same stream as one uniform(size=2) per try.
+        batch = lo + rng.uniform(size=(min(4 * count, 200 * count - tries), 2)) * (hi - lo)
+        refused = shapely.contains_xy(inside, batch[:, 0], batch[:, 1])
+        for p, skip in zip(batch, refused.tolist(), strict=True):
+            if len(points) >= 2 * count:
+                break
+            tries += 1
+            if skip:
+                continue
+            try:
+                points.append(env.check_endpoint(p, "point"))
+            except InvalidInputError:
+                continue
     return list(zip(points[::2], points[1::2], strict=False))
 
 
@@ -188,7 +206,7 @@ def _scenario(index: int, seed: int, per: int, methods: Sequence[str], time_limi
                    if "resolution" in planner_class(m).option_names() else {})
                for m in methods}
     rng = np.random.default_rng([seed, index, 1])
-    pairs = _free_pairs(env, sc["bounds"], per, rng)
+    pairs = _free_pairs(env, sc["bounds"], per, rng, sc["obstacles"])
     solvable: list[bool | None] = [None] * len(pairs)
     if use_oracle and pairs:
         # Every query's answer in one batch: the oracle decides all their legs together.
