@@ -23,6 +23,8 @@ def test_soak_end_to_end(tmp_path, capsys):
     # A small run states its time and that the time bar judges the full run only.
     assert r["speedup_vs_baseline"] is None and r["baseline"] == BASELINE
     assert "judges the full run (100,000 queries on 200 scenarios) only" in summary
+    # The uncounted warm-up is timed apart and said so.
+    assert r["warm_up_seconds"] > 0 and "Warm-up before the timed loop" in summary
 
 
 def test_the_time_bar_is_the_recorded_baseline_five_times_faster():
