@@ -27,7 +27,7 @@ import traceback
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, TextIO
+from typing import Any, NamedTuple, TextIO
 
 import numpy as np
 import shapely
@@ -138,6 +138,20 @@ def _free_pairs(env: Environment, bounds: tuple, count: int, rng: np.random.Gene
     return list(zip(points[::2], points[1::2], strict=False))
 
 
+class _Where(NamedTuple):
+    """Which query, said only when something is reported (most queries never are)."""
+
+    index: int
+    seed: int
+    method: str
+    start: np.ndarray
+    goal: np.ndarray
+
+    def text(self) -> str:
+        return (f"scenario {self.index} (seed {self.seed}) {self.method} "
+                f"{self.start.tolist()} -> {self.goal.tolist()}")
+
+
 @dataclass
 class _Tally:
     """What the soak counted, per method where it differs by method."""
@@ -163,8 +177,8 @@ class _Tally:
 
 
 def _query(env: Environment, sc: dict, method: str, options: dict, s: np.ndarray,
-           g: np.ndarray, exists: bool | None, time_limit: float, tally: _Tally, where: str,
-           to_check: list[tuple[np.ndarray, np.ndarray, np.ndarray, str, bool | None]]
+           g: np.ndarray, exists: bool | None, time_limit: float, tally: _Tally, where: _Where,
+           to_check: list[tuple[np.ndarray, np.ndarray, np.ndarray, _Where, bool | None]]
            ) -> None:
     """Plan one query with one method and count what came back.
 
@@ -175,12 +189,12 @@ def _query(env: Environment, sc: dict, method: str, options: dict, s: np.ndarray
     try:
         res = env.plan(s, g, method, time_limit=time_limit, **options)
     except Exception:  # noqa: BLE001 - counting every escape is the point
-        tally.crashes.append(f"{where}: {traceback.format_exc(limit=3)}")
+        tally.crashes.append(f"{where.text()}: {traceback.format_exc(limit=3)}")
         return
     dt = time.perf_counter() - t0
     tally.seconds[method] += dt
     if dt > tally.slowest[0]:
-        tally.slowest = (dt, f"{where}: {res.status.value}, {sc['count']} obstacles, "
+        tally.slowest = (dt, f"{where.text()}: {res.status.value}, {sc['count']} obstacles, "
                              f"scale {sc['scale']:g}")
     st = res.status.value
     tally.statuses[method][st] = tally.statuses[method].get(st, 0) + 1
@@ -216,10 +230,10 @@ def _scenario(index: int, seed: int, per: int, methods: Sequence[str], time_limi
                                         np.array([env.to_local(g) for _, g in pairs])).tolist()
         tally.solvable += sum(solvable)
         tally.unsolvable += len(solvable) - sum(solvable)
-    to_check: list[tuple[np.ndarray, np.ndarray, np.ndarray, str, bool | None]] = []
+    to_check: list[tuple[np.ndarray, np.ndarray, np.ndarray, _Where, bool | None]] = []
     for (s, g), exists in zip(pairs, solvable, strict=True):
         for method in methods:
-            where = f"scenario {index} (seed {seed}) {method} {s.tolist()} -> {g.tolist()}"
+            where = _Where(index, seed, method, s, g)
             _query(env, sc, method, options[method], s, g, exists, time_limit, tally, where,
                    to_check)
     # Every SUCCESS path re-checked on the raw obstacles, in query order.
@@ -227,9 +241,9 @@ def _scenario(index: int, seed: int, per: int, methods: Sequence[str], time_limi
                            [c[2] for c in to_check], reference, sc["clearance"])
     for (_, _, _, where, exists), breach in zip(to_check, breaches, strict=True):
         if breach is not None:
-            tally.invalid.append(f"{where}: {breach}")
+            tally.invalid.append(f"{where.text()}: {breach}")
         if exists is False:
-            tally.invalid.append(f"{where}: SUCCESS where the oracle finds no path")
+            tally.invalid.append(f"{where.text()}: SUCCESS where the oracle finds no path")
 
 
 def run_soak(out: str | Path, *, quick: bool = False, queries: int | None = None,
