@@ -126,3 +126,47 @@ def test_any_start_near_the_zone_plans_or_is_refused_for_being_inside(x, y, z, m
     length = float(np.hypot(legs[:, 0], legs[:, 1]).sum()) + climb + descent
     rest = dataclasses.replace(res, path=body, length=length, climb=climb, descent=descent)
     assert_valid_3d(rest, body[0], body[-1], [ZONE], BAND, 1.0, 2.0, exact=model == "polygon")
+
+
+# A zone grown beyond its core (a geographic zone with its own larger clearance): routes keep
+# α = 1 from the 16 x 16 footprint, an end point may lie anywhere outside the 10 x 10 core.
+CORED = Prism(shapely.box(-3, -3, 13, 13), bottom=20, top=40, core=shapely.box(0, 0, 10, 10))
+
+
+@settings(max_examples=30)
+@given(st.floats(-5.0, 15.0), st.floats(-5.0, 15.0), st.floats(15.0, 45.0),
+       st.sampled_from(["hull", "polygon"]))
+def test_an_end_outside_the_core_is_led_out_of_the_footprint_and_its_margin(x, y, z, model):
+    e, chosen = env([CORED]), ObstacleModel(model)
+    if 0 < x < 10 and 0 < y < 10 and 20 < z < 40:
+        with pytest.raises(InvalidInputError, match="lies inside prism 0"):
+            e.plan((x, y, z), (30, 5, 30), model=model)
+        return
+    res = e.plan((x, y, z), (30, 5, 30), model=model)
+    assert res.success, res.message
+    end = resolve_end(e.model, (x, y, z), "start", chosen)
+    core = shapely.box(0, 0, 10, 10)
+    for a, b in zip(end.way[:-1], end.way[1:], strict=True):  # the way enters no core
+        if a[2] == b[2]:
+            leg = shapely.LineString([a[:2], b[:2]]) if np.any(a != b) else shapely.Point(a[:2])
+            assert not (20 < a[2] < 40 and leg.relate_pattern(core, "T********"))
+        else:
+            inside = core.contains_properly(shapely.Point(a[:2]))
+            assert not (inside and min(a[2], b[2]) < 40 and max(a[2], b[2]) > 20)
+    # Beyond the way the route keeps α from the footprint: the checker without relaxation.
+    body = res.path[len(end.way) - 1:]
+    assert check_path_3d(body, body[0], body[-1], e.model, chosen).ok
+    if end.direction == "horizontal" and 20 <= z <= 40:  # measured to the core
+        horizontal, _ = res.stats["reduced_clearance_start"]
+        assert horizontal == pytest.approx(shapely.LineString(end.way[:, :2]).distance(core))
+
+
+def test_a_way_into_the_core_is_refused_by_the_checker():
+    e = env([CORED])
+    res = e.plan((-1, 5, 30), (30, 5, 30))  # in the footprint, 1 outside the core: led west
+    assert res.success, res.message
+    assert res.path[1][0] <= -4 and res.path[1][1] == 5
+    into = np.array([[-1, 5, 30], [5, 5, 30], [5, 20, 30]], float)
+    path = np.vstack([into, [[30, 20, 30], [30, 5, 30]]])
+    verdict = check_path_3d(path, path[0], path[-1], e.model, start_way=into)
+    assert not verdict.ok and "enters prism 0" in verdict.reason

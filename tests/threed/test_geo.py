@@ -10,6 +10,7 @@ import shapely
 from pyproj import Geod
 
 from igpath import InvalidInputError
+from igpath.io.geoenv import GeoEnvironment
 from igpath.io.geojson import parse_geojson
 from igpath.options import ObstacleModel
 from igpath.threed.geo import GeoEnvironment3D, zone_limits
@@ -152,6 +153,41 @@ def test_a_drone_beside_a_zone_within_its_clearance_is_led_out_sideways():
     assert "start lay within the clearance of no-fly zone feature 0 ('U')" in res.result.message
     assert res.result.stats["reduced_clearance_start_m"] == pytest.approx(10.0, abs=0.2)
     assert res.lonlat[1][0] < start[0] and res.altitudes_m[1] == 60.0
+
+
+@pytest.mark.parametrize("model", ["polygon", "hull"])
+def test_a_start_within_a_zones_own_larger_clearance_is_led_out_as_in_2d(model):
+    # The U asks 60 m (its clearance_m), the rest 20 m: 30 m west of it, the start lies in
+    # the 40 m by which the U's prism is grown beyond α, not in the U.
+    sc = parse_geojson({"type": "FeatureCollection", "features": [
+        {"type": "Feature", "properties": {"upper_m": 120, "name": "U", "clearance_m": 60},
+         "geometry": {"type": "Polygon", "coordinates": [U_RING]}},
+        {"type": "Feature", "properties": {"name": "far"}, "geometry": {"type": "Polygon",
+         "coordinates": [[[0.01, 0.01], [0.011, 0.01], [0.011, 0.011], [0.01, 0.01]]]}}]})
+    start, goal = (-0.00027, 0.003), (-0.003, 0.003)
+    genv = GeoEnvironment3D(sc, 20.0, start=start, goal=goal, altitude=60, band=(0, 100),
+                            model=model)
+    res = genv.plan()
+    assert res.success, res.result.message
+    assert "start lay within the clearance of no-fly zone feature 0 ('U')" in res.result.message
+    assert res.result.stats["reduced_clearance_start_m"] == pytest.approx(30.0, abs=0.5)
+    assert set(res.altitudes_m.tolist()) == {60.0} and res.lonlat[1][0] < start[0]
+    ring = np.array(U_RING[:-1], float)
+    u = shapely.Polygon(U_RING)
+    for k, (a, b) in enumerate(zip(res.lonlat[:-1], res.lonlat[1:], strict=True)):
+        assert not shapely.LineString([a, b]).intersects(u)
+        if k > 0:  # beyond the way out, the U's own 60 m
+            assert geodesic_gap(a, b, ring) >= 60.0 * (1 - 1e-6)
+    assert res.zone_clearance_m[0] >= 60.0
+    # The same start in 2-D is led out the same way (the 3-D exact model rounds its grown
+    # corners, which keeps its sides a little further out: up to 4.5 % of the 40 m).
+    flat = GeoEnvironment(sc, 20.0, start=start, goal=goal).plan("visgraph", model=model)
+    assert flat.success
+    assert GEOD.line_length(*res.lonlat[:2].T) == pytest.approx(
+        GEOD.line_length(*flat.lonlat[:2].T), abs=2.0)
+    with pytest.raises(InvalidInputError, match="lies inside no-fly zone feature 0"):
+        GeoEnvironment3D(sc, 20.0, start=(0.001, 0.003), goal=goal, altitude=60,
+                         band=(0, 100), model=model)
 
 
 @pytest.mark.parametrize("model", ["polygon", "hull"])

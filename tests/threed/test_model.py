@@ -106,3 +106,23 @@ def test_the_polygon_model_keeps_holes_and_concave_parts():
     exact = m.vertical_blocked(points, 0, 30, ObstacleModel.POLYGON)
     assert exact.tolist() == [False, False, True, False]   # 0.2 from the hole's rim: blocked
     assert m.vertical_blockers(points, 0, 30, ObstacleModel.POLYGON).tolist() == [-1, -1, 0, -1]
+
+
+@pytest.mark.parametrize("obstacle_model", list(ObstacleModel))
+def test_cores_are_the_footprints_unless_a_prism_has_one(obstacle_model):
+    plain = PrismModel([Prism(shapely.box(0, 0, 4, 4), 0, 10)], (0, 50), 0.5)
+    assert not plain.has_cores
+    assert plain.cores(obstacle_model)[0] is plain.shapes(obstacle_model)[0]
+    level = plain.level_environment((0,))
+    assert plain.level_cores((0,), obstacle_model) is level.reference_obstacles(obstacle_model)
+    cored = PrismModel([Prism(shapely.box(0, 0, 4, 4), 0, 10),
+                        Prism(shapely.box(10, 0, 16, 6), 0, 10, core=shapely.box(11, 1, 15, 5))],
+                       (0, 50), 0.5)
+    cores, owners = cored.cores(obstacle_model)
+    assert cored.has_cores and owners.tolist() == [0, 1]
+    assert shapely.normalize(cores.geoms[1]).equals(shapely.box(11, 1, 15, 5))
+    local = cored.level_cores((1, 0), obstacle_model)  # numbered as the level numbers them
+    origin = cored.level_environment((1, 0)).origin
+    assert list(local.sources) == [(1,), (0,)]
+    assert shapely.equals(shapely.transform(local.geoms[1], lambda xy: xy + origin),
+                          shapely.box(11, 1, 15, 5))

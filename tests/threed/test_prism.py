@@ -60,3 +60,18 @@ def test_footprints_as_the_2d_api_takes_them():
     assert as_prisms([SQUARE])[0].top == math.inf
     triangle = as_prisms([((0, 0), (4, 0), (0, 4))])[0]
     assert triangle.bottom == -math.inf
+
+
+@pytest.mark.parametrize("core, reason", [
+    (shapely.box(0.5, 0.5, 2, 2), "prism 0: core must lie within the footprint"),
+    ([(0, 0), (1, 1), (2, 2)], "prism 0: core: zero area"),
+    ("abc", "prism 0: core"),
+])
+def test_bad_cores_name_the_prism(core, reason):
+    with pytest.raises(InvalidInputError, match=reason):
+        as_prisms([Prism(SQUARE, 0, 5, core=core)])
+
+
+def test_a_core_within_the_footprint_is_kept():
+    prism = as_prisms([Prism(SQUARE, 0, 5, core=shapely.box(0.25, 0.25, 0.75, 0.75))])[0]
+    assert prism.core.equals(shapely.box(0.25, 0.25, 0.75, 0.75))

@@ -2,8 +2,11 @@
 
 A start or goal may lie within a prism's clearance — horizontally within α of its footprint
 at an altitude the prism blocks, or vertically within β below its bottom or above its top —
-but outside the prism itself: a drone that drifted there must still get a route (as in 2-D,
-:mod:`igpath.endpoints`). The way out is the shortest of
+but outside the prism itself — or inside a footprint grown beyond the prism's ``core``
+(a geographic zone's own larger clearance) but outside the core: a drone that drifted there
+must still get a route (as in 2-D, :mod:`igpath.endpoints`). Only the core (the footprint
+when there is none) refuses an end point and may not be entered by its way. The way out is
+the shortest of
 
 * **horizontal**: at the point's altitude, the 2-D way out of that level's grown footprints
   (:func:`igpath.endpoints.way_out`: the shortest polyline that enters no footprint), when
@@ -76,8 +79,8 @@ class End3D:
 
 
 def _under(model: PrismModel, xy: np.ndarray, obstacle_model: ObstacleModel) -> list[int]:
-    """Prisms whose footprint (as the model has it) has (x, y) in its interior."""
-    shapes, owners = model.shapes(obstacle_model)
+    """Prisms whose core (as the model has it) has (x, y) in its interior."""
+    shapes, owners = model.cores(obstacle_model)
     if len(shapes) == 0:
         return []
     hits = shapes.tree.query(shapely.points(xy), predicate="within")
@@ -147,9 +150,11 @@ def resolve_end(model: PrismModel, point: Any, role: str,
         raise InvalidInputError(f"{role}: {p.tolist()} lies inside "
                                 f"{_names(model, solid)}")
     # Inside an obstacle of the level as the model has it (touching covers merged into one,
-    # with no way between them), of a prism whose solid part is at this altitude.
+    # with no way between them), of a prism whose solid part is at this altitude. Prisms
+    # with cores: the cores alone decide (``solid`` above); a way out may pass between them.
     reference = env.reference_obstacles(obstacle_model)
-    for k in reference.containing(env.to_local(p[:2])).tolist():
+    hits = [] if model.has_cores else reference.containing(env.to_local(p[:2])).tolist()
+    for k in hits:
         sources = tuple(s for s in reference.sources[k]
                         if model.prisms[blocking[s]].bottom < z < model.prisms[blocking[s]].top)
         if sources:
@@ -178,7 +183,7 @@ def _candidate_ways(model: PrismModel, p: np.ndarray, under: list[int],
         env = model.level_environment(blocking)
         try:
             flat = way_out(env.to_local(p[:2]), env.planning_obstacles(obstacle_model),
-                           env.reference_obstacles(obstacle_model), origin=env.origin,
+                           model.level_cores(blocking, obstacle_model), origin=env.origin,
                            what=text)
         except InvalidInputError:
             flat = None
@@ -220,7 +225,7 @@ def way_enters(model: PrismModel, way: np.ndarray, obstacle_model: ObstacleModel
             if _enters(model, _under(model, a[:2], obstacle_model), float(a[2]), float(b[2])):
                 return f"the way out at ({a[0]:.6g}, {a[1]:.6g}) passes through a prism"
             continue
-        shapes, owners = model.shapes(obstacle_model)
+        shapes, owners = model.cores(obstacle_model)
         z = float(a[2])
         leg = shapely.linestrings([a[:2], b[:2]]) if np.any(a[:2] != b[:2]) else \
             shapely.points(a[:2])
@@ -239,9 +244,11 @@ def way_clearance(model: PrismModel, way: np.ndarray, obstacle_model: ObstacleMo
     Over the prisms whose margin the way enters (within α horizontally of the footprint and
     within β vertically of its solid part): the smallest vertical gap to those it passes
     under or over, and the smallest horizontal distance to those it passes beside (at their
-    altitudes). Each is ``inf`` when no prism is that near.
+    altitudes), measured to its core (see :meth:`PrismModel.cores`). Each is ``inf`` when no
+    prism is that near.
     """
     shapes, owners = model.shapes(obstacle_model)
+    cores, core_owners = model.cores(obstacle_model)
     horizontal = vertical = math.inf
     for a, b in zip(way[:-1], way[1:], strict=True):
         z1, z2 = float(a[2]), float(b[2])
@@ -257,6 +264,9 @@ def way_clearance(model: PrismModel, way: np.ndarray, obstacle_model: ObstacleMo
                 continue  # this prism's margin is not entered
             if gap > 0:
                 vertical = min(vertical, gap)
+            elif model.has_cores:
+                own = cores.geoms[core_owners == owners[k]]
+                horizontal = min(horizontal, float(shapely.distance(leg, own).min()))
             else:
                 horizontal = min(horizontal, d)
     return horizontal, vertical

@@ -158,7 +158,11 @@ class GeoEnvironment3D(GeoEnvironment):
         self.zone_limits = [zone_limits(z) for z in self.zones]
         self._beta = self.clearance if vertical_clearance is None else vertical_clearance
         self._band = band
-        prisms = [Prism(self.env.input_polygons[part], *self.zone_limits[z])
+        # A zone with a larger clearance is grown by the difference; its own hull stays its
+        # core, so that an end point in the difference is led out, as in 2-D.
+        assert self._zone_set.vertices is not None
+        prisms = [Prism(self.env.input_polygons[part], *self.zone_limits[z],
+                        core=self._core(self._zone_set.vertices[part] + self.env.origin, z))
                   for part, z in enumerate(self._part_zone)]
         self.env3d = Environment3D(prisms, band=band, clearance=self.env.clearance,
                                    vertical_clearance=self._beta)
@@ -239,13 +243,18 @@ class GeoEnvironment3D(GeoEnvironment):
                 # The zone's own clearance beyond α, and any larger bulge of a hole's edges.
                 extra = self.map_clearance[z] - alpha + (bulges[z] - self.zone_bulge[z])
                 grown = inflate_polygon(polygon, extra, quad) if extra > 0 else polygon
-                prisms.append(Prism(grown, *self.zone_limits[z]))
+                prisms.append(Prism(grown, *self.zone_limits[z],
+                                    core=polygon if extra > 0 else None))
             env = Environment3D(prisms, band=self._band, clearance=alpha,
                                 vertical_clearance=self._beta)
             env.model.labels = self._labels()
             geoms = [shapely.union_all(g) for g in shapes]
             self._exact["model"] = (env, geoms, bulges)
         return self._exact["model"]
+
+    def _core(self, hull: np.ndarray, zone: int) -> np.ndarray | None:
+        """Return a hull part's core: the hull itself when its zone was grown, else None."""
+        return hull if self.map_clearance[zone] > self.env.clearance else None
 
     def _labels(self) -> list[str]:
         """Each prism's zone, as messages name it."""

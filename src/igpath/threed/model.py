@@ -144,6 +144,8 @@ class PrismModel:
         self.hulls = ObstacleSet.from_convex(hulls, [(o,) for o in owners])
         self.hull_owner = np.array(owners, dtype=np.intp)
         self._footprints: tuple[ObstacleSet, np.ndarray] | None = None
+        self._cores: dict[ObstacleModel, tuple[ObstacleSet, np.ndarray]] = {}
+        self._level_cores: dict[tuple[tuple[int, ...], ObstacleModel], ObstacleSet] = {}
         #: Names of the prisms for messages (None: "prism i").
         self.labels: list[str] | None = None
         self._envs: dict[tuple[int, ...], Environment] = {}
@@ -179,6 +181,49 @@ class PrismModel:
             self._footprints = (ObstacleSet(array, [(o,) for o in owners]),
                                 np.array(owners, dtype=np.intp))
         return self._footprints
+
+    @property
+    def has_cores(self) -> bool:
+        """True when some prism has a ``core`` (a solid part smaller than its footprint)."""
+        return any(p.core is not None for p in self.prisms)
+
+    def cores(self, model: ObstacleModel = ObstacleModel.HULL
+               ) -> tuple[ObstacleSet, np.ndarray]:
+        """Return every prism's core as the obstacle model has it, and the prism of each.
+
+        A prism's ``core`` where it has one, else its footprint: what an end point may not
+        lie in and a way out of a margin may not enter. As :meth:`shapes` (world
+        coordinates, not grown); the same sets when no prism has a core.
+        """
+        if not self.has_cores:
+            return self.shapes(model)
+        if model not in self._cores:
+            cored = [p if p.core is None else Prism(p.core, p.bottom, p.top) for p in self.prisms]
+            inner = PrismModel(cored, self.band, self.alpha, self.beta, self.bounds,
+                               self.arc_segments)
+            self._cores[model] = inner.shapes(model)
+        return self._cores[model]
+
+    def level_cores(self, blocking: tuple[int, ...], model: ObstacleModel) -> ObstacleSet:
+        """Return the cores of ``blocking`` prisms in that level's local frame.
+
+        What a horizontal way out at that level may not enter: the level environment's
+        reference obstacles when no prism has a core.
+        """
+        env = self.level_environment(blocking)
+        if not self.has_cores:
+            return env.reference_obstacles(model)
+        key = (blocking, model)
+        if key not in self._level_cores:
+            shapes, owners = self.cores(model)
+            index = np.flatnonzero(np.isin(owners, blocking))
+            origin = env.origin
+            local = np.empty(len(index), dtype=object)
+            local[:] = [shapely.transform(g, lambda xy: xy - origin)
+                        for g in shapes.geoms[index]]
+            level = {prism: k for k, prism in enumerate(blocking)}  # as the level numbers them
+            self._level_cores[key] = ObstacleSet(local, [(level[int(o)],) for o in owners[index]])
+        return self._level_cores[key]
 
     def levels(self, z_start: float, z_goal: float) -> np.ndarray:
         """Return the sorted levels of a query: the prisms' levels and both end altitudes."""

@@ -66,6 +66,13 @@ class Prism:
         Lower altitude; ``-inf`` (the default) for "from the ground".
     top : float
         Upper altitude; ``inf`` (the default) for "unlimited". Must be above ``bottom``.
+    core : object, optional
+        The solid part, when the footprint already holds an extra clearance around it (a
+        geographic zone with its own, larger ``clearance_m``): any obstacle the 2-D API
+        accepts, lying within the footprint. Routes keep α outside the footprint as
+        always; an end point inside the footprint but outside the core is then led out of
+        it like one within the clearance (:mod:`igpath.threed.ends`), and only the core
+        refuses it. Default: the footprint itself.
 
     Raises
     ------
@@ -85,6 +92,7 @@ class Prism:
     footprint: Any
     bottom: float = -math.inf
     top: float = math.inf
+    core: Any = None
 
     def __post_init__(self) -> None:
         bottom, top = _heights(self.bottom, self.top, "prism")
@@ -133,15 +141,32 @@ def as_prisms(items: Iterable[Any]) -> list[Prism]:
             prism = Prism(item[0], bottom, top)
         else:
             prism = Prism(item)
-        try:
-            convex_covers([prism.footprint])
-        except InvalidInputError as exc:
-            text = str(exc)
-            if text.startswith("obstacle 0"):
-                text = f"{what}: footprint" + text[len("obstacle 0"):]
-            raise InvalidInputError(text) from None
+        for field, shape in (("footprint", prism.footprint), ("core", prism.core)):
+            if shape is None and field == "core":
+                continue
+            try:
+                convex_covers([shape])
+            except InvalidInputError as exc:
+                text = str(exc)
+                if text.startswith("obstacle 0"):
+                    text = f"{what}: {field}" + text[len("obstacle 0"):]
+                raise InvalidInputError(text) from None
+        if prism.core is not None:
+            _check_core(prism, what)
         out.append(prism)
     return out
+
+
+def _check_core(prism: Prism, what: str) -> None:
+    """Refuse a core that reaches outside its prism's footprint."""
+    import shapely
+
+    from ..obstacle_input import read_obstacles
+
+    footprint, core = shapely.make_valid(
+        read_obstacles([prism.footprint, prism.core]).polygons(np.zeros(2)))
+    if not shapely.covers(footprint, core):
+        raise InvalidInputError(f"{what}: core must lie within the footprint")
 
 
 def _is_point(value: Any) -> bool:
