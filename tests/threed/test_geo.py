@@ -98,6 +98,7 @@ def test_ends_under_a_zone_are_fine_inside_it_are_refused():
     assert np.array_equal(res.lonlat[1], res.lonlat[0])
     assert "start lay within the clearance" in res.result.message
     assert "vertical 5" in res.result.message
+    assert res.clearance_m == 0.0  # straight under the zone: no horizontal distance kept
     with pytest.raises(InvalidInputError, match="start: altitude 60 lies outside the band"):
         GeoEnvironment3D(sc, 10.0, start=START, goal=GOAL, altitude=60, band=(100, 200))
 
@@ -178,7 +179,9 @@ def test_a_start_within_a_zones_own_larger_clearance_is_led_out_as_in_2d(model):
         assert not shapely.LineString([a, b]).intersects(u)
         if k > 0:  # beyond the way out, the U's own 60 m
             assert geodesic_gap(a, b, ring) >= 60.0 * (1 - 1e-6)
-    assert res.zone_clearance_m[0] >= 60.0
+    # The route's bound holds for the way too, as in 2-D: what the way keeps, not 60 m.
+    assert res.clearance_m == res.zone_clearance_m[0] == \
+        res.result.stats["reduced_clearance_start_m"]
     # The same start in 2-D is led out the same way (the 3-D exact model rounds its grown
     # corners, which keeps its sides a little further out: up to 4.5 % of the 40 m).
     flat = GeoEnvironment(sc, 20.0, start=start, goal=goal).plan("visgraph", model=model)

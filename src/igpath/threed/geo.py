@@ -91,7 +91,8 @@ class GeoPlanResult3D:
         Each waypoint's altitude above home, (N,).
     clearance_m : float
         A lower bound on the geodesic horizontal clearance to every zone met at the route's
-        altitudes (inf if none is met).
+        altitudes (inf if none is met), the ways out of the ends' margins included (0 for a
+        way straight down or up under a zone: the note gives its vertical gap).
     zone_clearance_m : list of float
         The same bound per zone (inf for a zone never met).
     """
@@ -372,10 +373,16 @@ class GeoEnvironment3D(GeoEnvironment):
                  for d, b in zip(per_zone, bulges, strict=True)]
         stats = dict(res.stats)
         for end, way in ((start, head), (goal, tail[::-1])):
-            if end.direction == "horizontal":  # a geodesic bound on what its way keeps
-                met = self._zone_distances(way, env, geoms)
-                kept = [max(0.0, (d - EDGE_ALLOWANCE_M / 2 - b) / self.scale)
-                        for d, b in zip(met, bulges, strict=True)]
+            if not end.in_margin:
+                continue
+            # A geodesic bound on what its way keeps, folded into the route's (a way down
+            # or up under a zone keeps no horizontal distance from it: its vertical gap is
+            # in the note).
+            met = self._zone_distances(way, env, geoms)
+            kept = [max(0.0, (d - EDGE_ALLOWANCE_M / 2 - b) / self.scale)
+                    for d, b in zip(met, bulges, strict=True)]
+            bound = [min(a, k) for a, k in zip(bound, kept, strict=True)]
+            if end.direction == "horizontal":
                 stats[f"reduced_clearance_{end.role}_m"] = min(kept, default=math.inf)
         res = dataclasses.replace(res, path=path, stats=stats)
         return GeoPlanResult3D(res, lonlat, path[:, 2].copy(), min(bound, default=math.inf),
