@@ -182,12 +182,10 @@ def test_a_start_within_a_zones_own_larger_clearance_is_led_out_as_in_2d(model):
     # The route's bound holds for the way too, as in 2-D: what the way keeps, not 60 m.
     assert res.clearance_m == res.zone_clearance_m[0] == \
         res.result.stats["reduced_clearance_start_m"]
-    # The same start in 2-D is led out the same way (the 3-D exact model rounds its grown
-    # corners, which keeps its sides a little further out: up to 4.5 % of the 40 m).
+    # The same start in 2-D is led out the same way, to the same point.
     flat = GeoEnvironment(sc, 20.0, start=start, goal=goal).plan("visgraph", model=model)
     assert flat.success
-    assert GEOD.line_length(*res.lonlat[:2].T) == pytest.approx(
-        GEOD.line_length(*flat.lonlat[:2].T), abs=2.0)
+    assert res.lonlat[1] == pytest.approx(flat.lonlat[1], abs=1e-9)
     with pytest.raises(InvalidInputError, match="lies inside no-fly zone feature 0"):
         GeoEnvironment3D(sc, 20.0, start=(0.001, 0.003), goal=goal, altitude=60,
                          band=(0, 100), model=model)

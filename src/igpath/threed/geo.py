@@ -223,7 +223,6 @@ class GeoEnvironment3D(GeoEnvironment):
         """Return the exact shapes' 3-D environment, each zone's polygons and edge bulge."""
         if "model" not in self._exact:
             alpha = self.env.clearance
-            quad = 2 * self.env.workspace.arc_segments
             prisms, shapes, bulges = [], [[] for _ in self.zones], list(self.zone_bulge)
             parts = []
             for part, z in enumerate(self._part_zone):
@@ -243,7 +242,9 @@ class GeoEnvironment3D(GeoEnvironment):
             for z, polygon in parts:
                 # The zone's own clearance beyond α, and any larger bulge of a hole's edges.
                 extra = self.map_clearance[z] - alpha + (bulges[z] - self.zone_bulge[z])
-                grown = inflate_polygon(polygon, extra, quad) if extra > 0 else polygon
+                # Tangent corners, as the 2-D polygon model grows a zone: every side keeps
+                # exactly the extra clearance (rounded ones keep up to 4.5 % more).
+                grown = inflate_polygon(polygon, extra) if extra > 0 else polygon
                 prisms.append(Prism(grown, *self.zone_limits[z],
                                     core=polygon if extra > 0 else None))
             env = Environment3D(prisms, band=self._band, clearance=alpha,
