@@ -123,3 +123,67 @@ def test_a_blocked_leg_rejects_the_path_and_every_root_behind_it():
     # A goal leg that is blocked rejects a path whose chain is clear.
     assert not search._legs_free(st, 1, (9.0, 9.0), lambda a, b: np.arange(len(a)) > 0,
                                  checked)
+
+
+def _pinched_mesh():
+    """A ring with a hole, boxes touching at corners (pinches) and a notched polygon."""
+    import shapely
+
+    from igpath.navmesh.mesh import build_navmesh
+
+    ring = shapely.box(2, 2, 10, 10).difference(shapely.box(4, 4, 8, 8))
+    notch = shapely.Polygon([(12, 2), (18, 2), (18, 8), (16, 8), (16, 4), (14, 4), (14, 8),
+                             (12, 8)])
+    boxes = [shapely.box(12, 12, 14, 14), shapely.box(14, 14, 16, 16), shapely.box(14, 10, 16, 12)]
+    return build_navmesh(np.array([ring, notch, *boxes], dtype=object), (0.0, 0.0, 20.0, 20.0))
+
+
+def test_the_kernel_arrays_are_the_free_mesh_renumbered():
+    mesh = _pinched_mesh()
+    assert len(mesh.fans) >= 2
+    sm = search.SearchMesh.from_mesh(mesh)
+    xy, tri, adj, adj_edge, corner, wedge, pinch, fan_ptr, fan_tri_ptr, fan_tris = sm.mesh
+    t_rank, v_rank = sm.tri_rank, sm.vertex_rank
+    free = np.flatnonzero(mesh.free)
+    assert sorted(t_rank[free].tolist()) == list(range(len(free)))  # the free ones, each once
+    assert (t_rank[~mesh.free] == -1).all() and len(tri) == len(free)
+    assert sorted(v_rank.tolist()) == list(range(len(mesh.vertices)))
+    assert np.array_equal(xy[v_rank], mesh.vertices)
+    assert np.array_equal(corner[v_rank], mesh.corner)
+    assert np.array_equal(tri[t_rank[free]], v_rank[mesh.triangles[free]])  # same corner order
+    old_adj = mesh.adjacent[free]
+    assert np.array_equal(adj[t_rank[free]], np.where(old_adj >= 0, t_rank[old_adj], -1))
+    assert np.array_equal(adj_edge[t_rank[free]], mesh.adjacent_edge[free])
+    assert np.array_equal(wedge[v_rank], np.where(mesh.wedge >= 0, v_rank[mesh.wedge], -1))
+    assert sorted(np.flatnonzero(pinch >= 0).tolist()) == sorted(v_rank[list(mesh.fans)].tolist())
+    for vertex, fans in mesh.fans.items():
+        p = pinch[v_rank[vertex]]
+        got = [fan_tris[fan_tri_ptr[f]:fan_tri_ptr[f + 1]].tolist()
+               for f in range(fan_ptr[p], fan_ptr[p + 1])]
+        assert got == [t_rank[fan].tolist() for fan in fans]
+
+
+def test_the_curve_order_changes_no_path_and_no_counter():
+    obstacles, w, h = building_obstacles(150, 4, shape="mixed")
+    touching = [[(w + 2, 2), (w + 4, 2), (w + 4, 4), (w + 2, 4)],
+                [(w + 4, 4), (w + 6, 4), (w + 6, 6), (w + 4, 6)]]  # a pinch at (w + 4, 4)
+    env = igpath.Environment([*obstacles, *touching], clearance=0.0,
+                             bounds=(0, 0, w + 8, h))
+    planner = env.planner("polyanya", model="polygon")
+    queries = [((0.5, 0.5), (w - 0.5, h - 0.5)), ((0.5, h - 0.5), (w + 7, 1)),
+               ((w + 3, 4.2), (w + 5, 3))]  # the last one bends through the pinch
+
+    def answers(curve_order: bool) -> list:
+        planner._search_mesh = search.SearchMesh.from_mesh(planner.mesh, curve_order=curve_order)
+        out = []
+        for s, g in queries:
+            r = env.plan(s, g, "polyanya", model="polygon")
+            out.append((r.status, r.path.tolist(), {k: v for k, v in r.stats.items()
+                                                    if k != "seconds"}))
+        return out
+
+    curve, mesh_order = answers(True), answers(False)
+    assert all(status is igpath.PlanStatus.SUCCESS for status, _, _ in curve)
+    assert curve[0][2]["expanded"] > 100  # a real search, not a straight line
+    assert [w + 4, 4] in curve[2][1] and len(curve[2][1]) == 3
+    assert curve == mesh_order

@@ -23,7 +23,9 @@ the exact check has the last word, and a rejected goal node just lets the search
 The kernel (:mod:`igpath.navmesh.kernel`) works on flat NumPy arrays (struct-of-arrays node
 and root pools, an array binary heap), so the same code runs compiled by numba when it is
 installed and as plain Python otherwise, with identical results (numba keeps IEEE semantics:
-no fast-math). A mesh keeps its last query's pools for the next one. A single successor
+no fast-math). The kernel's arrays hold the free triangles only, numbered with the vertices
+along a Z-order curve (:mod:`igpath.navmesh.order`: neighbours lie near in memory), with
+32-bit triangle arrays. A mesh keeps its last query's pools for the next one. A single successor
 interval that would be popped next, or within 0.2 % of it, is expanded at once (intermediate
 pruning).
 ``IGPATH_NO_NUMBA=1`` forces the plain-Python path.
@@ -54,6 +56,7 @@ from .kernel import (
     _run,
 )
 from .mesh import NavMesh
+from .order import morton_order
 
 __all__ = ["SearchMesh", "SearchResult", "polyanya", "JIT"]
 
@@ -77,29 +80,60 @@ class SearchMesh:
     #: larger is needed again: reusing them saves the doubling copies and fresh pages).
     pools: tuple | None = field(default=None, repr=False)
 
+    #: Old -> kernel triangle ids (-1 for triangles the search never enters) and old ->
+    #: kernel vertex ids: the kernel's arrays are in a space-filling-curve order.
+    tri_rank: np.ndarray | None = field(default=None, repr=False)
+    vertex_rank: np.ndarray | None = field(default=None, repr=False)
+
     @classmethod
-    def from_mesh(cls, mesh: NavMesh) -> SearchMesh:
-        """Convert a :class:`NavMesh` (once per mesh)."""
+    def from_mesh(cls, mesh: NavMesh, *, curve_order: bool = True) -> SearchMesh:
+        """Convert a :class:`NavMesh` (once per mesh).
+
+        Parameters
+        ----------
+        mesh : NavMesh
+            The mesh.
+        curve_order : bool
+            Number the free triangles and the vertices along a Z-order curve
+            (:mod:`igpath.navmesh.order`: the same paths, fewer cache misses); False keeps
+            the mesh's order. Either way the kernel holds the free triangles only.
+        """
         n = len(mesh.vertices)
+        free = np.flatnonzero(mesh.free)
+        v_perm = morton_order(mesh.vertices) if curve_order else np.arange(n)
+        v_rank = np.empty(n, dtype=np.int64)
+        v_rank[v_perm] = np.arange(n)
+        corners = v_rank[mesh.triangles[free]]
+        if curve_order:  # a triangle goes where its first vertex on the curve is
+            order = np.argsort(corners.min(axis=1))
+            t_perm, corners = free[order], corners[order]
+        else:
+            t_perm = free
+        t_rank = np.full(len(mesh.triangles), -1, dtype=np.int64)
+        t_rank[t_perm] = np.arange(len(t_perm))
         pinch = np.full(n, -1, dtype=np.int64)
         fan_ptr, fan_tri_ptr, fan_tris = [0], [0], []
         for p, (vertex, fans) in enumerate(sorted(mesh.fans.items())):
-            pinch[vertex] = p
+            pinch[v_rank[vertex]] = p
             for fan in fans:
                 fan_tris.extend(fan)
                 fan_tri_ptr.append(len(fan_tris))
             fan_ptr.append(len(fan_tri_ptr) - 1)
+        adjacent = mesh.adjacent[t_perm]
+        wedge = mesh.wedge[v_perm]
+        # The per-triangle arrays the search reads at every step are 32-bit: half the cache
+        # lines (ids stay far below 2^31: memory runs out first).
         arrays = (
-            np.ascontiguousarray(mesh.vertices, dtype=np.float64),
-            np.ascontiguousarray(mesh.triangles, dtype=np.int64),
-            np.ascontiguousarray(mesh.adjacent, dtype=np.int64),
-            np.ascontiguousarray(mesh.adjacent_edge, dtype=np.int64),
-            np.ascontiguousarray(mesh.corner, dtype=np.bool_),
-            np.ascontiguousarray(mesh.wedge, dtype=np.int64),
+            np.ascontiguousarray(mesh.vertices[v_perm], dtype=np.float64),
+            corners.astype(np.int32),
+            np.where(adjacent >= 0, t_rank[adjacent], -1).astype(np.int32),
+            mesh.adjacent_edge[t_perm].astype(np.int32),
+            np.ascontiguousarray(mesh.corner[v_perm], dtype=np.bool_),
+            np.where(wedge >= 0, v_rank[wedge], -1),
             pinch,
             np.asarray(fan_ptr, dtype=np.int64),
             np.asarray(fan_tri_ptr, dtype=np.int64),
-            np.asarray(fan_tris, dtype=np.int64),
+            t_rank[np.asarray(fan_tris, dtype=np.int64)],
         )
         # The most nodes (and roots) one expansion can queue: a triangle's goal, edges and
         # bends, where each bend at a pinch queues one node per other fan; a fan queues that
@@ -108,7 +142,8 @@ class SearchMesh:
         fan_count = max((len(fans) for fans in mesh.fans.values()), default=0)
         scale = float(np.abs(mesh.vertices[3:]).max()) if n > 3 else 1.0
         return cls(arrays, scale, 64 + fan_len * (8 + 3 * fan_count),
-                   np.zeros(n), np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.int64))
+                   np.zeros(n), np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.int64),
+                   tri_rank=t_rank, vertex_rank=v_rank)
 
 
 @dataclass
@@ -187,6 +222,10 @@ def polyanya(sm: SearchMesh, start: tuple, goal: tuple, start_tris: list, goal_t
     SearchResult
         ``path`` is None when no path exists in the mesh.
     """
+    # The kernel's own numbering (see SearchMesh.from_mesh).
+    start_tris = sm.tri_rank[np.asarray(start_tris, dtype=np.int64)]
+    goal_tris = sm.tri_rank[np.asarray(goal_tris, dtype=np.int64)]
+    start_vertex = int(sm.vertex_rank[start_vertex]) if start_vertex >= 0 else -1
     room = 1024 + len(start_tris) * sm.margin + sm.margin  # the start is a fan of its own
     st = _new_state(sm, room, room)
     cnt = st[9]
