@@ -65,6 +65,10 @@ def test_pools_grow_when_a_search_outgrows_them(monkeypatch):
                         lambda sm, nodes, roots: real(sm, nodes - 1000, roots - 1000))
     again = env.plan((0.5, 0.5), (w - 0.5, h - 0.5), "polyanya", model="polygon")
     assert again.success and np.array_equal(again.path, first.path)
+    # Grown many times over, yet the same search: a successor handed on when the pools
+    # were full waits for them to grow instead of going to the heap.
+    assert {k: v for k, v in again.stats.items() if k != "seconds"} == {
+        k: v for k, v in first.stats.items() if k != "seconds"}
 
 
 def test_a_mesh_reuses_its_pools_and_answers_the_same():

@@ -46,7 +46,7 @@ _POPS_PER_CALL = 4096
 # Kernel status codes.
 _EXHAUSTED, _FOUND, _PAUSED, _FULL = 0, 1, 2, 3
 # Counter slots.
-_NODES, _HEAP, _ROOTS, _POPPED, _GENERATED, _QID, _FOUND_ROOT, _PRUNED = range(8)
+_NODES, _HEAP, _ROOTS, _POPPED, _GENERATED, _QID, _FOUND_ROOT, _PRUNED, _NEXT = range(9)
 
 
 # -- the kernel --------------------------------------------------------------------------------
@@ -411,15 +411,20 @@ def _run(ms: tuple, st: tuple, q: np.ndarray, goal_tris: np.ndarray, max_pops: i
     interval would be popped next or nearly so (its f at most ``_DIRECT_SLACK`` above the
     heap's top) hands it on at once, without heap traffic; branching expansions, goals and
     fans go through the heap, and the goal is accepted only when popped, so the path stays
-    the shortest.
+    the shortest. A successor handed on when the pools are full waits in cnt[8] for the
+    next call (after they grow): the order never depends on the pools' size.
     """
     nodes_i, heap, heap_f, roots_f, cnt = st[1], st[3], st[10], st[4], st[9]
     for _ in range(max_pops):
-        if cnt[1] == 0:
+        if cnt[1] == 0 and cnt[8] < 0:
             return 0
         if cnt[0] + margin > len(st[0]) or cnt[2] + margin > len(roots_f):
             return 3
-        node = _heap_pop(heap, heap_f, cnt)
+        if cnt[8] >= 0:  # _NEXT: handed on just before the pools grew
+            node = cnt[8]
+            cnt[8] = -1
+        else:
+            node = _heap_pop(heap, heap_f, cnt)
         while True:
             cnt[3] += 1
             if _pruned(node, st):
@@ -437,10 +442,12 @@ def _run(ms: tuple, st: tuple, q: np.ndarray, goal_tris: np.ndarray, max_pops: i
             else:
                 _expand(node, ms, st, q, goal_tris)
             if (cnt[0] == first + 1 and nodes_i[first, 3] >= 0
-                    and (cnt[1] == 0 or st[0][first] <= heap_f[0] * (1 + 2e-3))  # _DIRECT_SLACK
-                    and cnt[0] + margin <= len(st[0]) and cnt[2] + margin <= len(roots_f)):
+                    and (cnt[1] == 0 or st[0][first] <= heap_f[0] * (1 + 2e-3))):  # _DIRECT_SLACK
                 node = first  # a single successor interval: expand it now
-                continue
+                if cnt[0] + margin <= len(st[0]) and cnt[2] + margin <= len(roots_f):
+                    continue
+                cnt[8] = node  # or first thing after the pools grew
+                break
             _queue(st, first)
             break
     return 2

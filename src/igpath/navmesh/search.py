@@ -44,6 +44,8 @@ from .kernel import (
     _FOUND_ROOT,
     _FULL,
     _GENERATED,
+    _NEXT,
+    _NODES,
     _PAUSED,
     _POPPED,
     _POPS_PER_CALL,
@@ -60,9 +62,12 @@ from .order import morton_order
 
 __all__ = ["SearchMesh", "SearchResult", "polyanya", "JIT"]
 
-#: The largest node pool a mesh keeps for its next query (~96 bytes a node with its heap
-#: slot and a root per node at most).
+#: A mesh keeps its node pools for the next query up to this many nodes (~72 bytes a node
+#: with its heap slot), or :data:`_KEEP_PER_TRIANGLE` a free triangle if that is more.
 _KEEP_NODES = 1 << 22
+#: A cross-map query at 100,000 obstacles generates ~4.5 nodes a free triangle: its pools
+#: (8.4 M nodes after doubling, ~600 MB) are kept; regrowing them cost ~10 % of a query.
+_KEEP_PER_TRIANGLE = 8
 
 
 @dataclass
@@ -84,6 +89,8 @@ class SearchMesh:
     #: kernel vertex ids: the kernel's arrays are in a space-filling-curve order.
     tri_rank: np.ndarray | None = field(default=None, repr=False)
     vertex_rank: np.ndarray | None = field(default=None, repr=False)
+    #: The largest node pools kept for the next query.
+    keep_nodes: int = _KEEP_NODES
 
     @classmethod
     def from_mesh(cls, mesh: NavMesh, *, curve_order: bool = True) -> SearchMesh:
@@ -143,7 +150,8 @@ class SearchMesh:
         scale = float(np.abs(mesh.vertices[3:]).max()) if n > 3 else 1.0
         return cls(arrays, scale, 64 + fan_len * (8 + 3 * fan_count),
                    np.zeros(n), np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.int64),
-                   tri_rank=t_rank, vertex_rank=v_rank)
+                   tri_rank=t_rank, vertex_rank=v_rank,
+                   keep_nodes=max(_KEEP_NODES, _KEEP_PER_TRIANGLE * len(t_perm)))
 
 
 @dataclass
@@ -157,32 +165,39 @@ class SearchResult:
 # -- the driver --------------------------------------------------------------------------------
 def _new_state(sm: SearchMesh, nodes: int, roots: int) -> tuple:
     sm.queries += 1
-    cnt = np.zeros(8, dtype=np.int64)
-    cnt[_QID] = sm.queries
+    cnt = np.zeros(9, dtype=np.int64)
+    cnt[_QID], cnt[_NEXT] = sm.queries, -1
     kept = sm.pools
     if kept is not None and len(kept[0]) >= nodes and len(kept[4]) >= roots:
         pools = kept
-    else:
-        pools = (np.empty(nodes), np.empty((nodes, 5), dtype=np.int64), np.empty((nodes, 4)),
-                 np.empty(nodes, dtype=np.int64), np.empty((roots, 3)),
-                 np.empty((roots, 2), dtype=np.int64), np.empty(nodes))
+    else:  # ids are 32-bit: fewer cache lines per node (the pools hold far fewer than 2^31)
+        pools = (np.empty(nodes), np.empty((nodes, 5), dtype=np.int32), np.empty((nodes, 4)),
+                 np.empty(nodes, dtype=np.int32), np.empty((roots, 3)),
+                 np.empty((roots, 2), dtype=np.int32), np.empty(nodes))
     return (*pools[:6], sm.best, sm.stamp, sm.ties, cnt, pools[6])
 
 
 def _keep_pools(sm: SearchMesh, st: tuple) -> None:
-    # Up to ~400 MB stay held between queries; a larger search's pools are let go.
-    sm.pools = (*st[:6], st[10]) if len(st[0]) <= _KEEP_NODES else None
+    # Pools up to a size linear in the mesh stay held between queries; larger ones are let go.
+    sm.pools = (*st[:6], st[10]) if len(st[0]) <= sm.keep_nodes else None
 
 
-def _grown(st: tuple) -> tuple:
-    """Double the node and root pools (the kernel asked for room)."""
-    def bigger(a: np.ndarray) -> np.ndarray:
+def _grown(st: tuple, margin: int) -> tuple:
+    """Double the node pools, the root pools or both: those the kernel found short."""
+    cnt = st[9]
+    nodes = cnt[_NODES] + margin > len(st[0])
+    roots = cnt[_ROOTS] + margin > len(st[4])
+
+    def bigger(a: np.ndarray, short: bool) -> np.ndarray:
+        if not short:
+            return a
         out = np.empty((2 * len(a),) + a.shape[1:], dtype=a.dtype)
         out[:len(a)] = a
         return out
 
-    return (bigger(st[0]), bigger(st[1]), bigger(st[2]), bigger(st[3]), bigger(st[4]),
-            bigger(st[5]), *st[6:10], bigger(st[10]))
+    return (bigger(st[0], nodes), bigger(st[1], nodes), bigger(st[2], nodes),
+            bigger(st[3], nodes), bigger(st[4], roots), bigger(st[5], roots), *st[6:10],
+            bigger(st[10], nodes))
 
 
 def _path_of(st: tuple, root: int, goal: tuple) -> list:
@@ -252,7 +267,7 @@ def polyanya(sm: SearchMesh, start: tuple, goal: tuple, start_tris: list, goal_t
             raise exc.with_stats(_stats(st, rejected)) from None
         status = _run(sm.mesh, st, q, g_tris, _POPS_PER_CALL, sm.margin)
         if status == _FULL:
-            st = _grown(st)
+            st = _grown(st, sm.margin)
             continue
         if status == _PAUSED:
             continue
