@@ -108,16 +108,17 @@ class SearchMesh:
         n = len(mesh.vertices)
         free = np.flatnonzero(mesh.free)
         v_perm = morton_order(mesh.vertices) if curve_order else np.arange(n)
-        v_rank = np.empty(n, dtype=np.int64)
-        v_rank[v_perm] = np.arange(n)
+        # Old -> new ids, with a -1 after the last: mapping the mesh's -1 ("none") gives -1.
+        v_rank = np.full(n + 1, -1, dtype=np.int32)
+        v_rank[v_perm] = np.arange(n, dtype=np.int32)
         corners = v_rank[mesh.triangles[free]]
         if curve_order:  # a triangle goes where its first vertex on the curve is
             order = np.argsort(corners.min(axis=1))
             t_perm, corners = free[order], corners[order]
         else:
             t_perm = free
-        t_rank = np.full(len(mesh.triangles), -1, dtype=np.int64)
-        t_rank[t_perm] = np.arange(len(t_perm))
+        t_rank = np.full(len(mesh.triangles) + 1, -1, dtype=np.int32)
+        t_rank[t_perm] = np.arange(len(t_perm), dtype=np.int32)
         pinch = np.full(n, -1, dtype=np.int64)
         fan_ptr, fan_tri_ptr, fan_tris = [0], [0], []
         for p, (vertex, fans) in enumerate(sorted(mesh.fans.items())):
@@ -126,21 +127,19 @@ class SearchMesh:
                 fan_tris.extend(fan)
                 fan_tri_ptr.append(len(fan_tris))
             fan_ptr.append(len(fan_tri_ptr) - 1)
-        adjacent = mesh.adjacent[t_perm]
-        wedge = mesh.wedge[v_perm]
         # The per-triangle arrays the search reads at every step are 32-bit: half the cache
         # lines (ids stay far below 2^31: memory runs out first).
         arrays = (
             np.ascontiguousarray(mesh.vertices[v_perm], dtype=np.float64),
-            corners.astype(np.int32),
-            np.where(adjacent >= 0, t_rank[adjacent], -1).astype(np.int32),
+            corners,
+            t_rank[mesh.adjacent[t_perm]],
             mesh.adjacent_edge[t_perm].astype(np.int32),
             np.ascontiguousarray(mesh.corner[v_perm], dtype=np.bool_),
-            np.where(wedge >= 0, v_rank[wedge], -1),
+            v_rank[mesh.wedge[v_perm]].astype(np.int64),
             pinch,
             np.asarray(fan_ptr, dtype=np.int64),
             np.asarray(fan_tri_ptr, dtype=np.int64),
-            t_rank[np.asarray(fan_tris, dtype=np.int64)],
+            t_rank[np.asarray(fan_tris, dtype=np.int64)].astype(np.int64),
         )
         # The most nodes (and roots) one expansion can queue: a triangle's goal, edges and
         # bends, where each bend at a pinch queues one node per other fan; a fan queues that
@@ -150,7 +149,7 @@ class SearchMesh:
         scale = float(np.abs(mesh.vertices[3:]).max()) if n > 3 else 1.0
         return cls(arrays, scale, 64 + fan_len * (8 + 3 * fan_count),
                    np.zeros(n), np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.int64),
-                   tri_rank=t_rank, vertex_rank=v_rank,
+                   tri_rank=t_rank[:-1], vertex_rank=v_rank[:-1],
                    keep_nodes=max(_KEEP_NODES, _KEEP_PER_TRIANGLE * len(t_perm)))
 
 
