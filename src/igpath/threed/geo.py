@@ -91,7 +91,8 @@ class GeoPlanResult3D:
         Each waypoint's altitude above home, (N,).
     clearance_m : float
         A lower bound on the geodesic horizontal clearance to every zone met at the route's
-        altitudes (inf if none is met).
+        altitudes (inf if none is met), the ways out of the ends' margins included (0 for a
+        way straight down or up under a zone: the note gives its vertical gap).
     zone_clearance_m : list of float
         The same bound per zone (inf for a zone never met).
     """
@@ -158,7 +159,11 @@ class GeoEnvironment3D(GeoEnvironment):
         self.zone_limits = [zone_limits(z) for z in self.zones]
         self._beta = self.clearance if vertical_clearance is None else vertical_clearance
         self._band = band
-        prisms = [Prism(self.env.input_polygons[part], *self.zone_limits[z])
+        # A zone with a larger clearance is grown by the difference; its own hull stays its
+        # core, so that an end point in the difference is led out, as in 2-D.
+        assert self._zone_set.vertices is not None
+        prisms = [Prism(self.env.input_polygons[part], *self.zone_limits[z],
+                        core=self._core(self._zone_set.vertices[part] + self.env.origin, z))
                   for part, z in enumerate(self._part_zone)]
         self.env3d = Environment3D(prisms, band=band, clearance=self.env.clearance,
                                    vertical_clearance=self._beta)
@@ -218,7 +223,6 @@ class GeoEnvironment3D(GeoEnvironment):
         """Return the exact shapes' 3-D environment, each zone's polygons and edge bulge."""
         if "model" not in self._exact:
             alpha = self.env.clearance
-            quad = 2 * self.env.workspace.arc_segments
             prisms, shapes, bulges = [], [[] for _ in self.zones], list(self.zone_bulge)
             parts = []
             for part, z in enumerate(self._part_zone):
@@ -238,14 +242,21 @@ class GeoEnvironment3D(GeoEnvironment):
             for z, polygon in parts:
                 # The zone's own clearance beyond α, and any larger bulge of a hole's edges.
                 extra = self.map_clearance[z] - alpha + (bulges[z] - self.zone_bulge[z])
-                grown = inflate_polygon(polygon, extra, quad) if extra > 0 else polygon
-                prisms.append(Prism(grown, *self.zone_limits[z]))
+                # Tangent corners, as the 2-D polygon model grows a zone: every side keeps
+                # exactly the extra clearance (rounded ones keep up to 4.5 % more).
+                grown = inflate_polygon(polygon, extra) if extra > 0 else polygon
+                prisms.append(Prism(grown, *self.zone_limits[z],
+                                    core=polygon if extra > 0 else None))
             env = Environment3D(prisms, band=self._band, clearance=alpha,
                                 vertical_clearance=self._beta)
             env.model.labels = self._labels()
             geoms = [shapely.union_all(g) for g in shapes]
             self._exact["model"] = (env, geoms, bulges)
         return self._exact["model"]
+
+    def _core(self, hull: np.ndarray, zone: int) -> np.ndarray | None:
+        """Return a hull part's core: the hull itself when its zone was grown, else None."""
+        return hull if self.map_clearance[zone] > self.env.clearance else None
 
     def _labels(self) -> list[str]:
         """Each prism's zone, as messages name it."""
@@ -363,10 +374,16 @@ class GeoEnvironment3D(GeoEnvironment):
                  for d, b in zip(per_zone, bulges, strict=True)]
         stats = dict(res.stats)
         for end, way in ((start, head), (goal, tail[::-1])):
-            if end.direction == "horizontal":  # a geodesic bound on what its way keeps
-                met = self._zone_distances(way, env, geoms)
-                kept = [max(0.0, (d - EDGE_ALLOWANCE_M / 2 - b) / self.scale)
-                        for d, b in zip(met, bulges, strict=True)]
+            if not end.in_margin:
+                continue
+            # A geodesic bound on what its way keeps, folded into the route's (a way down
+            # or up under a zone keeps no horizontal distance from it: its vertical gap is
+            # in the note).
+            met = self._zone_distances(way, env, geoms)
+            kept = [max(0.0, (d - EDGE_ALLOWANCE_M / 2 - b) / self.scale)
+                    for d, b in zip(met, bulges, strict=True)]
+            bound = [min(a, k) for a, k in zip(bound, kept, strict=True)]
+            if end.direction == "horizontal":
                 stats[f"reduced_clearance_{end.role}_m"] = min(kept, default=math.inf)
         res = dataclasses.replace(res, path=path, stats=stats)
         return GeoPlanResult3D(res, lonlat, path[:, 2].copy(), min(bound, default=math.inf),
