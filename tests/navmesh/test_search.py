@@ -89,6 +89,19 @@ def test_a_mesh_reuses_its_pools_and_answers_the_same():
     assert counters(again) == counters(first)
 
 
+def test_pools_beyond_the_mesh_s_limit_are_let_go():
+    obstacles, w, h = building_obstacles(40, 2)
+    env = igpath.Environment(obstacles, clearance=0.5, bounds=(0, 0, w, h))
+    sm = env.planner("polyanya", model="polygon")._search_mesh
+    free = env.planner("polyanya", model="polygon").mesh.free_count
+    assert sm.keep_nodes == max(search._KEEP_NODES, search._KEEP_PER_TRIANGLE * free)
+    first = env.plan((0.5, 0.5), (w - 0.5, h - 0.5), "polyanya", model="polygon")
+    assert sm.pools is not None
+    sm.keep_nodes = 1000  # below what the query needed: nothing is held afterwards
+    again = env.plan((0.5, 0.5), (w - 0.5, h - 0.5), "polyanya", model="polygon")
+    assert sm.pools is None and np.array_equal(again.path, first.path)
+
+
 def _chain_state(points: list[tuple[float, float]]) -> tuple:
     """A state whose roots 0, 1, ... form one chain (each root's parent the one before)."""
     roots_f = np.array([(x, y, 0.0) for x, y in points])
