@@ -137,10 +137,11 @@ def pack_convex(vertices: Sequence[np.ndarray]) -> ConvexPack:
         boxes[:, 2], boxes[:, 3] = np.maximum.reduceat(xs, starts), np.maximum.reduceat(ys, starts)
         _certify(xs, ys, offsets, certified)
     grid, cell_start, cell_items = _box_index(boxes)
-    arrays = (xs, ys, offsets, boxes, certified, grid, cell_start, cell_items)
-    for arr in arrays:
-        arr.flags.writeable = False
-    return ConvexPack(*arrays)
+    # Left writeable, though no kernel writes them: numba's dispatcher types a writeable
+    # array in C but a read-only one in Python, ~0.15 µs more per array and call (a query
+    # makes a dozen calls with these 8). The pack is private to the ObstacleSet (its
+    # ``vertices`` stay read-only); nothing outside the kernels receives these arrays.
+    return ConvexPack(xs, ys, offsets, boxes, certified, grid, cell_start, cell_items)
 
 
 #: From this many polygons on, segments find their candidates in a grid of boxes.

@@ -149,15 +149,20 @@ class VisibilityGraphPlanner(Planner):
         self.edge_count = len(graph.left)
         self.prepare_stats = graph.stats
         self._links = graph.links
-        self._csr = self._build_csr(graph.left, graph.right)
+        csr = self._build_csr(graph.left, graph.right)
+        self._csr = tuple(_read_only_view(arr) for arr in csr)
         # Heap pushes one expansion may need: the largest degree, and the goal's link.
         self._room = int(np.diff(self._csr[0]).max(initial=0)) + 2
         self._lists: list[list[tuple]] | None = None
         # Search states of the compiled query, kept between queries (allocating one costs
         # more than a small map's search).
         self._states: list[Any] = []
-        # The search's graph arguments with the pack they were made for (see _search).
+        # The search's graph arguments with the pack they were made for (see _search):
+        # writeable arrays, which numba's dispatcher types in C (a read-only one costs
+        # ~0.15 µs more per call); the kernel writes none of them.
         self._graph_args: tuple[Any, tuple] | None = None
+        self._graph_arrays = (_writeable(self.nodes), _writeable(self._to_prev),
+                              _writeable(self._to_next), *csr)
 
     # -- prepare -------------------------------------------------------------------------------
     def _build_csr(self, left: np.ndarray, right: np.ndarray
@@ -171,8 +176,6 @@ class VisibilityGraphPlanner(Planner):
         order = np.argsort(src, kind="stable")
         src, dst, weight = src[order], dst[order], weight[order]
         ptr = np.searchsorted(src, np.arange(n + 1)).astype(np.int64)
-        for arr in (ptr, dst, weight):
-            arr.flags.writeable = False
         return ptr, dst, weight
 
     @property
@@ -224,8 +227,7 @@ class VisibilityGraphPlanner(Planner):
         """Run the compiled search in ``state`` (see :meth:`_compiled_query`)."""
         graph = self._graph_args
         if graph is None or graph[0] is not pack:  # the graph's arrays and the pack, once
-            graph = self._graph_args = (pack, (self.nodes, self._to_prev, self._to_next,
-                                               *self._csr, *pack))
+            graph = self._graph_args = (pack, (*self._graph_arrays, *pack))
         sx, sy, gx, gy = float(start[0]), float(start[1]), float(goal[0]), float(goal[1])
         # No time limit: one call. Else a pause before the first expansion and then every
         # _DEADLINE_EVERY expansions, where the Python loop checks the deadline.
@@ -327,6 +329,18 @@ class VisibilityGraphPlanner(Planner):
             chain.append(node)
             node = int(parent[node])
         return np.concatenate([start[None, :], self.nodes[chain[::-1]], goal[None, :]])
+
+
+def _read_only_view(arr: np.ndarray) -> np.ndarray:
+    """Return a read-only view of ``arr`` (what the planner's attributes expose)."""
+    view = arr.view()
+    view.flags.writeable = False
+    return view
+
+
+def _writeable(arr: np.ndarray) -> np.ndarray:
+    """Return ``arr`` itself when writeable, else a writeable copy (for the kernel's calls)."""
+    return arr if arr.flags.writeable else arr.copy()
 
 
 def _vgsearch() -> Any:
