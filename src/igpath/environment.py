@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from .endpoints import Endpoint, join_ways, margin_notes, resolve_endpoint
+from .endpoints import Endpoint, join_ways, margin_notes, resolve_endpoint, resolve_endpoints
 from .errors import InvalidInputError, PlanningFailure, PlanningTimeout
 from .geometry.inflation import DEFAULT_ARC_SEGMENTS
 from .obstacles import ObstacleSet
@@ -349,8 +349,7 @@ class Environment:
                                               compare=compare, **options)
         chosen = resolve_model(model, obstacles)
         query = query_options(chosen, time_limit, compare)
-        s = self.endpoint(start, "start", chosen)
-        g = self.endpoint(goal, "goal", chosen)
+        s, g = resolve_endpoints(self.workspace, start, goal, chosen)
         # Checked before preparing, which can take seconds (a visibility graph, a grid).
         cls, parsed = self._planner_spec(method, chosen, options)
         result = self._run(cls, method, parsed, s, g, query)

@@ -87,6 +87,8 @@ class ObstacleSet:
     pack: Any = field(init=False, repr=False)
     #: The last point :meth:`containing` answered with the kernels, and its answer.
     last_inside: Any = field(init=False, repr=False)
+    #: Whether every polygon's ring is its vertex array closed (see :meth:`rings_are_vertices`).
+    rings_match: Any = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         init = object.__setattr__  # frozen: the fields are set once, here
@@ -105,6 +107,7 @@ class ObstacleSet:
         init(self, "piece_length", piece_length)
         init(self, "pack", None)  # packed on the first query with the kernels on
         init(self, "last_inside", None)
+        init(self, "rings_match", None)
 
     def kernel_pack(self) -> Any:
         """Return the packed polygons when the kernels are on, else None (GEOS decides)."""
@@ -113,6 +116,23 @@ class ObstacleSet:
         if self.pack is None:  # a cache: the set stays logically immutable
             object.__setattr__(self, "pack", _pack(self.vertices))
         return self.pack
+
+    def rings_are_vertices(self) -> bool:
+        """Return True if each polygon is exactly its vertex array, closed, and has no hole.
+
+        Then a kernel that walks the packed vertices walks the rings GEOS walks, in the same
+        order (the checker's clearance kernel relies on it). Found out once.
+        """
+        if self.rings_match is None:
+            match = self.vertices is not None and not shapely.get_num_interior_rings(
+                self.geoms).any()
+            if match and len(self.geoms):
+                rings = [np.vstack([v, v[:1]]) for v in self.vertices]
+                coords = shapely.get_coordinates(self.geoms)
+                match = len(coords) == sum(len(r) for r in rings) and bool(
+                    np.array_equal(coords, np.concatenate(rings)))
+            object.__setattr__(self, "rings_match", bool(match))  # a cache
+        return self.rings_match
 
     def _piece_boxes(self, a: np.ndarray, b: np.ndarray) -> np.ndarray | None:
         """Boxes around pieces of a long segment a–b, in order from a; None for a short one.

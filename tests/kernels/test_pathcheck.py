@@ -131,3 +131,65 @@ def test_the_fused_verdict_is_the_verdict_and_the_vertex_test(seed):
     assert shares == (code == pc.PATH_OK and moving and pc.shares_vertex(
         path, pack.xs, pack.ys, pack.offsets, pack.boxes, pack.grid, pack.cell_start,
         pack.cell_items))
+
+
+def _ring_pool(rng, poly, offset, scale, extra):
+    """Points on and near a polygon: its vertices, points on its edges, random points."""
+    m = len(poly)
+    t = rng.uniform(0, 1, (m, 1))
+    on_edges = poly + t * (np.roll(poly, -1, axis=0) - poly)
+    return np.vstack([poly, on_edges, offset + scale * rng.uniform(-3, 9, (extra, 2))])
+
+
+@given(st.integers(0, 10_000), st.sampled_from([(0.0, 0.0), (5.0e5, 4.0e6), (-3.7e4, 1e3)]),
+       st.sampled_from([1e-3, 1.0, 1e3]))
+def test_geos_polygon_distance_is_shapelys_bit_for_bit(seed, offset, scale):
+    from igpath.kernels.pathcheck import geos_polygon_distance
+
+    rng = np.random.default_rng(seed)
+    poly = offset + scale * convex_hull(rng.uniform(0, 6, (7, 2)))
+    obs = _set([poly])
+    assert obs.rings_are_vertices()
+    pack = obs.kernel_pack()
+    pool = _ring_pool(rng, poly, offset, scale, 8)
+    for _ in range(10):
+        path = pool[rng.integers(0, len(pool), rng.integers(2, 6))]
+        if not shapely.disjoint(shapely.Point(path[0]), obs.geoms[0]):
+            continue  # the kernel's precondition: the first point outside
+        got = geos_polygon_distance(np.ascontiguousarray(path), pack.xs, pack.ys, 0,
+                                    len(poly), pack.boxes[0])
+        assert got == shapely.distance(shapely.LineString(path), obs.geoms[0])
+
+
+@given(st.integers(0, 10_000), st.sampled_from([(0.0, 0.0), (5.0e5, 4.0e6)]),
+       st.sampled_from([1e-3, 1.0, 1e3]))
+def test_geos_clearance_is_geos_on_the_candidates(seed, offset, scale):
+    from igpath.kernels.pathcheck import geos_clearance
+
+    rng = np.random.default_rng(seed)
+    polys = [offset + scale * convex_hull(rng.uniform(0, 5, (6, 2)) + 7 * np.array([k, k % 2]))
+             for k in range(4)]
+    obs = _set(polys)
+    pack = obs.kernel_pack()
+    pool = np.vstack([_ring_pool(rng, p, offset, scale, 0) for p in polys]
+                     + [offset + scale * rng.uniform(-3, 30, (10, 2))])
+    for _ in range(10):
+        path = np.ascontiguousarray(pool[rng.integers(0, len(pool), rng.integers(2, 6))])
+        got = geos_clearance(path, pack.xs, pack.ys, pack.offsets, pack.boxes, pack.certified)
+        near = nearest_candidates(path, pack.xs, pack.ys, pack.offsets, pack.boxes)
+        want = float(shapely.distance(shapely.LineString(path), obs.geoms[near]).min())
+        assert got == want or got == -1.0
+        if got == -1.0:  # only where the first point is not certified outside a candidate
+            assert any(not shapely.disjoint(shapely.Point(path[0]), obs.geoms[k]) or
+                       shapely.distance(shapely.Point(path[0]), obs.geoms[k]) < 1e-6 * scale
+                       for k in near.tolist())
+
+
+def test_rings_are_vertices_only_when_they_are():
+    square = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
+    assert _set([square]).rings_are_vertices()
+    turned = ObstacleSet(np.array([shapely.Polygon(np.roll(square, 1, axis=0))]), ((0,),),
+                         (square,))
+    assert not turned.rings_are_vertices()  # the same polygon, its ring starting elsewhere
+    general = ObstacleSet(np.array([shapely.Polygon(square)]), ((0,),))
+    assert not general.rings_are_vertices()

@@ -9,7 +9,7 @@ import numpy as np
 
 from ..errors import InvalidInputError
 
-__all__ = ["as_point", "as_vertices", "MAX_COORDINATE"]
+__all__ = ["as_point", "as_vertices", "plain_point", "MAX_COORDINATE"]
 
 #: Largest coordinate magnitude accepted. Beyond it the products in the geometry overflow
 #: or lose all precision; no map needs more (the Earth's circumference is 4e7 m).
@@ -80,6 +80,11 @@ def _plain_point(value: Any) -> np.ndarray | None:
         if abs(x) <= MAX_COORDINATE and abs(y) <= MAX_COORDINATE:
             return value
     return None
+
+
+#: The fast path of :func:`as_point`, for callers that check a point's other properties
+#: themselves: the point as ``as_point`` returns it, or None (then call ``as_point``).
+plain_point = _plain_point
 
 
 def as_point(value: Any, what: str) -> np.ndarray:

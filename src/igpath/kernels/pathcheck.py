@@ -21,9 +21,10 @@ import math
 import numpy as np
 
 from .compile import kernel, leaf_kernel
-from .segments import BLOCKED, UNSURE, segment_verdict
+from .segments import BLOCKED, UNSURE, orient_sign, segment_verdict
 
 __all__ = ["nearest_candidates", "candidate_tolerance", "shares_vertex", "path_verdict",
+           "geos_clearance", "geos_polygon_distance",
            "path_verdict_vertex", "PATH_OK", "PATH_NOT_FINITE", "PATH_BAD_START",
            "PATH_BAD_GOAL", "PATH_LEG_BLOCKED", "PATH_UNSURE"]
 
@@ -146,6 +147,127 @@ def shares_vertex(path, xs, ys, offsets, boxes, grid, cell_start, cell_items
                 if xs[j] == px and ys[j] == py:
                     return True
     return False
+
+
+# -- GEOS's distance, operation for operation ------------------------------------------------
+# shapely.distance(line, polygon) is GEOS's DistanceOp: 0 when the line's first point is not
+# in the polygon's exterior, else the least segmentToSegment distance over (path leg, ring
+# edge) pairs, legs outer, edges inner, skipping pairs whose boxes are farther than the least
+# so far. The kernels below make the same float64 operations in the same order (numba
+# contracts no multiply-add), so they return the same double; the tests compare them with
+# Shapely bit for bit. Where the first point's side of a ring is not certified, the caller
+# asks GEOS.
+
+
+@leaf_kernel
+def _geos_point_point(px, py, ax, ay):  # pragma: no cover - compiled
+    dx = px - ax
+    dy = py - ay
+    return math.sqrt(dx * dx + dy * dy)
+
+
+@leaf_kernel
+def _geos_point_segment(px, py, ax, ay, bx, by):  # pragma: no cover - compiled
+    if ax == bx and ay == by:
+        return _geos_point_point(px, py, ax, ay)
+    len2 = (bx - ax) * (bx - ax) + (by - ay) * (by - ay)
+    r = ((px - ax) * (bx - ax) + (py - ay) * (by - ay)) / len2
+    if r <= 0.0:
+        return _geos_point_point(px, py, ax, ay)
+    if r >= 1.0:
+        return _geos_point_point(px, py, bx, by)
+    s = ((ay - py) * (bx - ax) - (ax - px) * (by - ay)) / len2
+    return abs(s) * math.sqrt(len2)
+
+
+@leaf_kernel
+def _geos_segment_segment(ax, ay, bx, by, cx, cy, dx, dy):  # pragma: no cover - compiled
+    if ax == bx and ay == by:
+        return _geos_point_segment(ax, ay, cx, cy, dx, dy)
+    if cx == dx and cy == dy:
+        return _geos_point_segment(dx, dy, ax, ay, bx, by)
+    apart = (min(ax, bx) > max(cx, dx) or max(ax, bx) < min(cx, dx)
+             or min(ay, by) > max(cy, dy) or max(ay, by) < min(cy, dy))
+    if not apart:
+        denom = (bx - ax) * (dy - cy) - (by - ay) * (dx - cx)
+        if denom == 0.0:
+            apart = True
+        else:
+            r = ((ay - cy) * (dx - cx) - (ax - cx) * (dy - cy)) / denom
+            s = ((ay - cy) * (bx - ax) - (ax - cx) * (by - ay)) / denom
+            apart = r < 0.0 or r > 1.0 or s < 0.0 or s > 1.0
+    if not apart:
+        return 0.0
+    return min(_geos_point_segment(ax, ay, cx, cy, dx, dy),
+               min(_geos_point_segment(bx, by, cx, cy, dx, dy),
+                   min(_geos_point_segment(cx, cy, ax, ay, bx, by),
+                       _geos_point_segment(dx, dy, ax, ay, bx, by))))
+
+
+@leaf_kernel
+def _geos_box_gap2(minx, miny, maxx, maxy, ominx, ominy, omaxx, omaxy
+                   ):  # pragma: no cover - compiled
+    # GEOS's Envelope::distanceSquared, in its order of operations.
+    gx = max(0.0, max(maxx, omaxx) - min(minx, ominx) - (maxx - minx) - (omaxx - ominx))
+    gy = max(0.0, max(maxy, omaxy) - min(miny, ominy) - (maxy - miny) - (omaxy - ominy))
+    return gx * gx + gy * gy
+
+
+@leaf_kernel
+def _surely_exterior(px, py, xs, ys, lo, hi):  # pragma: no cover - compiled
+    # Certainly right of some edge of a certified convex counter-clockwise ring: outside.
+    for k in range(lo, hi):
+        k1 = k + 1 if k + 1 < hi else lo
+        if orient_sign(xs[k], ys[k], xs[k1], ys[k1], px, py) == -1:
+            return True
+    return False
+
+
+@leaf_kernel
+def geos_polygon_distance(path, xs, ys, lo, hi, box):  # pragma: no cover - compiled
+    """Return ``shapely.distance(LineString(path), polygon)`` for the ring xs/ys[lo:hi].
+
+    The polygon is the one Shapely builds from that ring (closed by its first vertex),
+    ``box`` its bounding box. The caller has certified the path's first point outside it.
+    """
+    least = np.inf
+    for i in range(len(path) - 1):
+        ax, ay, bx, by = path[i, 0], path[i, 1], path[i + 1, 0], path[i + 1, 1]
+        sminx, smaxx, sminy, smaxy = min(ax, bx), max(ax, bx), min(ay, by), max(ay, by)
+        if _geos_box_gap2(sminx, sminy, smaxx, smaxy, box[0], box[1], box[2], box[3]
+                          ) > least * least:
+            continue
+        for k in range(lo, hi):
+            k1 = k + 1 if k + 1 < hi else lo
+            cx, cy, dx, dy = xs[k], ys[k], xs[k1], ys[k1]
+            if _geos_box_gap2(sminx, sminy, smaxx, smaxy, min(cx, dx), min(cy, dy),
+                              max(cx, dx), max(cy, dy)) > least * least:
+                continue
+            d = _geos_segment_segment(ax, ay, bx, by, cx, cy, dx, dy)
+            if d < least:
+                least = d
+            if least <= 0.0:
+                return least
+    return least
+
+
+@kernel
+def geos_clearance(path, xs, ys, offsets, boxes, certified):  # pragma: no cover - compiled
+    """Return GEOS's distance from the polyline ``path`` to the nearest packed polygon.
+
+    The polygons that can be nearest (:func:`nearest_candidates`) are measured as GEOS
+    measures them (:func:`geos_polygon_distance`); the least of those is what asking GEOS
+    about each of them gives. -1.0 when the path's first point is not certified outside a
+    candidate (GEOS then says 0 or not: the caller asks it).
+    """
+    least = np.inf
+    px, py = path[0, 0], path[0, 1]
+    for k in nearest_candidates(path, xs, ys, offsets, boxes):
+        lo, hi = offsets[k], offsets[k + 1]
+        if not (certified[k] and _surely_exterior(px, py, xs, ys, lo, hi)):
+            return -1.0
+        least = min(least, geos_polygon_distance(path, xs, ys, lo, hi, boxes[k]))
+    return least
 
 
 # path_verdict's answers (the leg it names is returned with it).

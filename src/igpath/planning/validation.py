@@ -212,9 +212,14 @@ def _clearance(path: np.ndarray, reference: ObstacleSet, shares: bool | None = N
                                   pack.cell_start, pack.cell_items)
     if shares:
         return 0.0  # what GEOS gives for geometries sharing a point, without asking it
-    line = shapely.linestrings(path)
     if len(reference) > _KERNEL_DISTANCE_UP_TO:
-        return reference.distance(line)  # many obstacles: the tree's nearest search pays
+        return reference.distance(shapely.linestrings(path))  # the tree's nearest search
+    if reference.rings_are_vertices():  # GEOS's operations on the candidates, compiled
+        found = pc.geos_clearance(path, pack.xs, pack.ys, pack.offsets, pack.boxes,
+                                  pack.certified)
+        if found >= 0.0:
+            return float(found)
+    line = shapely.linestrings(path)
     near = pc.nearest_candidates(path, pack.xs, pack.ys, pack.offsets, pack.boxes)
     if len(near) == 1:  # the usual case: one GEOS call on one geometry (its scalar form)
         return float(line.distance(reference.geoms[int(near[0])]))
