@@ -42,7 +42,7 @@ from .planning.base import (
 )
 from .planning.registry import exact_methods, planner_class
 from .planning.simplify import drop_repeated
-from .planning.validation import check_path
+from .planning.validation import check_path, check_planned
 from .workspace import Workspace, polygon_model
 
 __all__ = ["Environment", "plan", "polygon_model", "optimal_length_of"]
@@ -401,6 +401,12 @@ class Environment:
         if out.path is None:
             return _empty_result(PlanStatus.FAILED, method, "planner returned no path", stats)
         local = np.asarray(out.path, dtype=np.float64)
+        fast = None if len(start.way) > 1 or len(goal.way) > 1 else check_planned(
+            local, start.local, goal.local, ws.grown_covers(model), ws.covers(model),
+            ws.promised_clearance, ws.origin, start.point, goal.point)  # usually one call
+        if fast is not None:  # passed (else the steps below say why)
+            return plan_result(PlanStatus.SUCCESS, fast[1], fast[2], fast[0].min_clearance,
+                               method, out.message or "", stats)
         if local.ndim == 2 and local.shape[1] == 2 and len(local) >= 2:
             # Repeated waypoints dropped (a copy); the end points are checked, not patched.
             local = drop_repeated(local)
@@ -430,8 +436,6 @@ def _threed() -> Any:
 
 
 _LAZY: dict[str, Any] = {}
-
-
 # Distinct option sets remembered per environment (a sweep may try many).
 _MEMO_SIZE = 256
 

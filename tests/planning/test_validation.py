@@ -171,3 +171,53 @@ def test_the_scalar_distance_is_the_array_distance(seed, scale, offset, prepared
         path[int(rng.integers(len(path)))] = c[k] + rng.random() * (c[k + 1] - c[k])
     line = shapely.linestrings(path)
     assert line.distance(poly) == shapely.distance(line, poly)
+
+
+@given(st.integers(0, 10_000), st.sampled_from([0.0, 0.3]),
+       st.sampled_from([(0.0, 0.0), (5.0e5, 4.0e6)]))
+def test_check_planned_is_the_steps_one_by_one(seed, clearance, origin):
+    # The front's one compiled call gives what drop_repeated, check_path and world_path
+    # give, step by step (with the kernels off: GEOS), for a path that passes; None for one
+    # that does not (the caller then takes the steps, which say why).
+    from igpath import kernels
+    from igpath.planning.base import world_path
+    from igpath.planning.simplify import drop_repeated
+    from igpath.planning.validation import check_planned
+
+    rng = np.random.default_rng(seed)
+    raw = [convex_hull(rng.uniform(0, 4, (6, 2)) + np.array([6.0 * k, 3.0 * (k % 2)]))
+           for k in range(4)]
+    reference = ObstacleSet.from_convex(raw, [(k,) for k in range(4)])
+    obstacles = reference if clearance == 0.0 else ObstacleSet.from_convex(
+        [inflate_convex(v, clearance) for v in raw], reference.sources)
+    origin = np.array(origin)
+    verts = np.concatenate(obstacles.vertices)
+    pool = np.vstack([verts, rng.uniform(-3, 27, (12, 2)), rng.uniform(-3, 27, (2, 2))])
+    for _ in range(6):
+        path = pool[rng.integers(0, len(pool), rng.integers(2, 6))]
+        if rng.random() < 0.3:
+            path = np.repeat(path, rng.integers(1, 3, len(path)), axis=0)  # repeated points
+        first, last = path[0] + origin, path[-1] + origin
+        got = check_planned(path, path[0], path[-1], obstacles, reference, clearance, origin,
+                            first, last)
+        with kernels.use(False):
+            kept = drop_repeated(path)
+            want = check_path(kept, path[0], path[-1], obstacles, reference, clearance, origin)
+            world, length = world_path(kept, origin, first, last)
+        if got is None:
+            continue  # the caller takes the steps (the general path, tested on its own)
+        assert want.ok
+        verdict, got_world, got_length = got
+        assert verdict.ok and verdict.min_clearance == want.min_clearance
+        assert np.array_equal(got_world, world) and got_length == length
+
+
+def test_check_planned_passes_the_usual_path_in_one_call(box):
+    from igpath.planning.validation import check_planned
+
+    path = np.array([S, [4.0, -1.0], [6.0, -1.0], T])
+    got = check_planned(path, S, T, box, box, 0.0, np.zeros(2), S, T)
+    assert got is not None and got[0].ok and got[0].min_clearance == 0.0
+    assert got[2] == pytest.approx(2 + 2 * math.hypot(4, 1))
+    blocked = np.array([S, T])  # through the box: not passed, the steps say why
+    assert check_planned(blocked, S, T, box, box, 0.0, np.zeros(2), S, T) is None

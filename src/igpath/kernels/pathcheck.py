@@ -11,7 +11,8 @@ every obstacle's distance to the path in float64, with a bound on its error, and
 obstacles that can be nearest within that bound; GEOS then measures only those, so the
 clearance reported is exactly the one GEOS gives.
 
-numba's cache keys on this file only: touch it after changing ``segments.py``.
+numba's cache keys on this file only: touch it after changing ``segments.py`` or
+``detours.py``.
 """
 
 from __future__ import annotations
@@ -21,10 +22,11 @@ import math
 import numpy as np
 
 from .compile import kernel, leaf_kernel
+from .detours import polyline_length
 from .segments import BLOCKED, UNSURE, orient_sign, segment_verdict
 
 __all__ = ["nearest_candidates", "candidate_tolerance", "shares_vertex", "path_verdict",
-           "geos_clearance", "geos_polygon_distance",
+           "geos_clearance", "geos_polygon_distance", "finish_path",
            "path_verdict_vertex", "PATH_OK", "PATH_NOT_FINITE", "PATH_BAD_START",
            "PATH_BAD_GOAL", "PATH_LEG_BLOCKED", "PATH_UNSURE"]
 
@@ -328,3 +330,52 @@ def path_verdict_vertex(path, start, goal, xs, ys, offsets, boxes, certified, gr
     if code == PATH_OK and moving:
         shares = shares_vertex(path, xs, ys, offsets, boxes, grid, cell_start, cell_items)
     return code, leg, moving, shares
+
+
+@kernel
+def finish_path(path, sx, sy, gx, gy, ox, oy, fx, fy, lx, ly, measure, xs, ys, offsets, boxes,
+                certified, grid, cell_start, cell_items, rxs, rys, roffsets, rboxes,
+                rcertified, rgrid, rcell_start, rcell_items):  # pragma: no cover - compiled
+    """Clean, check, measure and place a planned path: the front's steps, in one call.
+
+    ``path``: a planner's waypoints (local frame), from ``(sx, sy)`` to ``(gx, gy)``; the
+    first pack is what no leg may enter, the second (``r…``) what the clearance is measured
+    to. In order:
+
+    1. waypoints equal to the one before dropped, both end points kept (what
+       :func:`igpath.planning.simplify.drop_repeated` returns);
+    2. :func:`path_verdict` of that path;
+    3. when it is ``PATH_OK`` and moving, the clearance: 0 if a waypoint is a vertex of the
+       second pack (:func:`shares_vertex`), else with ``measure`` :func:`geos_clearance`
+       (-1.0 when it cannot tell, and without ``measure``: the caller asks GEOS);
+    4. the path in world coordinates, its ends set to ``(fx, fy)``, ``(lx, ly)``, and its
+       length (:func:`igpath.kernels.detours.world_path`'s).
+
+    Returns ``(code, leg, moving, clearance, kept, world, length)``; the clearance is nan,
+    the world path empty and the length 0 unless the code is ``PATH_OK``.
+    """
+    n = len(path)
+    kept = np.empty((n, 2))
+    m = 0
+    for i in range(n):
+        if i == 0 or i == n - 1 or path[i, 0] != path[i - 1, 0] or path[i, 1] != path[i - 1, 1]:
+            kept[m, 0], kept[m, 1] = path[i, 0], path[i, 1]
+            m += 1
+    kept = kept[:m]
+    code, leg, moving = path_verdict(kept, (sx, sy), (gx, gy), xs, ys, offsets, boxes,
+                                     certified, grid, cell_start, cell_items)
+    if code != PATH_OK:
+        return code, leg, moving, np.nan, kept, kept[:0], 0.0
+    clearance = -1.0
+    if moving:
+        if shares_vertex(kept, rxs, rys, roffsets, rboxes, rgrid, rcell_start, rcell_items):
+            clearance = 0.0
+        elif measure:
+            clearance = geos_clearance(kept, rxs, rys, roffsets, rboxes, rcertified)
+    world = np.empty_like(kept)
+    for i in range(m):
+        world[i, 0] = kept[i, 0] + ox
+        world[i, 1] = kept[i, 1] + oy
+    world[0, 0], world[0, 1] = fx, fy
+    world[m - 1, 0], world[m - 1, 1] = lx, ly
+    return code, leg, moving, clearance, kept, world, polyline_length(kept)

@@ -12,7 +12,7 @@ import shapely
 from ..kernels.switch import kernel_module
 from ..obstacles import ObstacleSet
 
-__all__ = ["PathCheck", "MarginLegs", "check_path", "CLEARANCE_TOLERANCE"]
+__all__ = ["PathCheck", "MarginLegs", "check_path", "check_planned", "CLEARANCE_TOLERANCE"]
 
 #: Relative slack on the promised clearance, for the rounding of distances.
 CLEARANCE_TOLERANCE = 1e-7
@@ -115,6 +115,66 @@ def check_path(
         return _blocked_leg(path, int(flagged[0]), obstacles, origin)
     moving = bool(np.any(path != path[0]))
     return _measured(path, start, moving, reference, required_clearance)
+
+
+def check_planned(path: np.ndarray, start: np.ndarray, goal: np.ndarray,
+                  obstacles: ObstacleSet, reference: ObstacleSet, required_clearance: float,
+                  origin: np.ndarray, first: np.ndarray, last: np.ndarray
+                  ) -> tuple[PathCheck, np.ndarray, float] | None:
+    """Clean, check and place a planned path in one compiled call: the front's usual case.
+
+    What ``drop_repeated``, then :func:`check_path` (no margin legs), then
+    :func:`igpath.planning.base.world_path` give for a path that passes, via
+    :func:`igpath.kernels.pathcheck.finish_path`.
+
+    Parameters
+    ----------
+    path : numpy.ndarray
+        A planner's waypoints (local frame), float64, shape (N >= 2, 2).
+    start, goal : numpy.ndarray
+        Where it must start and end (local frame), shape (2,).
+    obstacles, reference, required_clearance, origin
+        As :func:`check_path` takes them.
+    first, last : numpy.ndarray
+        The end points as given (world): the world path's ends.
+
+    Returns
+    -------
+    (PathCheck, numpy.ndarray, float) or None
+        The verdict (passed), the path in world coordinates and its length; None for
+        everything else (a failed or undecided check, the kernels off, ...): the caller
+        then takes the steps one by one, which say why.
+    """
+    if not (len(obstacles) and _plain(first) and _plain(last) and _plain(origin)):
+        return None
+    pack = obstacles.kernel_pack()
+    ref_pack = pack if reference is obstacles else reference.kernel_pack()
+    if pack is None or ref_pack is None or path.dtype != np.float64 or path.ndim != 2 \
+            or path.shape[1] != 2 or len(path) < 2:
+        return None
+    measure = len(reference) <= _KERNEL_DISTANCE_UP_TO and reference.rings_are_vertices()
+    sx, sy = start.tolist()
+    gx, gy = goal.tolist()
+    ox, oy = origin.tolist()
+    fx, fy = first.tolist()
+    lx, ly = last.tolist()
+    pc = _kernels()
+    code, _, moving, clearance, kept, world, length = pc.finish_path(
+        np.ascontiguousarray(path), sx, sy, gx, gy, ox, oy, fx, fy, lx, ly, measure, *pack,
+        *ref_pack)
+    if code != pc.PATH_OK:
+        return None
+    if clearance < 0.0:  # not moving, or GEOS must measure it
+        verdict = _measured(kept, start, moving, reference, required_clearance, False)
+    elif required_clearance > 0 and clearance < required_clearance * (1 - CLEARANCE_TOLERANCE):
+        return None  # below the promise: _measured says so
+    else:
+        verdict = _passed(float(clearance))
+    return (verdict, world, float(length)) if verdict.ok else None
+
+
+def _plain(p: np.ndarray) -> bool:
+    return type(p) is np.ndarray and p.dtype == np.float64 and p.shape == (2,)
 
 
 def _kernels() -> Any:
