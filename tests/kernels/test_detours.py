@@ -157,3 +157,43 @@ def test_the_loops_link_states_are_the_batched_link_test(seed, size):
         with kernels.use(False):
             want = obstacles.blocked_segments(ends, firsts)
         assert links == want.tolist()
+
+
+def _igp_answer(planner, s, t, limit):
+    from igpath.errors import PlanningFailure
+    from igpath.planning.base import Deadline
+
+    try:
+        out = planner.query(s, t, Deadline(limit))
+    except PlanningFailure as exc:
+        return str(exc), exc.stats
+    return out.path, out.stats
+
+
+@given(st.integers(0, 10_000), st.sampled_from([(15, 30.0), (80, 60.0)]),
+       st.sampled_from([(True, True), (True, False), (False, True), (False, False)]),
+       st.sampled_from([None, 1e6]))
+def test_the_compiled_igp_query_is_the_step_by_step_one(seed, size, flags, limit):
+    # igp_query (one call: loop, join, shortcut) answers as the Python steps with GEOS do:
+    # the same path bit for bit, the same stats, or the same failure.
+    import igpath
+    from igpath.kernels.detours import IGP_PATH, igp_query
+
+    obstacles, cases = _loop_cases(seed, *size)
+    env = igpath.Environment([np.asarray(v) for v in obstacles.vertices], clearance=0.0)
+    replan, shortcut = flags
+    planner = env.planner("igp", replan=replan, shortcut=shortcut)
+    pack = env.workspace.grown_covers().kernel_pack()
+    whole = 0
+    for s, t in cases:
+        s, t = env.to_local(s), env.to_local(t)
+        with kernels.use(False):
+            want = _igp_answer(planner, s, t, limit)
+        got = _igp_answer(planner, s, t, limit)
+        assert type(got[0]) is type(want[0]) and got[1] == want[1]
+        if isinstance(want[0], str):
+            assert got[0] == want[0]
+        else:
+            np.testing.assert_array_equal(got[0], want[0])
+        whole += igp_query(*s, *t, 1000, replan, shortcut, *pack)[0] == IGP_PATH
+    assert whole > 0  # the kernel answers some queries whole

@@ -163,7 +163,7 @@ def test_geos_polygon_distance_is_shapelys_bit_for_bit(seed, offset, scale):
 
 @given(st.integers(0, 10_000), st.sampled_from([(0.0, 0.0), (5.0e5, 4.0e6)]),
        st.sampled_from([1e-3, 1.0, 1e3]))
-def test_geos_clearance_is_geos_on_the_candidates(seed, offset, scale):
+def test_geos_clearance_is_geos_on_every_obstacle(seed, offset, scale):
     from igpath.kernels.pathcheck import geos_clearance
 
     rng = np.random.default_rng(seed)
@@ -176,13 +176,11 @@ def test_geos_clearance_is_geos_on_the_candidates(seed, offset, scale):
     for _ in range(10):
         path = np.ascontiguousarray(pool[rng.integers(0, len(pool), rng.integers(2, 6))])
         got = geos_clearance(path, pack.xs, pack.ys, pack.offsets, pack.boxes, pack.certified)
-        near = nearest_candidates(path, pack.xs, pack.ys, pack.offsets, pack.boxes)
-        want = float(shapely.distance(shapely.LineString(path), obs.geoms[near]).min())
+        want = float(shapely.distance(shapely.LineString(path), obs.geoms).min())
         assert got == want or got == -1.0
-        if got == -1.0:  # only where the first point is not certified outside a candidate
-            assert any(not shapely.disjoint(shapely.Point(path[0]), obs.geoms[k]) or
-                       shapely.distance(shapely.Point(path[0]), obs.geoms[k]) < 1e-6 * scale
-                       for k in near.tolist())
+        if got == -1.0:  # only where the first point is not certified outside an obstacle
+            first = shapely.Point(path[0])
+            assert any(shapely.distance(first, g) < 1e-6 * scale for g in obs.geoms)
 
 
 def test_rings_are_vertices_only_when_they_are():

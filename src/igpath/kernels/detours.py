@@ -22,7 +22,8 @@ from .segments import FREE, UNSURE, first_entry, segment_verdict
 __all__ = ["side_detour_indices", "numpy_sum", "polyline_length", "world_path",
            "shortcut_passes",
            "detour_loop", "LOOP_DONE",
-           "LOOP_ASK_PYTHON", "LOOP_MAX"]
+           "LOOP_ASK_PYTHON", "LOOP_MAX", "igp_query", "IGP_PATH", "IGP_JOIN",
+           "IGP_SHORTCUT", "IGP_ASK"]
 
 
 @kernel
@@ -311,3 +312,49 @@ def shortcut_passes(path, xs, ys, offsets, boxes, certified, grid, cell_start, c
                 kept += 1
         n = kept
     return points[:n].copy(), True
+
+
+#: igp_query's answers: the path (planned, shortcut when asked);
+IGP_PATH = 0
+#: the loop's detours and link states, a link blocked or too close to call (Python joins);
+IGP_JOIN = 1
+#: the path before shortcutting, a shortcut test too close to call (Python shortcuts it);
+IGP_SHORTCUT = 2
+#: the loop's LOOP_ASK_PYTHON (Python runs the whole query).
+IGP_ASK = 3
+
+
+@kernel
+def igp_query(sx, sy, tx, ty, budget, replan, shortcut, xs, ys, offsets, boxes, certified,
+              grid, cell_start, cell_items):  # pragma: no cover - compiled
+    """Answer an IGP query (:meth:`igpath.planning.igp.IGPPlanner.query`) where no Python is needed.
+
+    :func:`detour_loop`; then, when no link between the detours is blocked (or unsure) or
+    ``replan`` is off, the path S, the detours, T (what the join gives then), and with
+    ``shortcut`` :func:`shortcut_passes` of it. Returns ``(code, path, ends, spent, links,
+    before)``: ``path`` is the path (IGP_PATH, IGP_SHORTCUT) or the loop's points (IGP_JOIN,
+    IGP_ASK), ``ends``, ``spent`` and ``links`` the loop's, ``before`` the waypoints before
+    shortcutting.
+    """
+    code, points, ends, spent, links = detour_loop(sx, sy, tx, ty, budget, xs, ys, offsets,
+                                                   boxes, certified, grid, cell_start,
+                                                   cell_items)
+    if code != LOOP_DONE:
+        return IGP_ASK, points, ends, spent, links, 0
+    if replan:
+        for j in range(len(links)):
+            if links[j] != FREE:
+                return IGP_JOIN, points, ends, spent, links, 0
+    m = len(points)
+    path = np.empty((m + 2, 2))
+    path[0, 0], path[0, 1] = sx, sy
+    for j in range(m):
+        path[j + 1, 0], path[j + 1, 1] = points[j, 0], points[j, 1]
+    path[m + 1, 0], path[m + 1, 1] = tx, ty
+    if shortcut and m > 0:
+        short, ok = shortcut_passes(path, xs, ys, offsets, boxes, certified, grid, cell_start,
+                                    cell_items)
+        if not ok:
+            return IGP_SHORTCUT, path, ends, spent, links, m + 2
+        path = short
+    return IGP_PATH, path, ends, spent, links, m + 2

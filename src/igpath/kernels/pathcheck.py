@@ -26,7 +26,7 @@ from .detours import polyline_length
 from .segments import BLOCKED, UNSURE, orient_sign, segment_verdict
 
 __all__ = ["nearest_candidates", "candidate_tolerance", "shares_vertex", "path_verdict",
-           "geos_clearance", "geos_polygon_distance", "finish_path",
+           "geos_clearance", "geos_polygon_distance", "finish_path", "finish_path_two",
            "path_verdict_vertex", "PATH_OK", "PATH_NOT_FINITE", "PATH_BAD_START",
            "PATH_BAD_GOAL", "PATH_LEG_BLOCKED", "PATH_UNSURE"]
 
@@ -253,18 +253,52 @@ def geos_polygon_distance(path, xs, ys, lo, hi, box):  # pragma: no cover - comp
     return least
 
 
-@kernel
+@leaf_kernel
+def _tolerance(path, boxes):  # pragma: no cover - compiled
+    # candidate_tolerance's value, by loops (ravel copies a sliced path: no allocation here).
+    scale = 0.0
+    for i in range(len(path)):
+        scale = max(scale, abs(path[i, 0]), abs(path[i, 1]))
+    big = 0.0
+    for k in range(len(boxes)):
+        for j in range(4):
+            big = max(big, abs(boxes[k, j]))
+    return 1e-9 * (scale + big + 1.0)
+
+
+@leaf_kernel
+def _path_box_gap(path, box):  # pragma: no cover - compiled
+    gap = np.inf
+    for i in range(len(path) - 1):
+        gap = min(gap, _box_gap(path[i, 0], path[i, 1], path[i + 1, 0], path[i + 1, 1], box))
+    return gap
+
+
+@leaf_kernel
 def geos_clearance(path, xs, ys, offsets, boxes, certified):  # pragma: no cover - compiled
     """Return GEOS's distance from the polyline ``path`` to the nearest packed polygon.
 
-    The polygons that can be nearest (:func:`nearest_candidates`) are measured as GEOS
-    measures them (:func:`geos_polygon_distance`); the least of those is what asking GEOS
-    about each of them gives. -1.0 when the path's first point is not certified outside a
-    candidate (GEOS then says 0 or not: the caller asks it).
+    The least of :func:`geos_polygon_distance` over the polygons, what asking GEOS about
+    each of them gives: the polygon with the nearest box first, then every other whose box
+    is nearer than the least so far (with :func:`candidate_tolerance`'s allowance twice: a
+    farther one cannot be nearer by GEOS's arithmetic). -1.0 when the path's first point is
+    not certified outside one of those (GEOS then says 0 or not: the caller asks it).
     """
+    tol = _tolerance(path, boxes)
+    n = len(offsets) - 1
+    first = -1
+    first_gap = np.inf
+    for k in range(n):
+        gap = _path_box_gap(path, boxes[k])
+        if gap < first_gap or first < 0:
+            first, first_gap = k, gap
     least = np.inf
     px, py = path[0, 0], path[0, 1]
-    for k in nearest_candidates(path, xs, ys, offsets, boxes):
+    for step in range(n + 1):
+        k = first if step == 0 else step - 1
+        if k < 0 or (step > 0 and (k == first
+                                   or _path_box_gap(path, boxes[k]) > least + 2.0 * tol)):
+            continue
         lo, hi = offsets[k], offsets[k + 1]
         if not (certified[k] and _surely_exterior(px, py, xs, ys, lo, hi)):
             return -1.0
@@ -334,8 +368,17 @@ def path_verdict_vertex(path, start, goal, xs, ys, offsets, boxes, certified, gr
 
 @kernel
 def finish_path(path, sx, sy, gx, gy, ox, oy, fx, fy, lx, ly, measure, xs, ys, offsets, boxes,
-                certified, grid, cell_start, cell_items, rxs, rys, roffsets, rboxes,
-                rcertified, rgrid, rcell_start, rcell_items):  # pragma: no cover - compiled
+                certified, grid, cell_start, cell_items):  # pragma: no cover - compiled
+    """:func:`finish_path_two` with one pack for both (clearance 0, or the paper's mode)."""
+    return finish_path_two(path, sx, sy, gx, gy, ox, oy, fx, fy, lx, ly, measure, xs, ys,
+                           offsets, boxes, certified, grid, cell_start, cell_items, xs, ys,
+                           offsets, boxes, certified, grid, cell_start, cell_items)
+
+
+@kernel
+def finish_path_two(path, sx, sy, gx, gy, ox, oy, fx, fy, lx, ly, measure, xs, ys, offsets,
+                    boxes, certified, grid, cell_start, cell_items, rxs, rys, roffsets, rboxes,
+                    rcertified, rgrid, rcell_start, rcell_items):  # pragma: no cover
     """Clean, check, measure and place a planned path: the front's steps, in one call.
 
     ``path``: a planner's waypoints (local frame), from ``(sx, sy)`` to ``(gx, gy)``; the

@@ -146,7 +146,7 @@ def detours_and_links(
             compiled = _compiled_detours(s, t, pack, budget)
             if compiled is not None:
                 deadline.check()
-                return compiled[0], _exact_links(s, t, compiled[0], compiled[1], obstacles)
+                return compiled[0], exact_links(s, t, compiled[0], compiled[1], obstacles)
     segments: list[np.ndarray] = []
     current = s
     seen: set[tuple[int, float, float]] = set()
@@ -193,7 +193,7 @@ def _compiled_detours(s: np.ndarray, t: np.ndarray, pack: Any, budget: WorkBudge
     return [points[bounds[j]:bounds[j + 1]] for j in range(len(bounds) - 1)], links
 
 
-def _exact_links(s: np.ndarray, t: np.ndarray, detours: list[np.ndarray], states: np.ndarray,
+def exact_links(s: np.ndarray, t: np.ndarray, detours: list[np.ndarray], states: np.ndarray,
                  obstacles: ObstacleSet) -> list[bool] | None:
     """Return which links are blocked, from the kernel's states; GEOS decides unsure ones.
 

@@ -21,14 +21,16 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..errors import PlanningFailure, PlanningTimeout
+from ..kernels.switch import kernel_module
 from ..options import OptionsBase, Safety, option
 from .base import Capabilities, Deadline, Planner, PlannerOutput, success_output
-from .detour_loop import WorkBudget, default_work_limit, detours_and_links
+from .detour_loop import WorkBudget, default_work_limit, detours_and_links, exact_links
 from .registry import register
 from .simplify import shortcut as shortcut_path
 from .single_obstacle import shorter_side
 
 if TYPE_CHECKING:
+    from ..obstacles import ObstacleSet
     from ..options import ObstacleModel
     from ..workspace import Workspace
 
@@ -94,9 +96,15 @@ class IGPPlanner(Planner):
         budget = WorkBudget(limit)
         stats = {"replans": 0, "leg_rounds": 0}
         try:
-            detours, links = detours_and_links(
-                start, goal, obstacles, shorter_side, deadline, budget, self._shift
-            )
+            fast = self._compiled(start, goal, obstacles, budget, deadline, stats)
+            if isinstance(fast, PlannerOutput):
+                return fast
+            if fast is not None:  # the loop's detours, a link to re-plan
+                detours, links = fast
+            else:
+                detours, links = detours_and_links(
+                    start, goal, obstacles, shorter_side, deadline, budget, self._shift
+                )
             if self.replan:
                 inner = self._join(start, detours, goal, 0, budget, deadline, stats, links)
             else:
@@ -116,6 +124,38 @@ class IGPPlanner(Planner):
         except (PlanningFailure, PlanningTimeout) as exc:
             stats["iterations"] = budget.used
             raise exc.with_stats(stats) from None
+        return success_output(path, stats)
+
+    def _compiled(self, start: np.ndarray, goal: np.ndarray, obstacles: ObstacleSet,
+                  budget: WorkBudget, deadline: Deadline, stats: dict
+                  ) -> PlannerOutput | tuple[list[np.ndarray], list[bool] | None] | None:
+        """Answer the query in one compiled call (:func:`igpath.kernels.detours.igp_query`).
+
+        Returns the output when the kernel planned the whole query; the detour loop's
+        detours and links when a link must be re-planned (Python joins them, as after
+        :func:`detours_and_links`); None where the kernels do not run or hand the query
+        back (the Python steps then decide).
+        """
+        pack = obstacles.kernel_pack() if self._shift == 0.0 and len(obstacles) else None
+        if pack is None:
+            return None
+        kernels = kernel_module("detours")
+        deadline.check()  # before and after: the kernel makes at most LOOP_MAX detours
+        code, path, ends, spent, links, before = kernels.igp_query(
+            float(start[0]), float(start[1]), float(goal[0]), float(goal[1]),
+            budget.limit - budget.used, bool(self.replan), bool(self.shortcut), *pack)
+        if code == kernels.IGP_ASK:
+            return None
+        budget.used += int(spent)
+        deadline.check()
+        if code == kernels.IGP_JOIN:
+            bounds = [0, *ends.tolist()]
+            detours = [path[bounds[j]:bounds[j + 1]] for j in range(len(bounds) - 1)]
+            return detours, exact_links(start, goal, detours, links, obstacles)
+        stats["iterations"] = budget.used
+        stats["waypoints_before_shortcut"] = int(before)
+        if code == kernels.IGP_SHORTCUT:  # a test too close to call: the Python passes
+            path = shortcut_path(path, obstacles, deadline)
         return success_output(path, stats)
 
     def _replan_link(self, a: np.ndarray, b: np.ndarray, depth: int, budget: WorkBudget,

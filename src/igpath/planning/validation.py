@@ -159,9 +159,12 @@ def check_planned(path: np.ndarray, start: np.ndarray, goal: np.ndarray,
     fx, fy = first.tolist()
     lx, ly = last.tolist()
     pc = _kernels()
-    code, _, moving, clearance, kept, world, length = pc.finish_path(
-        np.ascontiguousarray(path), sx, sy, gx, gy, ox, oy, fx, fy, lx, ly, measure, *pack,
-        *ref_pack)
+    ends = (np.ascontiguousarray(path), sx, sy, gx, gy, ox, oy, fx, fy, lx, ly, measure)
+    if ref_pack is pack:
+        code, _, moving, clearance, kept, world, length = pc.finish_path(*ends, *pack)
+    else:
+        code, _, moving, clearance, kept, world, length = pc.finish_path_two(*ends, *pack,
+                                                                             *ref_pack)
     if code != pc.PATH_OK:
         return None
     if clearance < 0.0:  # not moving, or GEOS must measure it
