@@ -19,6 +19,7 @@ import numpy as np
 
 from .endpoints import Endpoint, join_ways, margin_notes, resolve_endpoint, resolve_endpoints
 from .errors import InvalidInputError, PlanningFailure, PlanningTimeout
+from .geometry.coercion import two_numbers
 from .geometry.inflation import DEFAULT_ARC_SEGMENTS
 from .obstacles import ObstacleSet
 from .options import (
@@ -342,9 +343,9 @@ class Environment:
         InvalidInputError
             On a bad start, goal, method, option or time limit.
         """
-        threed = _threed()
-        if threed.wants_3d(start, goal, (), options):
-            return threed.plan_in_environment(self, start, goal, method, model=model,
+        if (options or not (two_numbers(start) and two_numbers(goal))) \
+                and _threed().wants_3d(start, goal, (), options):
+            return _threed().plan_in_environment(self, start, goal, method, model=model,
                                               obstacles=obstacles, time_limit=time_limit,
                                               compare=compare, **options)
         chosen = resolve_model(model, obstacles)

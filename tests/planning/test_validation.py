@@ -221,3 +221,19 @@ def test_check_planned_passes_the_usual_path_in_one_call(box):
     assert got[2] == pytest.approx(2 + 2 * math.hypot(4, 1))
     blocked = np.array([S, T])  # through the box: not passed, the steps say why
     assert check_planned(blocked, S, T, box, box, 0.0, np.zeros(2), S, T) is None
+
+
+def test_check_planned_hands_subnormal_legs_to_geos():
+    # GEOS divides by a length that underflows to 0 here; the kernel leaves that to GEOS
+    # (the contract suite's subnormal query), and the verdict is the step-by-step one.
+    from igpath import kernels
+    from igpath.planning.validation import check_planned
+
+    quad = np.array([[0.003, 0.002], [0.00299144, 0.00213053], [0.00296593, 0.00225882],
+                     [0.00100856, 0.00186947]])
+    obs = ObstacleSet.from_convex([convex_hull(quad)], [(0,)])
+    path = np.array([[0.0, 0.0], [0.0, 4.7473119e-167]])
+    got = check_planned(path, path[0], path[-1], obs, obs, 0.0, np.zeros(2), path[0], path[1])
+    with kernels.use(False):
+        want = check_path(path, path[0], path[-1], obs, obs, 0.0)
+    assert got is not None and got[0].min_clearance == want.min_clearance

@@ -9,7 +9,7 @@ import numpy as np
 
 from ..errors import InvalidInputError
 
-__all__ = ["as_point", "as_vertices", "plain_point", "MAX_COORDINATE"]
+__all__ = ["as_point", "as_vertices", "plain_point", "two_numbers", "MAX_COORDINATE"]
 
 #: Largest coordinate magnitude accepted. Beyond it the products in the geometry overflow
 #: or lose all precision; no map needs more (the Earth's circumference is 4e7 m).
@@ -85,6 +85,16 @@ def _plain_point(value: Any) -> np.ndarray | None:
 #: The fast path of :func:`as_point`, for callers that check a point's other properties
 #: themselves: the point as ``as_point`` returns it, or None (then call ``as_point``).
 plain_point = _plain_point
+
+
+def two_numbers(value: Any) -> bool:
+    """Return True for a 2-tuple, 2-list or shape-(2,) array: never a 3-D point.
+
+    A quick test, not a check: what it accepts may still be refused by :func:`as_point`.
+    """
+    kind = type(value)
+    return (len(value) == 2 if kind is tuple or kind is list
+            else kind is np.ndarray and value.shape == (2,))
 
 
 def as_point(value: Any, what: str) -> np.ndarray:

@@ -173,6 +173,8 @@ def _geos_point_segment(px, py, ax, ay, bx, by):  # pragma: no cover - compiled
     if ax == bx and ay == by:
         return _geos_point_point(px, py, ax, ay)
     len2 = (bx - ax) * (bx - ax) + (by - ay) * (by - ay)
+    if len2 == 0.0:  # underflow (subnormal differences): GEOS divides by 0; the caller asks it
+        return -1.0
     r = ((px - ax) * (bx - ax) + (py - ay) * (by - ay)) / len2
     if r <= 0.0:
         return _geos_point_point(px, py, ax, ay)
@@ -200,6 +202,7 @@ def _geos_segment_segment(ax, ay, bx, by, cx, cy, dx, dy):  # pragma: no cover -
             apart = r < 0.0 or r > 1.0 or s < 0.0 or s > 1.0
     if not apart:
         return 0.0
+    # (A -1.0, "ask GEOS", is less than any distance: it reaches the caller.)
     return min(_geos_point_segment(ax, ay, cx, cy, dx, dy),
                min(_geos_point_segment(bx, by, cx, cy, dx, dy),
                    min(_geos_point_segment(cx, cy, ax, ay, bx, by),
@@ -231,6 +234,7 @@ def geos_polygon_distance(path, xs, ys, lo, hi, box):  # pragma: no cover - comp
 
     The polygon is the one Shapely builds from that ring (closed by its first vertex),
     ``box`` its bounding box. The caller has certified the path's first point outside it.
+    -1.0 where GEOS would divide by an underflowed zero (the caller asks GEOS).
     """
     least = np.inf
     for i in range(len(path) - 1):
@@ -302,7 +306,10 @@ def geos_clearance(path, xs, ys, offsets, boxes, certified):  # pragma: no cover
         lo, hi = offsets[k], offsets[k + 1]
         if not (certified[k] and _surely_exterior(px, py, xs, ys, lo, hi)):
             return -1.0
-        least = min(least, geos_polygon_distance(path, xs, ys, lo, hi, boxes[k]))
+        d = geos_polygon_distance(path, xs, ys, lo, hi, boxes[k])
+        if d < 0.0:
+            return -1.0
+        least = min(least, d)
     return least
 
 
