@@ -95,9 +95,9 @@ def test_an_undecided_link_falls_back_to_the_python_search(monkeypatch):
 
     def undecided(*args):
         calls.append(1)
-        return vgsearch.UNDECIDED
+        return vgsearch.UNDECIDED, np.empty((0, 2))
 
-    monkeypatch.setattr(vgsearch, "search", undecided)
+    monkeypatch.setattr(vgsearch, "search_path", undecided)
     assert planner._compiled_query(s, g, Deadline(None), planner.obstacles.kernel_pack()) is None
     _same(planner.query(s, g, Deadline(None)), want)
     assert calls
@@ -133,3 +133,29 @@ def test_the_compiled_path_walk_is_the_python_one(seed):
     got = vgsearch.walk_path(float(start[0]), float(start[1]), float(goal[0]), float(goal[1]),
                              planner.nodes, parent, last)
     np.testing.assert_array_equal(got, planner._path(start, goal, parent, last))
+
+
+@given(st.integers(0, 10_000))
+def test_search_path_is_search_then_walk_path(seed):
+    # The one call the planner makes: search's code, and the path walk_path gives from its
+    # parents (FOUND) or the straight leg (STRAIGHT).
+    env = _env(seed % 7, 20, 30.0, 0.0)
+    planner = env.planner("visgraph")
+    rng = np.random.default_rng(seed)
+    pack = planner.obstacles.kernel_pack()
+    n = len(planner.nodes)
+    graph = (*planner._graph_arrays, *pack)
+    for _ in range(4):
+        s, g = env.to_local(rng.uniform(0, 30, 2)), env.to_local(rng.uniform(0, 30, 2))
+        one, two = (vgsearch.SearchState(n, vgsearch.capacity_for(n)) for _ in range(2))
+        code, path = vgsearch.search_path(*s, *g, *graph, *one.arrays(), 1 << 62,
+                                          planner._room)
+        want = vgsearch.search(*s, *g, *graph, *two.arrays(), 1 << 62, planner._room)
+        assert code == want
+        if code == vgsearch.FOUND:
+            np.testing.assert_array_equal(path, vgsearch.walk_path(
+                *s, *g, planner.nodes, two.parent, int(two.counters[3])))
+        elif code == vgsearch.STRAIGHT:
+            np.testing.assert_array_equal(path, np.array([s, g]))
+        else:
+            assert len(path) == 0

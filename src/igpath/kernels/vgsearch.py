@@ -28,7 +28,7 @@ from .compile import kernel, leaf_kernel
 from .segments import BLOCKED, FREE, UNSURE, segment_verdict
 
 __all__ = ["FOUND", "NO_PATH", "PAUSED", "GROW", "UNDECIDED", "STRAIGHT", "SearchState",
-           "search", "walk_path"]
+           "search", "search_path", "walk_path"]
 
 FOUND = 0
 NO_PATH = 1
@@ -346,6 +346,26 @@ def walk_path(sx, sy, gx, gy, nodes, parent, last):  # pragma: no cover - compil
         node = parent[node]
     path[count + 1, 0], path[count + 1, 1] = gx, gy
     return path
+
+
+@kernel
+def search_path(sx, sy, gx, gy, nodes, to_prev, to_next, ptr, dst, weight,
+                xs, ys, offsets, boxes, certified, grid, cell_start, cell_items,
+                hf, hg, hn, hp, hl, best, parent, closed, heuristic, plo, pnode, counters,
+                chunk, room):  # pragma: no cover - compiled
+    """Return :func:`search`'s code and, when it ends with a path, the path: one call.
+
+    The path is the straight leg (STRAIGHT) or :func:`walk_path`'s (FOUND); empty else.
+    """
+    code = search(sx, sy, gx, gy, nodes, to_prev, to_next, ptr, dst, weight, xs, ys,
+                  offsets, boxes, certified, grid, cell_start, cell_items, hf, hg, hn, hp,
+                  hl, best, parent, closed, heuristic, plo, pnode, counters, chunk, room)
+    if code == FOUND:
+        return code, walk_path(sx, sy, gx, gy, nodes, parent, counters[_LAST])
+    path = np.empty((2 if code == STRAIGHT else 0, 2))
+    if code == STRAIGHT:
+        path[0, 0], path[0, 1], path[1, 0], path[1, 1] = sx, sy, gx, gy
+    return code, path
 
 
 def capacity_for(n: int) -> int:

@@ -228,12 +228,13 @@ class VisibilityGraphPlanner(Planner):
         graph = self._graph_args
         if graph is None or graph[0] is not pack:  # the graph's arrays and the pack, once
             graph = self._graph_args = (pack, (*self._graph_arrays, *pack))
-        sx, sy, gx, gy = float(start[0]), float(start[1]), float(goal[0]), float(goal[1])
+        (sx, sy), (gx, gy) = _xy(start), _xy(goal)
         # No time limit: one call. Else a pause before the first expansion and then every
         # _DEADLINE_EVERY expansions, where the Python loop checks the deadline.
         chunk = 1 << 62 if deadline.limit is None else 0
         while True:
-            code = vg.search(sx, sy, gx, gy, *graph[1], *state.arrays(), chunk, self._room)
+            code, path = vg.search_path(sx, sy, gx, gy, *graph[1], *state.arrays(), chunk,
+                                        self._room)
             if code == vg.PAUSED:
                 deadline.check()
                 chunk = _DEADLINE_EVERY
@@ -243,10 +244,7 @@ class VisibilityGraphPlanner(Planner):
                 break
         counters = state.counters.tolist()
         stats = {"expanded": counters[1], "checks": counters[2]}
-        if code == vg.STRAIGHT:
-            return success_output(np.array((start, goal), dtype=np.float64), stats)
-        if code == vg.FOUND:  # the path walked back in the kernel: what _path gives
-            path = vg.walk_path(sx, sy, gx, gy, self.nodes, state.parent, counters[3])
+        if code == vg.STRAIGHT or code == vg.FOUND:  # FOUND: walked back, what _path gives
             return success_output(path, stats)
         if code == vg.NO_PATH:
             return PlannerOutput(PlanStatus.NO_PATH, None, _NO_PATH, stats)
@@ -329,6 +327,11 @@ class VisibilityGraphPlanner(Planner):
             chain.append(node)
             node = int(parent[node])
         return np.concatenate([start[None, :], self.nodes[chain[::-1]], goal[None, :]])
+
+
+def _xy(p: np.ndarray) -> tuple[float, float]:
+    """Return a point's two coordinates as floats (``tolist`` for an array: one call)."""
+    return tuple(p.tolist()) if type(p) is np.ndarray else (float(p[0]), float(p[1]))
 
 
 def _read_only_view(arr: np.ndarray) -> np.ndarray:
