@@ -21,15 +21,13 @@ import numpy as np
 import shapely
 
 from .errors import InvalidInputError
-from .geometry.coercion import as_point, plain_point
-from .kernels import switch as kernel_switch  # light: numba is imported only when used
+from .geometry.coercion import as_point
 from .obstacles import ObstacleSet
 from .options import ObstacleModel
 from .planning.validation import MarginLegs, PathCheck
 from .workspace import Workspace
 
-__all__ = ["Endpoint", "free_endpoint", "resolve_endpoint", "resolve_endpoints", "way_out",
-           "join_ways",
+__all__ = ["Endpoint", "free_endpoint", "resolve_endpoint", "way_out", "join_ways",
            "margin_note", "margin_notes"]
 
 # Doublings of the outward step past the boundary (from a few ulps): plenty for any rounding.
@@ -159,52 +157,6 @@ def resolve_endpoint(ws: Workspace, point: object, role: str,
     nearest, distance = nearest_obstacle(reference, local)
     way = way_out(local, grown, reference, origin=ws.origin, what=text)
     return Endpoint(role, p, way, cover, reference.name(nearest), distance)
-
-
-def resolve_endpoints(ws: Workspace, start: object, goal: object,
-                      model: ObstacleModel = ObstacleModel.HULL) -> tuple[Endpoint, Endpoint]:
-    """Return ``resolve_endpoint`` of the start, then of the goal (a query's two end points).
-
-    The usual pair (two plain points, both inside the bounds and certified outside every
-    obstacle and grown cover) is checked in one compiled call
-    (:func:`igpath.kernels.endpoints.free_pair`); any other goes through
-    :func:`resolve_endpoint`, start first, so the errors are the same.
-    """
-    fast = _free_pair(ws, start, goal, model)
-    if fast is not None:
-        return fast
-    return (resolve_endpoint(ws, start, "start", model),
-            resolve_endpoint(ws, goal, "goal", model))
-
-
-def _free_pair(ws: Workspace, start: object, goal: object, model: ObstacleModel
-               ) -> tuple[Endpoint, Endpoint] | None:
-    """Both end points, when the kernels certify them free; else None (check each in full)."""
-    if not kernel_switch.enabled():
-        return None
-    s, g = plain_point(start), plain_point(goal)
-    if s is None or g is None:
-        return None
-    reference = ws.covers(model)
-    pack = reference.kernel_pack()
-    if pack is None:
-        return None
-    grown = ws.grown_covers(model)
-    bounds = ws.bounds
-    box = (False, 0.0, 0.0, 0.0, 0.0) if bounds is None else (True, *bounds)
-    ox, oy = ws.origin.tolist()
-    sx, sy, gx, gy = float(s[0]), float(s[1]), float(g[0]), float(g[1])
-    kernels = kernel_switch.kernel_module("endpoints")
-    if grown is reference:
-        local = kernels.free_pair(sx, sy, gx, gy, ox, oy, *box, *pack)
-    else:
-        grown_pack = grown.kernel_pack()
-        if grown_pack is None:
-            return None
-        local = kernels.free_pair_grown(sx, sy, gx, gy, ox, oy, *box, *pack, *grown_pack)
-    if len(local) != 2:
-        return None
-    return free_endpoint("start", s, local[0]), free_endpoint("goal", g, local[1])
 
 
 def nearest_obstacle(obstacles: ObstacleSet, point: np.ndarray) -> tuple[int, float]:

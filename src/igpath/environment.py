@@ -17,7 +17,8 @@ from typing import Any
 
 import numpy as np
 
-from .endpoints import Endpoint, join_ways, margin_notes, resolve_endpoint, resolve_endpoints
+from .endpoint_pair import resolve_endpoints
+from .endpoints import Endpoint, join_ways, margin_notes, resolve_endpoint
 from .errors import InvalidInputError, PlanningFailure, PlanningTimeout
 from .geometry.coercion import two_numbers
 from .geometry.inflation import DEFAULT_ARC_SEGMENTS
