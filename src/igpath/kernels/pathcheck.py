@@ -374,16 +374,16 @@ def path_verdict_vertex(path, start, goal, xs, ys, offsets, boxes, certified, gr
 
 
 @kernel
-def finish_path(path, sx, sy, gx, gy, ox, oy, fx, fy, lx, ly, measure, xs, ys, offsets, boxes,
+def finish_path(path, sx, sy, gx, gy, fx, fy, lx, ly, ox, oy, measure, xs, ys, offsets, boxes,
                 certified, grid, cell_start, cell_items):  # pragma: no cover - compiled
     """:func:`finish_path_two` with one pack for both (clearance 0, or the paper's mode)."""
-    return finish_path_two(path, sx, sy, gx, gy, ox, oy, fx, fy, lx, ly, measure, xs, ys,
+    return finish_path_two(path, sx, sy, gx, gy, fx, fy, lx, ly, ox, oy, measure, xs, ys,
                            offsets, boxes, certified, grid, cell_start, cell_items, xs, ys,
                            offsets, boxes, certified, grid, cell_start, cell_items)
 
 
 @kernel
-def finish_path_two(path, sx, sy, gx, gy, ox, oy, fx, fy, lx, ly, measure, xs, ys, offsets,
+def finish_path_two(path, sx, sy, gx, gy, fx, fy, lx, ly, ox, oy, measure, xs, ys, offsets,
                     boxes, certified, grid, cell_start, cell_items, rxs, rys, roffsets, rboxes,
                     rcertified, rgrid, rcell_start, rcell_items):  # pragma: no cover
     """Clean, check, measure and place a planned path: the front's steps, in one call.

@@ -9,6 +9,7 @@ from typing import Any
 import numpy as np
 import shapely
 
+from ..kernels.switch import enabled as kernel_enabled
 from ..kernels.switch import kernel_module
 from ..obstacles import ObstacleSet
 
@@ -145,26 +146,15 @@ def check_planned(path: np.ndarray, start: np.ndarray, goal: np.ndarray,
         everything else (a failed or undecided check, the kernels off, ...): the caller
         then takes the steps one by one, which say why.
     """
-    if not (len(obstacles) and _plain(first) and _plain(last) and _plain(origin)):
+    prepared = _finish_arguments(obstacles, reference, origin)
+    if prepared is None or not (_plain(first) and _plain(last)) or path.dtype != np.float64 \
+            or path.ndim != 2 or path.shape[1] != 2 or len(path) < 2:
         return None
-    pack = obstacles.kernel_pack()
-    ref_pack = pack if reference is obstacles else reference.kernel_pack()
-    if pack is None or ref_pack is None or path.dtype != np.float64 or path.ndim != 2 \
-            or path.shape[1] != 2 or len(path) < 2:
-        return None
-    measure = len(reference) <= _KERNEL_DISTANCE_UP_TO and reference.rings_are_vertices()
-    sx, sy = start.tolist()
-    gx, gy = goal.tolist()
-    ox, oy = origin.tolist()
-    fx, fy = first.tolist()
-    lx, ly = last.tolist()
+    (sx, sy), (gx, gy), (fx, fy), (lx, ly) = (start.tolist(), goal.tolist(), first.tolist(),
+                                              last.tolist())
+    code, _, moving, clearance, kept, world, length = prepared[0](
+        np.ascontiguousarray(path), sx, sy, gx, gy, fx, fy, lx, ly, *prepared[1])
     pc = _kernels()
-    ends = (np.ascontiguousarray(path), sx, sy, gx, gy, ox, oy, fx, fy, lx, ly, measure)
-    if ref_pack is pack:
-        code, _, moving, clearance, kept, world, length = pc.finish_path(*ends, *pack)
-    else:
-        code, _, moving, clearance, kept, world, length = pc.finish_path_two(*ends, *pack,
-                                                                             *ref_pack)
     if code != pc.PATH_OK:
         return None
     if clearance < 0.0:  # not moving, or GEOS must measure it
@@ -174,6 +164,35 @@ def check_planned(path: np.ndarray, start: np.ndarray, goal: np.ndarray,
     else:
         verdict = _passed(float(clearance))
     return (verdict, world, float(length)) if verdict.ok else None
+
+
+# The last (obstacles, reference, origin) check_planned ran on, and its kernel's arguments.
+_LAST_FINISH: list[Any] = [None, None, None, None]
+
+
+def _finish_arguments(obstacles: ObstacleSet, reference: ObstacleSet, origin: np.ndarray
+                      ) -> tuple | None:
+    """Return ``(kernel, its arguments after the path's ends)`` for check_planned, or None.
+
+    Kept for the last sets and origin asked about (a front asks about the same ones query
+    after query); None with the kernels off or without packs.
+    """
+    last = _LAST_FINISH
+    if not kernel_enabled():
+        return None
+    if last[0] is obstacles and last[1] is reference and last[2] is origin:
+        return last[3]
+    found = None
+    pack = obstacles.kernel_pack() if len(obstacles) else None
+    ref_pack = pack if reference is obstacles else reference.kernel_pack()
+    if pack is not None and ref_pack is not None and _plain(origin):
+        measure = len(reference) <= _KERNEL_DISTANCE_UP_TO and reference.rings_are_vertices()
+        fixed = (*origin.tolist(), measure, *pack)
+        pc = _kernels()
+        found = ((pc.finish_path, fixed) if ref_pack is pack
+                 else (pc.finish_path_two, (*fixed, *ref_pack)))
+    last[:] = [obstacles, reference, origin, found]
+    return found
 
 
 def _plain(p: np.ndarray) -> bool:
