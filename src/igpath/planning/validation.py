@@ -166,8 +166,9 @@ def check_planned(path: np.ndarray, start: np.ndarray, goal: np.ndarray,
     return (verdict, world, float(length)) if verdict.ok else None
 
 
-# The last (obstacles, reference, origin) check_planned ran on, and its kernel's arguments.
-_LAST_FINISH: list[Any] = [None, None, None, None]
+# The last (obstacles, reference, origin) check_planned ran on, with its kernel's arguments:
+# one tuple, read and replaced whole (threads may share it).
+_LAST_FINISH: list[Any] = [None]
 
 
 def _finish_arguments(obstacles: ObstacleSet, reference: ObstacleSet, origin: np.ndarray
@@ -177,10 +178,10 @@ def _finish_arguments(obstacles: ObstacleSet, reference: ObstacleSet, origin: np
     Kept for the last sets and origin asked about (a front asks about the same ones query
     after query); None with the kernels off or without packs.
     """
-    last = _LAST_FINISH
     if not kernel_enabled():
         return None
-    if last[0] is obstacles and last[1] is reference and last[2] is origin:
+    last = _LAST_FINISH[0]
+    if last is not None and last[0] is obstacles and last[1] is reference and last[2] is origin:
         return last[3]
     found = None
     pack = obstacles.kernel_pack() if len(obstacles) else None
@@ -191,7 +192,7 @@ def _finish_arguments(obstacles: ObstacleSet, reference: ObstacleSet, origin: np
         pc = _kernels()
         found = ((pc.finish_path, fixed) if ref_pack is pack
                  else (pc.finish_path_two, (*fixed, *ref_pack)))
-    last[:] = [obstacles, reference, origin, found]
+    _LAST_FINISH[0] = (obstacles, reference, origin, found)
     return found
 
 
