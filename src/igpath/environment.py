@@ -407,8 +407,8 @@ class Environment:
             local, start.local, goal.local, ws.grown_covers(model), ws.covers(model),
             ws.promised_clearance, ws.origin, start.point, goal.point)  # usually one call
         if fast is not None:  # passed (else the steps below say why)
-            return plan_result(PlanStatus.SUCCESS, fast[1], fast[2], fast[0].min_clearance,
-                               method, out.message or "", stats)
+            return plan_result(PlanStatus.SUCCESS, fast[1], fast[2], fast[0], method,
+                               out.message or "", stats)
         if local.ndim == 2 and local.shape[1] == 2 and len(local) >= 2:
             # Repeated waypoints dropped (a copy); the end points are checked, not patched.
             local = drop_repeated(local)

@@ -207,8 +207,8 @@ def test_check_planned_is_the_steps_one_by_one(seed, clearance, origin):
         if got is None:
             continue  # the caller takes the steps (the general path, tested on its own)
         assert want.ok
-        verdict, got_world, got_length = got
-        assert verdict.ok and verdict.min_clearance == want.min_clearance
+        clearance, got_world, got_length = got
+        assert clearance == want.min_clearance
         assert np.array_equal(got_world, world) and got_length == length
 
 
@@ -217,7 +217,7 @@ def test_check_planned_passes_the_usual_path_in_one_call(box):
 
     path = np.array([S, [4.0, -1.0], [6.0, -1.0], T])
     got = check_planned(path, S, T, box, box, 0.0, np.zeros(2), S, T)
-    assert got is not None and got[0].ok and got[0].min_clearance == 0.0
+    assert got is not None and got[0] == 0.0
     assert got[2] == pytest.approx(2 + 2 * math.hypot(4, 1))
     blocked = np.array([S, T])  # through the box: not passed, the steps say why
     assert check_planned(blocked, S, T, box, box, 0.0, np.zeros(2), S, T) is None
@@ -236,4 +236,4 @@ def test_check_planned_hands_subnormal_legs_to_geos():
     got = check_planned(path, path[0], path[-1], obs, obs, 0.0, np.zeros(2), path[0], path[1])
     with kernels.use(False):
         want = check_path(path, path[0], path[-1], obs, obs, 0.0)
-    assert got is not None and got[0].min_clearance == want.min_clearance
+    assert got is not None and got[0] == want.min_clearance

@@ -121,7 +121,7 @@ def check_path(
 def check_planned(path: np.ndarray, start: np.ndarray, goal: np.ndarray,
                   obstacles: ObstacleSet, reference: ObstacleSet, required_clearance: float,
                   origin: np.ndarray, first: np.ndarray, last: np.ndarray
-                  ) -> tuple[PathCheck, np.ndarray, float] | None:
+                  ) -> tuple[float, np.ndarray, float] | None:
     """Clean, check and place a planned path in one compiled call: the front's usual case.
 
     What ``drop_repeated``, then :func:`check_path` (no margin legs), then
@@ -141,8 +141,9 @@ def check_planned(path: np.ndarray, start: np.ndarray, goal: np.ndarray,
 
     Returns
     -------
-    (PathCheck, numpy.ndarray, float) or None
-        The verdict (passed), the path in world coordinates and its length; None for
+    (float, numpy.ndarray, float) or None
+        The clearance measured (the passed verdict's ``min_clearance``), the path in world
+        coordinates and its length; None for
         everything else (a failed or undecided check, the kernels off, ...): the caller
         then takes the steps one by one, which say why.
     """
@@ -159,11 +160,10 @@ def check_planned(path: np.ndarray, start: np.ndarray, goal: np.ndarray,
         return None
     if clearance < 0.0:  # not moving, or GEOS must measure it
         verdict = _measured(kept, start, moving, reference, required_clearance, False)
-    elif required_clearance > 0 and clearance < required_clearance * (1 - CLEARANCE_TOLERANCE):
+        return (verdict.min_clearance, world, float(length)) if verdict.ok else None
+    if required_clearance > 0 and clearance < required_clearance * (1 - CLEARANCE_TOLERANCE):
         return None  # below the promise: _measured says so
-    else:
-        verdict = _passed(float(clearance))
-    return (verdict, world, float(length)) if verdict.ok else None
+    return float(clearance), world, float(length)
 
 
 # The last (obstacles, reference, origin) check_planned ran on, with its kernel's arguments:
