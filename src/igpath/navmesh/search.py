@@ -23,7 +23,9 @@ the exact check has the last word, and a rejected goal node just lets the search
 The kernel (:mod:`igpath.navmesh.kernel`) works on flat NumPy arrays (struct-of-arrays node
 and root pools, an array binary heap), so the same code runs compiled by numba when it is
 installed and as plain Python otherwise, with identical results (numba keeps IEEE semantics:
-no fast-math). A mesh keeps its last query's pools for the next one. A single successor
+no fast-math). The kernel's arrays hold the free triangles only, numbered with the vertices
+along a Z-order curve (:mod:`igpath.navmesh.order`: neighbours lie near in memory), with
+32-bit triangle arrays. A mesh keeps its last query's pools for the next one. A single successor
 interval that would be popped next, or within 0.2 % of it, is expanded at once (intermediate
 pruning).
 ``IGPATH_NO_NUMBA=1`` forces the plain-Python path.
@@ -42,6 +44,8 @@ from .kernel import (
     _FOUND_ROOT,
     _FULL,
     _GENERATED,
+    _NEXT,
+    _NODES,
     _PAUSED,
     _POPPED,
     _POPS_PER_CALL,
@@ -54,12 +58,16 @@ from .kernel import (
     _run,
 )
 from .mesh import NavMesh
+from .order import morton_order
 
 __all__ = ["SearchMesh", "SearchResult", "polyanya", "JIT"]
 
-#: The largest node pool a mesh keeps for its next query (~96 bytes a node with its heap
-#: slot and a root per node at most).
+#: A mesh keeps its node pools for the next query up to this many nodes (~72 bytes a node
+#: with its heap slot), or :data:`_KEEP_PER_TRIANGLE` a free triangle if that is more.
 _KEEP_NODES = 1 << 22
+#: A cross-map query at 100,000 obstacles generates ~4.5 nodes a free triangle: its pools
+#: (8.4 M nodes after doubling, ~600 MB) are kept; regrowing them cost ~10 % of a query.
+_KEEP_PER_TRIANGLE = 8
 
 
 @dataclass
@@ -77,29 +85,61 @@ class SearchMesh:
     #: larger is needed again: reusing them saves the doubling copies and fresh pages).
     pools: tuple | None = field(default=None, repr=False)
 
+    #: Old -> kernel triangle ids (-1 for triangles the search never enters) and old ->
+    #: kernel vertex ids: the kernel's arrays are in a space-filling-curve order.
+    tri_rank: np.ndarray | None = field(default=None, repr=False)
+    vertex_rank: np.ndarray | None = field(default=None, repr=False)
+    #: The largest node pools kept for the next query.
+    keep_nodes: int = _KEEP_NODES
+
     @classmethod
-    def from_mesh(cls, mesh: NavMesh) -> SearchMesh:
-        """Convert a :class:`NavMesh` (once per mesh)."""
+    def from_mesh(cls, mesh: NavMesh, *, curve_order: bool = True) -> SearchMesh:
+        """Convert a :class:`NavMesh` (once per mesh).
+
+        Parameters
+        ----------
+        mesh : NavMesh
+            The mesh.
+        curve_order : bool
+            Number the free triangles and the vertices along a Z-order curve
+            (:mod:`igpath.navmesh.order`: the same paths, fewer cache misses); False keeps
+            the mesh's order. Either way the kernel holds the free triangles only.
+        """
         n = len(mesh.vertices)
+        free = np.flatnonzero(mesh.free)
+        v_perm = morton_order(mesh.vertices) if curve_order else np.arange(n)
+        # Old -> new ids, with a -1 after the last: mapping the mesh's -1 ("none") gives -1.
+        v_rank = np.full(n + 1, -1, dtype=np.int32)
+        v_rank[v_perm] = np.arange(n, dtype=np.int32)
+        corners = v_rank[mesh.triangles[free]]
+        if curve_order:  # a triangle goes where its first vertex on the curve is
+            order = np.argsort(corners.min(axis=1))
+            t_perm, corners = free[order], corners[order]
+        else:
+            t_perm = free
+        t_rank = np.full(len(mesh.triangles) + 1, -1, dtype=np.int32)
+        t_rank[t_perm] = np.arange(len(t_perm), dtype=np.int32)
         pinch = np.full(n, -1, dtype=np.int64)
         fan_ptr, fan_tri_ptr, fan_tris = [0], [0], []
         for p, (vertex, fans) in enumerate(sorted(mesh.fans.items())):
-            pinch[vertex] = p
+            pinch[v_rank[vertex]] = p
             for fan in fans:
                 fan_tris.extend(fan)
                 fan_tri_ptr.append(len(fan_tris))
             fan_ptr.append(len(fan_tri_ptr) - 1)
+        # The per-triangle arrays the search reads at every step are 32-bit: half the cache
+        # lines (ids stay far below 2^31: memory runs out first).
         arrays = (
-            np.ascontiguousarray(mesh.vertices, dtype=np.float64),
-            np.ascontiguousarray(mesh.triangles, dtype=np.int64),
-            np.ascontiguousarray(mesh.adjacent, dtype=np.int64),
-            np.ascontiguousarray(mesh.adjacent_edge, dtype=np.int64),
-            np.ascontiguousarray(mesh.corner, dtype=np.bool_),
-            np.ascontiguousarray(mesh.wedge, dtype=np.int64),
+            np.ascontiguousarray(mesh.vertices[v_perm], dtype=np.float64),
+            corners,
+            t_rank[mesh.adjacent[t_perm]],
+            mesh.adjacent_edge[t_perm].astype(np.int32),
+            np.ascontiguousarray(mesh.corner[v_perm], dtype=np.bool_),
+            v_rank[mesh.wedge[v_perm]].astype(np.int64),
             pinch,
             np.asarray(fan_ptr, dtype=np.int64),
             np.asarray(fan_tri_ptr, dtype=np.int64),
-            np.asarray(fan_tris, dtype=np.int64),
+            t_rank[np.asarray(fan_tris, dtype=np.int64)].astype(np.int64),
         )
         # The most nodes (and roots) one expansion can queue: a triangle's goal, edges and
         # bends, where each bend at a pinch queues one node per other fan; a fan queues that
@@ -108,7 +148,9 @@ class SearchMesh:
         fan_count = max((len(fans) for fans in mesh.fans.values()), default=0)
         scale = float(np.abs(mesh.vertices[3:]).max()) if n > 3 else 1.0
         return cls(arrays, scale, 64 + fan_len * (8 + 3 * fan_count),
-                   np.zeros(n), np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.int64))
+                   np.zeros(n), np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.int64),
+                   tri_rank=t_rank[:-1], vertex_rank=v_rank[:-1],
+                   keep_nodes=max(_KEEP_NODES, _KEEP_PER_TRIANGLE * len(t_perm)))
 
 
 @dataclass
@@ -122,32 +164,39 @@ class SearchResult:
 # -- the driver --------------------------------------------------------------------------------
 def _new_state(sm: SearchMesh, nodes: int, roots: int) -> tuple:
     sm.queries += 1
-    cnt = np.zeros(8, dtype=np.int64)
-    cnt[_QID] = sm.queries
+    cnt = np.zeros(9, dtype=np.int64)
+    cnt[_QID], cnt[_NEXT] = sm.queries, -1
     kept = sm.pools
     if kept is not None and len(kept[0]) >= nodes and len(kept[4]) >= roots:
         pools = kept
-    else:
-        pools = (np.empty(nodes), np.empty((nodes, 5), dtype=np.int64), np.empty((nodes, 4)),
-                 np.empty(nodes, dtype=np.int64), np.empty((roots, 3)),
-                 np.empty((roots, 2), dtype=np.int64), np.empty(nodes))
+    else:  # ids are 32-bit: fewer cache lines per node (the pools hold far fewer than 2^31)
+        pools = (np.empty(nodes), np.empty((nodes, 5), dtype=np.int32), np.empty((nodes, 4)),
+                 np.empty(nodes, dtype=np.int32), np.empty((roots, 3)),
+                 np.empty((roots, 2), dtype=np.int32), np.empty(nodes))
     return (*pools[:6], sm.best, sm.stamp, sm.ties, cnt, pools[6])
 
 
 def _keep_pools(sm: SearchMesh, st: tuple) -> None:
-    # Up to ~400 MB stay held between queries; a larger search's pools are let go.
-    sm.pools = (*st[:6], st[10]) if len(st[0]) <= _KEEP_NODES else None
+    # Pools up to a size linear in the mesh stay held between queries; larger ones are let go.
+    sm.pools = (*st[:6], st[10]) if len(st[0]) <= sm.keep_nodes else None
 
 
-def _grown(st: tuple) -> tuple:
-    """Double the node and root pools (the kernel asked for room)."""
-    def bigger(a: np.ndarray) -> np.ndarray:
+def _grown(st: tuple, margin: int) -> tuple:
+    """Double the node pools, the root pools or both: those the kernel found short."""
+    cnt = st[9]
+    nodes = cnt[_NODES] + margin > len(st[0])
+    roots = cnt[_ROOTS] + margin > len(st[4])
+
+    def bigger(a: np.ndarray, short: bool) -> np.ndarray:
+        if not short:
+            return a
         out = np.empty((2 * len(a),) + a.shape[1:], dtype=a.dtype)
         out[:len(a)] = a
         return out
 
-    return (bigger(st[0]), bigger(st[1]), bigger(st[2]), bigger(st[3]), bigger(st[4]),
-            bigger(st[5]), *st[6:10], bigger(st[10]))
+    return (bigger(st[0], nodes), bigger(st[1], nodes), bigger(st[2], nodes),
+            bigger(st[3], nodes), bigger(st[4], roots), bigger(st[5], roots), *st[6:10],
+            bigger(st[10], nodes))
 
 
 def _path_of(st: tuple, root: int, goal: tuple) -> list:
@@ -187,6 +236,10 @@ def polyanya(sm: SearchMesh, start: tuple, goal: tuple, start_tris: list, goal_t
     SearchResult
         ``path`` is None when no path exists in the mesh.
     """
+    # The kernel's own numbering (see SearchMesh.from_mesh).
+    start_tris = sm.tri_rank[np.asarray(start_tris, dtype=np.int64)]
+    goal_tris = sm.tri_rank[np.asarray(goal_tris, dtype=np.int64)]
+    start_vertex = int(sm.vertex_rank[start_vertex]) if start_vertex >= 0 else -1
     room = 1024 + len(start_tris) * sm.margin + sm.margin  # the start is a fan of its own
     st = _new_state(sm, room, room)
     cnt = st[9]
@@ -213,7 +266,7 @@ def polyanya(sm: SearchMesh, start: tuple, goal: tuple, start_tris: list, goal_t
             raise exc.with_stats(_stats(st, rejected)) from None
         status = _run(sm.mesh, st, q, g_tris, _POPS_PER_CALL, sm.margin)
         if status == _FULL:
-            st = _grown(st)
+            st = _grown(st, sm.margin)
             continue
         if status == _PAUSED:
             continue
