@@ -306,3 +306,4 @@ def test_the_certified_free_end_point_is_the_looked_up_one(seed, clearance, wher
         with kernels.use(False):
             want = _endpoint_or_error(ws, p, "start", model)
         assert _endpoint_or_error(ws, p, "start", model) == want
+

@@ -17,8 +17,10 @@ from typing import Any
 
 import numpy as np
 
+from .endpoint_pair import resolve_endpoints
 from .endpoints import Endpoint, join_ways, margin_notes, resolve_endpoint
 from .errors import InvalidInputError, PlanningFailure, PlanningTimeout
+from .geometry.coercion import two_numbers
 from .geometry.inflation import DEFAULT_ARC_SEGMENTS
 from .obstacles import ObstacleSet
 from .options import (
@@ -42,7 +44,7 @@ from .planning.base import (
 )
 from .planning.registry import exact_methods, planner_class
 from .planning.simplify import drop_repeated
-from .planning.validation import check_path
+from .planning.validation import check_path, check_planned
 from .workspace import Workspace, polygon_model
 
 __all__ = ["Environment", "plan", "polygon_model", "optimal_length_of"]
@@ -342,15 +344,14 @@ class Environment:
         InvalidInputError
             On a bad start, goal, method, option or time limit.
         """
-        threed = _threed()
-        if threed.wants_3d(start, goal, (), options):
-            return threed.plan_in_environment(self, start, goal, method, model=model,
+        if (options or not (two_numbers(start) and two_numbers(goal))) \
+                and _threed().wants_3d(start, goal, (), options):
+            return _threed().plan_in_environment(self, start, goal, method, model=model,
                                               obstacles=obstacles, time_limit=time_limit,
                                               compare=compare, **options)
         chosen = resolve_model(model, obstacles)
         query = query_options(chosen, time_limit, compare)
-        s = self.endpoint(start, "start", chosen)
-        g = self.endpoint(goal, "goal", chosen)
+        s, g = resolve_endpoints(self.workspace, start, goal, chosen)
         # Checked before preparing, which can take seconds (a visibility graph, a grid).
         cls, parsed = self._planner_spec(method, chosen, options)
         result = self._run(cls, method, parsed, s, g, query)
@@ -402,6 +403,12 @@ class Environment:
         if out.path is None:
             return _empty_result(PlanStatus.FAILED, method, "planner returned no path", stats)
         local = np.asarray(out.path, dtype=np.float64)
+        fast = None if len(start.way) > 1 or len(goal.way) > 1 else check_planned(
+            local, start.local, goal.local, ws.grown_covers(model), ws.covers(model),
+            ws.promised_clearance, ws.origin, start.point, goal.point)  # usually one call
+        if fast is not None:  # passed (else the steps below say why)
+            return plan_result(PlanStatus.SUCCESS, fast[1], fast[2], fast[0], method,
+                               out.message or "", stats)
         if local.ndim == 2 and local.shape[1] == 2 and len(local) >= 2:
             # Repeated waypoints dropped (a copy); the end points are checked, not patched.
             local = drop_repeated(local)
@@ -431,8 +438,6 @@ def _threed() -> Any:
 
 
 _LAZY: dict[str, Any] = {}
-
-
 # Distinct option sets remembered per environment (a sweep may try many).
 _MEMO_SIZE = 256
 

@@ -9,10 +9,11 @@ from typing import Any
 import numpy as np
 import shapely
 
+from ..kernels.switch import enabled as kernel_enabled
 from ..kernels.switch import kernel_module
 from ..obstacles import ObstacleSet
 
-__all__ = ["PathCheck", "MarginLegs", "check_path", "CLEARANCE_TOLERANCE"]
+__all__ = ["PathCheck", "MarginLegs", "check_path", "check_planned", "CLEARANCE_TOLERANCE"]
 
 #: Relative slack on the promised clearance, for the rounding of distances.
 CLEARANCE_TOLERANCE = 1e-7
@@ -117,6 +118,88 @@ def check_path(
     return _measured(path, start, moving, reference, required_clearance)
 
 
+def check_planned(path: np.ndarray, start: np.ndarray, goal: np.ndarray,
+                  obstacles: ObstacleSet, reference: ObstacleSet, required_clearance: float,
+                  origin: np.ndarray, first: np.ndarray, last: np.ndarray
+                  ) -> tuple[float, np.ndarray, float] | None:
+    """Clean, check and place a planned path in one compiled call: the front's usual case.
+
+    What ``drop_repeated``, then :func:`check_path` (no margin legs), then
+    :func:`igpath.planning.base.world_path` give for a path that passes, via
+    :func:`igpath.kernels.pathcheck.finish_path`.
+
+    Parameters
+    ----------
+    path : numpy.ndarray
+        A planner's waypoints (local frame), float64, shape (N >= 2, 2).
+    start, goal : numpy.ndarray
+        Where it must start and end (local frame), shape (2,).
+    obstacles, reference, required_clearance, origin
+        As :func:`check_path` takes them.
+    first, last : numpy.ndarray
+        The end points as given (world): the world path's ends.
+
+    Returns
+    -------
+    (float, numpy.ndarray, float) or None
+        The clearance measured (the passed verdict's ``min_clearance``), the path in world
+        coordinates and its length; None for
+        everything else (a failed or undecided check, the kernels off, ...): the caller
+        then takes the steps one by one, which say why.
+    """
+    prepared = _finish_arguments(obstacles, reference, origin)
+    if prepared is None or not (_plain(first) and _plain(last)) or path.dtype != np.float64 \
+            or path.ndim != 2 or path.shape[1] != 2 or len(path) < 2:
+        return None
+    (sx, sy), (gx, gy), (fx, fy), (lx, ly) = (start.tolist(), goal.tolist(), first.tolist(),
+                                              last.tolist())
+    code, _, moving, clearance, kept, world, length = prepared[0](
+        np.ascontiguousarray(path), sx, sy, gx, gy, fx, fy, lx, ly, *prepared[1])
+    pc = _kernels()
+    if code != pc.PATH_OK:
+        return None
+    if clearance < 0.0:  # not moving, or GEOS must measure it
+        verdict = _measured(kept, start, moving, reference, required_clearance, False)
+        return (verdict.min_clearance, world, float(length)) if verdict.ok else None
+    if required_clearance > 0 and clearance < required_clearance * (1 - CLEARANCE_TOLERANCE):
+        return None  # below the promise: _measured says so
+    return float(clearance), world, float(length)
+
+
+# The last (obstacles, reference, origin) check_planned ran on, with its kernel's arguments:
+# one tuple, read and replaced whole (threads may share it).
+_LAST_FINISH: list[Any] = [None]
+
+
+def _finish_arguments(obstacles: ObstacleSet, reference: ObstacleSet, origin: np.ndarray
+                      ) -> tuple | None:
+    """Return ``(kernel, its arguments after the path's ends)`` for check_planned, or None.
+
+    Kept for the last sets and origin asked about (a front asks about the same ones query
+    after query); None with the kernels off or without packs.
+    """
+    if not kernel_enabled():
+        return None
+    last = _LAST_FINISH[0]
+    if last is not None and last[0] is obstacles and last[1] is reference and last[2] is origin:
+        return last[3]
+    found = None
+    pack = obstacles.kernel_pack() if len(obstacles) else None
+    ref_pack = pack if reference is obstacles else reference.kernel_pack()
+    if pack is not None and ref_pack is not None and _plain(origin):
+        measure = len(reference) <= _KERNEL_DISTANCE_UP_TO and reference.rings_are_vertices()
+        fixed = (*origin.tolist(), measure, *pack)
+        pc = _kernels()
+        found = ((pc.finish_path, fixed) if ref_pack is pack
+                 else (pc.finish_path_two, (*fixed, *ref_pack)))
+    _LAST_FINISH[0] = (obstacles, reference, origin, found)
+    return found
+
+
+def _plain(p: np.ndarray) -> bool:
+    return type(p) is np.ndarray and p.dtype == np.float64 and p.shape == (2,)
+
+
 def _kernels() -> Any:
     """Return :mod:`igpath.kernels.pathcheck`, imported on first use (it imports numba)."""
     return kernel_module("pathcheck")
@@ -212,9 +295,14 @@ def _clearance(path: np.ndarray, reference: ObstacleSet, shares: bool | None = N
                                   pack.cell_start, pack.cell_items)
     if shares:
         return 0.0  # what GEOS gives for geometries sharing a point, without asking it
-    line = shapely.linestrings(path)
     if len(reference) > _KERNEL_DISTANCE_UP_TO:
-        return reference.distance(line)  # many obstacles: the tree's nearest search pays
+        return reference.distance(shapely.linestrings(path))  # the tree's nearest search
+    if reference.rings_are_vertices():  # GEOS's operations on the candidates, compiled
+        found = pc.geos_clearance(path, pack.xs, pack.ys, pack.offsets, pack.boxes,
+                                  pack.certified)
+        if found >= 0.0:
+            return float(found)
+    line = shapely.linestrings(path)
     near = pc.nearest_candidates(path, pack.xs, pack.ys, pack.offsets, pack.boxes)
     if len(near) == 1:  # the usual case: one GEOS call on one geometry (its scalar form)
         return float(line.distance(reference.geoms[int(near[0])]))
