@@ -10,17 +10,7 @@ from hypothesis import strategies as st
 import igpath
 from igpath import InvalidInputError, ObstacleModel
 from igpath.generate import random_convex_polygon
-
-
-def _endpoint_or_error(ws, point, role, model):
-    from igpath.endpoints import resolve_endpoint
-
-    try:
-        end = resolve_endpoint(ws, point, role, model)
-    except InvalidInputError as exc:
-        return str(exc)
-    return (end.role, end.point.tolist(), end.way.tolist(), end.cover, end.nearest,
-            None if math.isnan(end.distance) else end.distance)
+from test_endpoints import _endpoint_or_error  # one end point's outcome, as the pair's
 
 
 def _pair_or_error(ws, start, goal, model):
