@@ -20,8 +20,8 @@ def _set(polys):
 
 
 @given(st.integers(0, 10_000), st.sampled_from([(0.0, 0.0), (5.0e5, 4.0e6)]),
-       st.sampled_from([1e-3, 1.0, 1e3]))
-def test_check_path_is_identical_with_and_without_kernels(seed, offset, scale):
+       st.sampled_from([1e-3, 1.0, 1e3]), st.booleans())
+def test_check_path_is_identical_with_and_without_kernels(seed, offset, scale, repeated):
     rng = np.random.default_rng(seed)
     polys = [offset + scale * convex_hull(rng.integers(0, 6, (6, 2)) + 7 * np.array([k, 0]))
              for k in range(4) if len(np.unique(rng.integers(0, 6, (6, 2)), axis=0)) >= 3]
@@ -31,6 +31,8 @@ def test_check_path_is_identical_with_and_without_kernels(seed, offset, scale):
     # Paths through obstacle vertices (touching: clearance 0) and free points.
     pool = np.vstack([verts, offset + scale * rng.uniform(-3, 30, (10, 2))])
     path = pool[rng.integers(0, len(pool), rng.integers(2, 7))]
+    if repeated:  # zero-length legs: a direct call may pass them (the front drops them)
+        path = np.repeat(path, rng.integers(1, 4, len(path)), axis=0)
     with kernels.use(False):
         want = check_path(path, path[0], path[-1], obs, obs, 0.0)
     got = check_path(path, path[0], path[-1], obs, obs, 0.0)
