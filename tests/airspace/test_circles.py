@@ -37,7 +37,14 @@ def _edge_points(ring: np.ndarray, per_edge: int = 50) -> np.ndarray:
        tolerance=st.sampled_from([0.1, 1.0, 10.0]))
 def test_every_edge_lies_outside_the_circle(lon: float, lat: float, radius: float,
                                             tolerance: float) -> None:
-    ring = circle_polygon(np.array([lon, lat]), radius, tolerance_m=tolerance)
+    try:
+        ring = circle_polygon(np.array([lon, lat]), radius, tolerance_m=tolerance)
+    except InvalidInputError as exc:
+        # Refused only near the antimeridian: a slightly larger circle reaches it.
+        assert "reaches the antimeridian" in str(exc)
+        lons = _geodesic_circle(lon, lat, radius * 1.02 + tolerance + 1.0)[:, 0]
+        assert np.abs(np.diff(lons)).max() > 180.0 or np.abs(lons).max() >= 180.0
+        return
     assert MIN_SIDES <= len(ring) <= MAX_SIDES
     # Geodesic distance from the centre of points along every lon/lat-straight edge.
     pts = _edge_points(ring)
@@ -76,3 +83,10 @@ def test_bad_radii_are_refused(radius: float) -> None:
 def test_a_bad_tolerance_is_refused() -> None:
     with pytest.raises(InvalidInputError, match="tolerance_m"):
         circle_polygon(np.array([0.0, 0.0]), 10.0, tolerance_m=0.0)
+
+
+def test_a_circle_across_the_antimeridian_is_refused() -> None:
+    with pytest.raises(InvalidInputError, match=r"circle at \(179\.9, 0\) radius 50000 m: "
+                                                r"reaches the antimeridian"):
+        circle_polygon(np.array([179.9, 0.0]), 50_000.0)
+    assert len(circle_polygon(np.array([179.0, 0.0]), 50_000.0)) >= MIN_SIDES  # 111 km away

@@ -156,9 +156,15 @@ def test_an_end_outside_the_core_is_led_out_of_the_footprint_and_its_margin(x, y
     # Beyond the way the route keeps α from the footprint: the checker without relaxation.
     body = res.path[len(end.way) - 1:]
     assert check_path_3d(body, body[0], body[-1], e.model, chosen).ok
-    if end.direction == "horizontal" and 20 <= z <= 40:  # measured to the core
+    if end.direction == "horizontal" and 20 <= z <= 40:
+        # Measured to the core when the way comes within α of the footprint; a way that
+        # keeps α from it (a start on the margin's edge) loses nothing.
         horizontal, _ = res.stats["reduced_clearance_start"]
-        assert horizontal == pytest.approx(shapely.LineString(end.way[:, :2]).distance(core))
+        way = shapely.LineString(end.way[:, :2])
+        if way.distance(CORED.footprint) < 1.0:
+            assert horizontal == pytest.approx(way.distance(core))
+        else:
+            assert horizontal == math.inf
 
 
 def test_a_way_into_the_core_is_refused_by_the_checker():

@@ -57,6 +57,12 @@ def circle_polygon(center: np.ndarray, radius_m: float, *,
         point of every edge (straight in lon/lat) lies at least ``radius_m`` (geodesic)
         from ``center``.
 
+    Raises
+    ------
+    InvalidInputError
+        On a bad radius or tolerance, or a polygon that would reach the antimeridian
+        (zones crossing it are not supported, as for polygons).
+
     Examples
     --------
     >>> from igpath.io.projection import LocalProjection
@@ -84,12 +90,22 @@ def circle_polygon(center: np.ndarray, radius_m: float, *,
         lons, lats, _ = _geod().fwd(np.full(sides, lon), np.full(sides, lat), azimuths,
                                     np.full(sides, vertex_r))
         ring = np.column_stack([lons, lats])
+        if _crosses_antimeridian(ring):  # its lon/lat-straight edges would go round the world
+            raise InvalidInputError(
+                f"circle at ({lon:g}, {lat:g}) radius {radius_m:g} m: reaches the antimeridian "
+                "(longitude ±180); zones crossing it are not supported")
         closest = _closest_edge_distance(lon, lat, ring)
         if closest >= need:
             return ring
         pad += 2.0 * (need - closest)
     raise InvalidInputError(  # pragma: no cover - only for a circle the projection cannot hold
         f"circle at ({lon:g}, {lat:g}) radius {radius_m:g} m: cannot be bounded by a polygon")
+
+
+def _crosses_antimeridian(ring: np.ndarray) -> bool:
+    """Return True when a ring touches longitude ±180 or an edge spans more than 180°."""
+    dlon = np.diff(np.vstack([ring, ring[:1]])[:, 0])
+    return bool(np.any(np.abs(ring[:, 0]) >= 180.0) or np.any(np.abs(dlon) > 180.0))
 
 
 def _closest_edge_distance(lon: float, lat: float, ring: np.ndarray) -> float:
