@@ -16,19 +16,24 @@ def test_compiled_kernels_count_no_references_where_numba_can():
     assert jit._FLAGS["cache"] is True and "fastmath" not in jit._FLAGS
 
 
-def test_without_numba_a_kernel_is_the_function_itself(monkeypatch):
+@pytest.fixture
+def plain_jit(monkeypatch):
+    """The jit module as loaded without numba (IGPATH_NO_NUMBA), restored afterwards."""
     import importlib
 
     monkeypatch.setenv("IGPATH_NO_NUMBA", "1")
-    plain = importlib.reload(jit)
     try:
-        def f(x):
-            return x + 1
-
-        assert plain.JIT is False and plain.kernel(f) is f
+        yield importlib.reload(jit)
     finally:
         monkeypatch.delenv("IGPATH_NO_NUMBA")
         importlib.reload(jit)
+
+
+def test_without_numba_a_kernel_is_the_function_itself(plain_jit):
+    def f(x):
+        return x + 1
+
+    assert plain_jit.JIT is False and plain_jit.kernel(f) is f
 
 
 def test_hot_kernels_are_inlined_and_the_rest_are_not():
@@ -42,16 +47,8 @@ def test_hot_kernels_are_inlined_and_the_rest_are_not():
     assert kernel._run.targetoptions.get("_nrt", False) is jit._FLAGS.get("_nrt", True)
 
 
-def test_without_numba_an_inlined_kernel_is_the_function_itself(monkeypatch):
-    import importlib
+def test_without_numba_an_inlined_kernel_is_the_function_itself(plain_jit):
+    def f(x):
+        return x + 1
 
-    monkeypatch.setenv("IGPATH_NO_NUMBA", "1")
-    plain = importlib.reload(jit)
-    try:
-        def f(x):
-            return x + 1
-
-        assert plain.inlined(f) is f
-    finally:
-        monkeypatch.delenv("IGPATH_NO_NUMBA")
-        importlib.reload(jit)
+    assert plain_jit.inlined(f) is f

@@ -167,19 +167,26 @@ class VisibilityOracle:
         """
         starts = np.asarray(starts, np.float64).reshape(-1, 2)
         goals = np.asarray(goals, np.float64).reshape(-1, 2)
+        same, straight = self._straight(starts, goals)
         out = np.full(len(starts), math.inf)
-        same = np.all(starts == goals, axis=1)
         out[same] = 0.0
-        todo = np.flatnonzero(~same)
-        direct = self._free(starts[todo], goals[todo])
-        out[todo[direct]] = np.hypot(*(goals[todo[direct]] - starts[todo[direct]]).T)
-        todo = todo[~direct]
+        direct = np.flatnonzero(straight & ~same)
+        out[direct] = np.hypot(*(goals[direct] - starts[direct]).T)
+        todo = np.flatnonzero(~straight)
         if len(todo) == 0:
             return out
         seen = self._visible_from(np.vstack([starts[todo], goals[todo]]))
         for k, q in enumerate(todo.tolist()):
             out[q] = self._search(seen[k], seen[len(todo) + k], goals[q])
         return out
+
+    def _straight(self, starts: np.ndarray, goals: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Return which queries are the same point, and which need no search (same or free)."""
+        same = np.all(starts == goals, axis=1)
+        straight = same.copy()
+        todo = np.flatnonzero(~same)
+        straight[todo] = self._free(starts[todo], goals[todo])
+        return same, straight
 
     def solvable_many(self, starts: np.ndarray, goals: np.ndarray) -> np.ndarray:
         """Whether each query has a path: ``isfinite(shortest_many(...))``, found cheaper.
@@ -202,10 +209,8 @@ class VisibilityOracle:
         """
         starts = np.asarray(starts, np.float64).reshape(-1, 2)
         goals = np.asarray(goals, np.float64).reshape(-1, 2)
-        out = np.all(starts == goals, axis=1)
+        _, out = self._straight(starts, goals)
         todo = np.flatnonzero(~out)
-        out[todo] = self._free(starts[todo], goals[todo])
-        todo = todo[~out[todo]]
         if len(todo) == 0 or len(self.nodes) == 0:
             return out
         ends = np.vstack([starts[todo], goals[todo]])
