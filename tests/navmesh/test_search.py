@@ -27,8 +27,9 @@ env = igpath.Environment(obstacles, clearance=0.3, bounds=(0, 0, w, h))
 out = {"jit": JIT, "paths": []}
 for model in ("hull", "polygon"):
     for s, g in [((0.5, 0.5), (w - 0.5, h - 0.5)), ((0.5, h - 0.5), (w - 0.5, 0.5))]:
-        r = env.plan(s, g, "polyanya", model=model)
-        out["paths"].append([r.status.value, r.path.tolist(), r.stats.get("expanded")])
+        for landmarks in (0, 3):  # given: the default differs (none without numba)
+            r = env.plan(s, g, "polyanya", model=model, landmarks=landmarks)
+            out["paths"].append([r.status.value, r.path.tolist(), r.stats.get("expanded")])
 print(json.dumps(out))
 """
 
@@ -159,7 +160,8 @@ def test_the_kernel_arrays_are_the_free_mesh_renumbered():
     mesh = _pinched_mesh()
     assert len(mesh.fans) >= 2
     sm = search.SearchMesh.from_mesh(mesh)
-    xy, tri, adj, adj_edge, corner, wedge, pinch, fan_ptr, fan_tri_ptr, fan_tris = sm.mesh
+    xy, tri, adj, adj_edge, corner, wedge, pinch, fan_ptr, fan_tri_ptr, fan_tris, table = sm.mesh
+    assert table.shape == (len(xy), 0)  # no landmarks until they are flooded
     t_rank, v_rank = sm.tri_rank, sm.vertex_rank
     free = np.flatnonzero(mesh.free)
     assert sorted(t_rank[free].tolist()) == list(range(len(free)))  # the free ones, each once

@@ -20,6 +20,7 @@ import math
 
 import numpy as np
 
+from .alt import _dominated, _landmark_f, _record, _seg_dist
 from .heap import heap_pop as _heap_pop
 from .heap import heap_push as _heap_push
 from .jit import JIT
@@ -56,11 +57,17 @@ def _orient(ax: float, ay: float, bx: float, by: float, px: float, py: float) ->
 
 
 @_kernel
-def _new_root(parent: int, vertex: int, xy: np.ndarray, st: tuple) -> int:
-    """Return a root at ``vertex`` reached from root ``parent``, or -1 if pruned."""
+def _new_root(parent: int, vertex: int, ms: tuple, st: tuple, q: np.ndarray) -> int:
+    """Return a root at ``vertex`` reached from root ``parent``, or -1 if pruned.
+
+    Its fourth value is ``g`` plus the landmark bound on the rest (see :mod:`.alt`).
+    """
     roots_f, roots_i, best, stamp, ties, cnt = st[4], st[5], st[6], st[7], st[8], st[9]
+    xy = ms[0]
     vx, vy = xy[vertex, 0], xy[vertex, 1]
     g2 = roots_f[parent, 2] + math.hypot(vx - roots_f[parent, 0], vy - roots_f[parent, 1])
+    if q[3] >= 0:  # a flood: the vertex is seen from the parent
+        _record(vertex, roots_f[parent, 0], roots_f[parent, 1], roots_f[parent, 2], ms, q)
     b = best[vertex] if stamp[vertex] == cnt[5] else math.inf
     if g2 > b * (1 + 1e-12):
         return -1
@@ -75,6 +82,7 @@ def _new_root(parent: int, vertex: int, xy: np.ndarray, st: tuple) -> int:
     idx = cnt[2]
     cnt[2] = idx + 1
     roots_f[idx, 0], roots_f[idx, 1], roots_f[idx, 2] = vx, vy, g2
+    roots_f[idx, 3] = _landmark_f(vertex, g2, ms, q)
     roots_i[idx, 0], roots_i[idx, 1] = vertex, parent
     return idx
 
@@ -83,7 +91,12 @@ def _new_root(parent: int, vertex: int, xy: np.ndarray, st: tuple) -> int:
 def _heuristic(rx: float, ry: float, rv: int, n: int, k: int, lox: float, loy: float,
                hix: float, hiy: float, gx: float, gy: float, xy: np.ndarray,
                tri: np.ndarray) -> float:
-    """Shortest distance root → interval → goal (the goal reflected when on the root's side)."""
+    """Shortest distance root → interval → goal (the goal reflected when on the root's side).
+
+    In a flood (no goal: ``gx`` NaN) the distance root → interval: Dijkstra's order.
+    """
+    if gx != gx:
+        return _seg_dist(rx, ry, lox, loy, hix, hiy)
     p0, p1 = tri[n, k], tri[n, (k + 1) % 3]
     if rv == p0 or rv == p1:
         return math.hypot(gx - rx, gy - ry)
@@ -116,7 +129,7 @@ def _push(root: int, t: int, e: int, lox: float, loy: float, hix: float, hiy: fl
     node = cnt[0]
     cnt[0] = node + 1
     cnt[4] += 1
-    nodes_f[node] = roots_f[root, 2] + h
+    nodes_f[node] = max(roots_f[root, 2] + h, roots_f[root, 3])
     nodes_i[node, 0], nodes_i[node, 1], nodes_i[node, 2] = root, lo_v, hi_v
     nodes_i[node, 3], nodes_i[node, 4] = n, k
     nodes_p[node, 0], nodes_p[node, 1], nodes_p[node, 2], nodes_p[node, 3] = lox, loy, hix, hiy
@@ -153,6 +166,8 @@ def _expand_from_point(root: int, tris: np.ndarray, skip: int, ms: tuple, st: tu
             _push_goal(root, st, q)
         for e in range(3):
             a, b = tri[t, e], tri[t, (e + 1) % 3]
+            if q[3] >= 0:  # a flood: the root sees the whole triangle
+                _record(a, rx, ry, roots_f[root, 2], ms, q)
             if a != skip and pinch[a] >= 0:  # seen from the root, and a way to other fans
                 _bend(root, a, t, ms, st, q, goal_tris)
             if a == skip or b == skip:
@@ -193,8 +208,8 @@ def _grazes(rx: float, ry: float, px: float, py: float, vx: float, vy: float, si
 def _bend(root: int, vertex: int, t: int, ms: tuple, st: tuple, q: np.ndarray,
           goal_tris: np.ndarray) -> int:
     """Return a root at corner ``vertex`` (or -1); jump across it where it is a pinch."""
-    xy, pinch, fan_ptr, fan_tri_ptr, fan_tris = ms[0], ms[6], ms[7], ms[8], ms[9]
-    new = _new_root(root, vertex, xy, st)
+    pinch, fan_ptr, fan_tri_ptr, fan_tris = ms[6], ms[7], ms[8], ms[9]
+    new = _new_root(root, vertex, ms, st, q)
     p = pinch[vertex]
     if new >= 0 and p >= 0:
         # Queue the other fans as nodes of their own (expanded when popped), so that one
@@ -204,8 +219,9 @@ def _bend(root: int, vertex: int, t: int, ms: tuple, st: tuple, q: np.ndarray,
             if not _in(t, fan_tris[fan_tri_ptr[f]:fan_tri_ptr[f + 1]]):
                 node = cnt[0]
                 cnt[0] = node + 1
-                nodes_f[node] = roots_f[new, 2] + math.hypot(q[0] - roots_f[new, 0],
-                                                             q[1] - roots_f[new, 1])
+                h = 0.0 if q[3] >= 0 else math.hypot(q[0] - roots_f[new, 0],
+                                                     q[1] - roots_f[new, 1])
+                nodes_f[node] = max(roots_f[new, 2] + h, roots_f[new, 3])
                 nodes_i[node, 0], nodes_i[node, 1] = new, vertex
                 nodes_i[node, 3], nodes_i[node, 4] = -2, f
     return new
@@ -289,6 +305,10 @@ def _expand_fan(root: int, rv: int, t: int, k: int, ms: tuple, st: tuple, q: np.
     if pinch[iv] >= 0:
         _bend(root, iv, t, ms, st, q, goal_tris)
     other = i1 if rv == i0 else i0
+    if q[3] >= 0:  # a flood: the root sees the whole triangle
+        rf = st[4]
+        _record(iv, rf[root, 0], rf[root, 1], rf[root, 2], ms, q)
+        _record(other, rf[root, 0], rf[root, 1], rf[root, 2], ms, q)
     if pinch[other] >= 0:
         _bend(root, other, t, ms, st, q, goal_tris)
     _push(root, t, (k + 1) % 3, xy[iv, 0], xy[iv, 1], xy[i1, 0], xy[i1, 1], iv, i1, ms, st, q)
@@ -322,6 +342,11 @@ def _bent(new: int, t: int, k: int, c: float, side: int, ms: tuple, st: tuple, q
     i0, i1, iv = tri[t, k], tri[t, (k + 1) % 3], tri[t, (k + 2) % 3]
     p0x, p0y, p1x, p1y, vx, vy = xy[i0, 0], xy[i0, 1], xy[i1, 0], xy[i1, 1], xy[iv, 0], xy[iv, 1]
     e_left, e_right = (k + 2) % 3, (k + 1) % 3
+    if q[3] >= 0:  # a flood: a vertex of the triangle sees all of it
+        g = st[4][new, 2]
+        _record(iv, p0x if side == 1 else p1x, p0y if side == 1 else p1y, g, ms, q)
+        _record(i1 if side == 1 else i0, p0x if side == 1 else p1x,
+                p0y if side == 1 else p1y, g, ms, q)
     if side == 1:
         _push(new, t, e_left, p0x, p0y, vx, vy, i0, iv, ms, st, q)  # a fan round p0
         if c > 1.0:
@@ -334,6 +359,20 @@ def _bent(new: int, t: int, k: int, c: float, side: int, ms: tuple, st: tuple, q
         _push(new, t, e_right, vx, vy, p1x, p1y, iv, i1, ms, st, q)  # a fan round p1
     if pinch[iv] >= 0 and ((side == 1 and c > 1.0) or (side == 0 and c < 1.0)):
         _bend(new, iv, t, ms, st, q, goal_tris)  # v is seen from the bend only
+
+
+@_kernel
+def _seen(root: int, lo: bool, i0: int, hi: bool, i1: int, apex: bool, iv: int, ms: tuple,
+          st: tuple, q: np.ndarray) -> None:
+    """Record the vertices of a triangle its entering interval's root sees (a flood)."""
+    roots_f = st[4]
+    rx, ry, g = roots_f[root, 0], roots_f[root, 1], roots_f[root, 2]
+    if lo:
+        _record(i0, rx, ry, g, ms, q)
+    if hi:
+        _record(i1, rx, ry, g, ms, q)
+    if apex:
+        _record(iv, rx, ry, g, ms, q)
 
 
 @_inlined
@@ -355,6 +394,8 @@ def _expand(node: int, ms: tuple, st: tuple, q: np.ndarray, goal_tris: np.ndarra
     if hi_v == i1 and cb > 1.0 and _orient(rx, ry, p1x, p1y, vx, vy) >= 0:
         cb = 2.0  # the ray through p1 leaves by p1 itself
     cb = max(ca, cb)
+    if q[3] >= 0:  # a flood: the vertices the root sees here
+        _seen(root, lo_v == i0, i0, hi_v == i1, i1, ca <= 1.0 <= cb, iv, ms, st, q)
     lo_bend = lo_v == i0 and corner[i0] and _taut(rx, ry, i0, 1, ms)
     hi_bend = hi_v == i1 and corner[i1] and _taut(rx, ry, i1, 0, ms)
     # A ray along the edge p0–v (or v–p1) leaves nothing of this triangle behind it, but
@@ -427,7 +468,7 @@ def _run(ms: tuple, st: tuple, q: np.ndarray, goal_tris: np.ndarray, max_pops: i
             node = _heap_pop(heap, heap_f, cnt)
         while True:
             cnt[3] += 1
-            if _pruned(node, st):
+            if _pruned(node, st) or (q[3] >= 0 and _dominated(node, ms, st, q)):
                 cnt[7] += 1  # _PRUNED
                 break
             kind = nodes_i[node, 3]

@@ -140,6 +140,7 @@ class SearchMesh:
             np.asarray(fan_ptr, dtype=np.int64),
             np.asarray(fan_tri_ptr, dtype=np.int64),
             t_rank[np.asarray(fan_tris, dtype=np.int64)].astype(np.int64),
+            np.full((n, 0), np.inf),  # the landmark distances (see landmarks.py): none yet
         )
         # The most nodes (and roots) one expansion can queue: a triangle's goal, edges and
         # bends, where each bend at a pinch queues one node per other fan; a fan queues that
@@ -162,6 +163,14 @@ class SearchResult:
 
 
 # -- the driver --------------------------------------------------------------------------------
+def _new_pools(nodes: int, roots: int) -> tuple:
+    # Ids are 32-bit: fewer cache lines per node (the pools hold far fewer than 2^31). A
+    # root holds x, y, g and g plus its landmark bound.
+    return (np.empty(nodes), np.empty((nodes, 5), dtype=np.int32), np.empty((nodes, 4)),
+            np.empty(nodes, dtype=np.int32), np.empty((roots, 4)),
+            np.empty((roots, 2), dtype=np.int32), np.empty(nodes))
+
+
 def _new_state(sm: SearchMesh, nodes: int, roots: int) -> tuple:
     sm.queries += 1
     cnt = np.zeros(9, dtype=np.int64)
@@ -169,10 +178,8 @@ def _new_state(sm: SearchMesh, nodes: int, roots: int) -> tuple:
     kept = sm.pools
     if kept is not None and len(kept[0]) >= nodes and len(kept[4]) >= roots:
         pools = kept
-    else:  # ids are 32-bit: fewer cache lines per node (the pools hold far fewer than 2^31)
-        pools = (np.empty(nodes), np.empty((nodes, 5), dtype=np.int32), np.empty((nodes, 4)),
-                 np.empty(nodes, dtype=np.int32), np.empty((roots, 3)),
-                 np.empty((roots, 2), dtype=np.int32), np.empty(nodes))
+    else:
+        pools = _new_pools(nodes, roots)
     return (*pools[:6], sm.best, sm.stamp, sm.ties, cnt, pools[6])
 
 
@@ -197,6 +204,26 @@ def _grown(st: tuple, margin: int) -> tuple:
     return (bigger(st[0], nodes), bigger(st[1], nodes), bigger(st[2], nodes),
             bigger(st[3], nodes), bigger(st[4], roots), bigger(st[5], roots), *st[6:10],
             bigger(st[10], nodes))
+
+
+def goal_bounds(sm: SearchMesh, goal: tuple, goal_tris: np.ndarray) -> np.ndarray:
+    """Return ``U`` then ``Lo`` per landmark: bounds on the goal's landmark distances.
+
+    The goal's triangles are free and convex, so ``d(L, goal) <= d(L, v) + |v goal|`` and
+    ``d(L, goal) >= d(L, v) - |v goal|`` for each of their vertices ``v`` with a known
+    ``d(L, v)``; ``U`` is the least of the first, ``Lo`` the largest of the second (``inf``
+    and ``-inf`` when no vertex is known).
+    """
+    table = sm.mesh[10]
+    if table.shape[1] == 0:
+        return np.empty(0)
+    verts = np.unique(sm.mesh[1][np.asarray(goal_tris, dtype=np.int64)])
+    d = table[verts]  # (vertices, landmarks)
+    near = np.hypot(sm.mesh[0][verts, 0] - goal[0], sm.mesh[0][verts, 1] - goal[1])[:, None]
+    known = np.isfinite(d)
+    upper = np.where(known, d + near, np.inf).min(axis=0)
+    lower = np.where(known, d - near, -np.inf).max(axis=0)
+    return np.concatenate((upper, lower))
 
 
 def _path_of(st: tuple, root: int, goal: tuple) -> list:
@@ -245,10 +272,10 @@ def polyanya(sm: SearchMesh, start: tuple, goal: tuple, start_tris: list, goal_t
     cnt = st[9]
     tol = 1e-12 * max(sm.scale, abs(goal[0]), abs(goal[1]), abs(start[0]), abs(start[1]),
                       1e-300)
-    q = np.array([goal[0], goal[1], tol, 0.0])
+    q = np.concatenate(([goal[0], goal[1], tol, -1.0], goal_bounds(sm, goal, goal_tris)))
     g_tris = np.asarray(goal_tris, dtype=np.int64)
     roots_f, roots_i = st[4], st[5]
-    roots_f[0] = (start[0], start[1], 0.0)
+    roots_f[0] = (start[0], start[1], 0.0, -np.inf)  # the start: Euclidean bounds only
     roots_i[0] = (start_vertex, -1)
     cnt[_ROOTS] = 1
     if start_vertex >= 0:

@@ -9,6 +9,8 @@ mesh; there is no visibility graph.
 
 from __future__ import annotations
 
+import time
+from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -16,7 +18,9 @@ import shapely
 
 from ..errors import PlanningFailure
 from ..navmesh import PointLocator, SearchMesh, build_navmesh, free_box, polyanya
-from ..options import ObstacleModel, OptionsBase
+from ..navmesh.landmarks import add_landmarks, perimeter_points
+from ..navmesh.search import JIT
+from ..options import ObstacleModel, OptionsBase, option
 from .base import Capabilities, Deadline, Planner, PlannerOutput, PlanStatus
 from .registry import register
 
@@ -59,6 +63,21 @@ def mesh_box(obstacles: ObstacleSet, extra: list[np.ndarray]
     return box
 
 
+#: Landmarks by default (``landmarks=None``), with numba; plain Python floods too slowly.
+AUTO_LANDMARKS = 4
+#: ... while the mesh has at most this many free triangles (larger meshes: none).
+AUTO_MAX_TRIANGLES = 400_000
+#: The most expansions one flood may take; a landmark whose flood needs more is dropped.
+FLOOD_BUDGET = 50_000_000
+
+
+def auto_landmarks(sm: SearchMesh) -> int:
+    """Return the default landmark count for a mesh: see the constants above."""
+    if not JIT:
+        return 0
+    return AUTO_LANDMARKS if len(sm.mesh[1]) <= AUTO_MAX_TRIANGLES else 0
+
+
 @register
 class PolyanyaPlanner(Planner):
     """Polyanya (Cui, Harabor & Grastien, IJCAI 2017): exact, online, on a navigation mesh.
@@ -72,8 +91,11 @@ class PolyanyaPlanner(Planner):
         The obstacles, frame, clearance and bounds.
     obstacle_model : ObstacleModel
         ``hull`` or ``polygon``.
-    options : OptionsBase, optional
-        None (polyanya has no options).
+    options : PolyanyaPlanner.Options, optional
+        ``landmarks``: how many ALT landmarks to flood at prepare (see
+        :mod:`igpath.navmesh.landmarks`); None picks by :func:`auto_landmarks`, 0 turns
+        them off. Lengths are the same either way (exact); landmarks cut a query's
+        expansions for a longer prepare.
 
     Examples
     --------
@@ -88,6 +110,14 @@ class PolyanyaPlanner(Planner):
     capabilities = Capabilities(exact=True,
                                 obstacle_models=(ObstacleModel.HULL, ObstacleModel.POLYGON))
 
+    @dataclass(frozen=True)
+    class Options(OptionsBase):
+        """The options of ``polyanya``."""
+
+        landmarks: int | None = option(
+            None, "integer", minimum=0, maximum=16,
+            doc="ALT landmarks flooded at prepare (None: by the mesh's size; 0: off)")
+
     def __init__(self, workspace: Workspace, obstacle_model: ObstacleModel,
                  options: OptionsBase | None = None) -> None:
         super().__init__(workspace, obstacle_model, options)
@@ -99,6 +129,23 @@ class PolyanyaPlanner(Planner):
         self.mesh = build_navmesh(self.obstacles.geoms, box)
         self.locator = PointLocator(self.mesh)
         self._search_mesh = SearchMesh.from_mesh(self.mesh)
+        self.landmark_stats = self._add_landmarks()
+
+    def _add_landmarks(self) -> dict:
+        """Flood from the landmarks (their count by the option or :func:`auto_landmarks`)."""
+        wanted = self.options.landmarks
+        k = auto_landmarks(self._search_mesh) if wanted is None else wanted
+        if k == 0:
+            return {"landmarks": 0}
+        starts = []
+        for p in perimeter_points(self.mesh.box, k):
+            tris, vertex = self.locator.locate(p)
+            if tris:
+                starts.append(((float(p[0]), float(p[1])), tris, vertex))
+        t0 = time.perf_counter()
+        done = add_landmarks(self._search_mesh, starts, budget=FLOOD_BUDGET)
+        return {"landmarks": sum(e >= 0 for e in done), "flood_s": time.perf_counter() - t0,
+                "flood_expanded": sum(e for e in done if e >= 0)}
 
     def _holds(self, p: np.ndarray) -> bool:
         xmin, ymin, xmax, ymax = self.mesh.box
