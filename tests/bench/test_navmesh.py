@@ -23,6 +23,8 @@ def test_bars_pass_and_fail_by_the_numbers():
     assert any(v.startswith("MISSED") and "prepare" in v for v in verdicts)
     assert any(v.startswith("MISSED") and "x (bar" in v for v in verdicts)  # only 50x
     assert any(v.startswith("MISSED") and "differs from visgraph" in v for v in verdicts)
+    changed = check_bars([row(1000, 1.0, 1.0, 1.0, landmark_max_rel_diff=1e-6)])
+    assert any(v.startswith("MISSED") and "landmarks changed" in v for v in changed)
 
 
 def test_a_small_size_is_measured_and_agrees_with_visgraph():
@@ -32,3 +34,7 @@ def test_a_small_size_is_measured_and_agrees_with_visgraph():
     assert r["visgraph_max_rel_diff"] <= 1e-9
     assert not math.isnan(r["visgraph_prepare_s"])
     assert "| 30 |" in summary_table([r])
+    assert r["random_query_ms"] > 0 and r["random_expanded_median"] >= 0
+    if r["landmarks"]:  # numba: the default floods landmarks; the same lengths without
+        assert r["flood_s"] > 0 and r["flood_expanded"] > 0
+        assert r["landmark_max_rel_diff"] <= 1e-9 and r["expanded_off_median"] >= 0

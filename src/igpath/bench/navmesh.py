@@ -7,12 +7,23 @@ runs in a fresh child process (``spawn``), so its peak resident memory is its ow
 * ``env_s``: the :class:`~igpath.Environment` constructor (shared by every method: convex
   covers, inflation, index — not used by the polygon model);
 * ``model_s``: the polygon model (union per cluster, grown by the clearance);
-* ``mesh_s``: the planner's constructor (the CDT navigation mesh and point location);
+* ``mesh_s``: the planner's constructor (the CDT navigation mesh, point location and the
+  landmark floods);
+* ``landmarks``, ``flood_s``, ``flood_expanded``: the ALT landmarks the default picks (see
+  :func:`igpath.planning.polyanya.auto_landmarks`), their floods' time (part of ``mesh_s``)
+  and expansions;
 * ``prepare_s`` = ``model_s + mesh_s``: what polyanya adds to an environment (the bars);
-* ``first_s``: the first query in the process (numba's cached kernel loaded, or compiled);
+* ``first_s``: numba's cached kernel loaded (or compiled), by a query with a landmark on a
+  one-building map before anything is timed (the floods in the constructor use the same
+  kernel: without this, the load would count as prepare at the first size);
 * ``query_ms``: the median over cross-map queries (corner to opposite corner; whole
   ``env.plan`` calls, so every path is checked as always);
-* ``peak_mb``: the child's peak resident set size.
+* ``expanded_off_median``, ``query_off_ms``: the same queries without landmarks
+  (``landmarks=0``, a second planner in the same child, built after ``peak_mb`` is read);
+* ``random_*``: :data:`RANDOM_QUERIES` queries between random free points anywhere on the
+  map (not only corner to corner: the landmarks' gain is not tuned to the corners), with
+  and without landmarks;
+* ``peak_mb``: the child's peak resident set size (with the default planner only).
 
 In the same child, at the small sizes: ``visgraph`` on the same polygon model (its prepare,
 queries and lengths) and extremitypathfinder (the ``[bench]`` extra) on the same grown
@@ -46,6 +57,8 @@ VISGRAPH_SIZES = (100, 200)
 EPF_MAX = 100
 #: From this size on, fewer cross-map queries (each expands millions of nodes).
 FEW_QUERIES_FROM, FEW_QUERIES = 30_000, 3
+#: Queries between random free points per size (beside the cross-map ones).
+RANDOM_QUERIES = 5
 #: size -> (prepare s, query median ms, peak MB) bars.
 BARS = {10_000: (3.0, 20.0, 1024.0), 100_000: (20.0, 200.0, 4096.0)}
 #: At this size polyanya's prepare must be this many times faster than visgraph's.
@@ -56,6 +69,9 @@ NAVMESH_COLUMNS = [
     "query_ms", "query_max_ms", "queries", "solved", "expanded_median", "peak_mb",
     "visgraph_prepare_s", "visgraph_query_ms", "visgraph_max_rel_diff",
     "epf_prepare_s", "epf_query_ms", "epf_valid", "epf_max_rel_diff", "jit",
+    "landmarks", "flood_s", "flood_expanded", "query_off_ms", "expanded_off_median",
+    "random_query_ms", "random_expanded_median", "random_query_off_ms",
+    "random_expanded_off_median", "landmark_max_rel_diff",
 ]
 
 
@@ -86,6 +102,50 @@ def _queries(obstacles: list, width: float, height: float, count: int, seed: int
         goals = free_points(np.array(b, float), n)
         pairs.extend(zip(starts, goals, strict=True))
     return pairs
+
+
+def _random_queries(obstacles: list, width: float, height: float, count: int, seed: int
+                    ) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Return queries between free points drawn uniformly over the whole map."""
+    import shapely
+
+    from ..obstacles import _polygon_array
+
+    tree = shapely.STRtree(_polygon_array(obstacles))
+    rng = np.random.default_rng([seed, 11])
+    picked: list[np.ndarray] = []
+    while len(picked) < 2 * count:
+        pts = rng.uniform(0, 1, (16 * count, 2)) * np.array([width, height])
+        near, _ = tree.query(shapely.points(pts), predicate="dwithin", distance=CLEARANCE * 1.05)
+        picked.extend(np.delete(pts, np.unique(near), axis=0))
+    return [(picked[2 * i], picked[2 * i + 1]) for i in range(count)]
+
+
+def _timed_queries(env: Any, model: Any, pairs: list, **options: Any
+                   ) -> tuple[list[float], list[float], list[int]]:
+    """Run ``env.plan`` over the pairs: times (s), lengths (inf if none), expansions."""
+    times, lengths, expanded = [], [], []
+    for s, g in pairs:
+        t0 = time.perf_counter()
+        res = env.plan(s, g, "polyanya", model=model, **options)
+        times.append(time.perf_counter() - t0)
+        lengths.append(res.length if res.success else math.inf)
+        expanded.append(res.stats.get("expanded", 0))
+    return times, lengths, expanded
+
+
+def _without_landmarks(env: Any, model: Any, pairs: list, randoms: list, lengths: list,
+                       random_lengths: list) -> dict[str, Any]:
+    """Run the same queries without landmarks: their times, expansions and length agreement."""
+    times, off_lengths, expanded = _timed_queries(env, model, pairs, landmarks=0)
+    r_times, r_lengths, r_expanded = _timed_queries(env, model, randoms, landmarks=0)
+    diffs = [0.0 if a == b else abs(a - b) / b
+             for a, b in zip([*lengths, *random_lengths], [*off_lengths, *r_lengths],
+                             strict=True)]
+    return {"landmark_max_rel_diff": max(diffs),"query_off_ms": 1e3 * statistics.median(times),
+            "expanded_off_median": statistics.median(expanded),
+            "random_query_off_ms": 1e3 * statistics.median(r_times),
+            "random_expanded_off_median": statistics.median(r_expanded)}
 
 
 def _epf(env: Any, model: Any, pairs: list, ours: list[float]) -> dict[str, Any]:
@@ -140,29 +200,35 @@ def measure_size(count: int, seed: int, queries: int, compare: bool, *,
     obstacles, width, height = building_obstacles(count, seed, shape="lshape")
     pairs = _queries(obstacles, width, height, queries, seed)
     t0 = time.perf_counter()
+    Environment([[(4, -1), (6, -1), (6, 2), (4, 2)]], clearance=0).plan(
+        (0, 0), (10, 0), "polyanya", model=model, landmarks=1)
+    first = time.perf_counter() - t0
+    t0 = time.perf_counter()
     env = Environment(obstacles, clearance=CLEARANCE, bounds=(0, 0, width, height))
     t1 = time.perf_counter()
     env.planning_obstacles(model)
     t2 = time.perf_counter()
     planner = env.planner("polyanya", model=model)
     t3 = time.perf_counter()
-    # The first query loads numba's cached kernel (or compiles it): timed on its own.
-    env.plan(pairs[0][0], pairs[0][1], "polyanya", model=model)
-    first = time.perf_counter() - t3
-    times, lengths, expanded = [], [], []
-    for s, g in pairs:
-        t0q = time.perf_counter()
-        res = env.plan(s, g, "polyanya", model=model)
-        times.append(time.perf_counter() - t0q)
-        lengths.append(res.length if res.success else math.inf)
-        expanded.append(res.stats.get("expanded", 0))
+    env.plan(pairs[0][0], pairs[0][1], "polyanya", model=model)  # warm (pools, caches)
+    times, lengths, expanded = _timed_queries(env, model, pairs)
+    randoms = _random_queries(obstacles, width, height, RANDOM_QUERIES, seed)
+    r_times, r_lengths, r_expanded = _timed_queries(env, model, randoms)
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+    marks = planner.landmark_stats
     row: dict[str, Any] = {
         "obstacles": count, "triangles": int(planner.mesh.free_count), "env_s": t1 - t0,
         "model_s": t2 - t1, "mesh_s": t3 - t2, "prepare_s": t3 - t1, "first_s": first,
         "query_ms": 1e3 * statistics.median(times), "query_max_ms": 1e3 * max(times),
         "queries": len(pairs), "solved": sum(math.isfinite(x) for x in lengths),
         "expanded_median": statistics.median(expanded), "jit": JIT,
+        "landmarks": marks["landmarks"], "flood_s": marks.get("flood_s", 0.0),
+        "flood_expanded": marks.get("flood_expanded", 0),
+        "random_query_ms": 1e3 * statistics.median(r_times),
+        "random_expanded_median": statistics.median(r_expanded),
     }
+    if marks["landmarks"]:
+        row.update(_without_landmarks(env, model, pairs, randoms, lengths, r_lengths))
     if compare and count in visgraph_sizes:
         t0 = time.perf_counter()
         env.planner("visgraph", model=model)
@@ -183,7 +249,7 @@ def measure_size(count: int, seed: int, queries: int, compare: bool, *,
             row.update(_epf(env, model, pairs, lengths))
         except ImportError:
             row["epf_valid"] = "not installed"
-    row["peak_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+    row["peak_mb"] = peak
     return row
 
 
@@ -216,6 +282,10 @@ def check_bars(rows: Sequence[dict]) -> list[str]:
         lines.append(f"{verdict}: {RATIO_SIZE} obstacles, visgraph prepare / polyanya prepare "
                      f"= {ratio:.4g}x (bar >= {RATIO_BAR:g}x; both after the polygon model)")
     for r in rows:
+        diff = str(r.get("landmark_max_rel_diff", ""))
+        if diff not in ("", "nan") and not float(diff) <= 1e-9:
+            lines.append(f"MISSED: {r['obstacles']} obstacles, landmarks changed a length by "
+                         f"{float(diff):.3g} (relative)")
         diff = str(r.get("visgraph_max_rel_diff", ""))
         if diff not in ("", "nan") and float(diff) > 1e-9:
             lines.append(f"MISSED: {r['obstacles']} obstacles, length differs from visgraph "
@@ -234,10 +304,11 @@ def summary_table(rows: Sequence[dict]) -> str:
         return "–" if math.isnan(x) else format(x, fmt)
 
     out = ["| obstacles | free triangles | env s | polygon model s | mesh s | prepare s | "
-           "first query s | query median ms | query max ms | solved | expanded (median) | "
+           "kernel load s | query median ms | query max ms | solved | expanded (median) | "
            "peak MB | visgraph prepare s | visgraph query ms | epf prepare s | epf query ms | "
-           "epf valid |",
-           "|" + "---|" * 17]
+           "epf valid | landmarks | flood s | expanded without landmarks | query ms without | "
+           "random: expanded with / without | random: query ms with / without |",
+           "|" + "---|" * 23]
     for r in rows:
         out.append("| " + " | ".join([
             f(r, "obstacles", fmt=".0f"), f(r, "triangles", fmt=".0f"), f(r, "env_s"),
@@ -246,7 +317,12 @@ def summary_table(rows: Sequence[dict]) -> str:
             f"{f(r, 'solved', fmt='.0f')}/{f(r, 'queries', fmt='.0f')}",
             f(r, "expanded_median", fmt=".0f"), f(r, "peak_mb", fmt=".0f"),
             f(r, "visgraph_prepare_s"), f(r, "visgraph_query_ms"), f(r, "epf_prepare_s"),
-            f(r, "epf_query_ms"), str(r.get("epf_valid", "") or "–")]) + " |")
+            f(r, "epf_query_ms"), str(r.get("epf_valid", "") or "–"),
+            f(r, "landmarks", fmt=".0f"), f(r, "flood_s"),
+            f(r, "expanded_off_median", fmt=".0f"), f(r, "query_off_ms"),
+            f"{f(r, 'random_expanded_median', fmt='.0f')} / "
+            f"{f(r, 'random_expanded_off_median', fmt='.0f')}",
+            f"{f(r, 'random_query_ms')} / {f(r, 'random_query_off_ms')}"]) + " |")
     return "\n".join(out)
 
 
