@@ -186,4 +186,5 @@ class PolyanyaPlanner(Planner):
                 result.stats)
         path = np.array(result.path, dtype=np.float64)
         path[0], path[-1] = start, goal
-        return PlannerOutput(PlanStatus.SUCCESS, path, "", result.stats)
+        stats = {**result.stats, "landmarks": int(self._search_mesh.mesh[10].shape[1])}
+        return PlannerOutput(PlanStatus.SUCCESS, path, "", stats)

@@ -1,0 +1,76 @@
+"""The landmark bound: never above the true rest of a path (admissible), by brute force."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import shapely
+from hypothesis import HealthCheck, assume, event, given, settings
+from hypothesis import strategies as st
+from test_landmarks import BOUNDS, brute_force_distances, flooded, scenario, valid_points
+
+import igpath
+from igpath.navmesh.alt import _landmark_f, _seg_dist
+from igpath.navmesh.landmarks import add_landmarks, perimeter_points
+from igpath.navmesh.search import goal_bounds
+
+REL = 1e-9
+
+
+@settings(max_examples=40, deadline=None,
+          suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow])
+@given(scenario(4), st.sampled_from([0.0, 0.3]), st.sampled_from(["hull", "polygon"]),
+       st.integers(1, 4))
+def test_the_bound_never_exceeds_the_rest_of_the_path(case, clearance, model, k):
+    polys, start, goal = case
+    env = igpath.Environment(polys, clearance=clearance, bounds=BOUNDS)
+    assume(valid_points(env, start, goal, model))
+    planner = env.planner("polyanya", model=model, landmarks=0)
+    sm, mesh = planner._search_mesh, planner.mesh
+    points = [*perimeter_points(mesh.box, k - 1), env.to_local(np.asarray(start, float))]
+    starts = []
+    for p in points:
+        tris, vertex = planner.locator.locate(p)
+        starts.append(((float(p[0]), float(p[1])), tris, vertex))
+    add_landmarks(sm, starts, threads=1)
+    g = env.to_local(np.asarray(goal, float))
+    g_tris, _ = planner.locator.locate(g)
+    bounds = goal_bounds(sm, (g[0], g[1]), sm.tri_rank[np.asarray(g_tris)])
+    q = np.concatenate(([g[0], g[1], 1e-12, -1.0], bounds))
+    # The goal's own landmark distances lie between U and Lo.
+    for j, (point, _, _) in enumerate(starts):
+        d = brute_force_distances(planner.obstacles, point, g.reshape(1, 2))[0]
+        if math.isfinite(d):
+            assert bounds[len(starts) + j] <= d * (1 + REL) + 1e-12
+            assert d <= bounds[j] * (1 + REL) + 1e-12
+    rest = brute_force_distances(planner.obstacles, g, mesh.vertices)  # d(v, goal)
+    tight = 0
+    for v in range(len(mesh.vertices)):
+        h = _landmark_f(int(sm.vertex_rank[v]), 0.0, sm.mesh, q)
+        if math.isfinite(rest[v]):
+            assert h <= rest[v] * (1 + REL) + 1e-12
+            tight += h > math.dist(mesh.vertices[v], g) * (1 + 1e-6)
+    if tight:
+        event("the landmark bound beats the straight line somewhere")
+
+
+def test_the_bound_is_off_in_a_flood_and_without_landmarks():
+    env = igpath.Environment([[(4, -1), (6, -1), (6, 2), (4, 2)]], clearance=0, bounds=BOUNDS)
+    planner = env.planner("polyanya", model="polygon", landmarks=0)
+    sm = planner._search_mesh
+    assert _landmark_f(0, 1.0, sm.mesh, np.array([0.0, 0.0, 1e-12, -1.0])) == -math.inf
+    flooded(planner, env.to_local(np.array([0.0, 0.0])))
+    q = np.array([0.0, 0.0, 1e-12, 0.0, 5.0, 4.0])  # q[3] = 0: flooding column 0
+    assert _landmark_f(0, 1.0, sm.mesh, q) == -math.inf
+    q[3] = -1.0
+    assert _landmark_f(-1, 1.0, sm.mesh, q) == -math.inf  # the start: no vertex
+
+
+@given(st.lists(st.floats(-10, 10), min_size=6, max_size=6))
+def test_the_flood_order_is_the_distance_to_the_interval(c):
+    rx, ry, ax, ay, bx, by = c
+    seg = shapely.LineString([(ax, ay), (bx, by)]) if (ax, ay) != (bx, by) else \
+        shapely.Point(ax, ay)
+    assert math.isclose(_seg_dist(rx, ry, ax, ay, bx, by), seg.distance(shapely.Point(rx, ry)),
+                        rel_tol=1e-9, abs_tol=1e-9)
