@@ -109,3 +109,18 @@ def _dominated(node: int, ms: tuple, st: tuple, q: np.ndarray) -> bool:
                 and d1 + math.hypot(px - bx, py - by) - rp < limit):
             return True
     return False
+
+
+@_inlined
+def _record_along(vertex: int, g: float, ms: tuple, q: np.ndarray) -> None:
+    """In a flood: a root at ``vertex`` (reached at g) sees its neighbours along the boundary.
+
+    The free space's boundary edges at a bend are free to fly along, but no interval spans
+    them (they lie on the obstacle): a vertex reached only along such an edge right after
+    the bend would otherwise go unrecorded.
+    """
+    xy, wedge = ms[0], ms[5]
+    for side in range(2):
+        w = wedge[vertex, side]
+        if w >= 0:
+            _record(w, xy[vertex, 0], xy[vertex, 1], g, ms, q)
