@@ -219,14 +219,18 @@ def test_polyanya_is_an_exact_reference():
     assert exact_methods(igpath.ObstacleModel.POLYGON) == ["visgraph", "polyanya"]
 
 
-@pytest.mark.xfail(strict=True, reason="known kernel bug (found by the landmark flood test): "
-                   "a ray that grazes one box's corner and then hits another box's corner "
-                   "exactly misses the bend the other way round the second box")
 def test_a_ray_through_two_corners_then_along_an_edge():
+    """Found by the landmark flood test: the interval's end, projected onto the line through
+    both corners, was an ulp short of the second, so the path could not bend there (7.83)."""
     boxes = [[(2.0, 2.0), (3.0, 2.0), (3.0, 3.0), (2.0, 3.0)],
              [(4.0, 3.0), (5.0, 3.0), (5.0, 4.0), (4.0, 4.0)],
              [(6.0, 2.0), (7.0, 2.0), (7.0, 3.0), (6.0, 3.0)],
              [(6.0, 4.0), (7.0, 4.0), (7.0, 5.0), (6.0, 5.0)]]
     # (0, 1) -> (3, 2) -> (6, 3) is one straight line; then along the top of the third box.
     env = igpath.Environment(boxes, clearance=0.0, bounds=(-3.0, -3.0, 23.0, 23.0))
-    assert_exact(env, (0.0, 1.0), (7.0, 3.0), "polygon")  # polyanya: 7.83, visgraph: 7.32
+    for goal, length in (((7.0, 3.0), 1 + math.sqrt(40)), ((6.5, 3.00001), None)):
+        res = env.plan((0.0, 1.0), goal, "polyanya", model="polygon")
+        vis = env.plan((0.0, 1.0), goal, "visgraph", model="polygon")
+        assert res.length == pytest.approx(vis.length, rel=REL)
+        if length is not None:  # (0, 1)-(3, 2)-(6, 3)-(7, 3)
+            assert res.length == pytest.approx(length, rel=REL)

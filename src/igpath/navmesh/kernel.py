@@ -233,14 +233,16 @@ def _chain(rx: float, ry: float, x: float, y: float, at_p0: bool, p0x: float, p0
            p1x: float, p1y: float, vx: float, vy: float) -> float:
     """Where the ray root→(x, y) leaves the triangle, as a position on the chain p0→v→p1.
 
-    0 is p0, 1 is v, 2 is p1; [0, 1] is the edge p0–v and [1, 2] the edge v–p1.
+    0 is p0, 1 is v, 2 is p1; [0, 1] is the edge p0–v and [1, 2] the edge v–p1. A ray
+    within rounding of v passes through v (an interval end projected onto a line through
+    vertices is off by an ulp: it must still end at the vertex, to bend there).
     """
     o = _orient(rx, ry, x, y, vx, vy)
     if at_p0 and o <= 0:
         return 0.0
-    if o == 0:
+    dx, dy, wx, wy = x - rx, y - ry, vx - rx, vy - ry
+    if o * o <= 1e-24 * (dx * dx + dy * dy) * (wx * wx + wy * wy):  # |sin| <= 1e-12
         return 1.0
-    dx, dy = x - rx, y - ry
     if o < 0:  # v lies right of the ray: it leaves by the edge p0–v
         ax, ay, bx, by, base = p0x, p0y, vx, vy, 0.0
     else:
