@@ -9,6 +9,7 @@ end-point checks, running a query under its deadline, the path checker, building
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import time
 import warnings
@@ -23,6 +24,7 @@ from .errors import InvalidInputError, PlanningFailure, PlanningTimeout
 from .geometry.coercion import two_numbers
 from .geometry.inflation import DEFAULT_ARC_SEGMENTS
 from .obstacles import ObstacleSet
+from .one_call import plan_once
 from .options import (
     DEFAULT_CLEARANCE,
     ObstacleModel,
@@ -76,8 +78,7 @@ def resolve_model(model: Any, obstacles: Any = _UNSET, *, stacklevel: int = 3) -
                       DeprecationWarning, stacklevel=stacklevel)
         if model is not _UNSET and model != obstacles:
             raise InvalidInputError("model: give model= or its old name obstacles=, not both")
-        model = obstacles
-        return convert_field(QueryOptions, "model", model, label="obstacles")
+        return convert_field(QueryOptions, "model", obstacles, label="obstacles")
     return convert_field(QueryOptions, "model", ObstacleModel.HULL if model is _UNSET else model)
 
 
@@ -128,6 +129,7 @@ class Environment:
                                    arc_segments=arc_segments)
         self._planners: dict[tuple, Planner] = {}
         self._checked: dict[tuple, tuple[type[Planner], Any]] = {}
+        self._one_call: dict[str, Any] = {}  # per method: its one-call query (or None)
 
     # -- the workspace, read through -------------------------------------------------------
     @property
@@ -280,9 +282,8 @@ class Environment:
         if key is not None and key in self._checked:
             return self._checked[key]
         cls = planner_class(method)
-        caps = cls.capabilities
         cls.check_model(model)
-        if caps.needs_bounds and self.workspace.bounds is None:
+        if cls.capabilities.needs_bounds and self.workspace.bounds is None:
             raise InvalidInputError(f"bounds: method {method!r} needs the flight area's bounds")
         checked = cls, cls.parse_options(options)
         if key is not None and len(self._checked) < _MEMO_SIZE:
@@ -344,6 +345,9 @@ class Environment:
         InvalidInputError
             On a bad start, goal, method, option or time limit.
         """
+        if not options and time_limit is None and compare is False and model is obstacles is \
+                _UNSET and (done := plan_once(self, start, goal, method)) is not None:
+            return done  # a plain query, answered in one compiled call
         if (options or not (two_numbers(start) and two_numbers(goal))) \
                 and _threed().wants_3d(start, goal, (), options):
             return _threed().plan_in_environment(self, start, goal, method, model=model,
@@ -385,11 +389,9 @@ class Environment:
                 out = PlannerOutput(PlanStatus.SUCCESS, np.vstack([a, b]))
             else:
                 out = planner.query(a, b, Deadline(query.time_limit))
-        except PlanningTimeout as exc:
-            return _empty_result(PlanStatus.TIMEOUT, method, str(exc),
-                                 {**exc.stats, "seconds": time.perf_counter() - t0})
-        except PlanningFailure as exc:
-            return _empty_result(PlanStatus.FAILED, method, str(exc),
+        except (PlanningTimeout, PlanningFailure) as exc:
+            status = PlanStatus.TIMEOUT if isinstance(exc, PlanningTimeout) else PlanStatus.FAILED
+            return _empty_result(status, method, str(exc),
                                  {**exc.stats, "seconds": time.perf_counter() - t0})
         return self._finish(out, start, goal, method, query.model, time.perf_counter() - t0)
 
@@ -428,16 +430,14 @@ class Environment:
                            "; ".join(notes), stats)
 
 
+@functools.cache
 def _threed() -> Any:
     """Return :mod:`igpath.threed.front`, imported on first use (it imports this module)."""
-    if "threed" not in _LAZY:
-        from .threed import front
+    from .threed import front
 
-        _LAZY["threed"] = front
-    return _LAZY["threed"]
+    return front
 
 
-_LAZY: dict[str, Any] = {}
 # Distinct option sets remembered per environment (a sweep may try many).
 _MEMO_SIZE = 256
 

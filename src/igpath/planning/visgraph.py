@@ -188,6 +188,14 @@ class VisibilityGraphPlanner(Planner):
             self._lists = [pairs[bounds[k]:bounds[k + 1]] for k in range(len(self.nodes))]
         return self._lists
 
+    def compiled_graph(self) -> tuple[tuple[np.ndarray, ...], int]:
+        """Return the graph as the compiled search takes it, and the heap room it needs.
+
+        ``(nodes, to_prev, to_next, ptr, dst, weight)`` (writeable arrays the kernels only
+        read) and the pushes one expansion may need; for :mod:`igpath.one_call`.
+        """
+        return self._graph_arrays, self._room
+
     # -- query ---------------------------------------------------------------------------------
     def _tangent_from(self, p: np.ndarray) -> np.ndarray:
         """Return the nodes where the line from ``p`` is tangent (or that coincide with it)."""
