@@ -1,4 +1,4 @@
-"""plan_once: a plain visgraph query in one compiled call gives what the front's steps give."""
+"""plan_once: a plain visgraph or igp query in one compiled call gives what the steps give."""
 
 import math
 from unittest import mock
@@ -11,14 +11,14 @@ from hypothesis import strategies as st
 import igpath
 from igpath import InvalidInputError, kernels
 from igpath.generate import random_convex_polygon
-from igpath.kernels import vgquery, vgsearch
+from igpath.kernels import onecall, vgsearch
 from igpath.one_call import OneCall
 from igpath.planning.visgraph import VisibilityGraphPlanner
 
 
-def _outcome(env, s, g):
+def _outcome(env, s, g, method="visgraph"):
     try:
-        res = env.plan(s, g, "visgraph")
+        res = env.plan(s, g, method)
     except InvalidInputError as exc:
         return str(exc)
     stats = {k: v for k, v in res.stats.items() if k != "seconds"}
@@ -26,9 +26,9 @@ def _outcome(env, s, g):
             res.message, sorted(res.stats), stats, res.cost, res.optimal_length)
 
 
-def _by_steps(env, s, g):
+def _by_steps(env, s, g, method="visgraph"):
     with mock.patch("igpath.environment.plan_once", lambda *args: None):
-        return _outcome(env, s, g)
+        return _outcome(env, s, g, method)
 
 
 class _Counted:
@@ -65,8 +65,8 @@ def _points(rng, polys, where, k):
 @settings(max_examples=25, deadline=None)
 @given(st.integers(0, 10_000), st.sampled_from([0.0, 0.5]), st.sampled_from(["inflate", "paper"]),
        st.sampled_from(["uniform", "vertex", "edge", "outside"]), st.booleans(),
-       st.sampled_from(["array", "tuple", "list"]))
-def test_one_call_is_the_steps(seed, clearance, safety, where, bounded, kind):
+       st.sampled_from(["array", "tuple", "list"]), st.sampled_from(["visgraph", "igp"]))
+def test_one_call_is_the_steps(seed, clearance, safety, where, bounded, kind, method):
     # Every outcome (success, no path, the first bad end point's error) equal, field by field;
     # paths and lengths to the bit (the same kernels run, in the same order).
     rng = np.random.default_rng(seed)
@@ -81,25 +81,30 @@ def test_one_call_is_the_steps(seed, clearance, safety, where, bounded, kind):
     counted = _Counted()
     with mock.patch("igpath.environment.plan_once", counted):
         for s, g in pairs:
-            got = _outcome(env, s, g)
-            assert got == _by_steps(env, s, g)
+            got = _outcome(env, s, g, method)
+            assert got == _by_steps(env, s, g, method)
 
 
-def test_the_usual_query_is_answered_in_one_call():
+@pytest.mark.parametrize("method, counters", [
+    ("visgraph", ["expanded", "checks"]),
+    ("igp", ["replans", "leg_rounds", "iterations", "waypoints_before_shortcut"])])
+def test_the_usual_query_is_answered_in_one_call(method, counters):
     rng = np.random.default_rng(3)
     polys = [random_convex_polygon(rng, c, 2.0, 6) for c in ((10, 10), (20, 14), (14, 24))]
     env = igpath.Environment(polys, clearance=0.5, bounds=(0, 0, 35, 35))
     counted = _Counted()
     with mock.patch("igpath.environment.plan_once", counted):
-        first = env.plan((1, 1), (33, 33), "visgraph")  # prepares the planner: the steps
+        first = env.plan((1, 1), (33, 33), method)  # prepares the planner: the steps
         assert counted.answered == 0
-        again = env.plan((1, 1), (33, 33), "visgraph")
+        again = env.plan((1, 1), (33, 33), method)
         assert counted.answered == 1
         with pytest.raises(InvalidInputError, match="goal: .* lies inside"):  # the steps say
-            env.plan((1, 1), np.array([20.0, 14.0]), "visgraph")
+            env.plan((1, 1), np.array([20.0, 14.0]), method)
     assert counted.answered == 1 and first.success and again.success
     assert again.path.tolist() == first.path.tolist() and again.length == first.length
-    assert set(again.stats) == {"expanded", "checks", "seconds"}
+    assert list(again.stats) == [*counters, "seconds"]
+    assert {k: v for k, v in again.stats.items() if k != "seconds"} == {
+        k: v for k, v in first.stats.items() if k != "seconds"}
 
 
 def test_none_with_the_kernels_off_options_or_another_planner():
@@ -113,20 +118,26 @@ def test_none_with_the_kernels_off_options_or_another_planner():
             off = env.plan((0, 0), (10, 0), "visgraph")
         env.plan((0, 0), (10, 0), "visgraph", time_limit=5.0)
         env.plan((0, 0), (10, 0), "visgraph", model="polygon")
-        env.plan((0, 0), (10, 0), "igp")
-        env.plan((0, 0), (10, 0), "igp")
+        env.plan((0, 0), (10, 0), "igp", shortcut=False)
+        env.plan((0, 0), (10, 0), "astar")
+        env.plan((0, 0), (10, 0), "astar")
         assert counted.answered == 1
     assert off.success and off.path.tolist() == [[0, 0], [4, -1], [6, -1], [10, 0]]
 
 
-def test_a_subclass_or_an_empty_map_has_no_one_call():
+def test_a_subclass_the_papers_shift_or_an_empty_map_has_no_one_call():
     class Mine(VisibilityGraphPlanner):
         pass
 
-    env = igpath.Environment([[(4, -1), (6, -1), (6, 1), (4, 1)]], clearance=0)
+    square = [[(4, -1), (6, -1), (6, 1), (4, 1)]]
+    env = igpath.Environment(square, clearance=0)
     ws = env.workspace
     assert OneCall.of(ws, env.planner("visgraph")) is not None
+    assert OneCall.of(ws, env.planner("igp")) is not None
     assert OneCall.of(ws, Mine(ws, igpath.ObstacleModel.HULL)) is None
+    paper = igpath.Environment(square, clearance=0.5, safety="paper")
+    assert OneCall.of(paper.workspace, paper.planner("igp")) is None
+    assert OneCall.of(paper.workspace, paper.planner("visgraph")) is not None
     empty = igpath.Environment([], clearance=0)
     assert OneCall.of(empty.workspace, empty.planner("visgraph")) is None
     assert empty.plan((0, 0), (1, 1), "visgraph").path.tolist() == [[0, 0], [1, 1]]
@@ -147,8 +158,8 @@ def test_a_small_heap_grows_and_the_answer_stays(monkeypatch):
     assert counted.answered >= 1  # once the heap had grown enough
 
 
-@pytest.mark.parametrize("clearance, code", [(-1.0, vgquery.DONE), (0.1, vgquery.DONE),
-                                              (0.3, vgquery.FALLBACK)])
+@pytest.mark.parametrize("clearance, code", [(-1.0, onecall.DONE), (0.1, onecall.DONE),
+                                              (0.3, onecall.FALLBACK)])
 def test_what_check_planned_would_not_accept_takes_the_steps(clearance, code):
     # A clearance the checker could not measure (-1), or below the promise: the steps decide.
     env = igpath.Environment([[(4, -1), (6, -1), (6, 1), (4, 1)]], clearance=0.5)
@@ -166,7 +177,7 @@ def test_no_path_as_the_steps_report_it():
     env = igpath.Environment([[(4, -1), (6, -1), (6, 1), (4, 1)]], clearance=0.0)
     env.plan((0, 0), (10, 0), "visgraph")
     runner = OneCall.of(env.workspace, env.planner("visgraph"))
-    runner.kernel = lambda *args: (vgquery.NO_PATH, np.empty((0, 2)), 0.0, 0.0, 5, 2)
+    runner.kernel = lambda *args: (onecall.NO_PATH, np.empty((0, 2)), 0.0, 0.0, 5, 2)
     res = runner.plan(np.zeros(2), np.array([10.0, 0.0]), "visgraph")
     assert res.status is igpath.PlanStatus.NO_PATH and res.message == _NO_PATH
     assert res.path.shape == (0, 2) and res.length == math.inf and math.isnan(res.min_clearance)

@@ -1,13 +1,13 @@
-"""A plain query in one compiled call, where the planner offers one (``visgraph``).
+"""A plain query in one compiled call, for the built-in ``visgraph`` and ``igp``.
 
 :meth:`igpath.Environment.plan` asks :func:`plan_once` first when a query has no options
 (the default model, no time limit, no comparison, no planner options) and its planner is
 prepared. The answer is the one the front's steps give (the end-point checks, the query, the
-path check: :mod:`igpath.kernels.vgquery` runs their kernels in order), or None: then the
+path check: :mod:`igpath.kernels.onecall` runs their kernels in order), or None: then the
 steps run, and say why when something is wrong. With the kernels off, None.
 
-A query made this way costs one dispatch of six arrays instead of three calls with ~80
-arguments and the Python between them, which is most of a small map's query time once the
+A query made this way costs one dispatch of three arrays (six for visgraph, with its search
+state) instead of three calls with ~60-80 arguments and the Python between them, which is most of a small map's query time once the
 CPU caches are cold (as they are between other work).
 """
 
@@ -23,6 +23,8 @@ from .geometry.coercion import plain_point
 from .kernels import switch as kernel_switch  # light: numba is imported only when used
 from .options import ObstacleModel
 from .planning.base import PlanResult, PlanStatus, options_key, plan_result
+from .planning.detour_loop import default_work_limit
+from .planning.igp import IGPPlanner
 from .planning.validation import _KERNEL_DISTANCE_UP_TO, CLEARANCE_TOLERANCE
 from .planning.visgraph import _NO_PATH, VisibilityGraphPlanner
 
@@ -85,31 +87,33 @@ def _prepared(env: Any, method: str) -> Planner | None:
 
 
 class OneCall:
-    """A prepared planner's one-call query: the packed arguments and a pool of search states.
+    """A prepared planner's one-call query: its packed arguments (and visgraph's states).
 
     Build with :meth:`of`.
     """
 
-    __slots__ = ("constants", "nodes", "capacity", "states", "required", "kernel", "codes")
+    __slots__ = ("kernel", "constants", "nodes", "capacity", "states", "required")
 
-    def __init__(self, constants: tuple[np.ndarray, ...], nodes: int, required: float) -> None:
-        vq = kernel_switch.kernel_module("vgquery")
+    def __init__(self, kernel: Any, constants: tuple[np.ndarray, ...], nodes: int | None,
+                 required: float) -> None:
+        self.kernel = kernel
         self.constants = constants
-        self.nodes = nodes
-        self.capacity = kernel_switch.kernel_module("vgsearch").capacity_for(nodes)
+        self.nodes = nodes  # visgraph's graph nodes; None for igp (no search state)
+        self.capacity = (0 if nodes is None else
+                         kernel_switch.kernel_module("vgsearch").capacity_for(nodes))
         self.states: list[tuple[np.ndarray, ...]] = []  # one per query at a time (threads)
-        self.required = required
-        self.kernel = vq.plan_query
-        self.codes = (vq.DONE, vq.NO_PATH, vq.GROW)
+        self.required = required  # the clearance promised (check_planned's test)
 
     @classmethod
     def of(cls, ws: Workspace, planner: Planner) -> OneCall | None:
         """Return the one-call query of ``planner`` in ``ws``, or None when it has none.
 
-        Only the built-in ``visgraph`` (not a subclass, which may answer differently) on
-        convex covers, with obstacles, and the kernels on.
+        Only the built-in ``visgraph`` and ``igp`` (not subclasses, which may answer
+        differently) on convex covers, with obstacles, igp without the paper's shift.
         """
-        if type(planner) is not VisibilityGraphPlanner or planner.obstacle_model is not _HULL:
+        kind = type(planner)
+        if kind not in (VisibilityGraphPlanner, IGPPlanner) or planner.obstacle_model \
+                is not _HULL or (kind is IGPPlanner and planner._shift != 0.0):
             return None
         reference, grown = ws.covers(_HULL), ws.grown_covers(_HULL)
         ref_pack, grown_pack = reference.kernel_pack(), grown.kernel_pack()
@@ -117,37 +121,54 @@ class OneCall:
             return None  # the steps' own route (check_planned needs obstacles and packs)
         # The checker measures the clearance itself where check_planned lets it.
         measure = len(reference) <= _KERNEL_DISTANCE_UP_TO and reference.rings_are_vertices()
+        fixed = (ws.origin.tolist(), ws.bounds, measure, ref_pack,
+                 None if grown is reference else grown_pack)
+        oc = _onecall()
+        if kind is IGPPlanner:
+            budget = planner.work_limit or default_work_limit(len(grown))
+            constants = oc.query_constants(*fixed, budget=budget, replan=planner.replan,
+                                           shortcut=planner.shortcut)
+            return cls(oc.plan_igp, constants, None, ws.promised_clearance)
         graph, room = planner.compiled_graph()
-        vq = kernel_switch.kernel_module("vgquery")
-        constants = vq.query_constants(ws.origin.tolist(), ws.bounds, measure, room, graph,
-                                       ref_pack, None if grown is reference else grown_pack)
-        return cls(constants, len(graph[0]), ws.promised_clearance)
+        constants = oc.query_constants(*fixed, graph=graph, room=room)
+        return cls(oc.plan_visgraph, constants, len(graph[0]), ws.promised_clearance)
 
     def plan(self, start: np.ndarray, goal: np.ndarray, method: str) -> PlanResult | None:
         """Return the checked answer from ``start`` to ``goal`` (world, plain), or None."""
         (sx, sy), (gx, gy) = start.tolist(), goal.tolist()
-        try:
-            state = self.states.pop()
-        except IndexError:
-            state = kernel_switch.kernel_module("vgquery").state_arrays(self.nodes,
-                                                                         self.capacity)
+        oc = _onecall()
+        state: tuple[np.ndarray, ...] = ()
+        if self.nodes is not None:
+            try:
+                state = self.states.pop()
+            except IndexError:
+                state = oc.state_arrays(self.nodes, self.capacity)
         t0 = time.perf_counter()
-        code, world, length, clearance, expanded, checks = self.kernel(
+        code, world, length, clearance, first, second = self.kernel(
             sx, sy, gx, gy, *self.constants, *state)
         seconds = time.perf_counter() - t0
-        done, no_path, grow = self.codes
-        if code == grow:  # the next query gets a bigger heap; this one takes the steps
+        if code == oc.GROW:  # the next query gets a bigger heap; this one takes the steps
             self.capacity = max(self.capacity, 2 * (len(state[2]) - self.nodes))
             return None
-        self.states.append(state)
-        stats = ({"seconds": seconds} if expanded < 0 else
-                 {"expanded": expanded, "checks": checks, "seconds": seconds})
-        if code == no_path:
+        if state:
+            self.states.append(state)
+        if first < 0:  # the end points coincide: the front's straight answer, no counters
+            stats = {"seconds": seconds}
+        elif self.nodes is None:  # what IGPPlanner.query counts
+            stats = {"replans": 0, "leg_rounds": 0, "iterations": first,
+                     "waypoints_before_shortcut": second, "seconds": seconds}
+        else:
+            stats = {"expanded": first, "checks": second, "seconds": seconds}
+        if code == oc.NO_PATH:
             return plan_result(PlanStatus.NO_PATH, np.empty((0, 2)), math.inf, math.nan,
                                method, _NO_PATH, stats)
         # What check_planned accepts: a measured clearance, and the promise kept.
-        if code != done or clearance < 0.0 or (
+        if code != oc.DONE or clearance < 0.0 or (
                 self.required > 0 and clearance < self.required * (1 - CLEARANCE_TOLERANCE)):
             return None
         return plan_result(PlanStatus.SUCCESS, world, length, clearance, method, "", stats)
 
+
+def _onecall() -> Any:
+    """Return :mod:`igpath.kernels.onecall`, imported on first use (it imports numba)."""
+    return kernel_switch.kernel_module("onecall")

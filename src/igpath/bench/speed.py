@@ -160,7 +160,7 @@ def _query_rows(name, seed, env, queries, repeats, grid_fns, grid, rows, paths) 
     methods = ["igp"] + (["visgraph"] if len(env.workspace.covers()) <= VISGRAPH_MAX else [])
     s0, g0 = queries[0]
     for m in methods:  # prepared, and the kernels compiled (or loaded), before any timing
-        for on in (True, False):
+        for on in (True, True, False):  # the second: the one-call route (igpath.one_call)
             with kernels.use(on):
                 env.plan(s0, g0, m)
     for q, (s, g) in enumerate(queries):

@@ -1,4 +1,4 @@
-"""plan_query: the end-point pair, the search and the checker's finish, in one call, as three."""
+"""onecall: the end-point pair, the planner and the checker's finish in one call, as three."""
 
 import numpy as np
 from hypothesis import given, settings
@@ -6,7 +6,7 @@ from hypothesis import strategies as st
 
 import igpath
 from igpath.generate import random_convex_polygon
-from igpath.kernels import endpoints, pathcheck, vgquery, vgsearch
+from igpath.kernels import detours, endpoints, onecall, pathcheck, vgsearch
 from igpath.options import ObstacleModel
 
 HULL = ObstacleModel.HULL
@@ -24,8 +24,8 @@ def _setup(seed, clearance, bounded):
     rp, gp = ref.kernel_pack(), grown.kernel_pack()
     graph, room = planner.compiled_graph()
     measure = len(ref) <= 2000 and ref.rings_are_vertices()
-    constants = vgquery.query_constants(ws.origin.tolist(), ws.bounds, measure, room, graph,
-                                        rp, None if grown is ref else gp)
+    constants = onecall.query_constants(ws.origin.tolist(), ws.bounds, measure, rp,
+                                        None if grown is ref else gp, graph=graph, room=room)
     return rng, env, (ws, graph, room, measure, rp, gp, grown is ref), constants
 
 
@@ -59,14 +59,14 @@ def _three_calls(sx, sy, gx, gy, fixed):
 
 
 def _one_call(sx, sy, gx, gy, constants, n, capacity=None):
-    state = vgquery.state_arrays(n, capacity or vgsearch.capacity_for(n))
-    code, world, length, clearance, expanded, checks = vgquery.plan_query(
+    state = onecall.state_arrays(n, capacity or vgsearch.capacity_for(n))
+    code, world, length, clearance, expanded, checks = onecall.plan_visgraph(
         sx, sy, gx, gy, *constants, *state)
-    if code == vgquery.NO_PATH:
+    if code == onecall.NO_PATH:
         return ("no path", expanded, checks)
-    if code == vgquery.GROW:
+    if code == onecall.GROW:
         return ("grow",)
-    if code != vgquery.DONE:
+    if code != onecall.DONE:
         return ("fallback",)
     return ("done", world.tolist(), length, clearance, expanded, checks)
 
@@ -101,3 +101,49 @@ def test_the_constants_are_copies_cut_at_their_offsets():
         len(p.xs) * 2 + p.boxes.size + len(p.grid) for p in (rp, gp))
     assert len(cb) == len(rp.certified) + len(gp.certified)
     assert np.shares_memory(cf, graph[0]) is False
+
+
+def _igp_three_calls(sx, sy, gx, gy, fixed, budget, shortcut):
+    ws, _, _, measure, rp, gp, same = fixed
+    box = (False, 0.0, 0.0, 0.0, 0.0) if ws.bounds is None else (True, *ws.bounds)
+    args = (sx, sy, gx, gy, *ws.origin.tolist(), *box, *rp)
+    local = endpoints.free_pair(*args) if same else endpoints.free_pair_grown(*args, *gp)
+    if len(local) != 2:
+        return ("fallback",)
+    (ax, ay), (bx, by) = local.tolist()
+    counts = (-1, -1)
+    path = local
+    if ax != bx or ay != by:
+        code, path, _, spent, _, before = detours.igp_query(ax, ay, bx, by, budget, True,
+                                                            shortcut, *gp)
+        if code != detours.IGP_PATH:
+            return ("fallback",)
+        counts = (int(spent), int(before))
+    out = pathcheck.finish_path_two(path, ax, ay, bx, by, sx, sy, gx, gy,
+                                    *ws.origin.tolist(), measure, *gp, *rp)
+    if out[0] != pathcheck.PATH_OK:
+        return ("fallback",)
+    return ("done", out[5].tolist(), out[6], out[3], *counts)
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.integers(0, 10_000), st.sampled_from([0.0, 0.5]), st.booleans(), st.booleans())
+def test_igp_in_one_call_is_the_three_kernels(seed, clearance, bounded, shortcut):
+    rng, env, fixed, _ = _setup(seed, clearance, bounded)
+    ws, _, _, measure, rp, gp, same = fixed
+    budget = 64 + 16 * len(ws.grown_covers(HULL))
+    constants = onecall.query_constants(ws.origin.tolist(), ws.bounds, measure, rp,
+                                        None if same else gp, budget=budget, replan=True,
+                                        shortcut=shortcut)
+    verts = np.concatenate(env.convex_covers)
+    for _ in range(8):
+        pts = [verts[rng.integers(len(verts))] if rng.random() < 0.3
+               else rng.uniform(-8, 38, 2) for _ in range(2)]
+        if rng.random() < 0.1:
+            pts[1] = pts[0]
+        (sx, sy), (gx, gy) = (p.tolist() for p in pts)
+        code, world, length, clearance_, spent, before = onecall.plan_igp(sx, sy, gx, gy,
+                                                                         *constants)
+        got = (("fallback",) if code != onecall.DONE else
+               ("done", world.tolist(), length, clearance_, spent, before))
+        assert got == _igp_three_calls(sx, sy, gx, gy, fixed, budget, shortcut)
