@@ -7,8 +7,8 @@ path check: :mod:`igpath.kernels.onecall` runs their kernels in order), or None:
 steps run, and say why when something is wrong. With the kernels off, None.
 
 A query made this way costs one dispatch of three arrays (six for visgraph, with its search
-state) instead of three calls with ~60-80 arguments and the Python between them, which is most of a small map's query time once the
-CPU caches are cold (as they are between other work).
+state) instead of three calls with ~60-80 arguments and the Python between them, which is
+most of a small map's query time once the CPU caches are cold (as between other work).
 """
 
 from __future__ import annotations
