@@ -182,3 +182,22 @@ def test_no_path_as_the_steps_report_it():
     assert res.status is igpath.PlanStatus.NO_PATH and res.message == _NO_PATH
     assert res.path.shape == (0, 2) and res.length == math.inf and math.isnan(res.min_clearance)
     assert res.stats["expanded"] == 5 and res.stats["checks"] == 2 and res.cost == math.inf
+
+
+def test_a_route_that_mostly_hands_back_is_no_longer_asked():
+    # (igp on large maps: most queries leave a link to re-plan in Python.)
+    env = igpath.Environment([[(4, -1), (6, -1), (6, 1), (4, 1)]], clearance=0.0)
+    env.plan((0, 0), (10, 0), "igp")
+    want = _by_steps(env, (0, 0), (10, 0), "igp")
+    env.plan((0, 0), (10, 0), "igp")
+    runner = env._one_call["igp"]
+    calls = []
+
+    def handing_back(*args):
+        calls.append(1)
+        return onecall.FALLBACK, np.empty((0, 2)), 0.0, 0.0, 0, 0
+
+    runner.kernel = handing_back
+    outs = [_outcome(env, (0, 0), (10, 0), "igp") for _ in range(50)]
+    assert all(o == want for o in outs)
+    assert len(calls) == 33 and not runner.worth_it  # the grace, then never again

@@ -66,7 +66,7 @@ def plan_once(env: Any, start: Any, goal: Any, method: str) -> PlanResult | None
         if planner is None:  # not prepared yet: the steps prepare it (and check everything)
             return None
         runner = env._one_call[method] = OneCall.of(env.workspace, planner)
-    if runner is None:
+    if runner is None or not runner.worth_it:
         return None
     s, g = plain_point(start), plain_point(goal)
     if s is None or g is None:
@@ -75,6 +75,8 @@ def plan_once(env: Any, start: Any, goal: Any, method: str) -> PlanResult | None
 
 
 _UNKNOWN: Any = object()
+# Queries a one-call route may hand back to the steps before its rate of doing so counts.
+_HANDED_BACK_GRACE = 32
 
 
 def _prepared(env: Any, method: str) -> Planner | None:
@@ -92,7 +94,8 @@ class OneCall:
     Build with :meth:`of`.
     """
 
-    __slots__ = ("kernel", "constants", "nodes", "capacity", "states", "required")
+    __slots__ = ("kernel", "constants", "nodes", "capacity", "states", "required", "tries",
+                 "handed_back")
 
     def __init__(self, kernel: Any, constants: tuple[np.ndarray, ...], nodes: int | None,
                  required: float) -> None:
@@ -103,6 +106,16 @@ class OneCall:
                          kernel_switch.kernel_module("vgsearch").capacity_for(nodes))
         self.states: list[tuple[np.ndarray, ...]] = []  # one per query at a time (threads)
         self.required = required  # the clearance promised (check_planned's test)
+        self.tries = self.handed_back = 0  # queries asked, and those the steps answered
+
+    @property
+    def worth_it(self) -> bool:
+        """False once most queries went back to the steps (then the call only adds work).
+
+        igp hands back every query whose detours leave a link to re-plan, which on large
+        maps is most of them. The answer is the same either way; only the time differs.
+        """
+        return self.handed_back <= _HANDED_BACK_GRACE or 2 * self.handed_back <= self.tries
 
     @classmethod
     def of(cls, ws: Workspace, planner: Planner) -> OneCall | None:
@@ -147,6 +160,9 @@ class OneCall:
         code, world, length, clearance, first, second = self.kernel(
             sx, sy, gx, gy, *self.constants, *state)
         seconds = time.perf_counter() - t0
+        self.tries += 1
+        if code == oc.FALLBACK:
+            self.handed_back += 1
         if code == oc.GROW:  # the next query gets a bigger heap; this one takes the steps
             self.capacity = max(self.capacity, 2 * (len(state[2]) - self.nodes))
             return None
