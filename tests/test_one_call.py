@@ -201,3 +201,22 @@ def test_a_route_that_mostly_hands_back_is_no_longer_asked():
     outs = [_outcome(env, (0, 0), (10, 0), "igp") for _ in range(50)]
     assert all(o == want for o in outs)
     assert len(calls) == 33 and not runner.worth_it  # the grace, then never again
+
+
+def test_importing_the_front_keeps_the_registry_order():
+    # one_call imports the planners only when it builds a route: importing them registers
+    # them, and the registry's order (the order error messages list) is planning/builtin's.
+    import re
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    import igpath.planning.builtin as builtin
+
+    modules = re.findall(r"^from \. import (\w+)", Path(builtin.__file__).read_text(), re.M)
+    code = "import igpath; print(' '.join(igpath.available_methods()))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout.split()
+    assert out == modules
+    with pytest.raises(InvalidInputError, match="method: \\['visgraph'\\] is not valid"):
+        igpath.Environment([], clearance=0).plan((0, 0), (1, 1), ["visgraph"])

@@ -23,10 +23,7 @@ from .geometry.coercion import plain_point
 from .kernels import switch as kernel_switch  # light: numba is imported only when used
 from .options import ObstacleModel
 from .planning.base import PlanResult, PlanStatus, options_key, plan_result
-from .planning.detour_loop import default_work_limit
-from .planning.igp import IGPPlanner
 from .planning.validation import _KERNEL_DISTANCE_UP_TO, CLEARANCE_TOLERANCE
-from .planning.visgraph import _NO_PATH, VisibilityGraphPlanner
 
 if TYPE_CHECKING:
     from .planning.base import Planner
@@ -58,7 +55,7 @@ def plan_once(env: Any, start: Any, goal: Any, method: str) -> PlanResult | None
         yet or without a compiled route, end points that are not two plain numbers, or a
         step that leaves the compiled route.
     """
-    if not kernel_switch.enabled():
+    if not kernel_switch.enabled() or type(method) is not str:  # (a bad one: the steps say so)
         return None
     runner = env._one_call.get(method, _UNKNOWN)
     if runner is _UNKNOWN:
@@ -124,6 +121,12 @@ class OneCall:
         Only the built-in ``visgraph`` and ``igp`` (not subclasses, which may answer
         differently) on convex covers, with obstacles, igp without the paper's shift.
         """
+        # Imported here: importing the planners registers them, and their order is the
+        # registry's (the order error messages list the methods in).
+        from .planning.detour_loop import default_work_limit
+        from .planning.igp import IGPPlanner
+        from .planning.visgraph import VisibilityGraphPlanner
+
         kind = type(planner)
         if kind not in (VisibilityGraphPlanner, IGPPlanner) or planner.obstacle_model \
                 is not _HULL or (kind is IGPPlanner and planner._shift != 0.0):
@@ -176,6 +179,8 @@ class OneCall:
         else:
             stats = {"expanded": first, "checks": second, "seconds": seconds}
         if code == oc.NO_PATH:
+            from .planning.visgraph import _NO_PATH  # (see of)
+
             return plan_result(PlanStatus.NO_PATH, np.empty((0, 2)), math.inf, math.nan,
                                method, _NO_PATH, stats)
         # What check_planned accepts: a measured clearance, and the promise kept.
