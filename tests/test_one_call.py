@@ -135,6 +135,8 @@ def test_a_subclass_the_papers_shift_or_an_empty_map_has_no_one_call():
     assert OneCall.of(ws, env.planner("visgraph")) is not None
     assert OneCall.of(ws, env.planner("igp")) is not None
     assert OneCall.of(ws, Mine(ws, igpath.ObstacleModel.HULL)) is None
+    with mock.patch("igpath.one_call.MAX_COPIED_EDGES", 3):  # a big graph is not copied
+        assert OneCall.of(ws, env.planner("visgraph")) is None
     paper = igpath.Environment(square, clearance=0.5, safety="paper")
     assert OneCall.of(paper.workspace, paper.planner("igp")) is None
     assert OneCall.of(paper.workspace, paper.planner("visgraph")) is not None

@@ -74,6 +74,9 @@ def plan_once(env: Any, start: Any, goal: Any, method: str) -> PlanResult | None
 _UNKNOWN: Any = object()
 # Queries a one-call route may hand back to the steps before its rate of doing so counts.
 _HANDED_BACK_GRACE = 32
+# visgraph's route copies the graph (16 bytes a directed edge): not past this many edges,
+# where the search's own work dwarfs what the one call saves.
+MAX_COPIED_EDGES = 1 << 20
 
 
 def _prepared(env: Any, method: str) -> Planner | None:
@@ -146,6 +149,8 @@ class OneCall:
                                            shortcut=planner.shortcut)
             return cls(oc.plan_igp, constants, None, ws.promised_clearance)
         graph, room = planner.compiled_graph()
+        if len(graph[4]) > MAX_COPIED_EDGES:
+            return None
         constants = oc.query_constants(*fixed, graph=graph, room=room)
         return cls(oc.plan_visgraph, constants, len(graph[0]), ws.promised_clearance)
 
