@@ -89,6 +89,8 @@ class ObstacleSet:
     last_inside: Any = field(init=False, repr=False)
     #: Whether every polygon's ring is its vertex array closed (see :meth:`rings_are_vertices`).
     rings_match: Any = field(init=False, repr=False)
+    #: The polygons' rings packed for the compiled kernels, on first use (see :meth:`ring_pack`).
+    rings: Any = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         init = object.__setattr__  # frozen: the fields are set once, here
@@ -108,6 +110,7 @@ class ObstacleSet:
         init(self, "pack", None)  # packed on the first query with the kernels on
         init(self, "last_inside", None)
         init(self, "rings_match", None)
+        init(self, "rings", None)
 
     def kernel_pack(self) -> Any:
         """Return the packed polygons when the kernels are on, else None (GEOS decides)."""
@@ -116,6 +119,26 @@ class ObstacleSet:
         if self.pack is None:  # a cache: the set stays logically immutable
             object.__setattr__(self, "pack", _pack(self.vertices))
         return self.pack
+
+    def ring_pack(self) -> Any:
+        """Return the polygons' rings packed for the kernels when they are on, else None.
+
+        Any polygons (concave, with holes; :mod:`igpath.kernels.rings`): the legs of the
+        polygon model and the checker's clearance at every size use it. None without
+        obstacles or with the kernels off (a polygon it cannot certify is left to GEOS).
+        """
+        if len(self.geoms) == 0 or not kernel_switch.enabled():
+            return None
+        if self.rings is None:  # a cache: the set stays logically immutable
+            from .kernels.rings import pack_rings  # imports numba: only when it is used
+
+            object.__setattr__(self, "rings", pack_rings(self.geoms))
+        return self.rings
+
+    def leg_pack(self) -> Any:
+        """Return the pack whose ``blocked``/``free`` decide legs: the convex one, else rings."""
+        pack = self.kernel_pack()
+        return pack if pack is not None or self.vertices is not None else self.ring_pack()
 
     def rings_are_vertices(self) -> bool:
         """Return True if each polygon is exactly its vertex array, closed, and has no hole.
@@ -245,7 +268,7 @@ class ObstacleSet:
         out = np.zeros(len(a), dtype=bool)
         if len(a) == 0 or len(self.geoms) == 0:
             return out
-        pack = self.kernel_pack()
+        pack = self.leg_pack()
         if pack is None:
             batch = np.arange(len(a))
         else:  # the kernel decides what it can; GEOS the segments it cannot
@@ -273,8 +296,8 @@ class ObstacleSet:
 
     def is_free(self, a: np.ndarray, b: np.ndarray) -> bool:
         """Return True if the segment a–b meets no obstacle's interior."""
-        pack = self.kernel_pack()
-        free = None if pack is None or len(self.geoms) == 0 else pack.free(a, b)
+        pack = self.leg_pack() if len(self.geoms) else None
+        free = None if pack is None else pack.free(a, b)
         return len(self.exact_blocking(a, b)) == 0 if free is None else free
 
     def first_blocking(self, a: np.ndarray, b: np.ndarray) -> int | None:

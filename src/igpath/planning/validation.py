@@ -99,7 +99,7 @@ def check_path(
     path = np.asarray(path, dtype=np.float64)
     if path.ndim != 2 or path.shape[1] != 2 or len(path) < 2:
         return PathCheck(False, f"path has shape {path.shape}, expected (N >= 2, 2)", math.nan)
-    pack = obstacles.kernel_pack() if len(obstacles) else None
+    pack = obstacles.leg_pack() if len(obstacles) else None
     if pack is not None:
         compiled = _check_compiled(path, start, goal, obstacles, reference, pack,
                                    required_clearance, origin)
@@ -216,7 +216,10 @@ def _check_compiled(path: np.ndarray, start: np.ndarray, goal: np.ndarray,
         return None  # the general path's comparisons say why
     path = np.ascontiguousarray(path)
     shares = None
-    if reference is obstacles:  # the clearance's vertex test in the same call
+    if obstacles.kernel_pack() is None:  # general polygons: their rings (kernels.rings)
+        code, leg, moving = kernel_module("rings").ring_path_verdict(path, start, goal,
+                                                                     *pack.leg_arguments())
+    elif reference is obstacles:  # the clearance's vertex test in the same call
         code, leg, moving, shares = pc.path_verdict_vertex(path, start, goal, *pack)
     else:
         code, leg, moving = pc.path_verdict(path, start, goal, *pack)
@@ -286,8 +289,8 @@ def _clearance(path: np.ndarray, reference: ObstacleSet, shares: bool | None = N
     asking GEOS about every obstacle.
     """
     pack = reference.kernel_pack() if len(reference) else None
-    if pack is None:
-        return reference.distance(shapely.linestrings(path))
+    if pack is None or len(reference) > _KERNEL_DISTANCE_UP_TO:
+        return _grid_clearance(path, reference, shares)
     pc = _kernels()
     path = np.ascontiguousarray(path)
     if shares is None:
@@ -295,8 +298,6 @@ def _clearance(path: np.ndarray, reference: ObstacleSet, shares: bool | None = N
                                   pack.cell_start, pack.cell_items)
     if shares:
         return 0.0  # what GEOS gives for geometries sharing a point, without asking it
-    if len(reference) > _KERNEL_DISTANCE_UP_TO:
-        return reference.distance(shapely.linestrings(path))  # the tree's nearest search
     if reference.rings_are_vertices():  # GEOS's operations on the candidates, compiled
         found = pc.geos_clearance(path, pack.xs, pack.ys, pack.offsets, pack.boxes,
                                   pack.certified)
@@ -305,6 +306,30 @@ def _clearance(path: np.ndarray, reference: ObstacleSet, shares: bool | None = N
     line = shapely.linestrings(path)
     near = pc.nearest_candidates(path, pack.xs, pack.ys, pack.offsets, pack.boxes)
     if len(near) == 1:  # the usual case: one GEOS call on one geometry (its scalar form)
+        return float(line.distance(reference.geoms[int(near[0])]))
+    return float(shapely.distance(line, reference.geoms[near]).min())
+
+
+def _grid_clearance(path: np.ndarray, reference: ObstacleSet, shares: bool | None) -> float:
+    """:func:`_clearance` through the box grid of the rings (any polygons, any number).
+
+    The same value: 0 when a waypoint is a vertex, else GEOS on the candidates that
+    :func:`igpath.kernels.nearest.grid_candidates` cannot rule out.
+    """
+    rings = reference.ring_pack()
+    if rings is None or not math.isfinite(rings.scale):
+        return reference.distance(shapely.linestrings(path))
+    path = np.ascontiguousarray(path)
+    if shares is None:
+        shares = _kernels().shares_vertex(path, rings.xs, rings.ys, rings.vert_off, rings.boxes,
+                                          rings.grid, rings.cell_start, rings.cell_items)
+    if shares:
+        return 0.0  # what GEOS gives for geometries sharing a point, without asking it
+    near = kernel_module("nearest").grid_candidates(path, rings.xs, rings.ys, rings.ring_off,
+                                                  rings.poly_ring, rings.boxes, rings.grid,
+                                                  rings.cell_start, rings.cell_items, rings.scale)
+    line = shapely.linestrings(path)
+    if len(near) == 1:
         return float(line.distance(reference.geoms[int(near[0])]))
     return float(shapely.distance(line, reference.geoms[near]).min())
 
