@@ -20,13 +20,33 @@ numba's cache keys on this file only: touch it after changing ``segments.py`` or
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .compile import kernel, leaf_kernel
-from .pathcheck import _box_gap, _crosses, _point_segment
-from .segments import _cell_range, _piece_box, _pieces
+from .pathcheck import _box_gap, _crosses, _geos_box_gap2, _geos_segment_segment
+from .rings import _point_inside
+from .segments import UNSURE, _cell_range, _piece_box, _pieces, orient_sign
 
-__all__ = ["grid_candidates", "ring_leg_distance"]
+__all__ = ["grid_candidates", "ring_leg_distance", "geos_rings_distance",
+           "geos_distance_among"]
+
+
+@leaf_kernel
+def _point_segment2(px, py, ax, ay, bx, by):  # pragma: no cover - compiled
+    # The squared distance from p to the segment a–b.
+    dx = bx - ax
+    dy = by - ay
+    wx = px - ax
+    wy = py - ay
+    dd = dx * dx + dy * dy
+    t = 0.0
+    if dd > 0.0:
+        t = min(1.0, max(0.0, (wx * dx + wy * dy) / dd))
+    ex = wx - t * dx
+    ey = wy - t * dy
+    return ex * ex + ey * ey
 
 
 @leaf_kernel
@@ -40,11 +60,11 @@ def ring_leg_distance(ax, ay, bx, by, xs, ys, ring_off, r0, r1):  # pragma: no c
             cx, cy, dx, dy = xs[k], ys[k], xs[k1], ys[k1]
             if _crosses(ax, ay, bx, by, cx, cy, dx, dy):
                 return 0.0
-            best = min(best, _point_segment(ax, ay, cx, cy, dx, dy),
-                       _point_segment(bx, by, cx, cy, dx, dy),
-                       _point_segment(cx, cy, ax, ay, bx, by),
-                       _point_segment(dx, dy, ax, ay, bx, by))
-    return best
+            best = min(best, _point_segment2(ax, ay, cx, cy, dx, dy),
+                       _point_segment2(bx, by, cx, cy, dx, dy),
+                       _point_segment2(cx, cy, ax, ay, bx, by),
+                       _point_segment2(dx, dy, ax, ay, bx, by))
+    return math.sqrt(best)
 
 
 @leaf_kernel
@@ -57,7 +77,7 @@ def _path_scale(path):  # pragma: no cover - compiled
 
 @leaf_kernel
 def _visit_leg(i, path, reach, xs, ys, ring_off, poly_ring, boxes, grid, cell_start,
-               cell_items, dist, best, tol):  # pragma: no cover - compiled
+               cell_items, dist, seen, best, tol):  # pragma: no cover - compiled
     """Measure leg i to the polygons whose boxes may lie within ``reach`` of it; return best.
 
     ``reach`` < 0: the polygons of the leg's own cells only (for a first bound).
@@ -76,8 +96,11 @@ def _visit_leg(i, path, reach, xs, ys, ring_off, poly_ring, boxes, grid, cell_st
                 c = ci * ny + cj
                 for q in range(cell_start[c], cell_start[c + 1]):
                     k = cell_items[q]
+                    if seen[k] == i:
+                        continue  # measured to this leg already (in another cell or piece)
                     if _box_gap(ax, ay, bx, by, boxes[k]) > min(best, dist[k]) + 2.0 * tol:
                         continue  # farther than the best so far, with the margin
+                    seen[k] = i
                     d = ring_leg_distance(ax, ay, bx, by, xs, ys, ring_off, poly_ring[k],
                                           poly_ring[k + 1])
                     if d < dist[k]:
@@ -123,18 +146,21 @@ def _bound_near_start(path, xs, ys, ring_off, poly_ring, boxes, grid, cell_start
 @kernel
 def grid_candidates(path, xs, ys, ring_off, poly_ring, boxes, grid, cell_start, cell_items,
                     scale):  # pragma: no cover - compiled
-    """Return the polygons whose distance to the polyline ``path`` may be the least.
+    """Return the polygons whose distance to the polyline ``path`` may be the least, and a reach.
 
     Those within ``2 tol`` of the least computed distance, with ``tol = 1e-9 (s + scale + 1)``
     (``s`` the path's largest |coordinate|, ``scale`` the boxes'), the allowance of
-    :func:`igpath.kernels.pathcheck.candidate_tolerance`. Without a grid every polygon is
-    measured.
+    :func:`igpath.kernels.pathcheck.candidate_tolerance`. The reach, the least plus
+    ``4 tol``, exceeds GEOS's clearance by ``3 tol`` or more: a leg whose box is farther
+    than that from a polygon's cannot be nearest to it (:func:`geos_rings_distance`). Without
+    a grid every polygon is measured.
     """
     n = len(boxes)
     tol = 1e-9 * (_path_scale(path) + scale + 1.0)
     dist = np.full(n, np.inf)
     best = np.inf
     legs = len(path) - 1
+    seen = np.full(n, -1, dtype=np.int64)  # the last leg measured to each polygon
     if grid[2] <= 0.0:
         for i in range(legs):
             ax, ay, bx, by = path[i, 0], path[i, 1], path[i + 1, 0], path[i + 1, 1]
@@ -146,15 +172,121 @@ def grid_candidates(path, xs, ys, ring_off, poly_ring, boxes, grid, cell_start, 
                 if d < dist[k]:
                     dist[k] = d
                     best = min(best, d)
-        return np.flatnonzero(dist <= best + 2.0 * tol)
+        return np.flatnonzero(dist <= best + 2.0 * tol), best + 4.0 * tol
     for i in range(legs):  # a first bound: the polygons sharing a cell with the path
         best = _visit_leg(i, path, -1.0, xs, ys, ring_off, poly_ring, boxes, grid, cell_start,
-                          cell_items, dist, best, tol)
+                          cell_items, dist, seen, best, tol)
     if best == np.inf:
         best = _bound_near_start(path, xs, ys, ring_off, poly_ring, boxes, grid, cell_start,
                                  cell_items, dist, tol)
     reach = best + 4.0 * tol  # every polygon that can be within 2 tol of the least
     for i in range(legs):
         best = _visit_leg(i, path, reach, xs, ys, ring_off, poly_ring, boxes, grid, cell_start,
-                          cell_items, dist, best, tol)
-    return np.flatnonzero(dist <= best + 2.0 * tol)
+                          cell_items, dist, seen, best, tol)
+    return np.flatnonzero(dist <= best + 2.0 * tol), best + 4.0 * tol
+
+
+# -- GEOS's distance to a polygon with holes, operation for operation --------------------------
+# As igpath.kernels.pathcheck.geos_polygon_distance for one ring, and GEOS's DistanceOp for a
+# polygon: 0 when the line's first point is not in the polygon's exterior; else its facet
+# distance over the rings in GEOS's order (shell, then holes), each ring skipped when the
+# line's envelope is farther than the least so far, then leg by leg and edge by edge with the
+# same envelope tests. The rings are walked as GEOS has them (RingPack.gxs / gys).
+
+
+@leaf_kernel
+def _outside(px, py, xs, ys, ring_off, r0, r1):  # pragma: no cover - compiled
+    """1 if p is certainly in the polygon's exterior, 0 if not (boundary or interior), UNSURE."""
+    for r in range(r0, r1):
+        lo, hi = ring_off[r], ring_off[r + 1]
+        for k in range(lo, hi):
+            k1 = k + 1 if k + 1 < hi else lo
+            cx, cy, dx, dy = xs[k], ys[k], xs[k1], ys[k1]
+            if min(cx, dx) <= px <= max(cx, dx) and min(cy, dy) <= py <= max(cy, dy):
+                s = orient_sign(cx, cy, dx, dy, px, py)
+                if s == UNSURE:
+                    return UNSURE
+                if s == 0:
+                    return 0  # on this edge
+    inside = _point_inside(px, py, xs, ys, ring_off, r0, r1)
+    return UNSURE if inside == UNSURE else 1 - inside
+
+
+@leaf_kernel
+def geos_rings_distance(path, xs, ys, ring_off, r0, r1, box, reach
+                        ):  # pragma: no cover - compiled
+    """Return ``shapely.distance(LineString(path), polygon)`` for the rings r0:r1.
+
+    ``xs``/``ys`` hold the rings as GEOS has them (not closed), shell first; ``box`` is the
+    polygon's bounding box. -1.0 where the first point's side is not certified or GEOS
+    would divide by an underflowed zero (the caller asks GEOS).
+
+    Legs whose box is farther than ``reach`` from the polygon's are left out (``inf``: none
+    is). When GEOS's answer is below ``reach`` by far more than the rounding, that changes
+    nothing: such a leg's distances all exceed GEOS's answer, so they are never the least;
+    they only lower GEOS's running least, which makes it skip pairs — but a pair skipped only
+    thanks to them has an envelope gap above ``reach``, so it is not the least either.
+    Every pair GEOS measures is measured here, and the extra ones are farther: the same least.
+    """
+    out = _outside(path[0, 0], path[0, 1], xs, ys, ring_off, r0, r1)
+    if out == UNSURE:
+        return -1.0
+    if out == 0:
+        return 0.0
+    pminx, pminy, pmaxx, pmaxy = np.inf, np.inf, -np.inf, -np.inf
+    for i in range(len(path)):
+        pminx, pmaxx = min(pminx, path[i, 0]), max(pmaxx, path[i, 0])
+        pminy, pmaxy = min(pminy, path[i, 1]), max(pmaxy, path[i, 1])
+    least = np.inf
+    reach2 = reach * reach
+    for r in range(r0, r1):
+        lo, hi = ring_off[r], ring_off[r + 1]
+        rminx, rminy, rmaxx, rmaxy = box[0], box[1], box[2], box[3]
+        if r > r0:  # a hole's own envelope
+            rminx, rminy, rmaxx, rmaxy = np.inf, np.inf, -np.inf, -np.inf
+            for k in range(lo, hi):
+                rminx, rmaxx = min(rminx, xs[k]), max(rmaxx, xs[k])
+                rminy, rmaxy = min(rminy, ys[k]), max(rmaxy, ys[k])
+        if np.sqrt(_geos_box_gap2(pminx, pminy, pmaxx, pmaxy, rminx, rminy, rmaxx, rmaxy)
+                   ) > least:
+            continue
+        for i in range(len(path) - 1):
+            ax, ay, bx, by = path[i, 0], path[i, 1], path[i + 1, 0], path[i + 1, 1]
+            gx = max(0.0, max(box[0] - max(ax, bx), min(ax, bx) - box[2]))
+            gy = max(0.0, max(box[1] - max(ay, by), min(ay, by) - box[3]))
+            if gx * gx + gy * gy > reach2:
+                continue  # a far leg (see above)
+            sminx, smaxx, sminy, smaxy = min(ax, bx), max(ax, bx), min(ay, by), max(ay, by)
+            if _geos_box_gap2(sminx, sminy, smaxx, smaxy, rminx, rminy, rmaxx, rmaxy
+                              ) > least * least:
+                continue
+            for k in range(lo, hi):
+                k1 = k + 1 if k + 1 < hi else lo
+                cx, cy, dx, dy = xs[k], ys[k], xs[k1], ys[k1]
+                if _geos_box_gap2(sminx, sminy, smaxx, smaxy, min(cx, dx), min(cy, dy),
+                                  max(cx, dx), max(cy, dy)) > least * least:
+                    continue
+                d = _geos_segment_segment(ax, ay, bx, by, cx, cy, dx, dy)
+                if d < least:
+                    least = d
+                if least <= 0.0:
+                    return least
+    return least
+
+
+@leaf_kernel
+def geos_distance_among(path, xs, ys, ring_off, poly_ring, boxes, near, reach
+                        ):  # pragma: no cover - compiled
+    """Return the least :func:`geos_rings_distance` over the polygons ``near``; -1.0: ask GEOS.
+
+    ``reach``: :func:`grid_candidates`'s.
+    """
+    least = np.inf
+    for j in range(len(near)):
+        k = near[j]
+        d = geos_rings_distance(path, xs, ys, ring_off, poly_ring[k], poly_ring[k + 1], boxes[k],
+                                reach)
+        if d < 0.0:
+            return -1.0
+        least = min(least, d)
+    return least

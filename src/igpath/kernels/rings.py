@@ -56,6 +56,8 @@ class RingPack(NamedTuple):
     cell_items: np.ndarray
     vert_off: np.ndarray   # (N + 1,) polygon k is vertices vert_off[k] : vert_off[k + 1]
     scale: float           # the largest |box coordinate| (distance allowances); nan if any is
+    gxs: np.ndarray        # (V,) the vertices as GEOS has them (rings in their own order and
+    gys: np.ndarray        # direction): what the clearance kernel walks, GEOS's way
 
     def leg_arguments(self) -> tuple:
         """The arguments the leg kernels take after the segment (or path)."""
@@ -88,13 +90,16 @@ def pack_rings(geoms: np.ndarray) -> RingPack:
     RingPack
     """
     n = len(geoms)
-    oriented = shapely.orient_polygons(np.asarray(geoms, dtype=object), exterior_cw=False)
+    geoms = np.asarray(geoms, dtype=object)
+    oriented = shapely.orient_polygons(geoms, exterior_cw=False)
     rings, owner = shapely.get_rings(oriented, return_index=True)
     coords, ring_of = shapely.get_coordinates(rings, return_index=True)
     sizes = np.bincount(ring_of, minlength=len(rings)).astype(np.int64)
     closing = np.zeros(len(coords), dtype=bool)
     closing[np.cumsum(sizes) - 1] = True  # each ring's last coordinate repeats its first
     flat = coords[~closing]
+    # Orienting reverses whole rings, keeping their order and sizes: the same offsets.
+    as_given = shapely.get_coordinates(shapely.get_rings(geoms))[~closing]
     ring_off = np.zeros(len(rings) + 1, dtype=np.int64)
     np.cumsum(sizes - 1, out=ring_off[1:])
     poly_ring = np.searchsorted(owner, np.arange(n + 1)).astype(np.int64)
@@ -106,7 +111,8 @@ def pack_rings(geoms: np.ndarray) -> RingPack:
     finite = bool(np.isfinite(boxes).all())
     scale = (float(np.abs(boxes).max()) if n else 0.0) if finite else math.nan
     return RingPack(xs, ys, ring_off, poly_ring, boxes, certified, grid, cell_start,
-                    cell_items, vert_off, scale)
+                    cell_items, vert_off, scale, np.ascontiguousarray(as_given[:, 0]),
+                    np.ascontiguousarray(as_given[:, 1]))
 
 
 def _certified(geoms: np.ndarray, xs: np.ndarray, ys: np.ndarray, ring_off: np.ndarray,

@@ -325,9 +325,14 @@ def _grid_clearance(path: np.ndarray, reference: ObstacleSet, shares: bool | Non
                                           rings.grid, rings.cell_start, rings.cell_items)
     if shares:
         return 0.0  # what GEOS gives for geometries sharing a point, without asking it
-    near = kernel_module("nearest").grid_candidates(path, rings.xs, rings.ys, rings.ring_off,
-                                                  rings.poly_ring, rings.boxes, rings.grid,
-                                                  rings.cell_start, rings.cell_items, rings.scale)
+    nk = kernel_module("nearest")
+    near, reach = nk.grid_candidates(path, rings.xs, rings.ys, rings.ring_off, rings.poly_ring,
+                              rings.boxes, rings.grid, rings.cell_start, rings.cell_items,
+                              rings.scale)
+    found = nk.geos_distance_among(path, rings.gxs, rings.gys, rings.ring_off, rings.poly_ring,
+                                   rings.boxes, near, reach)  # GEOS's operations, compiled
+    if found >= 0.0:
+        return float(found)
     line = shapely.linestrings(path)
     if len(near) == 1:
         return float(line.distance(reference.geoms[int(near[0])]))
