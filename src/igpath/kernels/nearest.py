@@ -112,7 +112,7 @@ def _visit_leg(i, path, reach, xs, ys, ring_off, poly_ring, boxes, grid, cell_st
 @leaf_kernel
 def _bound_near_start(path, xs, ys, ring_off, poly_ring, boxes, grid, cell_start, cell_items,
                       dist, tol):  # pragma: no cover - compiled
-    """An upper bound on the clearance when no polygon shares a cell with the path.
+    """Return an upper bound on the clearance when no polygon shares a cell with the path.
 
     Squares of cells around the first waypoint, doubling, until one holds a polygon; that
     polygon's distance to the whole path bounds the least.

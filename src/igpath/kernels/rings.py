@@ -35,8 +35,16 @@ import numpy as np
 import shapely
 
 from .compile import kernel, leaf_kernel
-from .segments import (BLOCKED, FREE, UNSURE, _box_index, _cell_range, _piece_box, _pieces,
-                       orient_sign)
+from .segments import (
+    BLOCKED,
+    FREE,
+    UNSURE,
+    _box_index,
+    _cell_range,
+    _piece_box,
+    _pieces,
+    orient_sign,
+)
 
 __all__ = ["RingPack", "pack_rings", "ring_polygon_state", "ring_segment_verdict",
            "ring_blocked_states", "ring_path_verdict"]
@@ -60,7 +68,7 @@ class RingPack(NamedTuple):
     gys: np.ndarray        # direction): what the clearance kernel walks, GEOS's way
 
     def leg_arguments(self) -> tuple:
-        """The arguments the leg kernels take after the segment (or path)."""
+        """Return the arguments the leg kernels take after the segment (or path)."""
         return self[:9]
 
     def blocked(self, a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -204,55 +212,87 @@ def _point_inside(ax, ay, xs, ys, ring_off, r0, r1):  # pragma: no cover - compi
     return inside
 
 
+# _edge_say's answers beyond FREE / BLOCKED / UNSURE: a corner's wedge test was undecided
+# (keep looking for a certain BLOCKED), or a lies on this edge (the first piece is decided).
+_DOUBT = 3
+_A_ON = 4
+
+
 @leaf_kernel
-def ring_polygon_state(ax, ay, bx, by, xs, ys, ring_off, r0, r1):  # pragma: no cover
-    """Return FREE, BLOCKED or UNSURE: does a–b enter the certified polygon of rings r0:r1."""
-    point = ax == bx and ay == by
-    sminx, smaxx, sminy, smaxy = min(ax, bx), max(ax, bx), min(ay, by), max(ay, by)
-    doubt = False
-    a_on_boundary = False
+def _edge_say(k, lo, hi, xs, ys, ax, ay, bx, by):  # pragma: no cover - compiled
+    """Return what edge k (of the ring lo:hi) says about the segment a–b, a ≠ b (see above)."""
+    k1 = k + 1 if k + 1 < hi else lo
+    px, py, qx, qy = xs[k], ys[k], xs[k1], ys[k1]
+    if (max(px, qx) < min(ax, bx) or min(px, qx) > max(ax, bx) or max(py, qy) < min(ay, by)
+            or min(py, qy) > max(ay, by)):
+        return FREE  # the closed boxes are apart: no contact
+    sa = orient_sign(px, py, qx, qy, ax, ay)
+    sb = orient_sign(px, py, qx, qy, bx, by)
+    if sa == UNSURE or sb == UNSURE:
+        return UNSURE
+    if sa == sb and sa != 0:
+        return FREE
+    sp = orient_sign(ax, ay, bx, by, px, py)
+    sq = orient_sign(ax, ay, bx, by, qx, qy)
+    if sp == UNSURE or sq == UNSURE:
+        return UNSURE
+    if sp == sq and sp != 0:
+        return FREE
+    if sa * sb == -1 and sp * sq == -1:
+        return BLOCKED  # a proper crossing: the interior is on one side of the edge
+    start = px == ax and py == ay
+    say = FREE
+    if (sa == 0 and not start and not (qx == ax and qy == ay)
+            and min(px, qx) <= ax <= max(px, qx) and min(py, qy) <= ay <= max(py, qy)):
+        if sb == 1:
+            return BLOCKED  # a inside this edge, b on its interior side
+        say = _A_ON
+    if start or (sp == 0 and _inside_open(px, py, ax, ay, bx, by)):
+        e = _enters_at(k, lo, hi, xs, ys, ax, ay, bx, by)
+        if e == 1:
+            return BLOCKED
+        if e == UNSURE:  # at a, whose piece nothing else decides: the polygon is unsure
+            return UNSURE if start else _DOUBT
+        if start:
+            say = _A_ON
+    return say
+
+
+@leaf_kernel
+def _point_state(ax, ay, xs, ys, ring_off, r0, r1):  # pragma: no cover - compiled
+    # A point enters the interior iff it is off the boundary and inside.
     for r in range(r0, r1):
         lo, hi = ring_off[r], ring_off[r + 1]
         for k in range(lo, hi):
             k1 = k + 1 if k + 1 < hi else lo
             px, py, qx, qy = xs[k], ys[k], xs[k1], ys[k1]
-            if (max(px, qx) < sminx or min(px, qx) > smaxx or max(py, qy) < sminy
-                    or min(py, qy) > smaxy):
-                continue  # the closed boxes are apart: no contact
+            if not (min(px, qx) <= ax <= max(px, qx) and min(py, qy) <= ay <= max(py, qy)):
+                continue
             sa = orient_sign(px, py, qx, qy, ax, ay)
-            if point:
-                if sa == UNSURE:
-                    return UNSURE
-                if (sa == 0 and min(px, qx) <= ax <= max(px, qx)
-                        and min(py, qy) <= ay <= max(py, qy)):
-                    return FREE  # on the boundary: a point there is in no interior
-                continue
-            sb = orient_sign(px, py, qx, qy, bx, by)
-            if sa == UNSURE or sb == UNSURE:
+            if sa == UNSURE:
                 return UNSURE
-            if sa == sb and sa != 0:
-                continue
-            sp = orient_sign(ax, ay, bx, by, px, py)
-            sq = orient_sign(ax, ay, bx, by, qx, qy)
-            if sp == UNSURE or sq == UNSURE:
-                return UNSURE
-            if sp == sq and sp != 0:
-                continue
-            if sa * sb == -1 and sp * sq == -1:
-                return BLOCKED  # a proper crossing: the interior is on one side of the edge
-            start = px == ax and py == ay
-            if (sa == 0 and not start and not (qx == ax and qy == ay)
-                    and min(px, qx) <= ax <= max(px, qx) and min(py, qy) <= ay <= max(py, qy)):
-                a_on_boundary = True  # a inside this edge: its side decides the first piece
-                if sb == 1:
-                    return BLOCKED
-            if start or (sp == 0 and _inside_open(px, py, ax, ay, bx, by)):
-                a_on_boundary = a_on_boundary or start
-                e = _enters_at(k, lo, hi, xs, ys, ax, ay, bx, by)
-                if e == 1:
-                    return BLOCKED
-                doubt = doubt or e == UNSURE
-    if point or not a_on_boundary:
+            if sa == 0:
+                return FREE  # on the boundary: a point there is in no interior
+    inside = _point_inside(ax, ay, xs, ys, ring_off, r0, r1)
+    return UNSURE if inside == UNSURE else (BLOCKED if inside == 1 else FREE)
+
+
+@leaf_kernel
+def ring_polygon_state(ax, ay, bx, by, xs, ys, ring_off, r0, r1):  # pragma: no cover
+    """Return FREE, BLOCKED or UNSURE: does a–b enter the certified polygon of rings r0:r1."""
+    if ax == bx and ay == by:
+        return _point_state(ax, ay, xs, ys, ring_off, r0, r1)
+    doubt = False
+    a_on_boundary = False
+    for r in range(r0, r1):
+        lo, hi = ring_off[r], ring_off[r + 1]
+        for k in range(lo, hi):
+            say = _edge_say(k, lo, hi, xs, ys, ax, ay, bx, by)
+            if say == BLOCKED or say == UNSURE:
+                return say
+            doubt = doubt or say == _DOUBT
+            a_on_boundary = a_on_boundary or say == _A_ON
+    if not a_on_boundary:  # the first piece starts off the boundary: in or out, as a is
         inside = _point_inside(ax, ay, xs, ys, ring_off, r0, r1)
         if inside == UNSURE:
             return UNSURE
