@@ -99,18 +99,25 @@ def pack_rings(geoms: np.ndarray) -> RingPack:
     """
     n = len(geoms)
     geoms = np.asarray(geoms, dtype=object)
-    oriented = shapely.orient_polygons(geoms, exterior_cw=False)
-    rings, owner = shapely.get_rings(oriented, return_index=True)
+    rings, owner = shapely.get_rings(geoms, return_index=True)
     coords, ring_of = shapely.get_coordinates(rings, return_index=True)
     sizes = np.bincount(ring_of, minlength=len(rings)).astype(np.int64)
     closing = np.zeros(len(coords), dtype=bool)
     closing[np.cumsum(sizes) - 1] = True  # each ring's last coordinate repeats its first
-    flat = coords[~closing]
-    # Orienting reverses whole rings, keeping their order and sizes: the same offsets.
-    as_given = shapely.get_coordinates(shapely.get_rings(geoms))[~closing]
+    as_given = coords[~closing]
     ring_off = np.zeros(len(rings) + 1, dtype=np.int64)
     np.cumsum(sizes - 1, out=ring_off[1:])
     poly_ring = np.searchsorted(owner, np.arange(n + 1)).astype(np.int64)
+    # Shells counter-clockwise, holes clockwise (GEOS's robust is_ccw): reverse the others.
+    shell = np.zeros(len(rings), dtype=bool)
+    shell[poly_ring[:-1][np.diff(poly_ring) > 0]] = True
+    flip = np.asarray(shapely.is_ccw(rings), dtype=bool) != shell
+    per_vertex = np.repeat(flip, sizes - 1)
+    index = np.arange(len(as_given))
+    first = np.repeat(ring_off[:-1], sizes - 1)
+    last = np.repeat(ring_off[1:] - 1, sizes - 1)
+    index[per_vertex] = (first + last - index)[per_vertex]
+    flat = as_given[index]
     vert_off = ring_off[poly_ring]
     boxes = np.asarray(shapely.bounds(geoms), dtype=np.float64).reshape(n, 4)
     xs, ys = np.ascontiguousarray(flat[:, 0]), np.ascontiguousarray(flat[:, 1])
