@@ -248,6 +248,16 @@ def _cmd_threed(args: argparse.Namespace) -> int:
     return 0 if ok else 1
 
 
+def _cmd_pathcheck(args: argparse.Namespace) -> int:
+    from .pathcheck import run_pathcheck
+
+    csv_path, missed = run_pathcheck(args.out, quick=args.quick, sizes=args.sizes,
+                                     queries=args.queries, repeats=args.repeats)
+    print(f"wrote {csv_path}")
+    print((Path(args.out) / "summary-pathcheck.md").read_text(encoding="utf-8").rstrip())
+    return 1 if missed else 0
+
+
 def _cmd_speed(args: argparse.Namespace) -> int:
     from .speed import profile_queries, run_speed
 
@@ -352,6 +362,17 @@ def add_bench_parser(subparsers: argparse._SubParsersAction) -> argparse.Argumen
     v.add_argument("--profile", action="store_true",
                    help="also print cProfile's top functions of one igp and visgraph query")
     v.set_defaults(func=_cmd_speed)
+
+    c = sub.add_parser("pathcheck", help="the path check and leg test of cross-map polyanya "
+                                         "paths at 10,000 and 100,000 obstacles, kernels on/off")
+    c.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    c.add_argument("--quick", action="store_true", help="1,000 obstacles only (seconds)")
+    c.add_argument("--sizes", type=positive_int, nargs="*", default=None,
+                   help="obstacle counts (default 10000 100000)")
+    c.add_argument("--queries", type=positive_int, default=3, help="queries per size (3)")
+    c.add_argument("--repeats", type=positive_int, default=None,
+                   help="timings per path (default 7; 3 with --quick)")
+    c.set_defaults(func=_cmd_pathcheck)
 
     from .batch import add_batch_bench_parser
     add_batch_bench_parser(sub)
