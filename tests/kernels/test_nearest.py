@@ -70,14 +70,14 @@ def test_the_grid_clearance_is_geos_over_all_obstacles(seed, offset, grow, count
     around = _city(rng, count, offset, grow) if grow else obs
     path = _free_path(rng, around, int(rng.integers(1, 12)))
     pack = obs.ring_pack()
-    near, reach = grid_candidates(path, pack.xs, pack.ys, pack.ring_off, pack.poly_ring,
+    near, reach, legs = grid_candidates(path, pack.xs, pack.ys, pack.ring_off, pack.poly_ring,
                                   pack.boxes, pack.grid, pack.cell_start, pack.cell_items,
                                   pack.scale)
     want = _geos_clearance(path, obs)
     exact = shapely.distance(shapely.linestrings(path), obs.geoms)
     assert int(np.argmin(exact)) in near.tolist()
     got = geos_distance_among(path, pack.gxs, pack.gys, pack.ring_off, pack.poly_ring,
-                              pack.boxes, near, reach)
+                              pack.boxes, near, reach, legs)
     assert got == want or got == -1.0
     assert validation._clearance(path, obs) == want
 
@@ -92,7 +92,7 @@ def test_each_polygons_geos_distance_is_bit_equal():
         for k in range(len(obs)):
             got = geos_rings_distance(path, pack.gxs, pack.gys, pack.ring_off,
                                       pack.poly_ring[k], pack.poly_ring[k + 1], pack.boxes[k],
-                                      np.inf)
+                                      np.inf, 0, len(path) - 2)
             assert got == exact[k] or got == -1.0
 
 

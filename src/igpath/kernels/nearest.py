@@ -77,10 +77,12 @@ def _path_scale(path):  # pragma: no cover - compiled
 
 @leaf_kernel
 def _visit_leg(i, path, reach, xs, ys, ring_off, poly_ring, boxes, grid, cell_start,
-               cell_items, dist, seen, best, tol):  # pragma: no cover - compiled
+               cell_items, dist, seen, legs_of, best, tol):  # pragma: no cover - compiled
     """Measure leg i to the polygons whose boxes may lie within ``reach`` of it; return best.
 
-    ``reach`` < 0: the polygons of the leg's own cells only (for a first bound).
+    ``reach`` < 0: the polygons of the leg's own cells only (for a first bound). Else
+    ``legs_of[k]`` is widened to hold leg i when polygon k's box lies within ``reach`` of
+    the leg's (the first and last such legs, in order).
     """
     ax, ay, bx, by = path[i, 0], path[i, 1], path[i + 1, 0], path[i + 1, 1]
     cell = grid[2]
@@ -96,9 +98,16 @@ def _visit_leg(i, path, reach, xs, ys, ring_off, poly_ring, boxes, grid, cell_st
                 c = ci * ny + cj
                 for q in range(cell_start[c], cell_start[c + 1]):
                     k = cell_items[q]
+                    if legs_of[k, 1] == i or (reach < 0.0 and seen[k] == i):
+                        continue  # met with this leg already (in another cell or piece)
+                    gap = _box_gap(ax, ay, bx, by, boxes[k])
+                    if reach >= 0.0 and gap <= reach:
+                        if legs_of[k, 0] < 0:
+                            legs_of[k, 0] = i
+                        legs_of[k, 1] = i
                     if seen[k] == i:
-                        continue  # measured to this leg already (in another cell or piece)
-                    if _box_gap(ax, ay, bx, by, boxes[k]) > min(best, dist[k]) + 2.0 * tol:
+                        continue  # measured to this leg in the first pass
+                    if gap > min(best, dist[k]) + 2.0 * tol:
                         continue  # farther than the best so far, with the margin
                     seen[k] = i
                     d = ring_leg_distance(ax, ay, bx, by, xs, ys, ring_off, poly_ring[k],
@@ -146,14 +155,15 @@ def _bound_near_start(path, xs, ys, ring_off, poly_ring, boxes, grid, cell_start
 @kernel
 def grid_candidates(path, xs, ys, ring_off, poly_ring, boxes, grid, cell_start, cell_items,
                     scale):  # pragma: no cover - compiled
-    """Return the polygons whose distance to the polyline ``path`` may be the least, and a reach.
+    """Return the polygons that may be nearest to the polyline ``path``, a reach, their legs.
 
     Those within ``2 tol`` of the least computed distance, with ``tol = 1e-9 (s + scale + 1)``
     (``s`` the path's largest |coordinate|, ``scale`` the boxes'), the allowance of
     :func:`igpath.kernels.pathcheck.candidate_tolerance`. The reach, the least plus
     ``4 tol``, exceeds GEOS's clearance by ``3 tol`` or more: a leg whose box is farther
-    than that from a polygon's cannot be nearest to it (:func:`geos_rings_distance`). Without
-    a grid every polygon is measured.
+    than that from a polygon's cannot be nearest to it (:func:`geos_rings_distance`). The
+    legs: per candidate, the first and last leg whose box lies within that reach of its box
+    (the legs outside that range are farther). Without a grid every polygon is measured.
     """
     n = len(boxes)
     tol = 1e-9 * (_path_scale(path) + scale + 1.0)
@@ -161,6 +171,7 @@ def grid_candidates(path, xs, ys, ring_off, poly_ring, boxes, grid, cell_start, 
     best = np.inf
     legs = len(path) - 1
     seen = np.full(n, -1, dtype=np.int64)  # the last leg measured to each polygon
+    legs_of = np.full((n, 2), -1, dtype=np.int64)  # legs within reach: first, last
     if grid[2] <= 0.0:
         for i in range(legs):
             ax, ay, bx, by = path[i, 0], path[i, 1], path[i + 1, 0], path[i + 1, 1]
@@ -172,18 +183,22 @@ def grid_candidates(path, xs, ys, ring_off, poly_ring, boxes, grid, cell_start, 
                 if d < dist[k]:
                     dist[k] = d
                     best = min(best, d)
-        return np.flatnonzero(dist <= best + 2.0 * tol), best + 4.0 * tol
+        near = np.flatnonzero(dist <= best + 2.0 * tol)
+        span = np.empty((len(near), 2), dtype=np.int64)
+        span[:, 0], span[:, 1] = 0, legs - 1
+        return near, best + 4.0 * tol, span
     for i in range(legs):  # a first bound: the polygons sharing a cell with the path
         best = _visit_leg(i, path, -1.0, xs, ys, ring_off, poly_ring, boxes, grid, cell_start,
-                          cell_items, dist, seen, best, tol)
+                          cell_items, dist, seen, legs_of, best, tol)
     if best == np.inf:
         best = _bound_near_start(path, xs, ys, ring_off, poly_ring, boxes, grid, cell_start,
                                  cell_items, dist, tol)
     reach = best + 4.0 * tol  # every polygon that can be within 2 tol of the least
     for i in range(legs):
         best = _visit_leg(i, path, reach, xs, ys, ring_off, poly_ring, boxes, grid, cell_start,
-                          cell_items, dist, seen, best, tol)
-    return np.flatnonzero(dist <= best + 2.0 * tol), best + 4.0 * tol
+                          cell_items, dist, seen, legs_of, best, tol)
+    near = np.flatnonzero(dist <= best + 2.0 * tol)
+    return near, best + 4.0 * tol, legs_of[near]
 
 
 # -- GEOS's distance to a polygon with holes, operation for operation --------------------------
@@ -213,7 +228,7 @@ def _outside(px, py, xs, ys, ring_off, r0, r1):  # pragma: no cover - compiled
 
 
 @leaf_kernel
-def geos_rings_distance(path, xs, ys, ring_off, r0, r1, box, reach
+def geos_rings_distance(path, xs, ys, ring_off, r0, r1, box, reach, first, last
                         ):  # pragma: no cover - compiled
     """Return ``shapely.distance(LineString(path), polygon)`` for the rings r0:r1.
 
@@ -222,7 +237,8 @@ def geos_rings_distance(path, xs, ys, ring_off, r0, r1, box, reach
     would divide by an underflowed zero (the caller asks GEOS).
 
     Legs whose box is farther than ``reach`` from the polygon's are left out (``inf``: none
-    is). When GEOS's answer is below ``reach`` by far more than the rounding, that changes
+    is), and so are those outside legs ``first``–``last`` (which the caller knows to be
+    farther). When GEOS's answer is below ``reach`` by far more than the rounding, that changes
     nothing: such a leg's distances all exceed GEOS's answer, so they are never the least;
     they only lower GEOS's running least, which makes it skip pairs — but a pair skipped only
     thanks to them has an envelope gap above ``reach``, so it is not the least either.
@@ -250,7 +266,7 @@ def geos_rings_distance(path, xs, ys, ring_off, r0, r1, box, reach
         if np.sqrt(_geos_box_gap2(pminx, pminy, pmaxx, pmaxy, rminx, rminy, rmaxx, rmaxy)
                    ) > least:
             continue
-        for i in range(len(path) - 1):
+        for i in range(first, last + 1):
             ax, ay, bx, by = path[i, 0], path[i, 1], path[i + 1, 0], path[i + 1, 1]
             gx = max(0.0, max(box[0] - max(ax, bx), min(ax, bx) - box[2]))
             gy = max(0.0, max(box[1] - max(ay, by), min(ay, by) - box[3]))
@@ -275,17 +291,19 @@ def geos_rings_distance(path, xs, ys, ring_off, r0, r1, box, reach
 
 
 @leaf_kernel
-def geos_distance_among(path, xs, ys, ring_off, poly_ring, boxes, near, reach
+def geos_distance_among(path, xs, ys, ring_off, poly_ring, boxes, near, reach, legs
                         ):  # pragma: no cover - compiled
     """Return the least :func:`geos_rings_distance` over the polygons ``near``; -1.0: ask GEOS.
 
-    ``reach``: :func:`grid_candidates`'s.
+    ``reach`` and ``legs``: :func:`grid_candidates`'s.
     """
     least = np.inf
     for j in range(len(near)):
         k = near[j]
+        if legs[j, 0] < 0:
+            continue  # no leg within reach (cannot happen for a nearest one)
         d = geos_rings_distance(path, xs, ys, ring_off, poly_ring[k], poly_ring[k + 1], boxes[k],
-                                reach)
+                                reach, legs[j, 0], legs[j, 1])
         if d < 0.0:
             return -1.0
         least = min(least, d)
