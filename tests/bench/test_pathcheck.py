@@ -15,7 +15,8 @@ def test_bench_pathcheck_small(tmp_path, capsys):
     assert header["benchmark"] == "igpath bench pathcheck" and "load" in header
     assert len(rows) == 2 and all(r["identical"] == "True" for r in rows)
     assert all(float(r["check_ms"]) > 0 and float(r["legs_geos_ms"]) > 0 for r in rows)
-    assert (tmp_path / "summary-pathcheck.md").read_text().startswith("| obstacles")
+    summary = (tmp_path / "summary-pathcheck.md").read_text()
+    assert summary.startswith("- igpath:") and "| obstacles |" in summary
 
 
 def _row(count, ms, identical=True):

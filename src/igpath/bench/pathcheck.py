@@ -181,6 +181,7 @@ def run_pathcheck(out: str | Path, *, quick: bool = False, sizes: Sequence[int] 
     csv_path = folder / "pathcheck.csv"
     write_csv(csv_path, header, rows, COLUMNS)
     table, verdicts, missed = _summary(rows, sizes)
-    text = table + "\n\n" + "\n".join(f"- {v}" for v in verdicts) + "\n"
+    text = ("\n".join(f"- {k}: {v}" for k, v in header.items()) + "\n\n" + table + "\n\n"
+            + "\n".join(f"- {v}" for v in verdicts) + "\n")
     write_atomic(folder / "summary-pathcheck.md", text)
     return csv_path, missed
