@@ -12,7 +12,7 @@ def test_bench_pathcheck_small(tmp_path, capsys):
     assert code == 0  # no bar at 300 obstacles; the kernels' verdicts equal GEOS's
     assert "identical to GEOS: yes" in printed
     header, rows = read_csv(tmp_path / "pathcheck.csv")
-    assert header["benchmark"] == "igpath bench pathcheck" and "load" in header
+    assert header["benchmark"] == "igpath bench pathcheck" and "load_average" in header
     assert len(rows) == 2 and all(r["identical"] == "True" for r in rows)
     assert all(float(r["check_ms"]) > 0 and float(r["legs_geos_ms"]) > 0 for r in rows)
     summary = (tmp_path / "summary-pathcheck.md").read_text()

@@ -13,7 +13,6 @@ or a difference.
 from __future__ import annotations
 
 import math
-import os
 import statistics
 import time
 from collections.abc import Sequence
@@ -176,7 +175,6 @@ def run_pathcheck(out: str | Path, *, quick: bool = False, sizes: Sequence[int] 
         rows.extend(_size_rows(int(count), seed, queries, repeats))
     header = provenance(benchmark="igpath bench pathcheck", seed=seed, queries=queries,
                         repeats=repeats, clearance=f"{CLEARANCE:g} (inflate), polygon model",
-                        load=" ".join(f"{v:.2f}" for v in os.getloadavg()),
                         bars=str(BARS))
     csv_path = folder / "pathcheck.csv"
     write_csv(csv_path, header, rows, COLUMNS)

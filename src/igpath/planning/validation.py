@@ -326,9 +326,9 @@ def _grid_clearance(path: np.ndarray, reference: ObstacleSet, shares: bool | Non
     if shares:
         return 0.0  # what GEOS gives for geometries sharing a point, without asking it
     nk = kernel_module("nearest")
-    near, reach, legs = nk.grid_candidates(path, rings.xs, rings.ys, rings.ring_off, rings.poly_ring,
-                              rings.boxes, rings.grid, rings.cell_start, rings.cell_items,
-                              rings.scale)
+    near, reach, legs = nk.grid_candidates(path, rings.xs, rings.ys, rings.ring_off,
+                                           rings.poly_ring, rings.boxes, rings.grid,
+                                           rings.cell_start, rings.cell_items, rings.scale)
     found = nk.geos_distance_among(path, rings.gxs, rings.gys, rings.ring_off, rings.poly_ring,
                                    rings.boxes, near, reach, legs)  # GEOS's ops, compiled
     if found >= 0.0:
