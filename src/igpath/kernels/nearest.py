@@ -14,8 +14,8 @@ measuring only them, gives the value it gives over all obstacles.
 As in :func:`~igpath.kernels.pathcheck.nearest_candidates`, a leg inside a polygon is not
 looked for: the checker has shown that no leg enters one.
 
-numba's cache keys on this file only: touch it after changing ``segments.py`` or
-``pathcheck.py``.
+numba's cache keys on this file only: touch it after changing ``segments.py``,
+``pathcheck.py`` or ``rings.py``.
 """
 
 from __future__ import annotations

@@ -12,7 +12,8 @@ obstacles that can be nearest within that bound; GEOS then measures only those, 
 clearance reported is exactly the one GEOS gives.
 
 numba's cache keys on this file only: touch it after changing ``segments.py`` or
-``detours.py``.
+``detours.py`` (and touch ``nearest.py``, which imports kernels from here, after changing
+this one).
 """
 
 from __future__ import annotations
