@@ -91,6 +91,8 @@ class ObstacleSet:
     rings_match: Any = field(init=False, repr=False)
     #: The polygons' rings packed for the compiled kernels, on first use (see :meth:`ring_pack`).
     rings: Any = field(init=False, repr=False)
+    #: How often each use of the rings asked for them before they were packed.
+    ring_asks: Any = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         init = object.__setattr__  # frozen: the fields are set once, here
@@ -111,6 +113,7 @@ class ObstacleSet:
         init(self, "last_inside", None)
         init(self, "rings_match", None)
         init(self, "rings", None)
+        init(self, "ring_asks", {})
 
     def kernel_pack(self) -> Any:
         """Return the packed polygons when the kernels are on, else None (GEOS decides)."""
@@ -135,10 +138,32 @@ class ObstacleSet:
             object.__setattr__(self, "rings", pack_rings(self.geoms))
         return self.rings
 
-    def leg_pack(self) -> Any:
-        """Return the pack whose ``blocked``/``free`` decide legs: the convex one, else rings."""
+    def reused_ring_pack(self, use: str, segments: int) -> Any:
+        """Return :meth:`ring_pack` once ``use`` has asked about enough segments (else None).
+
+        Packing costs a few µs a polygon, GEOS ~15 µs a leg (more for a clearance): the
+        rings are packed once ``use`` (``"legs"``, ``"clearance"``) has asked about
+        ``8 + N / 8`` segments in all, what GEOS would have spent on them by then, so a set
+        asked once or twice — the 3-D checker's per-run footprints, a one-off query at
+        100,000 obstacles — is left to GEOS, and a workspace's set is packed after its
+        first queries. The answers are the same either way.
+        """
+        if self.rings is None and kernel_switch.enabled():
+            asks = self.ring_asks
+            asks[use] = asks.get(use, 0) + segments
+            if asks[use] < 8 + len(self.geoms) / 8:
+                return None
+        return self.ring_pack()
+
+    def leg_pack(self, segments: int = 1) -> Any:
+        """Return the pack that decides legs, None for GEOS: the convex one, else rings.
+
+        ``segments``: how many legs the caller asks about (see :meth:`reused_ring_pack`).
+        """
         pack = self.kernel_pack()
-        return pack if pack is not None or self.vertices is not None else self.ring_pack()
+        if pack is not None or self.vertices is not None:
+            return pack
+        return self.reused_ring_pack("legs", segments)
 
     def rings_are_vertices(self) -> bool:
         """Return True if each polygon is exactly its vertex array, closed, and has no hole.
@@ -242,8 +267,8 @@ class ObstacleSet:
             return hits
         return np.sort(hits[shapely.relate_pattern(seg, self.geoms[hits], INTERIORS_MEET)])
 
-    def blocked_segments(self, a: np.ndarray, b: np.ndarray, *, split_long: bool = True
-                         ) -> np.ndarray:
+    def blocked_segments(self, a: np.ndarray, b: np.ndarray, *, split_long: bool = True,
+                         kernels: bool = True) -> np.ndarray:
         """Return, for many segments at once, whether each meets an obstacle's interior.
 
         The same answers as :meth:`blocking` segment by segment, with one tree query and
@@ -258,6 +283,8 @@ class ObstacleSet:
             a few long segments cross a large map; False sends every segment to the tree
             in batches (many long segments, as a visibility graph has). The answers are
             the same either way.
+        kernels : bool
+            False: GEOS alone (for a caller that found no pack, so it is not asked twice).
 
         Returns
         -------
@@ -268,7 +295,7 @@ class ObstacleSet:
         out = np.zeros(len(a), dtype=bool)
         if len(a) == 0 or len(self.geoms) == 0:
             return out
-        pack = self.leg_pack()
+        pack = self.leg_pack(len(a)) if kernels else None
         if pack is None:
             batch = np.arange(len(a))
         else:  # the kernel decides what it can; GEOS the segments it cannot

@@ -100,6 +100,7 @@ def test_a_path_far_from_every_obstacle_still_finds_the_nearest():
     rng = np.random.default_rng(2)
     obs = _city(rng, 100)
     path = np.array([[-500.0, -500.0], [-400.0, -520.0], [-450.0, -300.0]])
+    assert obs.ring_pack() is not None  # packed now (else on the set's second query)
     assert validation._clearance(path, obs) == _geos_clearance(path, obs)
 
 
@@ -108,6 +109,7 @@ def test_check_path_is_identical_with_and_without_kernels(grow):
     rng = np.random.default_rng(7)
     ref = _city(rng, 150, grow=0.0)
     grown = _city(np.random.default_rng(7), 150, grow=grow) if grow else ref
+    assert grown.ring_pack() is not None and ref.ring_pack() is not None
     for _ in range(30):
         path = _free_path(rng, grown, int(rng.integers(1, 20)))
         if rng.random() < 0.3:  # some paths that enter an obstacle
@@ -127,6 +129,7 @@ def test_many_convex_obstacles_measure_through_the_grid(monkeypatch):
                for _ in range(300)]
     obs = ObstacleSet.from_convex(squares, [(k,) for k in range(len(squares))])
     monkeypatch.setattr(validation, "_KERNEL_DISTANCE_UP_TO", 10)
+    assert obs.ring_pack() is not None
     for _ in range(20):
         path = _free_path(rng, obs, 5)
         if not obs.blocked_segments(path[:-1], path[1:]).any():

@@ -127,8 +127,8 @@ def test_blocked_segments_are_identical_with_and_without_kernels(polys, seed):
     union = shapely.union_all(polys)
     pts = np.vstack([_points(p, rng, 20) for p in polys] + [_points(union, rng, 20)])
     a, b = pts[:, 0], pts[:, 1]
+    assert obs.ring_pack() is not None  # packed now (else on the set's second query)
     got = obs.blocked_segments(a, b)
-    assert obs.ring_pack() is not None
     with kernels.use(False):
         want = obs.blocked_segments(a, b)
     np.testing.assert_array_equal(got, want)
@@ -152,3 +152,18 @@ def test_the_grid_finds_every_blocking_polygon(count):
         want = obs.blocked_segments(a, b)
     assert unsure.mean() < 0.05
     np.testing.assert_array_equal(blocked, want & ~unsure)
+
+
+def test_a_set_is_packed_once_it_has_been_asked_enough():
+    obs = _sets([Polygon(_SHAPES[0]), shapely.affinity.translate(Polygon(_SHAPES[1]), 5, 0)])
+    a, b = np.array([[-1.0, 0.5], [0.5, 0.5]]), np.array([[9.0, 0.5], [0.5, 3.0]])
+    with kernels.use(False):
+        want = obs.blocked_segments(a, b)
+    asked = 0
+    while obs.rings is None:  # GEOS answers until 8 + N / 8 segments were asked about
+        np.testing.assert_array_equal(obs.blocked_segments(a, b), want)
+        asked += len(a)
+        assert asked < 20
+    assert asked >= 8 + len(obs) / 8
+    np.testing.assert_array_equal(obs.blocked_segments(a, b), want)  # now the kernel's
+    assert obs.ring_pack() is obs.rings

@@ -100,6 +100,9 @@ def _size_rows(count: int, seed: int, queries: int, repeats: int) -> list[dict]:
     ws = env.workspace
     model = ObstacleModel.POLYGON
     grown, reference = ws.grown_covers(model), ws.covers(model)
+    # The steady state: packed now, not after the first queries (ObstacleSet.reused_ring_pack).
+    grown.ring_pack()
+    reference.ring_pack()
     rows = []
     for q, (s, g) in enumerate(_cross_map(env, width, height, queries, seed)):
         res = env.plan(s, g, "polyanya", model="polygon")

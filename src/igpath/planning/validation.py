@@ -99,7 +99,7 @@ def check_path(
     path = np.asarray(path, dtype=np.float64)
     if path.ndim != 2 or path.shape[1] != 2 or len(path) < 2:
         return PathCheck(False, f"path has shape {path.shape}, expected (N >= 2, 2)", math.nan)
-    pack = obstacles.leg_pack() if len(obstacles) else None
+    pack = obstacles.leg_pack(len(path) - 1) if len(obstacles) else None
     if pack is not None:
         compiled = _check_compiled(path, start, goal, obstacles, reference, pack,
                                    required_clearance, origin)
@@ -111,7 +111,8 @@ def check_path(
         return PathCheck(False, "path does not begin at the start", math.nan)
     if not np.array_equal(path[-1], goal):
         return PathCheck(False, "path does not end at the goal", math.nan)
-    flagged = np.flatnonzero(obstacles.blocked_segments(path[:-1], path[1:]))
+    flagged = np.flatnonzero(obstacles.blocked_segments(path[:-1], path[1:],
+                                                        kernels=pack is not None))
     if len(flagged):  # the batched test decides; blocking() only names the obstacle
         return _blocked_leg(path, int(flagged[0]), obstacles, origin)
     moving = bool(np.any(path != path[0]))
@@ -316,7 +317,7 @@ def _grid_clearance(path: np.ndarray, reference: ObstacleSet, shares: bool | Non
     The same value: 0 when a waypoint is a vertex, else GEOS on the candidates that
     :func:`igpath.kernels.nearest.grid_candidates` cannot rule out.
     """
-    rings = reference.ring_pack()
+    rings = reference.reused_ring_pack("clearance", 4 * (len(path) - 1))  # GEOS: ~4x a leg
     if rings is None or not math.isfinite(rings.scale):
         return reference.distance(shapely.linestrings(path))
     path = np.ascontiguousarray(path)
