@@ -17,7 +17,7 @@ runs in a fresh child process (``spawn``), so its peak resident memory is its ow
   one-building map before anything is timed (the floods in the constructor use the same
   kernel: without this, the load would count as prepare at the first size);
 * ``query_ms``: the median over cross-map queries (corner to opposite corner; whole
-  ``env.plan`` calls, so every path is checked as always);
+  ``env.plan`` calls, so every path is checked as always), each run once untimed first;
 * ``expanded_off_median``, ``query_off_ms``: the same queries without landmarks
   (``landmarks=0``, a second planner in the same child, built after ``peak_mb`` is read);
 * ``random_*``: :data:`RANDOM_QUERIES` queries between random free points anywhere on the
@@ -137,6 +137,7 @@ def _timed_queries(env: Any, model: Any, pairs: list, **options: Any
 def _without_landmarks(env: Any, model: Any, pairs: list, randoms: list, lengths: list,
                        random_lengths: list) -> dict[str, Any]:
     """Run the same queries without landmarks: their times, expansions and length agreement."""
+    _timed_queries(env, model, pairs, landmarks=0)  # warm, as the first planner was
     times, off_lengths, expanded = _timed_queries(env, model, pairs, landmarks=0)
     r_times, r_lengths, r_expanded = _timed_queries(env, model, randoms, landmarks=0)
     diffs = [0.0 if a == b else abs(a - b) / b
@@ -210,7 +211,10 @@ def measure_size(count: int, seed: int, queries: int, compare: bool, *,
     t2 = time.perf_counter()
     planner = env.planner("polyanya", model=model)
     t3 = time.perf_counter()
-    env.plan(pairs[0][0], pairs[0][1], "polyanya", model=model)  # warm (pools, caches)
+    # Warm: the pools at their full size and the front's path checker past its first calls
+    # (it packs an obstacle set's rings after a few), so the timed runs with and without
+    # landmarks below both start warm.
+    _timed_queries(env, model, pairs)
     times, lengths, expanded = _timed_queries(env, model, pairs)
     randoms = _random_queries(obstacles, width, height, RANDOM_QUERIES, seed)
     r_times, r_lengths, r_expanded = _timed_queries(env, model, randoms)
