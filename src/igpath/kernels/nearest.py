@@ -25,7 +25,7 @@ import math
 import numpy as np
 
 from .compile import kernel, leaf_kernel
-from .pathcheck import _box_gap, _crosses, _geos_box_gap2, _geos_segment_segment
+from .pathcheck import _box_gap, _crosses, _geos_box_gap2, leg_ring_least
 from .rings import _point_inside
 from .segments import UNSURE, _cell_range, _piece_box, _pieces, orient_sign
 
@@ -272,21 +272,10 @@ def geos_rings_distance(path, xs, ys, ring_off, r0, r1, box, reach, first, last
             gy = max(0.0, max(box[1] - max(ay, by), min(ay, by) - box[3]))
             if gx * gx + gy * gy > reach2:
                 continue  # a far leg (see above)
-            sminx, smaxx, sminy, smaxy = min(ax, bx), max(ax, bx), min(ay, by), max(ay, by)
-            if _geos_box_gap2(sminx, sminy, smaxx, smaxy, rminx, rminy, rmaxx, rmaxy
-                              ) > least * least:
-                continue
-            for k in range(lo, hi):
-                k1 = k + 1 if k + 1 < hi else lo
-                cx, cy, dx, dy = xs[k], ys[k], xs[k1], ys[k1]
-                if _geos_box_gap2(sminx, sminy, smaxx, smaxy, min(cx, dx), min(cy, dy),
-                                  max(cx, dx), max(cy, dy)) > least * least:
-                    continue
-                d = _geos_segment_segment(ax, ay, bx, by, cx, cy, dx, dy)
-                if d < least:
-                    least = d
-                if least <= 0.0:
-                    return least
+            least = leg_ring_least(ax, ay, bx, by, rminx, rminy, rmaxx, rmaxy, xs, ys, lo, hi,
+                                   least)
+            if least <= 0.0:
+                return least
     return least
 
 

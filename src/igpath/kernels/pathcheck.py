@@ -239,22 +239,37 @@ def geos_polygon_distance(path, xs, ys, lo, hi, box):  # pragma: no cover - comp
     """
     least = np.inf
     for i in range(len(path) - 1):
-        ax, ay, bx, by = path[i, 0], path[i, 1], path[i + 1, 0], path[i + 1, 1]
-        sminx, smaxx, sminy, smaxy = min(ax, bx), max(ax, bx), min(ay, by), max(ay, by)
-        if _geos_box_gap2(sminx, sminy, smaxx, smaxy, box[0], box[1], box[2], box[3]
-                          ) > least * least:
+        least = leg_ring_least(path[i, 0], path[i, 1], path[i + 1, 0], path[i + 1, 1],
+                               box[0], box[1], box[2], box[3], xs, ys, lo, hi, least)
+        if least <= 0.0:
+            return least
+    return least
+
+
+@leaf_kernel
+def leg_ring_least(ax, ay, bx, by, rminx, rminy, rmaxx, rmaxy, xs, ys, lo, hi, least
+                   ):  # pragma: no cover - compiled
+    """Return ``least`` lowered to GEOS's distance from leg a–b to the ring xs/ys[lo:hi].
+
+    GEOS's steps for one leg against one ring (its envelope rmin/rmax): the pair is skipped
+    when the envelopes are farther apart than the running ``least``, then every ring edge
+    whose envelope is near enough, in ring order; at 0 it stops (the caller stops too).
+    """
+    sminx, smaxx, sminy, smaxy = min(ax, bx), max(ax, bx), min(ay, by), max(ay, by)
+    if _geos_box_gap2(sminx, sminy, smaxx, smaxy, rminx, rminy, rmaxx, rmaxy
+                      ) > least * least:
+        return least
+    for k in range(lo, hi):
+        k1 = k + 1 if k + 1 < hi else lo
+        cx, cy, dx, dy = xs[k], ys[k], xs[k1], ys[k1]
+        if _geos_box_gap2(sminx, sminy, smaxx, smaxy, min(cx, dx), min(cy, dy),
+                          max(cx, dx), max(cy, dy)) > least * least:
             continue
-        for k in range(lo, hi):
-            k1 = k + 1 if k + 1 < hi else lo
-            cx, cy, dx, dy = xs[k], ys[k], xs[k1], ys[k1]
-            if _geos_box_gap2(sminx, sminy, smaxx, smaxy, min(cx, dx), min(cy, dy),
-                              max(cx, dx), max(cy, dy)) > least * least:
-                continue
-            d = _geos_segment_segment(ax, ay, bx, by, cx, cy, dx, dy)
-            if d < least:
-                least = d
-            if least <= 0.0:
-                return least
+        d = _geos_segment_segment(ax, ay, bx, by, cx, cy, dx, dy)
+        if d < least:
+            least = d
+        if least <= 0.0:
+            return least
     return least
 
 
