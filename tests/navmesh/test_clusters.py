@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 import shapely
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 from igpath.navmesh.clusters import (
@@ -41,12 +41,21 @@ def test_union_by_cluster_is_the_union(spec):
 
 @settings(deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(boxes.filter(bool), st.sampled_from([0.3, 1.0]))
+# GEOS's union of these starts its rings elsewhere than ours (found by a hypothesis run):
+@example(spec=[(0, 0, 1, 1), (0, 2, 1, 0.5), (0.001953125, 2, 1, 1)], radius=0.3)
 def test_buffer_by_cluster_is_the_buffer_and_keeps_its_distance(spec, radius):
     union = union_by_cluster(as_polys(spec))
     ours = buffer_by_cluster(union, radius, 4)
-    theirs = shapely.buffer(shapely.union_all(as_polys(spec)), radius, quad_segs=4)
+    theirs = shapely.buffer(union, radius, quad_segs=4)  # the same union, grown whole
     assert shapely.symmetric_difference(ours, theirs).area == pytest.approx(
-        0, abs=1e-6 * theirs.area)
+        0, abs=1e-9 * theirs.area)
+    # GEOS's own union may start its rings elsewhere, which moves the arcs' chords: each
+    # corner's arc (90° here, 4 chords) then differs by at most its chords' deficit, twice.
+    whole = shapely.buffer(shapely.union_all(as_polys(spec)), radius, quad_segs=4)
+    corners = len(shapely.get_coordinates(union))
+    deficit = 4 * radius ** 2 / 2 * (math.pi / 8 - math.sin(math.pi / 8))  # 4 chords' segments
+    assert shapely.symmetric_difference(ours, whole).area <= (
+        2 * deficit * corners + 1e-9 * whole.area)
     assert boundary_distance(ours, union) == pytest.approx(
         shapely.distance(ours.boundary, union), rel=1e-12)
 
