@@ -66,6 +66,11 @@ def _point_segment(px, py, ax, ay, bx, by):  # pragma: no cover - compiled
 def _crosses(ax, ay, bx, by, cx, cy, dx, dy):  # pragma: no cover - compiled
     # Approximate proper-or-touching crossing; a wrong answer near a touch changes the
     # distance by about the rounding only (both are ~0 there), which the tolerance covers.
+    # The boxes must meet too: collinear segments (or zero-length ones, or nearly so far from
+    # the origin) give all four orientations 0 (or rounding noise) however far apart they lie.
+    if (max(min(ax, bx), min(cx, dx)) > min(max(ax, bx), max(cx, dx))
+            or max(min(ay, by), min(cy, dy)) > min(max(ay, by), max(cy, dy))):
+        return False
     d1 = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
     d2 = (bx - ax) * (dy - ay) - (by - ay) * (dx - ax)
     d3 = (dx - cx) * (ay - cy) - (dy - cy) * (ax - cx)
