@@ -201,6 +201,12 @@ _TINY_AT_4E6 = [
          "1000000.002, 1000000.003 1000000.0025, 1000000.0025 1000000.0045, 1000000.004 "
          "1000000.0065))"],
         [1000000.004, 1000000.0065], [1000000.0025000001, 1000000.0005], id="1e6"),
+    pytest.param(
+        ["POLYGON ((1000000.45 1000000.3, 1000000.1 1000000.65, 1000000.15 1000000.3, "
+         "999999.8 1000000.25, 999999.9 1000000.2, 1000000.15 999999.8, 1000000.45 "
+         "1000000.05, 1000000.45 1000000.3))"],
+        [1000000.0, 999999.8500000001], [999999.7000000001, 1000000.4500000001],
+        id="decimetre features at 1e6"),
 ]
 
 
@@ -208,9 +214,12 @@ _TINY_AT_4E6 = [
                                        "the leg only touches the boundary")
 @pytest.mark.parametrize("wkts, a, b", _TINY_AT_4E6)
 def test_a_leg_past_a_vertex_of_a_millimetre_polygon_far_from_the_origin(wkts, a, b):
-    # Millimetre features at 1e6..4e6 (a hypothesis-style search found these): the leg
-    # passes within ~1e-13 of a vertex. GEOS's relate (F01F.....) has it touch the boundary;
-    # the ring kernel certifies BLOCKED, so kernels on and off disagree.
+    # Millimetre to decimetre features at 1e6..4e6 (a random search found these): the leg
+    # passes within ~1e-11 of a vertex. GEOS's relate (F01F.....) has it touch the boundary;
+    # the ring kernel certifies BLOCKED, so kernels on and off disagree. (In exact rational
+    # arithmetic that vertex lies strictly on the other side of the leg's line from all the
+    # others and within the leg's span: the leg does cut a sliver of the interior, so the
+    # kernel is the exact one and GEOS rounds; the claim broken is "GEOS's verdicts".)
     obs = _set([shapely.from_wkt(w) for w in wkts])
     obs.ring_pack()
     assert obs.rings.certified.all()
