@@ -144,8 +144,9 @@ def test_threads_sharing_one_environment_get_the_steps_answers(method):
 
 
 def test_mixed_methods_and_repeats_in_any_order():
-    # Interleaving the two methods, repeats, coincident ends and points beyond the obstacles'
-    # box on an unbounded environment: each query as the steps answer it.
+    # Interleaving the two methods (and polyanya's queries, which mesh the area they need),
+    # repeats, coincident ends and points beyond the obstacles' box on an unbounded
+    # environment: each query as the steps answer it.
     rng, polys = _map(21, (1.0e5, -3.0e5), count=10)
     env = igpath.Environment(polys, clearance=0.25)
     base = np.array([1.0e5, -3.0e5])
@@ -157,4 +158,34 @@ def test_mixed_methods_and_repeats_in_any_order():
             method = "igp" if rng.random() < 0.5 else "visgraph"
             s, g = pts[rng.integers(len(pts))], pts[rng.integers(len(pts))]
             assert _outcome(env, s, g, method) == _by_steps(env, s, g, method)
+            if rng.random() < 0.3:  # another planner's query in between (a mesh beyond the box)
+                _outcome(env, s, g, "polyanya")
     assert counted.answered > 0
+
+
+@pytest.mark.parametrize("method", ["visgraph", "igp"])
+def test_answers_share_no_memory_with_later_queries_or_the_inputs(method):
+    # A path the route hands back, written to by the caller, and the caller's own end-point
+    # arrays changed afterwards: no later answer changes, no earlier answer changes.
+    _, polys = _map(3, (0.0, 0.0), count=10)
+    env = igpath.Environment(polys, clearance=0.3)
+    s, g = np.array([-4.0, -4.0]), np.array([34.0, 34.0])
+    want = _by_steps(env, s, g, method)
+    counted = _Counted()
+    with mock.patch("igpath.environment.plan_once", counted):
+        env.plan(s, g, method)
+        first = env.plan(s, g, method)
+        kept = first.path.copy()
+        other = env.plan(np.array([34.0, -4.0]), np.array([-4.0, 34.0]), method)
+        assert np.array_equal(first.path, kept)
+        if first.path.flags.writeable:
+            first.path[:] = 7.0
+        if other.path.flags.writeable:
+            other.path[:] = -7.0
+        s2, g2 = s.copy(), g.copy()
+        again = env.plan(s2, g2, method)
+        s2[:] = 99.0
+        g2[:] = 99.0
+        assert again.path.tolist() == want[1]
+        assert _outcome(env, s, g, method) == want
+    assert counted.answered >= 3
