@@ -228,3 +228,19 @@ def test_a_leg_past_a_vertex_of_a_millimetre_polygon_far_from_the_origin(wkts, a
         want = obs.blocked_segments(a, b)
     assert want.tolist() == _geos_blocked(a, b, obs.geoms).tolist() == [False]
     assert obs.blocked_segments(a, b).tolist() == want.tolist()
+
+
+@pytest.mark.xfail(strict=True, reason="review: an UNSURE leg before a BLOCKED one is skipped")
+def test_the_first_leg_that_enters_is_the_one_named():
+    # Leg 0 starts on the 1e-12 bump's edge and crosses the interior: the ring kernel is
+    # UNSURE of it, certain of leg 1, and ring_path_verdict returns leg 1 at once (as
+    # pathcheck.path_verdict does for convex packs). GEOS's route names leg 0.
+    obs = _set(_SHAPES["1e-12 bump"])
+    obs.ring_pack()
+    path = np.array([[1.5, -5e-13], [1.5, 2.0], [0.0, 0.0]])
+    got = check_path(path, path[0], path[-1], obs, obs, 0.0)
+    with kernels.use(False):
+        want = check_path(path, path[0], path[-1], _set(_SHAPES["1e-12 bump"]),
+                          _set(_SHAPES["1e-12 bump"]), 0.0)
+    assert not want.ok and want.reason.startswith("leg 0 ")
+    assert (got.ok, got.reason) == (want.ok, want.reason)
