@@ -370,8 +370,8 @@ def path_verdict(path, start, goal, xs, ys, offsets, boxes, certified, grid, cel
         verdict = segment_verdict(path[i, 0], path[i, 1], path[i + 1, 0], path[i + 1, 1],
                                   xs, ys, offsets, boxes, certified, grid, cell_start,
                                   cell_items)
-        if verdict == BLOCKED:
-            return PATH_LEG_BLOCKED, i, moving
+        if verdict == BLOCKED:  # after an unsure leg GEOS must say which leg enters first
+            return (PATH_UNSURE if unsure else PATH_LEG_BLOCKED), (-1 if unsure else i), moving
         if verdict == UNSURE:
             unsure = True
     return (PATH_UNSURE if unsure else PATH_OK), -1, moving

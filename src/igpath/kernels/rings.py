@@ -173,6 +173,27 @@ def _inside_open(vx, vy, ax, ay, bx, by):  # pragma: no cover - compiled
     return min(ay, by) < vy < max(ay, by)
 
 
+#: A point this close to a line (relative to the largest coordinate) is "on it" as far as
+#: GEOS's relate can tell: GEOS computes the intersection points in floating point (rounded
+#: to ~1e-16 of the coordinates), so a vertex 1e-11 past a leg's line at 4e6 can be a touch
+#: to GEOS while the exact sign says the leg cuts a sliver of the interior. There the kernel
+#: says UNSURE and GEOS decides, so the verdicts stay GEOS's (found by the review).
+_THIN = 1e-13
+
+
+@leaf_kernel
+def _side(px, py, qx, qy, rx, ry):  # pragma: no cover - compiled
+    """:func:`orient_sign` of r against the line p–q, UNSURE where r is within GEOS's rounding."""
+    s = orient_sign(px, py, qx, qy, rx, ry)
+    if s == 0 or s == UNSURE:
+        return s
+    det = (qx - px) * (ry - py) - (qy - py) * (rx - px)
+    scale = max(abs(px), abs(py), abs(qx), abs(qy), abs(rx), abs(ry))
+    if abs(det) <= _THIN * scale * math.hypot(qx - px, qy - py):
+        return UNSURE
+    return s
+
+
 @leaf_kernel
 def _enters_at(j, lo, hi, xs, ys, ax, ay, bx, by):  # pragma: no cover - compiled
     """Whether a–b, leaving vertex j (a, or a vertex on it) toward b, enters the interior.
@@ -184,8 +205,8 @@ def _enters_at(j, lo, hi, xs, ys, ax, ay, bx, by):  # pragma: no cover - compile
     u = j - 1 if j > lo else hi - 1
     w = j + 1 if j + 1 < hi else lo
     vx, vy = xs[j], ys[j]
-    lw = orient_sign(vx, vy, xs[w], ys[w], bx, by)
-    lu = orient_sign(xs[u], ys[u], vx, vy, bx, by)
+    lw = _side(vx, vy, xs[w], ys[w], bx, by)
+    lu = _side(xs[u], ys[u], vx, vy, bx, by)
     turn = orient_sign(xs[u], ys[u], vx, vy, xs[w], ys[w])
     if lw == UNSURE or lu == UNSURE or turn == UNSURE:
         return UNSURE
@@ -211,7 +232,7 @@ def _point_inside(ax, ay, xs, ys, ring_off, r0, r1):  # pragma: no cover - compi
             py, qy = ys[k], ys[k1]
             if (py > ay) == (qy > ay):
                 continue
-            s = orient_sign(xs[k], py, xs[k1], qy, ax, ay)
+            s = _side(xs[k], py, xs[k1], qy, ax, ay)
             if s == UNSURE or s == 0:
                 return UNSURE
             if (qy > py) == (s == 1):  # the edge crosses the ray from a to +x
@@ -233,14 +254,14 @@ def _edge_say(k, lo, hi, xs, ys, ax, ay, bx, by):  # pragma: no cover - compiled
     if (max(px, qx) < min(ax, bx) or min(px, qx) > max(ax, bx) or max(py, qy) < min(ay, by)
             or min(py, qy) > max(ay, by)):
         return FREE  # the closed boxes are apart: no contact
-    sa = orient_sign(px, py, qx, qy, ax, ay)
-    sb = orient_sign(px, py, qx, qy, bx, by)
+    sa = _side(px, py, qx, qy, ax, ay)
+    sb = _side(px, py, qx, qy, bx, by)
     if sa == UNSURE or sb == UNSURE:
         return UNSURE
     if sa == sb and sa != 0:
         return FREE
-    sp = orient_sign(ax, ay, bx, by, px, py)
-    sq = orient_sign(ax, ay, bx, by, qx, qy)
+    sp = _side(ax, ay, bx, by, px, py)
+    sq = _side(ax, ay, bx, by, qx, qy)
     if sp == UNSURE or sq == UNSURE:
         return UNSURE
     if sp == sq and sp != 0:
@@ -275,7 +296,7 @@ def _point_state(ax, ay, xs, ys, ring_off, r0, r1):  # pragma: no cover - compil
             px, py, qx, qy = xs[k], ys[k], xs[k1], ys[k1]
             if not (min(px, qx) <= ax <= max(px, qx) and min(py, qy) <= ay <= max(py, qy)):
                 continue
-            sa = orient_sign(px, py, qx, qy, ax, ay)
+            sa = _side(px, py, qx, qy, ax, ay)
             if sa == UNSURE:
                 return UNSURE
             if sa == 0:
@@ -398,8 +419,8 @@ def ring_path_verdict(path, start, goal, xs, ys, ring_off, poly_ring, boxes, cer
         verdict = ring_segment_verdict(path[i, 0], path[i, 1], path[i + 1, 0], path[i + 1, 1],
                                        xs, ys, ring_off, poly_ring, boxes, certified, grid,
                                        cell_start, cell_items)
-        if verdict == BLOCKED:
-            return _LEG_BLOCKED, i, moving
+        if verdict == BLOCKED:  # after an unsure leg GEOS must say which leg enters first
+            return (_UNSURE if unsure else _LEG_BLOCKED), (-1 if unsure else i), moving
         if verdict == UNSURE:
             unsure = True
     return (_UNSURE if unsure else _OK), -1, moving

@@ -332,8 +332,9 @@ def _grid_clearance(path: np.ndarray, reference: ObstacleSet, shares: bool | Non
                                            rings.cell_start, rings.cell_items, rings.scale)
     found = nk.geos_distance_among(path, rings.gxs, rings.gys, rings.ring_off, rings.poly_ring,
                                    rings.boxes, near, reach, legs)  # GEOS's ops, compiled
-    if found >= 0.0:
+    if 0.0 <= found < math.inf or len(reference) == 0:
         return float(found)
+    # -1 (GEOS must measure) or inf among obstacles (no candidate measured: never trust it)
     line = shapely.linestrings(path)
     if len(near) == 1:
         return float(line.distance(reference.geoms[int(near[0])]))

@@ -1,8 +1,8 @@
-"""Review of the general-polygon leg test and clearance (kernels/rings.py, kernels/nearest.py).
+"""An adversarial review of the general-polygon leg test and clearance (kernels/rings.py, kernels/nearest.py).
 
 Hand-made near-degenerate polygons (slivers, spikes, collinear runs, a hole touching the
 shell, sub-millimetre features at 1e6, reflex corners grazed) against GEOS itself, and the
-reproducers of the bugs this review found (``xfail(strict=True)``: they pass once fixed).
+reproducers of the bugs this review found, fixed since (each marked where it stands).
 """
 
 from __future__ import annotations
@@ -96,7 +96,7 @@ def test_every_leg_between_probe_points_is_geos(name):
 @pytest.mark.parametrize("name", sorted(_SHAPES))
 def test_the_clearance_of_free_paths_is_geos(name):
     # Free polylines through the probe points that are not collinear with any edge (see the
-    # xfail below for those): the packed set's clearance is GEOS's, to the bit.
+    # tests below for those): the packed set's clearance is GEOS's, to the bit.
     obs = _set(_SHAPES[name])
     obs.ring_pack()
     pts = _probe_points(obs.geoms, 1)
@@ -143,7 +143,7 @@ _COLLINEAR = [
 ]
 
 
-@pytest.mark.xfail(strict=True, reason="review: a leg collinear with a far edge measures inf")
+# Fixed (the review found it): a leg collinear with a far edge measures inf.
 @pytest.mark.parametrize("polys, path, want", _COLLINEAR)
 def test_the_clearance_of_a_leg_collinear_with_an_edge(polys, path, want):
     obs = _set(polys)
@@ -153,7 +153,7 @@ def test_the_clearance_of_a_leg_collinear_with_an_edge(polys, path, want):
     assert validation._clearance(path, obs) == _geos_clearance(path, obs.geoms)
 
 
-@pytest.mark.xfail(strict=True, reason="review: the checker passes a too-close path (inf)")
+# Fixed (the review found it): the checker passes a too-close path (inf).
 def test_the_checker_keeps_the_clearance_promise_next_to_a_collinear_edge():
     # B is 0.1 from the leg, 0.5 was promised: GEOS's route fails the path; once the rings
     # are packed the checker measures inf (the L's collinear edge) and passes it.
@@ -167,7 +167,7 @@ def test_the_checker_keeps_the_clearance_promise_next_to_a_collinear_edge():
     assert (after.ok, after.min_clearance) == (before.ok, before.min_clearance)
 
 
-@pytest.mark.xfail(strict=True, reason="review: the same through Environment.plan")
+# Fixed (the review found it): the same through Environment.plan.
 def test_a_polygon_model_plan_along_a_walls_line_reports_its_clearance():
     # The third query onwards (the rings packed) said min_clearance=inf; GEOS says 3.
     env = igpath.Environment([_L, [(20, 20), (22, 20), (22, 22)]], clearance=0.0)
@@ -176,7 +176,7 @@ def test_a_polygon_model_plan_along_a_walls_line_reports_its_clearance():
     assert got == [3.0] * 4
 
 
-@pytest.mark.xfail(strict=True, reason="review: convex sets above 2000 take the same grid")
+# Fixed (the review found it): convex sets above 2000 take the same grid.
 def test_many_convex_obstacles_and_a_collinear_leg(monkeypatch):
     # (validation._KERNEL_DISTANCE_UP_TO lowered as tests/kernels/test_nearest.py does: a
     # hull-model map of more than 2000 covers measures through the same grid.)
@@ -210,8 +210,7 @@ _TINY_AT_4E6 = [
 ]
 
 
-@pytest.mark.xfail(strict=True, reason="review: certified BLOCKED where GEOS's relate says "
-                                       "the leg only touches the boundary")
+# Fixed: the kernel now says UNSURE within GEOS's rounding of a line (rings._THIN).
 @pytest.mark.parametrize("wkts, a, b", _TINY_AT_4E6)
 def test_a_leg_past_a_vertex_of_a_millimetre_polygon_far_from_the_origin(wkts, a, b):
     # Millimetre to decimetre features at 1e6..4e6 (a random search found these): the leg
@@ -230,7 +229,7 @@ def test_a_leg_past_a_vertex_of_a_millimetre_polygon_far_from_the_origin(wkts, a
     assert obs.blocked_segments(a, b).tolist() == want.tolist()
 
 
-@pytest.mark.xfail(strict=True, reason="review: an UNSURE leg before a BLOCKED one is skipped")
+# Fixed (the review found it): an UNSURE leg before a BLOCKED one is skipped.
 def test_the_first_leg_that_enters_is_the_one_named():
     # Leg 0 starts on the 1e-12 bump's edge and crosses the interior: the ring kernel is
     # UNSURE of it, certain of leg 1, and ring_path_verdict returns leg 1 at once (as
