@@ -1,4 +1,5 @@
-"""An adversarial review of the general-polygon leg test and clearance (kernels/rings.py, kernels/nearest.py).
+"""An adversarial review of the general-polygon leg test and clearance (kernels/rings.py,
+kernels/nearest.py).
 
 Hand-made near-degenerate polygons (slivers, spikes, collinear runs, a hole touching the
 shell, sub-millimetre features at 1e6, reflex corners grazed) against GEOS itself, and the
