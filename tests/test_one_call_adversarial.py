@@ -17,37 +17,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import igpath
-from igpath import InvalidInputError
 from igpath.generate import random_convex_polygon
 
-
-def _outcome(env, s, g, method):
-    try:
-        res = env.plan(s, g, method)
-    except InvalidInputError as exc:
-        return str(exc)
-    stats = {k: v for k, v in res.stats.items() if k != "seconds"}
-    return (res.status, res.path.tolist(), res.length, res.min_clearance, res.method,
-            res.message, sorted(res.stats), stats, res.cost, res.optimal_length)
-
-
-def _by_steps(env, s, g, method):
-    with mock.patch("igpath.environment.plan_once", lambda *args: None):
-        return _outcome(env, s, g, method)
-
-
-class _Counted:
-    """plan_once, counting the queries it answered (so a test knows the route ran)."""
-
-    def __init__(self):
-        from igpath import one_call
-
-        self.real, self.answered = one_call.plan_once, 0
-
-    def __call__(self, *args):
-        out = self.real(*args)
-        self.answered += out is not None
-        return out
+# One outcome, field by field; the steps' outcome; plan_once counted: as the unit tests.
+from test_one_call import _by_steps, _Counted, _outcome  # noqa: E402
 
 
 def _map(seed, offset, count=8, spread=30.0):
