@@ -12,8 +12,8 @@ obstacles that can be nearest within that bound; GEOS then measures only those, 
 clearance reported is exactly the one GEOS gives.
 
 numba's cache keys on this file only: touch it after changing ``segments.py`` or
-``detours.py`` (and touch ``nearest.py``, which imports kernels from here, after changing
-this one).
+``detours.py`` (and touch ``nearest.py``, ``rings.py`` and ``onecall.py``, which import kernels
+from here, after changing this one).
 """
 
 from __future__ import annotations
@@ -345,6 +345,27 @@ PATH_UNSURE = 5
 
 
 @leaf_kernel
+def path_ends(path, start, goal):  # pragma: no cover - compiled
+    """Return ``(code, moving)``: the waypoints' and ends' checks of a path verdict.
+
+    ``PATH_NOT_FINITE``, ``PATH_BAD_START``, ``PATH_BAD_GOAL`` in that order, else
+    ``PATH_OK``; ``moving``: whether the path leaves its first point.
+    """
+    n = len(path)
+    moving = False
+    for i in range(n):
+        if not (math.isfinite(path[i, 0]) and math.isfinite(path[i, 1])):
+            return PATH_NOT_FINITE, False
+        if path[i, 0] != path[0, 0] or path[i, 1] != path[0, 1]:
+            moving = True
+    if path[0, 0] != start[0] or path[0, 1] != start[1]:
+        return PATH_BAD_START, moving
+    if path[n - 1, 0] != goal[0] or path[n - 1, 1] != goal[1]:
+        return PATH_BAD_GOAL, moving
+    return PATH_OK, moving
+
+
+@leaf_kernel
 def path_verdict(path, start, goal, xs, ys, offsets, boxes, certified, grid, cell_start,
                  cell_items):  # pragma: no cover - compiled
     """Check a polyline's waypoints, its ends and every leg against the packed polygons.
@@ -354,19 +375,11 @@ def path_verdict(path, start, goal, xs, ys, offsets, boxes, certified, grid, cel
     whether the path leaves its first point. ``PATH_UNSURE`` when no leg is certainly
     blocked but one is too close to call.
     """
-    n = len(path)
-    moving = False
-    for i in range(n):
-        if not (math.isfinite(path[i, 0]) and math.isfinite(path[i, 1])):
-            return PATH_NOT_FINITE, -1, False
-        if path[i, 0] != path[0, 0] or path[i, 1] != path[0, 1]:
-            moving = True
-    if path[0, 0] != start[0] or path[0, 1] != start[1]:
-        return PATH_BAD_START, -1, moving
-    if path[n - 1, 0] != goal[0] or path[n - 1, 1] != goal[1]:
-        return PATH_BAD_GOAL, -1, moving
+    code, moving = path_ends(path, start, goal)
+    if code != PATH_OK:
+        return code, -1, moving
     unsure = False
-    for i in range(n - 1):
+    for i in range(len(path) - 1):
         verdict = segment_verdict(path[i, 0], path[i, 1], path[i + 1, 0], path[i + 1, 1],
                                   xs, ys, offsets, boxes, certified, grid, cell_start,
                                   cell_items)

@@ -23,7 +23,8 @@ sign, so a verdict is exact; where a sign is undecided the answer is ``UNSURE`` 
 caller asks GEOS (``relate_pattern(segment, polygon, "T********")``, what the answers equal:
 the tests in ``tests/kernels/test_rings.py`` compare them).
 
-numba's cache keys on this file only: touch it after changing ``segments.py``.
+numba's cache keys on this file only: touch it after changing ``segments.py`` or
+``pathcheck.py`` (its path_ends).
 """
 
 from __future__ import annotations
@@ -35,6 +36,7 @@ import numpy as np
 import shapely
 
 from .compile import kernel, leaf_kernel
+from .pathcheck import PATH_LEG_BLOCKED, PATH_OK, PATH_UNSURE, path_ends
 from .segments import (
     BLOCKED,
     FREE,
@@ -392,10 +394,6 @@ def ring_blocked_states(a, b, xs, ys, ring_off, poly_ring, boxes, certified, gri
     return out
 
 
-# ring_path_verdict's codes: the ones of igpath.kernels.pathcheck.path_verdict.
-_OK, _NOT_FINITE, _BAD_START, _BAD_GOAL, _LEG_BLOCKED, _UNSURE = 0, 1, 2, 3, 4, 5
-
-
 @leaf_kernel
 def ring_path_verdict(path, start, goal, xs, ys, ring_off, poly_ring, boxes, certified, grid,
                       cell_start, cell_items):  # pragma: no cover - compiled
@@ -403,24 +401,16 @@ def ring_path_verdict(path, start, goal, xs, ys, ring_off, poly_ring, boxes, cer
 
     Returns ``(code, leg, moving)`` with the same codes, in the same order of checks.
     """
-    n = len(path)
-    moving = False
-    for i in range(n):
-        if not (math.isfinite(path[i, 0]) and math.isfinite(path[i, 1])):
-            return _NOT_FINITE, -1, False
-        if path[i, 0] != path[0, 0] or path[i, 1] != path[0, 1]:
-            moving = True
-    if path[0, 0] != start[0] or path[0, 1] != start[1]:
-        return _BAD_START, -1, moving
-    if path[n - 1, 0] != goal[0] or path[n - 1, 1] != goal[1]:
-        return _BAD_GOAL, -1, moving
+    code, moving = path_ends(path, start, goal)
+    if code != PATH_OK:
+        return code, -1, moving
     unsure = False
-    for i in range(n - 1):
+    for i in range(len(path) - 1):
         verdict = ring_segment_verdict(path[i, 0], path[i, 1], path[i + 1, 0], path[i + 1, 1],
                                        xs, ys, ring_off, poly_ring, boxes, certified, grid,
                                        cell_start, cell_items)
         if verdict == BLOCKED:  # after an unsure leg GEOS must say which leg enters first
-            return (_UNSURE if unsure else _LEG_BLOCKED), (-1 if unsure else i), moving
+            return (PATH_UNSURE if unsure else PATH_LEG_BLOCKED), (-1 if unsure else i), moving
         if verdict == UNSURE:
             unsure = True
-    return (_UNSURE if unsure else _OK), -1, moving
+    return (PATH_UNSURE if unsure else PATH_OK), -1, moving
