@@ -13,6 +13,24 @@ from igpath.generate import random_convex_polygon
 from test_endpoints import _endpoint_or_error  # one end point's outcome, as the pair's
 
 
+def _points(rng, polys, where, k):
+    # k points: a vertex or a point on an edge half the time (where says), else uniform.
+    verts = np.concatenate([np.asarray(p) for p in polys])
+    out = []
+    for _ in range(k):
+        if where == "vertex" and rng.random() < 0.5:
+            p = verts[rng.integers(len(verts))].copy()
+        elif where == "edge" and rng.random() < 0.5:
+            i = rng.integers(len(verts) - 1)
+            p = verts[i] + rng.random() * (verts[i + 1] - verts[i])
+        elif where == "outside":
+            p = rng.uniform(-40, 70, 2)
+        else:
+            p = rng.uniform(-6, 36, 2)
+        out.append(p)
+    return out
+
+
 def _pair_or_error(ws, start, goal, model):
     from igpath.endpoint_pair import resolve_endpoints
 
@@ -39,22 +57,10 @@ def test_the_pair_checked_in_one_call_is_the_two_looked_up(seed, clearance, wher
     bounds = None if where == "outside" and rng.random() < 0.5 else (-5, -5, 35, 35)
     env = igpath.Environment(polys, clearance=clearance, bounds=bounds)
     ws = env.workspace
-    verts = np.concatenate([np.asarray(p) for p in polys])
     wrap = {"array": np.asarray, "tuple": lambda p: tuple(p.tolist()),
             "list": lambda p: p.tolist()}[kind]
     for _ in range(6):
-        pair = []
-        for _ in range(2):
-            if where == "vertex" and rng.random() < 0.5:
-                p = verts[rng.integers(len(verts))].copy()
-            elif where == "edge" and rng.random() < 0.5:
-                i = rng.integers(len(verts) - 1)
-                p = verts[i] + rng.random() * (verts[i + 1] - verts[i])
-            elif where == "outside":
-                p = rng.uniform(-40, 70, 2)
-            else:
-                p = rng.uniform(-6, 36, 2)
-            pair.append(wrap(p))
+        pair = [wrap(p) for p in _points(rng, polys, where, 2)]
         with kernels.use(False):
             want = _pair_or_error(ws, *pair, model)
             singles = [_endpoint_or_error(ws, pair[0], "start", model)]

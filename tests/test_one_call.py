@@ -14,6 +14,7 @@ from igpath.generate import random_convex_polygon
 from igpath.kernels import onecall, vgsearch
 from igpath.one_call import OneCall
 from igpath.planning.visgraph import VisibilityGraphPlanner
+from test_endpoint_pair import _points  # end points on vertices, edges or anywhere
 
 
 def _outcome(env, s, g, method="visgraph"):
@@ -43,23 +44,6 @@ class _Counted:
         out = self.real(*args)
         self.answered += out is not None
         return out
-
-
-def _points(rng, polys, where, k):
-    verts = np.concatenate([np.asarray(p) for p in polys])
-    out = []
-    for _ in range(k):
-        if where == "vertex" and rng.random() < 0.5:
-            p = verts[rng.integers(len(verts))].copy()
-        elif where == "edge" and rng.random() < 0.5:
-            i = rng.integers(len(verts) - 1)
-            p = verts[i] + rng.random() * (verts[i + 1] - verts[i])
-        elif where == "outside":
-            p = rng.uniform(-40, 70, 2)
-        else:
-            p = rng.uniform(-6, 36, 2)
-        out.append(p)
-    return out
 
 
 @settings(max_examples=25, deadline=None)
