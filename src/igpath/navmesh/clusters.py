@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 import shapely
 
-from .mesh import _components
+from .derive import components
 
 __all__ = ["union_by_cluster", "buffer_by_cluster", "boundary_distance", "keeps_clear",
            "grows_no_more", "own_pairs"]
@@ -50,7 +50,7 @@ def union_by_cluster(geoms: np.ndarray | list) -> shapely.Geometry:
     tree = shapely.STRtree(polys)
     left, right = tree.query(polys, predicate="intersects")
     pair = left < right
-    label = _components(len(polys), left[pair], right[pair])
+    label = components(len(polys), left[pair], right[pair])
     order = np.argsort(label, kind="stable")
     sorted_label = label[order]
     starts = np.flatnonzero(np.r_[True, sorted_label[1:] != sorted_label[:-1]])

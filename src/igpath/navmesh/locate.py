@@ -12,6 +12,7 @@ import math
 
 import numpy as np
 
+from .derive import seed_cells
 from .mesh import NavMesh
 
 __all__ = ["PointLocator"]
@@ -34,24 +35,11 @@ class PointLocator:
     def __init__(self, mesh: NavMesh) -> None:
         self.mesh = mesh
         xmin, ymin, xmax, ymax = mesh.box
-        inside = np.arange(len(mesh.triangles))  # walks cross obstacles too
-        tri = mesh.triangles[inside]
-        centroid = mesh.vertices[tri].mean(axis=1)
-        ok = ((centroid[:, 0] >= xmin) & (centroid[:, 0] <= xmax)
-              & (centroid[:, 1] >= ymin) & (centroid[:, 1] <= ymax))
-        inside, centroid = inside[ok], centroid[ok]
-        side = max(1, int(math.sqrt(max(len(inside), 1) / 2)))
+        # Walks cross obstacles too: every triangle may seed a cell.
+        side, self._seeds = seed_cells(mesh.vertices, mesh.triangles, mesh.box)
         self._side = side
         self._lo = np.array([xmin, ymin])
         self._cell = np.array([(xmax - xmin) / side, (ymax - ymin) / side])
-        seeds = np.full(side * side, -1, dtype=np.int64)
-        cx, cy = self._cell_of(centroid)
-        seeds[cy * side + cx] = inside
-        if (seeds < 0).any():  # empty cells (large triangles): borrow a filled cell's seed
-            filled = np.flatnonzero(seeds >= 0)
-            empty = np.flatnonzero(seeds < 0)
-            seeds[empty] = seeds[filled[np.searchsorted(filled, empty).clip(0, len(filled) - 1)]]
-        self._seeds = seeds
         self._xy = mesh.vertices
         self._tri = mesh.triangles
         self._nb = mesh.neighbours

@@ -24,6 +24,9 @@ import numpy as np
 import shapely
 
 from ..errors import PlanningFailure
+from .derive import derive_mesh
+from .distinct import distinct_points, first_ids
+from .jit import kernel as _kernel
 
 __all__ = ["NavMesh", "build_navmesh", "cdt", "constraints", "obstacle_rings", "free_box"]
 
@@ -135,71 +138,36 @@ def obstacle_rings(geoms: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         return np.empty((0, 2)), np.empty(0, dtype=np.intp)
     rings = shapely.get_rings(geoms)
     coords, ring = shapely.get_coordinates(rings, return_index=True)
-    # Drop each ring's closing point and any point equal to the one before it (same ring).
-    last = np.r_[ring[1:] != ring[:-1], True]
-    same = np.r_[False, (ring[1:] == ring[:-1]) & np.all(coords[1:] == coords[:-1], axis=1)]
-    keep = ~last & ~same
+    keep = np.empty(len(ring), dtype=np.bool_)
+    _kept_points(coords, ring, keep)
     return coords[keep], ring[keep]
 
 
-def _unique_points(coords: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Return the distinct points (exact equality) and each input's index among them."""
-    if len(coords) == 0:
-        return coords, np.empty(0, dtype=np.intp)
-    order = np.lexsort((coords[:, 1], coords[:, 0]))
-    s = coords[order]
-    new = np.r_[True, np.any(s[1:] != s[:-1], axis=1)]
-    ids = np.cumsum(new) - 1
-    inverse = np.empty(len(coords), dtype=np.intp)
-    inverse[order] = ids
-    return s[new], inverse
-
-
-def _ring_edges(ring: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Return (from, to) point positions of every ring edge (each ring closed)."""
+@_kernel
+def _kept_points(coords: np.ndarray, ring: np.ndarray, keep: np.ndarray) -> None:
+    # Drop each ring's closing point and any point equal to the one before it (same ring).
     n = len(ring)
-    nxt = np.arange(1, n + 1)
-    first = np.r_[True, ring[1:] != ring[:-1]]
-    starts = np.flatnonzero(first)
-    ends = np.r_[starts[1:], n] - 1
-    nxt[ends] = starts
-    return np.arange(n), nxt
+    for i in range(n):
+        last = i == n - 1 or ring[i + 1] != ring[i]
+        same = (i > 0 and ring[i - 1] == ring[i] and coords[i, 0] == coords[i - 1, 0]
+                and coords[i, 1] == coords[i - 1, 1])
+        keep[i] = not last and not same
 
 
-def _components(n: int, u: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """Return a component label per node of the graph with edges u–v (vectorised hooking)."""
-    label = np.arange(n)
-    if len(u) == 0:
-        return label
-    while True:
-        lu, lv = label[u], label[v]
-        if np.array_equal(lu, lv):
-            return label
-        low = np.minimum(lu, lv)
-        np.minimum.at(label, lu, low)
-        np.minimum.at(label, lv, low)
-        while True:  # pointer jumping until every node points at a root
-            jumped = label[label]
-            if np.array_equal(jumped, label):
-                break
-            label = jumped
-
-
-def _corner_angles(xy: np.ndarray, tri: np.ndarray, free: np.ndarray) -> np.ndarray:
-    """Return the free-space angle at every vertex (the sum over its free triangles)."""
-    t = tri[free]
-    angles = []
-    for i in range(3):
-        o = xy[t[:, i]]
-        a = xy[t[:, (i + 1) % 3]] - o
-        b = xy[t[:, (i + 2) % 3]] - o
-        crs = np.abs(a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0])
-        dot = a[:, 0] * b[:, 0] + a[:, 1] * b[:, 1]
-        angles.append(np.arctan2(crs, dot))
-    # One bincount adds in the same order as np.add.at per corner did (the same sums), ~2x
-    # faster at 1.3 M triangles.
-    return np.bincount(t.T.ravel(), weights=np.concatenate(angles), minlength=len(xy))
-
+@_kernel
+def _ring_edges(ring: np.ndarray, index: np.ndarray, u: np.ndarray, v: np.ndarray) -> int:
+    # Each point to the next of its ring (the last back to the first), as distinct-point
+    # ids, lower first; edges that collapse to a point are left out.
+    count, first = 0, 0
+    for i in range(len(ring)):
+        if i > 0 and ring[i] != ring[i - 1]:
+            first = i
+        nxt = i + 1 if i + 1 < len(ring) and ring[i + 1] == ring[i] else first
+        a, b = index[i], index[nxt]
+        if a != b:
+            u[count], v[count] = min(a, b), max(a, b)
+            count += 1
+    return count
 
 def _fans(vertex: int, tris: np.ndarray, tri: np.ndarray, adjacent: np.ndarray
           ) -> list[list[int]]:
@@ -239,9 +207,10 @@ def constraints(geoms: np.ndarray, box: tuple[float, float, float, float]
     Returns
     -------
     points : numpy.ndarray
-        Shape (N, 2), distinct.
+        Shape (N, 2), distinct, in order of first occurrence: the box's corners, then the
+        rings' points.
     edges : numpy.ndarray
-        Distinct constraint edges ``(u, v)`` with ``u < v``, sorted, shape (E, 2).
+        Distinct constraint edges ``(u, v)`` with ``u < v``, in ring order, shape (E, 2).
     """
     xmin, ymin, xmax, ymax = box
     coords, ring = obstacle_rings(geoms)
@@ -249,15 +218,12 @@ def constraints(geoms: np.ndarray, box: tuple[float, float, float, float]
     # The box is ring 0, ahead of the obstacles' rings: the points are in ring order as they
     # come, no sort needed.
     all_xy = np.concatenate([corners, coords])
-    ring = np.r_[np.zeros(4, dtype=np.intp), ring + 1]
-    points, index = _unique_points(all_xy)
-    frm, to = _ring_edges(ring)
-    u, v = index[frm], index[to]
-    keep = u != v
-    u, v = np.minimum(u[keep], v[keep]), np.maximum(u[keep], v[keep])
-    # Distinct edges, sorted by (u, v): one int64 key each (np.unique on rows is ~10x slower).
-    key = np.unique(u.astype(np.int64) * len(points) + v)
-    return points, np.column_stack([key // len(points), key % len(points)])
+    ring = np.concatenate([np.zeros(4, dtype=np.int64), ring + 1])
+    points, index = distinct_points(all_xy)
+    u, v = np.empty_like(ring), np.empty_like(ring)
+    count = _ring_edges(ring, index, u, v)
+    u, v = u[:count], v[:count]
+    return points, np.column_stack([u, v])[first_ids(u, v)[1]]
 
 
 def cdt(points: np.ndarray, edges: np.ndarray) -> tuple[object, np.ndarray, np.ndarray,
@@ -327,56 +293,15 @@ def build_navmesh(geoms: np.ndarray, box: tuple[float, float, float, float]) -> 
         xy, tri, nb, free = _triangulate(points, edges)
     except RuntimeError as exc:  # crossing rings the CDT could not split
         raise PlanningFailure(f"the navigation mesh could not be triangulated: {exc}") from None
-    adjacent = np.where(nb >= 0, nb, 0)
-    adjacent = np.where((nb >= 0) & free[adjacent] & free[:, None], nb, -1)
-    adjacent_edge = np.full_like(adjacent, -1)
-    rows, ks = np.nonzero(adjacent >= 0)
-    target = adjacent[rows, ks]
-    start_vertex = tri[rows, ks]  # the neighbour runs the edge the other way: ends here
-    for j in range(3):
-        hit = tri[target, (j + 1) % 3] == start_vertex
-        adjacent_edge[rows[hit], ks[hit]] = j
-    # Vertex -> triangle incidence (CSR over the flattened corner slots).
-    slots = tri.ravel()
-    # A stable sort by vertex, as a plain sort of unique keys: ~2x faster at 100,000 obstacles.
-    order = np.argsort(slots * len(slots) + np.arange(len(slots)))
-    start = np.searchsorted(slots[order], np.arange(len(xy) + 1))
-    corner = _corner_angles(xy, tri, free) > math.pi * (1 - _FLAT_SLACK)
-    # Pinch vertices: more fans of free triangles than one (fans = triangles - inner edges).
-    fslots = tri[free].ravel()
-    n_tris = np.bincount(fslots, minlength=len(xy))
-    inner = (adjacent >= 0) & (np.arange(len(tri))[:, None] < adjacent)
-    er, ek = np.nonzero(inner)
-    n_edges = np.bincount(np.r_[tri[er, ek], tri[er, (ek + 1) % 3]], minlength=len(xy))
+    d = derive_mesh(xy, tri, nb, free, math.pi * (1 - _FLAT_SLACK))
+    adjacent, start, order, corner = d["adjacent"], d["start"], d["order"], d["corner"]
     fans: dict[int, list[list[int]]] = {}
-    for vtx in np.flatnonzero((n_tris - n_edges) >= 2).tolist():
+    for vtx in np.flatnonzero(d["fans"] >= 2).tolist():  # a pinch: free space meets itself
         around = order[start[vtx]:start[vtx + 1]] // 3
         fans[vtx] = _fans(vtx, around[free[around]], tri, adjacent)
         corner[vtx] = True
-    wedge = _wedges(len(xy), tri, free, adjacent)
+    wedge = d["wedge"]
     wedge[list(fans)] = -1
-    ft = tri[free]
-    label = _components(len(xy), np.r_[ft[:, 0], ft[:, 1]], np.r_[ft[:, 1], ft[:, 2]])
-    component = np.full(len(tri), -1, dtype=np.int64)
-    component[free] = label[ft[:, 0]]
-    return NavMesh(xy, tri, nb, adjacent, adjacent_edge, free, corner, component, fans,
-                   (float(xmin), float(ymin), float(xmax), float(ymax)), wedge,
+    return NavMesh(xy, tri, nb, adjacent, d["adjacent_edge"], free, corner, d["component"],
+                   fans, (float(xmin), float(ymin), float(xmax), float(ymax)), wedge,
                    (start, order))
-
-
-def _wedges(n: int, tri: np.ndarray, free: np.ndarray, adjacent: np.ndarray) -> np.ndarray:
-    """Return each vertex's boundary neighbours (clockwise, counter-clockwise) of free space.
-
-    In a free triangle, edge ``i`` leaves vertex ``tri[i]`` with free space on its left: when
-    it is a boundary edge, its far end is the clockwise boundary neighbour of ``tri[i]``.
-    Edge ``i - 1`` arrives at ``tri[i]`` with free space on its left too: when it is a
-    boundary edge, its near end is the counter-clockwise neighbour.
-    """
-    wedge = np.full((n, 2), -1, dtype=np.int64)
-    rows = np.flatnonzero(free)
-    for i in range(3):
-        out = adjacent[rows, i] < 0
-        wedge[tri[rows[out], i], 0] = tri[rows[out], (i + 1) % 3]
-        back = adjacent[rows, (i + 2) % 3] < 0
-        wedge[tri[rows[back], i], 1] = tri[rows[back], (i + 2) % 3]
-    return wedge

@@ -12,6 +12,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .jit import kernel as _kernel
+
 __all__ = ["morton_order"]
 
 #: Bits per axis of the curve's grid (2^16 cells a side: far finer than a triangle at any
@@ -19,12 +21,23 @@ __all__ = ["morton_order"]
 _BITS = 16
 
 
-def _spread(v: np.ndarray) -> np.ndarray:
-    """Insert a zero bit after each of the low 16 bits of ``v`` (uint32)."""
+@_kernel
+def _spread(v: int) -> int:
+    """Insert a zero bit after each of the low 16 bits of ``v``."""
     v = (v | (v << 8)) & 0x00FF00FF
     v = (v | (v << 4)) & 0x0F0F0F0F
     v = (v | (v << 2)) & 0x33333333
     return (v | (v << 1)) & 0x55555555
+
+
+@_kernel
+def _keys(points: np.ndarray, lo: np.ndarray, factor: np.ndarray, top: int,
+          keys: np.ndarray) -> None:
+    for i in range(len(points)):
+        # The cell along each axis, clipped to the grid and truncated as an unsigned cast.
+        cx = int(min(max((points[i, 0] - lo[0]) * factor[0], 0.0), float(top)))
+        cy = int(min(max((points[i, 1] - lo[1]) * factor[1], 0.0), float(top)))
+        keys[i] = _spread(cx) | (_spread(cy) << 1)
 
 
 def morton_order(points: np.ndarray) -> np.ndarray:
@@ -41,7 +54,7 @@ def morton_order(points: np.ndarray) -> np.ndarray:
         A permutation of ``range(N)`` (the same for the same points: NumPy's default sort
         is deterministic).
     """
-    points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    points = np.ascontiguousarray(points, dtype=np.float64).reshape(-1, 2)
     if len(points) == 0:
         return np.empty(0, dtype=np.intp)
     lo = points.min(axis=0)
@@ -50,5 +63,6 @@ def morton_order(points: np.ndarray) -> np.ndarray:
     top = (1 << _BITS) - 1
     # 32-bit keys and NumPy's default (introsort) argsort: ~4x faster than 64-bit keys and a
     # stable sort at 1.3 M triangles, which matters at 100,000 obstacles (prepare bar 20 s).
-    cells = np.clip((points - lo) * (top / span), 0, top).astype(np.uint32)
-    return np.argsort(_spread(cells[:, 0]) | (_spread(cells[:, 1]) << 1))
+    keys = np.empty(len(points), dtype=np.uint32)
+    _keys(points, lo, top / span, top, keys)
+    return np.argsort(keys)

@@ -26,8 +26,8 @@ __all__ = ["free_by_parity"]
 
 
 @_kernel
-def _mark_fixed(tri: np.ndarray, nb: np.ndarray, eu: np.ndarray, ev: np.ndarray,
-                ptr: np.ndarray, other: np.ndarray, fixed: np.ndarray) -> int:
+def _mark_fixed(tri: np.ndarray, nb: np.ndarray, edges: np.ndarray, ptr: np.ndarray,
+                other: np.ndarray, fixed: np.ndarray) -> int:
     """Flag the triangle edges that are constraints; count the flagged sides with a neighbour.
 
     Each constraint edge inside the super-triangle has two such sides. ``ptr`` (zeros, one
@@ -35,13 +35,13 @@ def _mark_fixed(tri: np.ndarray, nb: np.ndarray, eu: np.ndarray, ev: np.ndarray,
     neighbours (a ring vertex has about two).
     """
     n_vertices = len(ptr) - 1
-    for i in range(len(eu)):
-        ptr[eu[i] + 1] += 1
-        ptr[ev[i] + 1] += 1
+    for i in range(len(edges)):
+        ptr[edges[i, 0] + 1] += 1
+        ptr[edges[i, 1] + 1] += 1
     for v in range(n_vertices):
         ptr[v + 1] += ptr[v]
-    for i in range(len(eu)):  # fill each vertex's slots from its end: ptr[v + 1] -> start
-        for a, b in ((eu[i], ev[i]), (ev[i], eu[i])):
+    for i in range(len(edges)):  # fill each vertex's slots from its end: ptr[v + 1] -> start
+        for a, b in ((edges[i, 0], edges[i, 1]), (edges[i, 1], edges[i, 0])):
             ptr[a + 1] -= 1
             other[ptr[a + 1]] = b
     for v in range(n_vertices):  # shift back: ptr[v] is v's start again
@@ -60,18 +60,22 @@ def _mark_fixed(tri: np.ndarray, nb: np.ndarray, eu: np.ndarray, ev: np.ndarray,
 
 
 @_kernel
-def _walk(nb: np.ndarray, fixed: np.ndarray, outside: np.ndarray, parity: np.ndarray,
-          queue: np.ndarray) -> bool:
-    """Fill ``parity`` (0/1 per triangle) from the outside ones.
+def _walk(tri: np.ndarray, nb: np.ndarray, fixed: np.ndarray, outside_vertices: int,
+          parity: np.ndarray, queue: np.ndarray) -> bool:
+    """Fill ``parity`` (0/1 per triangle) from the outside ones (touching an outside vertex).
 
-    False if two routes to a triangle disagree, or some triangle is never reached.
+    False if there is no outside triangle, if two routes to a triangle disagree, or if some
+    triangle is never reached.
     """
     parity[:] = -1
     tail = 0
-    for t in outside:
-        parity[t] = 0
-        queue[tail] = t
-        tail += 1
+    for t in range(len(tri)):
+        if min(tri[t, 0], tri[t, 1], tri[t, 2]) < outside_vertices:
+            parity[t] = 0
+            queue[tail] = t
+            tail += 1
+    if tail == 0:
+        return False
     head = 0
     while head < tail:
         t = queue[head]
@@ -115,21 +119,17 @@ def free_by_parity(tri: np.ndarray, nb: np.ndarray, n_vertices: int, edges: np.n
     """
     if not JIT or len(tri) == 0:
         return None
-    outside = np.flatnonzero((tri < outside_vertices).any(axis=1)).astype(np.int64)
-    if len(outside) == 0:
-        return None
     tri = np.ascontiguousarray(tri, dtype=np.int64)
     nb = np.ascontiguousarray(nb, dtype=np.int64)
     # The kernels allocate nothing (see jit.py): their scratch is made here.
     fixed = np.zeros(tri.shape, dtype=np.bool_)
-    found = _mark_fixed(tri, nb, np.ascontiguousarray(edges[:, 0], dtype=np.int64),
-                        np.ascontiguousarray(edges[:, 1], dtype=np.int64),
+    found = _mark_fixed(tri, nb, np.ascontiguousarray(edges, dtype=np.int64),
                         np.zeros(n_vertices + 1, dtype=np.int64),
                         np.empty(2 * len(edges), dtype=np.int64), fixed)
     # Every constraint edge lies inside the super-triangle: two triangles hold it.
     if found != 2 * len(edges):
         return None
     parity = np.empty(len(tri), dtype=np.int8)
-    if not _walk(nb, fixed, outside, parity, np.empty(len(tri), dtype=np.int64)):
+    if not _walk(tri, nb, fixed, outside_vertices, parity, np.empty(len(tri), dtype=np.int64)):
         return None
     return parity == 1

@@ -39,6 +39,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import PlanningError
+from .derive import renumbered
 from .kernel import (
     _EXHAUSTED,
     _FOUND_ROOT,
@@ -106,19 +107,9 @@ class SearchMesh:
             the mesh's order. Either way the kernel holds the free triangles only.
         """
         n = len(mesh.vertices)
-        free = np.flatnonzero(mesh.free)
-        v_perm = morton_order(mesh.vertices) if curve_order else np.arange(n)
-        # Old -> new ids, with a -1 after the last: mapping the mesh's -1 ("none") gives -1.
-        v_rank = np.full(n + 1, -1, dtype=np.int32)
-        v_rank[v_perm] = np.arange(n, dtype=np.int32)
-        corners = v_rank[mesh.triangles[free]]
-        if curve_order:  # a triangle goes where its first vertex on the curve is
-            order = np.argsort(corners.min(axis=1))
-            t_perm, corners = free[order], corners[order]
-        else:
-            t_perm = free
-        t_rank = np.full(len(mesh.triangles) + 1, -1, dtype=np.int32)
-        t_rank[t_perm] = np.arange(len(t_perm), dtype=np.int32)
+        v_rank, t_rank, xy, corners, adjacent, adjacent_edge, corner, wedge = renumbered(
+            mesh.vertices, mesh.triangles, mesh.free, mesh.adjacent, mesh.adjacent_edge,
+            mesh.corner, mesh.wedge, morton_order(mesh.vertices) if curve_order else None)
         pinch = np.full(n, -1, dtype=np.int64)
         fan_ptr, fan_tri_ptr, fan_tris = [0], [0], []
         for p, (vertex, fans) in enumerate(sorted(mesh.fans.items())):
@@ -130,12 +121,12 @@ class SearchMesh:
         # The per-triangle arrays the search reads at every step are 32-bit: half the cache
         # lines (ids stay far below 2^31: memory runs out first).
         arrays = (
-            np.ascontiguousarray(mesh.vertices[v_perm], dtype=np.float64),
+            xy,
             corners,
-            t_rank[mesh.adjacent[t_perm]],
-            mesh.adjacent_edge[t_perm].astype(np.int32),
-            np.ascontiguousarray(mesh.corner[v_perm], dtype=np.bool_),
-            v_rank[mesh.wedge[v_perm]].astype(np.int64),
+            adjacent,
+            adjacent_edge,
+            corner,
+            wedge,
             pinch,
             np.asarray(fan_ptr, dtype=np.int64),
             np.asarray(fan_tri_ptr, dtype=np.int64),
@@ -151,7 +142,7 @@ class SearchMesh:
         return cls(arrays, scale, 64 + fan_len * (8 + 3 * fan_count),
                    np.zeros(n), np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.int64),
                    tri_rank=t_rank[:-1], vertex_rank=v_rank[:-1],
-                   keep_nodes=max(_KEEP_NODES, _KEEP_PER_TRIANGLE * len(t_perm)))
+                   keep_nodes=max(_KEEP_NODES, _KEEP_PER_TRIANGLE * len(corners)))
 
 
 @dataclass
