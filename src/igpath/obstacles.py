@@ -82,6 +82,8 @@ class ObstacleSet:
     tree: STRtree = field(init=False, repr=False)
     #: Segments longer than this are looked up in the tree piece by piece (see _candidates).
     piece_length: float = field(init=False, repr=False)
+    #: ``(xmin, ymin, xmax, ymax)`` around every non-empty obstacle; None without one.
+    extent: tuple[float, float, float, float] | None = field(init=False, repr=False)
     #: The convex polygons packed for the compiled kernels, on first use (None before, and
     #: for general polygons or without numba); see :mod:`igpath.kernels.segments`.
     pack: Any = field(init=False, repr=False)
@@ -102,13 +104,18 @@ class ObstacleSet:
         init(self, "tree", STRtree(self.geoms))
         shapely.prepare(self.geoms)
         self.geoms.flags.writeable = False
-        piece_length = np.inf
+        piece_length, extent = np.inf, None
         if len(self.geoms):
             box = shapely.bounds(self.geoms)
             diagonal = np.hypot(box[:, 2] - box[:, 0], box[:, 3] - box[:, 1])
             length = 2.0 * float(np.nanmedian(diagonal)) if np.isfinite(diagonal).any() else 0.0
             piece_length = length if length > 0 else np.inf
+            box = box[np.isfinite(box).all(axis=1)]  # an empty polygon has NaN bounds
+            if len(box):
+                lo, hi = box[:, :2].min(axis=0), box[:, 2:].max(axis=0)
+                extent = (float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1]))
         init(self, "piece_length", piece_length)
+        init(self, "extent", extent)
         init(self, "pack", None)  # packed on the first query with the kernels on
         init(self, "last_inside", None)
         init(self, "rings_match", None)

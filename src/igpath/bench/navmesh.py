@@ -67,6 +67,9 @@ RANDOM_QUERIES = 5
 BARS = {10_000: (3.0, 20.0, 1024.0), 100_000: (20.0, 200.0, 4096.0)}
 #: At this size polyanya's prepare must be this many times faster than visgraph's.
 RATIO_SIZE, RATIO_BAR = 200, 100.0
+#: ... judged on the medians of this many fresh constructors of each, taken in turns (a
+#: single 4 ms polyanya prepare varies by +-20 % from run to run on these machines).
+RATIO_REPEATS = 5
 
 NAVMESH_COLUMNS = [
     "obstacles", "triangles", "env_s", "model_s", "mesh_s", "prepare_s", "first_s", "pack_s",
@@ -77,6 +80,7 @@ NAVMESH_COLUMNS = [
     "mesh_on_s", "flood_on_s", "query_on_ms", "expanded_on_median", "random_query_on_ms",
     "random_expanded_on_median", "query_off_ms", "expanded_off_median",
     "random_query_off_ms", "random_expanded_off_median", "landmark_max_rel_diff",
+    "ratio_mesh_s", "ratio_visgraph_s",
 ]
 
 
@@ -218,6 +222,26 @@ def _epf(env: Any, model: Any, pairs: list, ours: list[float]) -> dict[str, Any]
             "epf_max_rel_diff": max(diffs) if diffs else math.nan}
 
 
+def _prepares_in_turns(obstacles: list, width: float, height: float, model: Any
+                       ) -> tuple[float, float]:
+    """Return the median constructor times of polyanya and visgraph, built in turns.
+
+    Each build gets a fresh environment with its polygon model made first (untimed), as
+    ``mesh_s`` and ``visgraph_prepare_s`` do; both planners' kernels are loaded by then.
+    """
+    from ..environment import Environment
+
+    times: dict[str, list[float]] = {"polyanya": [], "visgraph": []}
+    for _ in range(RATIO_REPEATS):
+        for name, out in times.items():
+            env = Environment(obstacles, clearance=CLEARANCE, bounds=(0, 0, width, height))
+            env.planning_obstacles(model)
+            t0 = time.perf_counter()
+            env.planner(name, model=model)
+            out.append(time.perf_counter() - t0)
+    return statistics.median(times["polyanya"]), statistics.median(times["visgraph"])
+
+
 def measure_size(count: int, seed: int, queries: int, compare: bool, *,
                  visgraph_sizes: Sequence[int] = VISGRAPH_SIZES, epf_max: int = EPF_MAX
                  ) -> dict[str, Any]:
@@ -287,6 +311,9 @@ def measure_size(count: int, seed: int, queries: int, compare: bool, *,
                 diffs.append(math.inf)
         row["visgraph_query_ms"] = 1e3 * statistics.median(vis_times)
         row["visgraph_max_rel_diff"] = max(diffs) if diffs else math.nan
+    if compare and count == RATIO_SIZE:
+        row["ratio_mesh_s"], row["ratio_visgraph_s"] = _prepares_in_turns(
+            obstacles, width, height, model)
     if compare and count <= epf_max:
         try:
             row.update(_epf(env, model, pairs, lengths))
@@ -319,11 +346,14 @@ def check_bars(rows: Sequence[dict]) -> list[str]:
         if int(float(r["solved"])) != int(float(r["queries"])):
             lines.append(f"MISSED: {size} obstacles, solved {r['solved']}/{r['queries']}")
     r = by_size.get(RATIO_SIZE)
-    if r is not None and str(r.get("visgraph_prepare_s", "")) not in ("", "nan"):
-        ratio = float(r["visgraph_prepare_s"]) / float(r["mesh_s"])
+    if r is not None and str(r.get("ratio_visgraph_s", "")) not in ("", "nan"):
+        ratio = float(r["ratio_visgraph_s"]) / float(r["ratio_mesh_s"])
+        first = float(r["visgraph_prepare_s"]) / float(r["mesh_s"])
         verdict = "ok" if ratio >= RATIO_BAR else "MISSED"
         lines.append(f"{verdict}: {RATIO_SIZE} obstacles, visgraph prepare / polyanya prepare "
-                     f"= {ratio:.4g}x (bar >= {RATIO_BAR:g}x; both after the polygon model)")
+                     f"= {ratio:.4g}x (bar >= {RATIO_BAR:g}x; medians of {RATIO_REPEATS} "
+                     f"each, built in turns, after the polygon model; the first of each: "
+                     f"{first:.4g}x)")
     for r in rows:
         diff = str(r.get("landmark_max_rel_diff", ""))
         if diff not in ("", "nan") and not float(diff) <= 1e-9:

@@ -1,11 +1,11 @@
 """What the search needs per triangle and per vertex, derived from the CDT by compiled loops.
 
-Each kernel is one pass (or a few) over the triangles. As NumPy array expressions the same
-derivations took ~25 whole-array steps: at 200 buildings (4,400 triangles) ~5 ms of fixed
-per-call costs, more than the triangulation itself (`igpath bench navmesh` compares the
-prepare with visgraph's there). The kernels allocate nothing (see :mod:`.jit`): the callers
-pass their output arrays. Without numba they run as plain Python, with the same results
-(slowly at scale: there numba is the dependency the search already needs).
+Each kernel is one pass (or a few) over the triangles or the vertices. As NumPy array
+expressions the same derivations took ~40 whole-array steps: at 200 buildings (4,400
+triangles) ~5.5 ms of an 11 ms prepare, more than the triangulation itself (3.7 ms), where
+``igpath bench navmesh`` compares the prepare with visgraph's. The kernels allocate nothing
+(see :mod:`.jit`): the callers pass their output arrays. Without numba they run as plain
+Python with the same results (slowly at scale; numba is a dependency of the search anyway).
 """
 
 from __future__ import annotations
@@ -20,27 +20,47 @@ __all__ = ["derive_mesh", "components", "seed_cells", "renumbered"]
 
 
 @_kernel
-def _adjacency(tri: np.ndarray, nb: np.ndarray, free: np.ndarray, adjacent: np.ndarray,
-               adjacent_edge: np.ndarray) -> None:
+def _per_triangle(tri: np.ndarray, nb: np.ndarray, free: np.ndarray, adjacent: np.ndarray,
+                  adjacent_edge: np.ndarray, start: np.ndarray, fans: np.ndarray,
+                  wedge: np.ndarray, label: np.ndarray) -> None:
+    # One pass (the triangles' arrays are read once): free adjacency, the incidence counts,
+    # the fan counts, the boundary wedges and the components' joins.
     for t in range(len(tri)):
         for k in range(3):
             n = nb[t, k]
             adjacent[t, k] = -1
             adjacent_edge[t, k] = -1
+            start[tri[t, k] + 1] += 1
             if n < 0 or not free[t] or not free[n]:
                 continue
             adjacent[t, k] = n
             for j in range(3):  # the neighbour runs the edge the other way: ends at tri[t, k]
                 if tri[n, (j + 1) % 3] == tri[t, k]:
                     adjacent_edge[t, k] = j
+        if not free[t]:
+            continue
+        for k in range(3):
+            v, nxt, prev = tri[t, k], tri[t, (k + 1) % 3], tri[t, (k + 2) % 3]
+            fans[v] += 1  # free triangles minus the free edges between them, at each end
+            if adjacent[t, k] > t:
+                fans[v] -= 1
+                fans[nxt] -= 1
+            # Edge k leaves v with free space on its left: a boundary edge ends at v's
+            # clockwise boundary neighbour; edge k - 1 arrives at v: its start is the
+            # counter-clockwise one. (Written once at a vertex with one fan; a pinch's are
+            # cleared by the caller.)
+            if adjacent[t, k] < 0:
+                wedge[v, 0] = nxt
+            if adjacent[t, (k + 2) % 3] < 0:
+                wedge[v, 1] = prev
+        _join(label, tri[t, 0], tri[t, 1])
+        _join(label, tri[t, 1], tri[t, 2])
 
 
 @_kernel
 def _incidence(tri: np.ndarray, start: np.ndarray, order: np.ndarray) -> None:
+    # start[v + 1] holds v's count: prefix sums, then each vertex's slots in order.
     n_vertices = len(start) - 1
-    for t in range(len(tri)):
-        for k in range(3):
-            start[tri[t, k] + 1] += 1
     for v in range(n_vertices):
         start[v + 1] += start[v]
     for s in range(3 * len(tri) - 1, -1, -1):  # from the end: each vertex's slots in order
@@ -61,7 +81,7 @@ _UNCLEAR = 1e-6
 def _angle_at(v: int, xy: np.ndarray, tri: np.ndarray, free: np.ndarray, start: np.ndarray,
               order: np.ndarray) -> float:
     total = 0.0
-    for i in range(3):  # corner by corner, in triangle order: the sum of a bincount of old
+    for i in range(3):  # the corner-0 angles first, then 1, then 2: one fixed order of sum
         for j in range(start[v], start[v + 1]):
             t = order[j] // 3
             if order[j] % 3 != i or not free[t]:
@@ -90,32 +110,6 @@ def _corners(xy: np.ndarray, tri: np.ndarray, free: np.ndarray, start: np.ndarra
                 corner[v] = cross < 0  # a sweep of more than a straight angle
                 continue
         corner[v] = _angle_at(v, xy, tri, free, start, order) > straight
-
-
-@_kernel
-def _fan_counts(tri: np.ndarray, free: np.ndarray, adjacent: np.ndarray,
-                counts: np.ndarray) -> None:
-    for t in range(len(tri)):
-        if not free[t]:
-            continue
-        for k in range(3):
-            counts[tri[t, k]] += 1
-            n = adjacent[t, k]
-            if n > t:  # each free inner edge once, at both its ends
-                counts[tri[t, k]] -= 1
-                counts[tri[t, (k + 1) % 3]] -= 1
-
-
-@_kernel
-def _wedges(tri: np.ndarray, free: np.ndarray, adjacent: np.ndarray, wedge: np.ndarray) -> None:
-    for i in range(3):
-        for t in range(len(tri)):
-            if not free[t]:
-                continue
-            if adjacent[t, i] < 0:
-                wedge[tri[t, i], 0] = tri[t, (i + 1) % 3]
-            if adjacent[t, (i + 2) % 3] < 0:
-                wedge[tri[t, i], 1] = tri[t, (i + 2) % 3]
 
 
 @_kernel
@@ -149,28 +143,16 @@ def _union(label: np.ndarray, u: np.ndarray, v: np.ndarray) -> None:
 
 
 @_kernel
-def _union_triangles(label: np.ndarray, tri: np.ndarray, free: np.ndarray,
-                     component: np.ndarray) -> None:
-    for t in range(len(tri)):  # free triangles join their vertices
-        if free[t]:
-            _join(label, tri[t, 0], tri[t, 1])
-            _join(label, tri[t, 1], tri[t, 2])
-    _flatten(label)
-    for t in range(len(tri)):
-        component[t] = label[tri[t, 0]] if free[t] else -1
-
-
-@_kernel
 def _derive(xy: np.ndarray, tri: np.ndarray, nb: np.ndarray, free: np.ndarray,
             adjacent: np.ndarray, adjacent_edge: np.ndarray, start: np.ndarray,
             order: np.ndarray, straight: float, corner: np.ndarray, fans: np.ndarray,
             wedge: np.ndarray, label: np.ndarray, component: np.ndarray) -> None:
-    _adjacency(tri, nb, free, adjacent, adjacent_edge)
+    _per_triangle(tri, nb, free, adjacent, adjacent_edge, start, fans, wedge, label)
     _incidence(tri, start, order)
-    _fan_counts(tri, free, adjacent, fans)
-    _wedges(tri, free, adjacent, wedge)
     _corners(xy, tri, free, start, order, fans, wedge, straight, corner)
-    _union_triangles(label, tri, free, component)
+    _flatten(label)
+    for t in range(len(tri)):
+        component[t] = label[tri[t, 0]] if free[t] else -1
 
 
 def derive_mesh(xy: np.ndarray, tri: np.ndarray, nb: np.ndarray, free: np.ndarray,
@@ -187,7 +169,9 @@ def derive_mesh(xy: np.ndarray, tri: np.ndarray, nb: np.ndarray, free: np.ndarra
     free : numpy.ndarray of bool
         Whether each triangle is free, shape (T,).
     straight : float
-        The free angle (radians) above which a vertex is a corner.
+        The free angle (radians) above which a vertex is a corner: just below pi (a vertex
+        whose two boundary edges are clearly not in line is judged by the side its free
+        space turns to; the angles are summed only for the others).
 
     Returns
     -------

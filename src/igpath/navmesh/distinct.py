@@ -18,19 +18,19 @@ __all__ = ["first_ids", "distinct_points"]
 
 
 @_kernel
-def _first_ids(a: np.ndarray, b: np.ndarray, table: np.ndarray, ids: np.ndarray,
-               first: np.ndarray) -> int:
+def _first_ids(pairs: np.ndarray, table: np.ndarray, ids: np.ndarray, first: np.ndarray) -> int:
     mask = len(table) - 1
     count = 0
-    for i in range(len(a)):
+    for i in range(len(pairs)):
+        a, b = pairs[i, 0], pairs[i, 1]
         # 32 bits of each (high folded onto low) times an odd constant: below 2^63, so no
         # overflow compiled or not; the products' high bits folded down again.
-        ha = ((a[i] ^ (a[i] >> 32)) & 0xFFFFFFFF) * 0x7FEB352D
-        hb = ((b[i] ^ (b[i] >> 32)) & 0xFFFFFFFF) * 0x1B873593
+        ha = ((a ^ (a >> 32)) & 0xFFFFFFFF) * 0x7FEB352D
+        hb = ((b ^ (b >> 32)) & 0xFFFFFFFF) * 0x1B873593
         h = (ha ^ hb ^ (ha >> 31) ^ (hb >> 29)) & mask
         while table[h] >= 0:
             j = first[table[h]]
-            if a[j] == a[i] and b[j] == b[i]:
+            if pairs[j, 0] == a and pairs[j, 1] == b:
                 break
             h = (h + 1) & mask
         if table[h] < 0:
@@ -41,28 +41,27 @@ def _first_ids(a: np.ndarray, b: np.ndarray, table: np.ndarray, ids: np.ndarray,
     return count
 
 
-def first_ids(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Return a number per distinct pair ``(a[i], b[i])``, in order of first occurrence.
+def first_ids(pairs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Return a number per distinct pair (row of ``pairs``), in order of first occurrence.
 
     Parameters
     ----------
-    a, b : numpy.ndarray
-        int64, shape (N,).
+    pairs : numpy.ndarray
+        Integers, shape (N, 2).
 
     Returns
     -------
     ids : numpy.ndarray
-        Each pair's number, shape (N,).
+        Each row's number, shape (N,).
     first : numpy.ndarray
-        The index of each distinct pair's first occurrence, ascending, shape (K,).
+        The index of each distinct row's first occurrence, ascending, shape (K,).
     """
-    a = np.ascontiguousarray(a, dtype=np.int64)
-    b = np.ascontiguousarray(b, dtype=np.int64)
-    size = 1 << max(4, (2 * len(a)).bit_length())  # at most half full: short probes
+    pairs = np.ascontiguousarray(pairs, dtype=np.int64).reshape(-1, 2)
+    size = 1 << max(4, (2 * len(pairs)).bit_length())  # at most half full: short probes
     table = np.full(size, -1, dtype=np.int64)
-    ids = np.empty(len(a), dtype=np.int64)
-    first = np.empty(len(a), dtype=np.int64)
-    count = _first_ids(a, b, table, ids, first)
+    ids = np.empty(len(pairs), dtype=np.int64)
+    first = np.empty(len(pairs), dtype=np.int64)
+    count = _first_ids(pairs, table, ids, first)
     return ids, first[:count]
 
 
@@ -83,5 +82,5 @@ def distinct_points(xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """
     # Equal floats have equal bits once -0.0 is 0.0 (adding 0.0 makes it so).
     bits = np.ascontiguousarray(np.asarray(xy, dtype=np.float64) + 0.0).view(np.int64)
-    index, first = first_ids(bits[:, 0], bits[:, 1])
+    index, first = first_ids(bits)
     return xy[first], index

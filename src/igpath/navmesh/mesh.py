@@ -155,7 +155,7 @@ def _kept_points(coords: np.ndarray, ring: np.ndarray, keep: np.ndarray) -> None
 
 
 @_kernel
-def _ring_edges(ring: np.ndarray, index: np.ndarray, u: np.ndarray, v: np.ndarray) -> int:
+def _ring_edges(ring: np.ndarray, index: np.ndarray, edges: np.ndarray) -> int:
     # Each point to the next of its ring (the last back to the first), as distinct-point
     # ids, lower first; edges that collapse to a point are left out.
     count, first = 0, 0
@@ -165,7 +165,7 @@ def _ring_edges(ring: np.ndarray, index: np.ndarray, u: np.ndarray, v: np.ndarra
         nxt = i + 1 if i + 1 < len(ring) and ring[i + 1] == ring[i] else first
         a, b = index[i], index[nxt]
         if a != b:
-            u[count], v[count] = min(a, b), max(a, b)
+            edges[count, 0], edges[count, 1] = min(a, b), max(a, b)
             count += 1
     return count
 
@@ -220,10 +220,9 @@ def constraints(geoms: np.ndarray, box: tuple[float, float, float, float]
     all_xy = np.concatenate([corners, coords])
     ring = np.concatenate([np.zeros(4, dtype=np.int64), ring + 1])
     points, index = distinct_points(all_xy)
-    u, v = np.empty_like(ring), np.empty_like(ring)
-    count = _ring_edges(ring, index, u, v)
-    u, v = u[:count], v[:count]
-    return points, np.column_stack([u, v])[first_ids(u, v)[1]]
+    edges = np.empty((len(ring), 2), dtype=np.int64)
+    edges = edges[:_ring_edges(ring, index, edges)]
+    return points, edges[first_ids(edges)[1]]
 
 
 def cdt(points: np.ndarray, edges: np.ndarray) -> tuple[object, np.ndarray, np.ndarray,
@@ -246,10 +245,20 @@ def cdt(points: np.ndarray, edges: np.ndarray) -> tuple[object, np.ndarray, np.n
     vv = t.vertices_array()
     tt = t.triangles_array()
     xy = np.column_stack([vv["x"], vv["y"]])
-    tri = tt["vertices"].astype(np.int64)
-    nb = tt["neighbors"].astype(np.int64)
-    nb[nb == pythoncdt.NO_NEIGHBOR] = -1
+    # The triangles' six uint32 fields (vertices, then neighbours) widened in one pass.
+    raw = np.column_stack([tt["vertices"], tt["neighbors"]])
+    tri = np.empty((len(raw), 3), dtype=np.int64)
+    nb = np.empty((len(raw), 3), dtype=np.int64)
+    _widen(raw, int(pythoncdt.NO_NEIGHBOR), tri, nb)
     return t, xy, tri, nb
+
+
+@_kernel
+def _widen(raw: np.ndarray, none: int, tri: np.ndarray, nb: np.ndarray) -> None:
+    for t in range(len(raw)):
+        for k in range(3):
+            tri[t, k] = raw[t, k]
+            nb[t, k] = -1 if raw[t, 3 + k] == none else raw[t, 3 + k]
 
 
 def _triangulate(points: np.ndarray, edges: np.ndarray

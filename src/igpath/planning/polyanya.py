@@ -51,11 +51,8 @@ def mesh_box(obstacles: ObstacleSet, extra: list[np.ndarray]
     tuple of float
     """
     pts = [np.asarray(p, dtype=np.float64).reshape(-1, 2) for p in extra]
-    if len(obstacles):
-        b = shapely.bounds(obstacles.geoms)
-        b = b[np.isfinite(b).all(axis=1)]  # an empty polygon has NaN bounds
-        if len(b):
-            pts.append(np.vstack([b[:, :2].min(axis=0), b[:, 2:].max(axis=0)]))
+    if obstacles.extent is not None:
+        pts.append(np.reshape(obstacles.extent, (2, 2)))
     stacked = np.vstack(pts) if pts else np.zeros((1, 2))
     box = free_box(stacked.min(axis=0), stacked.max(axis=0))
     if not all(np.isfinite(box)):  # never hand the triangulation a NaN (it loops on one)
