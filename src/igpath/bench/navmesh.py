@@ -47,6 +47,7 @@ from typing import Any
 
 import numpy as np
 
+from .epf import measure_epf
 from .records import prepare_run, provenance, read_csv, write_csv
 
 __all__ = ["run_navmesh", "plot_navmesh", "check_bars", "NAVMESH_COLUMNS", "BARS",
@@ -185,43 +186,6 @@ def _other_landmarks(env: Any, model: Any, pairs: list, randoms: list, default: 
     return row
 
 
-def _epf(env: Any, model: Any, pairs: list, ours: list[float]) -> dict[str, Any]:
-    """Extremitypathfinder on the same grown polygons: prepare, queries, agreement."""
-    import shapely
-    from extremitypathfinder import PolygonEnvironment
-
-    from ..planning.validation import check_path
-
-    planning = env.planning_obstacles(model)
-    planner = env.planner("polyanya", model=model)
-    xmin, ymin, xmax, ymax = planner.mesh.box
-    boundary = [(xmin, ymin), (xmax, ymin), (xmax, ymax), (xmin, ymax)]
-    oriented = shapely.orient_polygons(planning.geoms, exterior_cw=True)
-    holes = [np.asarray(p.exterior.coords)[:-1] for p in oriented]  # clockwise holes
-    t0 = time.perf_counter()
-    epf = PolygonEnvironment()
-    epf.store(boundary, holes, validate=False)
-    prepare = time.perf_counter() - t0
-    times, diffs, valid = [], [], 0
-    for (s, g), best in zip(pairs, ours, strict=True):
-        s_local, g_local = env.to_local(s), env.to_local(g)
-        t0 = time.perf_counter()
-        path, _ = epf.find_shortest_path(tuple(s_local), tuple(g_local), verify=False)
-        times.append(time.perf_counter() - t0)
-        if not path:
-            continue
-        local = np.asarray(path, dtype=np.float64)
-        verdict = check_path(local, s_local, g_local, planning, env.reference_obstacles(model),
-                             CLEARANCE, env.origin)
-        if verdict.ok and math.isfinite(best):
-            legs = np.diff(local, axis=0)
-            valid += 1
-            diffs.append(abs(float(np.hypot(legs[:, 0], legs[:, 1]).sum()) - best) / best)
-    return {"epf_prepare_s": prepare, "epf_query_ms": 1e3 * statistics.median(times),
-            "epf_valid": f"{valid}/{len(pairs)}",
-            "epf_max_rel_diff": max(diffs) if diffs else math.nan}
-
-
 def _prepares_in_turns(obstacles: list, width: float, height: float, model: Any
                        ) -> tuple[float, float]:
     """Return the median constructor times of polyanya and visgraph, built in turns.
@@ -316,7 +280,7 @@ def measure_size(count: int, seed: int, queries: int, compare: bool, *,
             obstacles, width, height, model)
     if compare and count <= epf_max:
         try:
-            row.update(_epf(env, model, pairs, lengths))
+            row.update(measure_epf(env, model, pairs, lengths, CLEARANCE))
         except ImportError:
             row["epf_valid"] = "not installed"
     row["peak_mb"] = peak

@@ -14,9 +14,43 @@ import math
 
 import numpy as np
 
+from .jit import inlined as _inlined
 from .jit import kernel as _kernel
 
 __all__ = ["derive_mesh", "components", "seed_cells", "renumbered"]
+
+
+# The kernels read a triangle's vertices into local names first: the output arrays have the
+# triangles' dtype, so after each store a compiled loop must assume ``tri`` changed and read
+# it again (2x slower, measured).
+
+
+@_inlined
+def _across(tri: np.ndarray, free: np.ndarray, n: int, v: int) -> tuple[int, int]:
+    # The free triangle n across an edge that ends at v, and that edge's index in n (which
+    # runs it the other way: its edge j ends at tri[n, j + 1] == v); -1, -1 for none.
+    if n < 0 or not free[n]:
+        return -1, -1
+    return n, (0 if tri[n, 1] == v else (1 if tri[n, 2] == v else 2))
+
+
+@_inlined
+def _fan_and_wedge(v: int, nxt: int, prev: int, out: int, into: int, t: int, fans: np.ndarray,
+                   wedge: np.ndarray) -> None:
+    # At vertex v of free triangle t: the edge out of v (to nxt) has the free neighbour out,
+    # the edge into v (from prev) the free neighbour into. Fans: free triangles minus the
+    # free edges between them, each inner edge once at both ends. Free space lies left of
+    # both edges: a boundary edge out ends at v's clockwise boundary neighbour, one into v
+    # starts at the counter-clockwise one (written once at a vertex with one fan; a
+    # pinch's are cleared by the caller).
+    fans[v] += 1
+    if out > t:
+        fans[v] -= 1
+        fans[nxt] -= 1
+    if out < 0:
+        wedge[v, 0] = nxt
+    if into < 0:
+        wedge[v, 1] = prev
 
 
 @_kernel
@@ -26,47 +60,44 @@ def _per_triangle(tri: np.ndarray, nb: np.ndarray, free: np.ndarray, adjacent: n
     # One pass (the triangles' arrays are read once): free adjacency, the incidence counts,
     # the fan counts, the boundary wedges and the components' joins.
     for t in range(len(tri)):
-        for k in range(3):
-            n = nb[t, k]
-            adjacent[t, k] = -1
-            adjacent_edge[t, k] = -1
-            start[tri[t, k] + 1] += 1
-            if n < 0 or not free[t] or not free[n]:
-                continue
-            adjacent[t, k] = n
-            for j in range(3):  # the neighbour runs the edge the other way: ends at tri[t, k]
-                if tri[n, (j + 1) % 3] == tri[t, k]:
-                    adjacent_edge[t, k] = j
+        a, b, c = tri[t, 0], tri[t, 1], tri[t, 2]
+        start[a + 1] += 1
+        start[b + 1] += 1
+        start[c + 1] += 1
+        n0, e0, n1, e1, n2, e2 = -1, -1, -1, -1, -1, -1
+        if free[t]:  # edge 0 runs a -> b, 1 b -> c, 2 c -> a
+            n0, e0 = _across(tri, free, nb[t, 0], a)
+            n1, e1 = _across(tri, free, nb[t, 1], b)
+            n2, e2 = _across(tri, free, nb[t, 2], c)
+        adjacent[t, 0], adjacent[t, 1], adjacent[t, 2] = n0, n1, n2
+        adjacent_edge[t, 0], adjacent_edge[t, 1], adjacent_edge[t, 2] = e0, e1, e2
         if not free[t]:
             continue
-        for k in range(3):
-            v, nxt, prev = tri[t, k], tri[t, (k + 1) % 3], tri[t, (k + 2) % 3]
-            fans[v] += 1  # free triangles minus the free edges between them, at each end
-            if adjacent[t, k] > t:
-                fans[v] -= 1
-                fans[nxt] -= 1
-            # Edge k leaves v with free space on its left: a boundary edge ends at v's
-            # clockwise boundary neighbour; edge k - 1 arrives at v: its start is the
-            # counter-clockwise one. (Written once at a vertex with one fan; a pinch's are
-            # cleared by the caller.)
-            if adjacent[t, k] < 0:
-                wedge[v, 0] = nxt
-            if adjacent[t, (k + 2) % 3] < 0:
-                wedge[v, 1] = prev
-        _join(label, tri[t, 0], tri[t, 1])
-        _join(label, tri[t, 1], tri[t, 2])
+        _fan_and_wedge(a, b, c, n0, n2, t, fans, wedge)
+        _fan_and_wedge(b, c, a, n1, n0, t, fans, wedge)
+        _fan_and_wedge(c, a, b, n2, n1, t, fans, wedge)
+        _join(label, a, b)
+        _join(label, b, c)
+
+
+@_inlined
+def _place(v: int, slot: int, start: np.ndarray, order: np.ndarray) -> None:
+    start[v + 1] -= 1
+    order[start[v + 1]] = slot
 
 
 @_kernel
 def _incidence(tri: np.ndarray, start: np.ndarray, order: np.ndarray) -> None:
-    # start[v + 1] holds v's count: prefix sums, then each vertex's slots in order.
+    # start[v + 1] holds v's count: prefix sums, then each vertex's slots in order (placed
+    # from the last slot back, each at its vertex's end).
     n_vertices = len(start) - 1
     for v in range(n_vertices):
         start[v + 1] += start[v]
-    for s in range(3 * len(tri) - 1, -1, -1):  # from the end: each vertex's slots in order
-        v = tri[s // 3, s % 3]
-        start[v + 1] -= 1
-        order[start[v + 1]] = s
+    for t in range(len(tri) - 1, -1, -1):
+        a, b, c = tri[t, 0], tri[t, 1], tri[t, 2]
+        _place(c, 3 * t + 2, start, order)
+        _place(b, 3 * t + 1, start, order)
+        _place(a, 3 * t, start, order)
     for v in range(n_vertices):  # start[v + 1] held v's start: shift back
         start[v] = start[v + 1]
     start[n_vertices] = 3 * len(tri)
@@ -112,7 +143,7 @@ def _corners(xy: np.ndarray, tri: np.ndarray, free: np.ndarray, start: np.ndarra
         corner[v] = _angle_at(v, xy, tri, free, start, order) > straight
 
 
-@_kernel
+@_inlined
 def _root(label: np.ndarray, x: int) -> int:
     while label[x] != x:
         label[x] = label[label[x]]  # path halving
@@ -120,7 +151,7 @@ def _root(label: np.ndarray, x: int) -> int:
     return x
 
 
-@_kernel
+@_inlined
 def _join(label: np.ndarray, u: int, v: int) -> None:
     a, b = _root(label, u), _root(label, v)
     if a < b:  # the smaller root wins: a component is labelled by its least node
@@ -226,7 +257,7 @@ def components(n: int, u: np.ndarray, v: np.ndarray) -> np.ndarray:
     return label
 
 
-@_kernel
+@_inlined
 def _centroid(xy: np.ndarray, tri: np.ndarray, t: int) -> tuple[float, float]:
     a, b, c = tri[t, 0], tri[t, 1], tri[t, 2]
     return (xy[a, 0] + xy[b, 0] + xy[c, 0]) / 3.0, (xy[a, 1] + xy[b, 1] + xy[c, 1]) / 3.0

@@ -27,6 +27,7 @@ from ..errors import PlanningFailure
 from .derive import derive_mesh
 from .distinct import distinct_points, first_ids
 from .jit import kernel as _kernel
+from .strips import in_two_strips
 
 __all__ = ["NavMesh", "build_navmesh", "cdt", "constraints", "obstacle_rings", "free_box"]
 
@@ -276,6 +277,12 @@ def _triangulate(points: np.ndarray, edges: np.ndarray
     return xy, tri, nb, free
 
 
+def _triangulate_box(geoms: np.ndarray, box: tuple[float, float, float, float]
+                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Triangulate the box minus ``geoms`` in one piece (see :func:`_triangulate`)."""
+    return _triangulate(*constraints(geoms, box))
+
+
 def build_navmesh(geoms: np.ndarray, box: tuple[float, float, float, float]) -> NavMesh:
     """Triangulate the box minus ``geoms`` (holes of a polygon are free space).
 
@@ -297,9 +304,10 @@ def build_navmesh(geoms: np.ndarray, box: tuple[float, float, float, float]) -> 
         the planners' unioned obstacles).
     """
     xmin, ymin, xmax, ymax = box
-    points, edges = constraints(geoms, box)
+    geoms = np.asarray(geoms, dtype=object)
     try:
-        xy, tri, nb, free = _triangulate(points, edges)
+        strips = in_two_strips(geoms, box, _triangulate_box)
+        xy, tri, nb, free = strips if strips is not None else _triangulate_box(geoms, box)
     except RuntimeError as exc:  # crossing rings the CDT could not split
         raise PlanningFailure(f"the navigation mesh could not be triangulated: {exc}") from None
     d = derive_mesh(xy, tri, nb, free, math.pi * (1 - _FLAT_SLACK))

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .jit import inlined as _inlined
 from .jit import kernel as _kernel
 
 __all__ = ["morton_order"]
@@ -21,7 +22,7 @@ __all__ = ["morton_order"]
 _BITS = 16
 
 
-@_kernel
+@_inlined
 def _spread(v: int) -> int:
     """Insert a zero bit after each of the low 16 bits of ``v``."""
     v = (v | (v << 8)) & 0x00FF00FF
