@@ -250,6 +250,34 @@ def test_the_fixed_scenes_hold_what_they_are_for():
     assert len(flat) == 9 and d["corner"][flat].all()
 
 
+@pytest.mark.parametrize("bend", [-1e-5, -2e-6, -5e-7, -1e-8, 1e-8, 5e-7, 2e-6, 1e-5])
+def test_nearly_flat_vertices_either_side_of_the_unclear_band(bend):
+    """A vertex bent off a straight side by ``bend`` radians (reflex when negative): on
+    both sides of the wedge test's 1e-6 band the corner is the angle sum's answer."""
+    # The obstacle lies below A - V - B; the free angle at V is pi - bend.
+    far = (8.0 + 3.0 * math.cos(bend), 5.0 + 3.0 * math.sin(bend))
+    poly = shapely.Polygon([(5.0, 2.0), (11.0, 2.0), far, (8.0, 5.0), (5.0, 5.0)])
+    xy, tri, nb, free = triangulated(np.array([poly], dtype=object))
+    d = check_derived(xy, tri, nb, free, STRAIGHT)
+    (v,) = np.flatnonzero((xy == [8.0, 5.0]).all(axis=1))
+    angle = free_angles(xy, tri, free)[v]
+    assert angle == pytest.approx(math.pi - bend, abs=1e-12)
+    assert d["corner"][v] == (bend < 0)
+
+
+def test_derive_mesh_without_triangles_and_with_a_lone_vertex():
+    xy = np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0], [5.0, 5.0]])
+    tri = np.array([[0, 1, 2], [1, 3, 2]], dtype=np.int64)
+    nb = np.array([[-1, 1, -1], [-1, -1, 0]], dtype=np.int64)
+    for free in ([True, True], [True, False], [False, False]):
+        d = check_derived(xy, tri, nb, np.array(free), STRAIGHT)
+        assert d["fans"][4] == 0 and d["wedge"][4].tolist() == [-1, -1] and not d["corner"][4]
+    d = derive_mesh(xy, np.empty((0, 3), dtype=np.int64), np.empty((0, 3), dtype=np.int64),
+                    np.empty(0, dtype=np.bool_), STRAIGHT)
+    assert d["start"].tolist() == [0] * 6 and len(d["order"]) == 0
+    assert not d["corner"].any() and (d["fans"] == 0).all() and (d["wedge"] == -1).all()
+
+
 # --- components -------------------------------------------------------------------------
 
 @st.composite
