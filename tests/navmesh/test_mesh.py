@@ -10,7 +10,7 @@ import shapely
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from igpath.navmesh.mesh import build_navmesh, free_box, obstacle_rings
+from igpath.navmesh.mesh import build_navmesh, constraints, free_box, obstacle_rings
 
 BOX = (0.0, 0.0, 20.0, 20.0)
 
@@ -94,3 +94,51 @@ def test_free_box_holds_its_points_strictly():
     xmin, ymin, xmax, ymax = free_box(lo, hi)
     assert xmin < lo[0] and ymin < lo[1] and xmax > hi[0] and ymax > hi[1]
     assert math.isfinite(xmax - xmin)
+
+
+def _constraints_oracle(geoms, box):
+    """The box's corners then every ring's points, deduplicated by ==, first kept; each
+    ring's sides (closing one included) as sorted id pairs, distinct, in ring order."""
+    xmin, ymin, xmax, ymax = box
+    rings = [[(xmin, ymin), (xmax, ymin), (xmax, ymax), (xmin, ymax)]]
+    for g in geoms:
+        for r in [g.exterior, *g.interiors]:
+            pts = [tuple(p) for p in np.asarray(r.coords)[:-1].tolist()]
+            rings.append([p for i, p in enumerate(pts) if i == 0 or p != pts[i - 1]])
+    ids: dict[tuple[float, float], int] = {}
+    points, edges = [], []
+    for ring in rings:
+        for p in ring:
+            if p not in ids:
+                ids[p] = len(points)
+                points.append(p)
+    for ring in rings:
+        for i, p in enumerate(ring):
+            a, b = ids[p], ids[ring[(i + 1) % len(ring)]]
+            if a != b and (min(a, b), max(a, b)) not in edges:
+                edges.append((min(a, b), max(a, b)))
+    return points, edges
+
+
+@settings(deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(disjoint_polygons())
+def test_constraints_are_the_rings_in_first_occurrence_order(geoms):
+    points, edges = constraints(geoms, BOX)
+    want_points, want_edges = _constraints_oracle(geoms, BOX)
+    assert points.tolist() == [list(p) for p in want_points]
+    assert edges.tolist() == [list(e) for e in want_edges]
+
+
+def test_constraints_share_touching_points_and_a_negative_zero():
+    box = (-10.0, -10.0, 20.0, 20.0)
+    touching = np.array([shapely.box(-3, 2, 0.0, 5),  # touches the next one at (0, 5) ...
+                         shapely.Polygon([(-0.0, 5), (3, 5), (3, 8), (-0.0, 8)]),  # ... as -0.0
+                         shapely.Polygon([(2, 12), (12, 12), (12, 18), (2, 18)],
+                                         [[(2, 12), (7, 14), (5, 16)]])], dtype=object)
+    points, edges = constraints(touching, box)
+    want_points, want_edges = _constraints_oracle(touching, box)
+    assert points.tolist() == [list(p) for p in want_points]
+    assert edges.tolist() == [list(e) for e in want_edges]
+    assert len(points) == 4 + 4 + 3 + 4 + 2  # (0, 5) and (2, 12) each once
+    (at,) = np.flatnonzero((points == [0.0, 5.0]).all(axis=1))
+    assert not np.signbit(points[at, 0])  # the first one, (0.0, 5.0), is kept
