@@ -11,7 +11,7 @@ import shapely
 from hypothesis import given
 from hypothesis import strategies as st
 
-from igpath.navmesh import derive, distinct, jit
+from igpath.navmesh import derive, distinct, jit, mesh, order
 from igpath.navmesh.derive import components, derive_mesh, renumbered, seed_cells
 from igpath.navmesh.mesh import _triangulate, constraints
 
@@ -398,8 +398,8 @@ def test_renumbered_is_the_arrays_mapped_through_the_ranks(geoms, keep, rnd):
 # --- compiled against plain Python ------------------------------------------------------
 
 def _plain(monkeypatch):
-    """Swap every compiled kernel of derive and distinct for its plain-Python function."""
-    for module in (derive, distinct):
+    """Swap every compiled kernel of the modules below for its plain-Python function."""
+    for module in (derive, distinct, mesh, order):
         for name in dir(module):
             f = getattr(module, name)
             if hasattr(f, "py_func"):
@@ -415,6 +415,8 @@ def _outputs(xy, tri, nb, free, geoms):
                            d["wedge"], rng.permutation(len(xy))))
     out += list(components(len(xy), tri[:, 0], tri[:, 1]))
     out += list(constraints(geoms, BOX))
+    out.append(order.morton_order(xy))
+    out.append(order.morton_order(xy[tri].mean(axis=1)))
     return out
 
 
@@ -425,7 +427,7 @@ def test_compiled_and_plain_python_agree(geoms, monkeypatch):
     xy, tri, nb, free = triangulated(geoms)
     compiled = _outputs(xy, tri, nb, free, geoms)
     _plain(monkeypatch)
-    assert not hasattr(derive._derive, "py_func")
+    assert not hasattr(derive._derive, "py_func") and not hasattr(order._keys, "py_func")
     plain = _outputs(xy, tri, nb, free, geoms)
     assert len(plain) == len(compiled)
     for a, b in zip(compiled, plain, strict=True):
