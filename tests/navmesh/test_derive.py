@@ -228,8 +228,9 @@ def test_derive_mesh_against_oracles(geoms):
     check_derived(*triangulated(geoms), STRAIGHT)
 
 
-@given(st.sampled_from(FIXED[:3]), st.floats(0.5, 6.0))
-def test_corner_follows_the_straight_argument(geoms, straight):
+@given(st.sampled_from(FIXED[:3]) | random_polygons() | grid_cells(),
+       st.floats(math.pi * (1 - 1e-7), math.pi * (1 - 1e-13)))
+def test_corner_follows_any_straight_just_below_pi(geoms, straight):
     check_derived(*triangulated(geoms), straight)
 
 
@@ -414,7 +415,8 @@ def _outputs(xy, tri, nb, free, geoms):
     out += list(renumbered(xy, tri, free, d["adjacent"], d["adjacent_edge"], d["corner"],
                            d["wedge"], rng.permutation(len(xy))))
     out += list(components(len(xy), tri[:, 0], tri[:, 1]))
-    out += list(constraints(geoms, BOX))
+    points, edges = constraints(geoms, BOX)
+    out += [points, edges, *mesh.cdt(points, edges)[1:]]
     out.append(order.morton_order(xy))
     out.append(order.morton_order(xy[tri].mean(axis=1)))
     return out

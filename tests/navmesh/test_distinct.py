@@ -24,7 +24,8 @@ def first_ids_oracle(a: list[int], b: list[int]) -> tuple[list[int], list[int]]:
 
 
 def check_first_ids(a: list[int], b: list[int]) -> None:
-    ids, first = first_ids(np.array(a, dtype=np.int64), np.array(b, dtype=np.int64))
+    ids, first = first_ids(np.column_stack([np.array(a, dtype=np.int64),
+                                            np.array(b, dtype=np.int64)]))
     want_ids, want_first = first_ids_oracle(a, b)
     assert ids.tolist() == want_ids
     assert first.tolist() == want_first
@@ -71,8 +72,16 @@ def test_first_ids_many_repeats_and_a_full_range():
 
 
 def test_first_ids_empty():
-    ids, first = first_ids(np.empty(0, dtype=np.int64), np.empty(0, dtype=np.int64))
+    ids, first = first_ids(np.empty((0, 2), dtype=np.int64))
     assert ids.shape == (0,) and first.shape == (0,)
+
+
+def test_first_ids_takes_any_integer_rows():
+    pairs = np.array([[3, -1], [2, 2], [3, -1], [-1, 3]], dtype=np.int32)
+    ids, first = first_ids(pairs)
+    assert ids.tolist() == [0, 1, 0, 2] and first.tolist() == [0, 1, 3]
+    ids, first = first_ids(pairs[:, ::-1])  # not contiguous: the rows as they read
+    assert ids.tolist() == [0, 1, 0, 2] and first.tolist() == [0, 1, 3]
 
 
 def distinct_oracle(points: list[tuple[float, float]]):
