@@ -13,9 +13,10 @@ runs in a fresh child process (``spawn``), so its peak resident memory is its ow
   :func:`igpath.planning.polyanya.auto_landmarks`), their floods' time (part of ``mesh_s``)
   and expansions;
 * ``prepare_s`` = ``model_s + mesh_s``: what polyanya adds to an environment (the bars);
-* ``first_s``: numba's cached kernel loaded (or compiled), by a query with a landmark on a
-  one-building map before anything is timed (the floods in the constructor use the same
-  kernel: without this, the load would count as prepare at the first size);
+* ``first_s``: numba's cached kernels loaded (or compiled) and the mesh's worker thread
+  started, by a query with a landmark on a 100-building map (large enough to be
+  triangulated in two strips) before anything is timed (the floods in the constructor use
+  the same kernel: without this, the loads would count as prepare at the first size);
 * ``query_ms``: the median over cross-map queries (corner to opposite corner; whole
   ``env.plan`` calls, so every path is checked as always), each run once untimed first;
 * ``pack_s``: the path checker's polygon rings packed for its kernels after that first
@@ -62,6 +63,8 @@ VISGRAPH_SIZES = (100, 200)
 EPF_MAX = 100
 #: From this size on, fewer cross-map queries (each expands millions of nodes).
 FEW_QUERIES_FROM, FEW_QUERIES = 30_000, 3
+#: The map of the untimed first query (see ``first_s``).
+WARM_SIZE = 100
 #: Queries between random free points per size (beside the cross-map ones).
 RANDOM_QUERIES = 5
 #: size -> (prepare s, query median ms, peak MB) bars.
@@ -221,8 +224,10 @@ def measure_size(count: int, seed: int, queries: int, compare: bool, *,
     obstacles, width, height = building_obstacles(count, seed, shape="lshape")
     pairs = _queries(obstacles, width, height, queries, seed)
     t0 = time.perf_counter()
-    Environment([[(4, -1), (6, -1), (6, 2), (4, 2)]], clearance=0).plan(
-        (0, 0), (10, 0), "polyanya", model=model, landmarks=1)
+    warm, w_width, w_height = building_obstacles(WARM_SIZE, seed + 1, shape="lshape")
+    start, goal = _queries(warm, w_width, w_height, 1, seed)[0]
+    Environment(warm, clearance=CLEARANCE).plan(start, goal, "polyanya", model=model,
+                                                  landmarks=1)
     first = time.perf_counter() - t0
     t0 = time.perf_counter()
     env = Environment(obstacles, clearance=CLEARANCE, bounds=(0, 0, width, height))

@@ -223,6 +223,8 @@ def constraints(geoms: np.ndarray, box: tuple[float, float, float, float]
     points, index = distinct_points(all_xy)
     edges = np.empty((len(ring), 2), dtype=np.int64)
     edges = edges[:_ring_edges(ring, index, edges)]
+    if len(points) == len(all_xy):  # no point shared, so no edge either
+        return points, edges
     return points, edges[first_ids(edges)[1]]
 
 
@@ -277,12 +279,6 @@ def _triangulate(points: np.ndarray, edges: np.ndarray
     return xy, tri, nb, free
 
 
-def _triangulate_box(geoms: np.ndarray, box: tuple[float, float, float, float]
-                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Triangulate the box minus ``geoms`` in one piece (see :func:`_triangulate`)."""
-    return _triangulate(*constraints(geoms, box))
-
-
 def build_navmesh(geoms: np.ndarray, box: tuple[float, float, float, float]) -> NavMesh:
     """Triangulate the box minus ``geoms`` (holes of a polygon are free space).
 
@@ -305,9 +301,10 @@ def build_navmesh(geoms: np.ndarray, box: tuple[float, float, float, float]) -> 
     """
     xmin, ymin, xmax, ymax = box
     geoms = np.asarray(geoms, dtype=object)
+    points, edges = constraints(geoms, box)
     try:
-        strips = in_two_strips(geoms, box, _triangulate_box)
-        xy, tri, nb, free = strips if strips is not None else _triangulate_box(geoms, box)
+        strips = in_two_strips(geoms, box, points, edges, _triangulate)
+        xy, tri, nb, free = strips if strips is not None else _triangulate(points, edges)
     except RuntimeError as exc:  # crossing rings the CDT could not split
         raise PlanningFailure(f"the navigation mesh could not be triangulated: {exc}") from None
     d = derive_mesh(xy, tri, nb, free, math.pi * (1 - _FLAT_SLACK))

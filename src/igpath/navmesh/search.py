@@ -69,6 +69,10 @@ _KEEP_NODES = 1 << 22
 #: A cross-map query at 100,000 obstacles generates ~4.5 nodes a free triangle: its pools
 #: (8.4 M nodes after doubling, ~600 MB) are kept; regrowing them cost ~10 % of a query.
 _KEEP_PER_TRIANGLE = 8
+#: Meshes with fewer free triangles keep the triangulation's order: their arrays fit in the
+#: cache, so the curve order saves nothing a query (3,000 buildings, 39,000 free triangles:
+#: the same query times side by side) and costs ~0.3 ms a prepare (a tenth at 200).
+CURVE_ORDER_MIN = 100_000
 
 
 @dataclass
@@ -94,19 +98,23 @@ class SearchMesh:
     keep_nodes: int = _KEEP_NODES
 
     @classmethod
-    def from_mesh(cls, mesh: NavMesh, *, curve_order: bool = True) -> SearchMesh:
+    def from_mesh(cls, mesh: NavMesh, *, curve_order: bool | None = None) -> SearchMesh:
         """Convert a :class:`NavMesh` (once per mesh).
 
         Parameters
         ----------
         mesh : NavMesh
             The mesh.
-        curve_order : bool
+        curve_order : bool, optional
             Number the free triangles and the vertices along a Z-order curve
             (:mod:`igpath.navmesh.order`: the same paths, fewer cache misses); False keeps
-            the mesh's order. Either way the kernel holds the free triangles only.
+            the mesh's order; None (default) orders meshes of at least
+            :data:`CURVE_ORDER_MIN` free triangles. Either way the kernel holds the free
+            triangles only.
         """
         n = len(mesh.vertices)
+        if curve_order is None:
+            curve_order = mesh.free_count >= CURVE_ORDER_MIN
         v_rank, t_rank, xy, corners, adjacent, adjacent_edge, corner, wedge = renumbered(
             mesh.vertices, mesh.triangles, mesh.free, mesh.adjacent, mesh.adjacent_edge,
             mesh.corner, mesh.wedge, morton_order(mesh.vertices) if curve_order else None)

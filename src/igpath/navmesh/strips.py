@@ -25,7 +25,7 @@ import shapely
 
 from .jit import kernel as _kernel
 
-__all__ = ["SPLIT_MIN_POINTS", "find_cut", "stitch", "in_two_strips"]
+__all__ = ["SPLIT_MIN_POINTS", "find_cut", "halves", "stitch", "in_two_strips"]
 
 #: Maps with fewer ring points are triangulated in one piece (a strip's thread and the
 #: stitch cost ~0.1 ms; the CDT takes ~1 us a point).
@@ -46,6 +46,23 @@ def _worker() -> ThreadPoolExecutor:
     return _POOL[1]
 
 
+@_kernel
+def _best_gap(lo: np.ndarray, hi: np.ndarray, min_gap: float, balance: float) -> int:
+    # Obstacles sorted by xmin: a gap lies after obstacle i when every obstacle up to i ends
+    # before obstacle i + 1 starts (then i + 1 of them lie west of it). The gap whose west
+    # count is nearest half, with at least ``balance`` of them on either side; -1 for none.
+    n = len(lo)
+    best, best_off, reach = -1, n, -np.inf
+    for i in range(n - 1):
+        reach = max(reach, hi[i])
+        west = i + 1
+        if reach + min_gap < lo[i + 1] and balance * n <= west <= (1 - balance) * n:
+            off = abs(2 * west - n)
+            if off < best_off:
+                best, best_off = i, off
+    return best
+
+
 def find_cut(bounds: np.ndarray, box: tuple[float, float, float, float]) -> float | None:
     """Return an x between the obstacles that splits them near their middle, or None.
 
@@ -59,36 +76,18 @@ def find_cut(bounds: np.ndarray, box: tuple[float, float, float, float]) -> floa
     Returns
     -------
     float or None
-        The middle of the gap (between the obstacles' x-extents, no obstacle touches it)
-        nearest the obstacles' median centre, with at least a quarter of them on either
-        side; None when there is none.
+        The middle of a gap between the obstacles' x-extents (no obstacle touches it, and
+        it is at least a millionth of the box wide) with as nearly half of them on either
+        side as any, and at least a quarter; None when there is none.
     """
-    n = len(bounds)
-    if n < 2:
+    if len(bounds) < 2:
         return None
     order = np.argsort(bounds[:, 0], kind="stable")
-    lo, hi = bounds[order, 0], np.maximum.accumulate(bounds[order, 2])
-    # Between obstacle i and i + 1 (in xmin order) lies a gap when every obstacle up to i
-    # ends before i + 1 starts; i + 1 obstacles lie left of it.
-    gap = np.flatnonzero(hi[:-1] + _MIN_GAP * (box[2] - box[0]) < lo[1:])
-    left = gap + 1
-    gap = gap[(left >= _BALANCE * n) & (n - left >= _BALANCE * n)]
-    if len(gap) == 0:
+    lo, hi = bounds[order, 0], bounds[order, 2]
+    i = _best_gap(lo, hi, _MIN_GAP * (box[2] - box[0]), _BALANCE)
+    if i < 0:
         return None
-    mid = (hi[gap] + lo[gap + 1]) / 2
-    centre = float(np.median((bounds[:, 0] + bounds[:, 2]) / 2))
-    return float(mid[np.argmin(np.abs(mid - centre))])
-
-
-@_kernel
-def _vertex_at(xy: np.ndarray, x: float, y: float) -> int:
-    found = -1
-    for v in range(len(xy)):
-        if xy[v, 0] == x and xy[v, 1] == y:
-            if found >= 0:
-                return -2
-            found = v
-    return found
+    return float((np.max(hi[:i + 1]) + lo[i + 1]) / 2)
 
 
 @_kernel
@@ -109,17 +108,21 @@ def _copy_strip(tri: np.ndarray, nb: np.ndarray, free: np.ndarray, rank: np.ndar
                 vmap: np.ndarray, a: int, b: int, out_tri: np.ndarray, out_nb: np.ndarray,
                 out_free: np.ndarray) -> int:
     # Copy the inside triangles (vertices through vmap, neighbours through rank); return
-    # the slot 3 t + k of the one edge running from vertex a to b (-1 if not exactly one).
+    # the slot 3 t + k of the one edge running from vertex a to b (-1 if none, -2 if more).
     side = -1
     for t in range(len(tri)):
         r = rank[t]
         if r < 0:
             continue
         out_free[r] = free[t]
-        for k in range(3):
-            out_tri[r, k] = vmap[tri[t, k]]
-            out_nb[r, k] = rank[nb[t, k]] if nb[t, k] >= 0 else -1
-            if out_tri[r, k] == a and vmap[tri[t, (k + 1) % 3]] == b:
+        v0, v1, v2 = vmap[tri[t, 0]], vmap[tri[t, 1]], vmap[tri[t, 2]]
+        n0, n1, n2 = nb[t, 0], nb[t, 1], nb[t, 2]
+        out_tri[r, 0], out_tri[r, 1], out_tri[r, 2] = v0, v1, v2
+        out_nb[r, 0] = rank[n0] if n0 >= 0 else -1
+        out_nb[r, 1] = rank[n1] if n1 >= 0 else -1
+        out_nb[r, 2] = rank[n2] if n2 >= 0 else -1
+        for k, (p, q) in enumerate(((v0, v1), (v1, v2), (v2, v0))):
+            if p == a and q == b:
                 side = 3 * r + k if side == -1 else -2
     return side
 
@@ -148,20 +151,22 @@ def stitch(left: tuple, right: tuple, bottom: np.ndarray, top: np.ndarray) -> tu
         one edge of one triangle in each.
     """
     (xl, tl, nl, fl), (xr, tr, nr, fr) = left, right
-    ends = [_vertex_at(xy, float(p[0]), float(p[1])) for xy in (xl, xr) for p in (bottom, top)]
-    if min(ends) < 3:
+    # Each strip's CDT numbers its super-triangle 0-2, then its box's corners: the cut's
+    # ends are the west strip's corners 1 and 2, the east strip's 0 and 3.
+    lb, lt, rb, rt = 4, 5, 3, 6
+    if len(xl) < 7 or len(xr) < 7 or not (
+            (xl[lb] == bottom).all() and (xl[lt] == top).all()
+            and (xr[rb] == bottom).all() and (xr[rt] == top).all()):
         raise ValueError("the cut's ends are not vertices of both strips")
-    lb, lt, rb, rt = ends
     ranks = [np.empty(len(tl), dtype=np.int64), np.empty(len(tr), dtype=np.int64)]
     n_left = _inside(tl, ranks[0], 0)
     n_all = n_left + _inside(tr, ranks[1], n_left)
     # The right strip's own vertices follow the left's; its two shared ones are the left's.
     vmap = np.full(len(xr), -1, dtype=np.int64)
-    own = np.ones(len(xr), dtype=np.bool_)
-    own[[0, 1, 2, rb, rt]] = False
-    vmap[own] = len(xl) + np.arange(int(own.sum()))
+    vmap[7:] = len(xl) + 2 + np.arange(len(xr) - 7)  # corners 1, 2 of the east strip first
+    vmap[4], vmap[5] = len(xl), len(xl) + 1
     vmap[rb], vmap[rt] = lb, lt
-    xy = np.concatenate([xl, xr[own]])
+    xy = np.concatenate([xl, xr[4:6], xr[7:]])
     tri = np.empty((n_all, 3), dtype=np.int64)
     nb = np.empty((n_all, 3), dtype=np.int64)
     free = np.empty(n_all, dtype=np.bool_)
@@ -174,8 +179,58 @@ def stitch(left: tuple, right: tuple, bottom: np.ndarray, top: np.ndarray) -> tu
     return xy, tri, nb, free
 
 
+@_kernel
+def _split(points: np.ndarray, edges: np.ndarray, cut: float, new: np.ndarray,
+           pts: np.ndarray, out_edges: np.ndarray, counts: np.ndarray) -> None:
+    # Ring points west of the cut go to strip 0, the others to strip 1, each after its four
+    # box corners (written by the caller); each ring edge follows its first end.
+    for side in range(2):
+        counts[side] = 4
+        counts[2 + side] = 4
+    for i in range(4, len(points)):
+        side = 0 if points[i, 0] < cut else 1
+        new[i] = counts[side]
+        pts[side, counts[side], 0], pts[side, counts[side], 1] = points[i, 0], points[i, 1]
+        counts[side] += 1
+    for i in range(4, len(edges)):
+        u, v = edges[i, 0], edges[i, 1]
+        side = 0 if points[u, 0] < cut else 1
+        j = counts[2 + side]
+        out_edges[side, j, 0], out_edges[side, j, 1] = new[u], new[v]
+        counts[2 + side] += 1
+
+
+def halves(points: np.ndarray, edges: np.ndarray, cut: float,
+           box: tuple[float, float, float, float]) -> tuple[tuple, tuple]:
+    """Split the CDT's input (see ``mesh.constraints``) at ``x = cut`` into two strips' input.
+
+    Each strip's input is what ``constraints`` gives for its obstacles and its box (the
+    same order: its box's corners, then its rings' points; its box's edges, then its
+    rings'). No ring may cross or touch the cut.
+
+    Returns
+    -------
+    tuple of tuple
+        ``((points, edges), (points, edges))``, west then east.
+    """
+    xmin, ymin, xmax, ymax = box
+    if not (edges[:4] < 4).all():  # pragma: no cover - constraints puts the box first
+        raise ValueError("the box's edges do not come first")
+    pts = np.empty((2, len(points), 2))
+    pts[0, :4] = [[xmin, ymin], [cut, ymin], [cut, ymax], [xmin, ymax]]
+    pts[1, :4] = [[cut, ymin], [xmax, ymin], [xmax, ymax], [cut, ymax]]
+    out_edges = np.empty((2, len(edges), 2), dtype=np.int64)
+    out_edges[:, :4] = edges[:4]
+    counts = np.empty(4, dtype=np.int64)
+    _split(points, edges, float(cut), np.empty(len(points), dtype=np.int64), pts, out_edges,
+           counts)
+    return ((pts[0, :counts[0]], out_edges[0, :counts[2]]),
+            (pts[1, :counts[1]], out_edges[1, :counts[3]]))
+
+
 def in_two_strips(geoms: np.ndarray, box: tuple[float, float, float, float],
-                  triangulate: Callable[[np.ndarray, tuple], tuple]) -> tuple | None:
+                  points: np.ndarray, edges: np.ndarray,
+                  triangulate: Callable[[np.ndarray, np.ndarray], tuple]) -> tuple | None:
     """Triangulate the box minus ``geoms`` in two strips when a cut is found, else None.
 
     Parameters
@@ -184,8 +239,10 @@ def in_two_strips(geoms: np.ndarray, box: tuple[float, float, float, float],
         The obstacles (pairwise interior-disjoint, inside ``box``).
     box : tuple of float
         ``(xmin, ymin, xmax, ymax)``.
+    points, edges : numpy.ndarray
+        The whole map's CDT input (``mesh.constraints(geoms, box)``).
     triangulate : callable
-        ``triangulate(geoms, box) -> (xy, tri, nb, free)`` for one strip.
+        ``triangulate(points, edges) -> (xy, tri, nb, free)`` for one strip.
 
     Returns
     -------
@@ -193,7 +250,7 @@ def in_two_strips(geoms: np.ndarray, box: tuple[float, float, float, float],
         ``(xy, tri, nb, free)`` stitched (see :func:`stitch`); None when the map is small
         or no vertical line splits it (then triangulate it in one piece).
     """
-    if len(geoms) < 2 or shapely.get_num_coordinates(geoms).sum() < SPLIT_MIN_POINTS:
+    if len(geoms) < 2 or len(points) < SPLIT_MIN_POINTS:
         return None
     bounds = shapely.bounds(geoms)
     if not np.isfinite(bounds).all():
@@ -201,11 +258,14 @@ def in_two_strips(geoms: np.ndarray, box: tuple[float, float, float, float],
     cut = find_cut(bounds, box)
     if cut is None:
         return None
+    west, east = halves(points, edges, cut, box)
+    # The worker takes the smaller strip: it starts ~0.1-0.2 ms late (a thread woken on a
+    # VM). The CDT lets go of the GIL, so the two run at once.
+    small_east = len(east[0]) <= len(west[0])
+    future = _worker().submit(triangulate, *(east if small_east else west))
+    mine = triangulate(*(west if small_east else east))
+    left, right = (mine, future.result()) if small_east else (future.result(), mine)
     xmin, ymin, xmax, ymax = box
-    west = bounds[:, 2] < cut
-    future = _worker().submit(triangulate, geoms[~west], (cut, ymin, xmax, ymax))
-    left = triangulate(geoms[west], (xmin, ymin, cut, ymax))
-    right = future.result()
     try:
         return stitch(left, right, np.array([cut, ymin]), np.array([cut, ymax]))
     except ValueError:  # pragma: no cover - the CDT split the side: one piece instead
