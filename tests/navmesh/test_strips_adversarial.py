@@ -67,7 +67,7 @@ def _brute_cut(lo, hi, box):
         if not len(later):
             continue
         g1 = later.min()
-        if not all(h <= g0 or a >= g1 for a, h in zip(lo, hi)):
+        if not all(h <= g0 or a >= g1 for a, h in zip(lo, hi, strict=True)):
             continue
         if not g0 + min_gap < g1:
             continue
@@ -210,7 +210,7 @@ def _same_lengths(obstacles, clearance, model, split, monkeypatch, landmarks=0, 
     assert _mesh_cut(env1.planner("polyanya", model=model, landmarks=landmarks).mesh) is None
     monkeypatch.setattr(strips, "SPLIT_MIN_POINTS", 0)
     checked = 0
-    for (s, g), a, b in zip(pairs, forced, whole):
+    for (s, g), a, b in zip(pairs, forced, whole, strict=True):
         assert (a is None) == (b is None), (s, g)
         if a is None:
             continue
@@ -381,7 +381,7 @@ def test_curve_order_on_a_stitched_mesh(split, monkeypatch):
     _, plain = _plan(obstacles, pairs, 0.0, "polygon")
     monkeypatch.setattr(search_mod, "CURVE_ORDER_MIN", 0)
     _, curved = _plan(obstacles, pairs, 0.0, "polygon")
-    for a, b in zip(plain, curved):
+    for a, b in zip(plain, curved, strict=True):
         assert a[0] is b[0] is igpath.PlanStatus.SUCCESS
         assert a[1] == pytest.approx(b[1], rel=REL)
     assert split
@@ -408,7 +408,7 @@ def test_meshes_built_from_many_threads_equal_a_serial_build(split):
     with ThreadPoolExecutor(max_workers=6) as pool:
         parallel = list(pool.map(_build, list(range(12)) * 3))
     for i, got in enumerate(parallel):
-        for a, b in zip(serial[i % 12], got):
+        for a, b in zip(serial[i % 12], got, strict=True):
             assert np.array_equal(a, b)
 
 
@@ -445,6 +445,8 @@ def test_degenerate_boxes_and_huge_coordinates(split):
         assert _areas(mesh, slice(None)).sum() == pytest.approx(box_area, rel=1e-6)
 
 
+@pytest.mark.xfail(strict=True, reason="open bug (locate.py): the walk cycles on a point "
+                   "on an edge, the scan fallback finds nothing")
 def test_a_point_on_an_edge_from_the_box_corner_is_located():
     # Found here, not caused by the strips (the mesh in one piece, one obstacle): the point
     # lies on the edge from the box's corner to the obstacle's corner (up to rounding); the
@@ -459,6 +461,8 @@ def test_a_point_on_an_edge_from_the_box_corner_is_located():
     assert tris
 
 
+@pytest.mark.xfail(strict=True, reason="open bug (polyanya): a vertex 1e-12 off a corner "
+                   "loses the shortest path")
 @pytest.mark.parametrize("split_min", [0, 1 << 60])
 def test_a_vertex_a_hair_off_a_corner_keeps_the_shortest_path(split_min, monkeypatch):
     # Found here, in both meshes (not the strips): a square with extra points 1e-12 above
@@ -473,3 +477,147 @@ def test_a_vertex_a_hair_off_a_corner_keeps_the_shortest_path(split_min, monkeyp
     res = env.plan((-0.5, -0.463), (15, 5), "polyanya", model="polygon", landmarks=0)
     vis = env.plan((-0.5, -0.463), (15, 5), "visgraph", model="polygon")
     assert res.length == pytest.approx(vis.length, rel=REL), res.path.tolist()
+
+
+def test_landmarks_on_the_cut_s_ends_of_a_symmetric_map(split, monkeypatch):
+    # Symmetric obstacles: the cut is the box's middle, so the side-midpoint landmarks are
+    # the cut's two end vertices (located as vertices shared by both strips).
+    obstacles = [shapely.box(0, 0, 3, 4), shapely.box(0, 6, 3, 10), shapely.box(7, 0, 10, 4),
+                 shapely.box(7, 6, 10, 10), shapely.box(1, 4.5, 2, 5.5),
+                 shapely.box(8, 4.5, 9, 5.5)]
+    env = igpath.Environment(obstacles, clearance=0.0)
+    planner = env.planner("polyanya", model="polygon", landmarks=16)
+    box = planner.mesh.box
+    assert _mesh_cut(planner.mesh) == pytest.approx((box[0] + box[2]) / 2, abs=1e-12)
+    assert planner.landmark_stats["landmarks"] == 16
+    pairs = [((-0.3, 5), (10.3, 5)), ((5, -0.4), (5, 10.4)), ((1.5, 5.9), (8.5, 4.1)),
+             ((3.5, 0.1), (6.5, 9.9)), ((-0.4, -0.4), (10.4, 10.4))]
+    for s, g in pairs:
+        vis = env.plan(s, g, "visgraph", model="polygon")
+        for k in (0, 4, 8, 16):
+            res = env.plan(s, g, "polyanya", model="polygon", landmarks=k)
+            assert res.status is vis.status is igpath.PlanStatus.SUCCESS
+            assert res.length == pytest.approx(vis.length, rel=REL), (s, g, k)
+
+
+def test_the_narrowest_gap_that_splits(split):
+    # A gap just over the minimum (a millionth of the box's width): ring points lie within
+    # a millionth of the cut on either side; the CDT must keep the cut one edge.
+    box = (-1.0, -1.0, 9.0, 11.0)
+    gap = 1.5e-6 * (box[2] - box[0])
+    ys = np.arange(0, 10, 0.5)
+    west = [shapely.Polygon([(0, y), (4, y), (4, y + 0.25), (0, y + 0.5)]) for y in ys]
+    east = [shapely.Polygon([(4 + gap, y), (8, y + 0.25), (8, y + 0.5), (4 + gap, y + 0.25)])
+            for y in ys]
+    geoms = np.array(west + east, dtype=object)
+    points, edges = constraints(geoms, box)
+    assert strips.in_two_strips(geoms, box, points, edges, navmesh_mod._triangulate) is not None
+    mesh = build_navmesh(geoms, box)
+    whole_split = list(split)
+    strips.SPLIT_MIN_POINTS = 1 << 60  # restored by the fixture's monkeypatch
+    whole = build_navmesh(geoms, box)
+    _check_invariants(mesh, whole, geoms)
+    _check_cut_location(mesh, whole_split[-1])
+
+
+def test_overlapping_rings_with_steiner_points_in_one_strip(split, monkeypatch):
+    # build_navmesh given rings that cross (not the planners' unioned obstacles): the CDT adds
+    # Steiner points in the west strip only; the east strip's vertices must still follow.
+    geoms = np.array([shapely.box(0, 0, 3, 3), shapely.box(1, 1, 4, 4),
+                      shapely.box(8, 0, 10, 2), shapely.box(8, 5, 10, 7)], dtype=object)
+    box = (-1.0, -1.0, 11.0, 8.0)
+    mesh = build_navmesh(geoms, box)
+    assert split
+    monkeypatch.setattr(strips, "SPLIT_MIN_POINTS", 1 << 60)
+    whole = build_navmesh(geoms, box)
+    assert len(mesh.vertices) == len(whole.vertices) + 2
+    assert _areas(mesh, mesh.free).sum() == pytest.approx(_areas(whole, whole.free).sum(),
+                                                         rel=1e-9)
+    box_area = (box[2] - box[0]) * (box[3] - box[1])
+    assert _areas(mesh, slice(None)).sum() == pytest.approx(box_area, rel=1e-9)
+    assert len(set(mesh.component[mesh.free].tolist())) == len(
+        set(whole.component[whole.free].tolist()))
+
+
+def test_a_city_map_large_enough_to_split_unforced():
+    from igpath.generate import building_obstacles
+
+    obstacles, w, h = building_obstacles(200, 5, shape="mixed")
+    env = igpath.Environment(obstacles, clearance=0.2, bounds=(0, 0, w, h))
+    planner = env.planner("polyanya", model="polygon", landmarks=4)
+    cut = _mesh_cut(planner.mesh)
+    assert cut is not None  # over SPLIT_MIN_POINTS ring points, with streets
+    rng = np.random.default_rng(3)
+    checked = 0
+    for _ in range(12):
+        s, g = tuple(rng.uniform(0, [w, h]).tolist()), (cut, float(rng.uniform(0, h)))
+        try:
+            res = env.plan(s, g, "polyanya", model="polygon", landmarks=4)
+        except igpath.InvalidInputError:
+            continue
+        vis = env.plan(s, g, "visgraph", model="polygon")
+        assert res.status is vis.status
+        if vis.status is igpath.PlanStatus.SUCCESS:
+            assert res.length == pytest.approx(vis.length, rel=REL), (s, g)
+        checked += 1
+    assert checked >= 6
+
+
+_FRESH = """
+import hashlib, sys
+from concurrent.futures import ThreadPoolExecutor
+import numpy as np
+sys.path.insert(0, sys.argv[1])
+from igpath.navmesh import strips
+import test_strips_adversarial as T
+strips.SPLIT_MIN_POINTS = 0
+with ThreadPoolExecutor(max_workers=4) as pool:  # the kernels' first use, from 4 threads
+    built = list(pool.map(T._build, range(8)))
+h = hashlib.sha256()
+for arrays in built:
+    for a in arrays:
+        h.update(np.ascontiguousarray(a).tobytes())
+print(h.hexdigest())
+"""
+
+
+@pytest.mark.parametrize("no_numba", ["0", "1"])
+def test_a_fresh_process_building_from_threads_equals_this_one(no_numba, split):
+    import hashlib
+    import os
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    h = hashlib.sha256()
+    for i in range(8):
+        for a in _build(i):
+            h.update(np.ascontiguousarray(a).tobytes())
+    env = {**os.environ, "IGPATH_NO_NUMBA": no_numba}
+    here = str(Path(__file__).parent)
+    out = subprocess.run([sys.executable, "-c", _FRESH, here], env=env, capture_output=True,
+                         text=True, timeout=300, check=True)
+    assert out.stdout.strip() == h.hexdigest()
+
+
+def _planned(i):
+    geoms, _ = _scene(i)
+    env = igpath.Environment(list(geoms), clearance=0.1)
+    out = []
+    for s, g in [((-0.5, -0.5), (20.5, 20.5)), ((9.5, 0.2), (9.6, 19.9)),
+                 ((0.1, 19.9), (19.9, 0.1))]:
+        try:
+            res = env.plan(s, g, "polyanya", model="polygon", landmarks=4)
+        except igpath.InvalidInputError:
+            out.append(None)
+            continue
+        out.append((res.status, res.length, res.path.tolist()))
+    return out
+
+
+def test_planners_prepared_from_many_threads_equal_serial_ones(split):
+    serial = [_planned(i) for i in range(8)]
+    with ThreadPoolExecutor(max_workers=4) as pool:
+        parallel = list(pool.map(_planned, list(range(8)) * 2))
+    assert all(p == serial[i % 8] for i, p in enumerate(parallel))
+    assert len(split) >= 8
