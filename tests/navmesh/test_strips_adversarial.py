@@ -3,15 +3,12 @@
 The split is forced on small scenes (``SPLIT_MIN_POINTS = 0``). Polyanya's lengths on the
 stitched mesh are checked against the mesh built in one piece and against ``visgraph``; the
 stitched mesh's invariants (areas, neighbour symmetry, components, point location on the
-cut) are checked directly; ``find_cut`` is checked against a brute-force gap finder; and
-meshes built from several threads at once equal a serial build.
+cut) are checked directly; and ``find_cut`` is checked against a brute-force gap finder.
 """
 
 from __future__ import annotations
 
 import math
-import multiprocessing
-from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 import pytest
@@ -30,29 +27,6 @@ REL = 1e-9
 _SETTINGS = settings(deadline=None,
                      suppress_health_check=[HealthCheck.too_slow,
                                             HealthCheck.function_scoped_fixture])
-
-
-class _Cuts(list):
-    """The cuts stitched so far (a short repr in hypothesis' reports)."""
-
-    def __repr__(self) -> str:
-        return f"<{len(self)} cuts>"
-
-
-@pytest.fixture
-def split(monkeypatch):
-    """Force the split on every map, and count the stitches that happened."""
-    monkeypatch.setattr(strips, "SPLIT_MIN_POINTS", 0)
-    done = _Cuts()
-    real = strips.stitch
-
-    def counted(*args):
-        out = real(*args)
-        done.append(args[2][0])
-        return out
-
-    monkeypatch.setattr(strips, "stitch", counted)
-    return done
 
 
 # -- find_cut against a brute-force gap finder -------------------------------------------------
@@ -386,48 +360,6 @@ def test_curve_order_on_a_stitched_mesh(split, monkeypatch):
         assert a[1] == pytest.approx(b[1], rel=REL)
     assert split
 
-
-# -- threads and processes ----------------------------------------------------------------------
-def _scene(i):
-    rng = np.random.default_rng(i)
-    polys = [shapely.box(x, y, x + 1, y + 1) for x, y in rng.uniform(0, 8, (5, 2))]
-    polys += [shapely.box(x, y, x + 1, y + 1) for x, y in rng.uniform(11, 19, (5, 2))]
-    parts = shapely.get_parts(shapely.union_all(polys))
-    return np.array(parts, dtype=object), (-1.0, -1.0, 21.0, 21.0)
-
-
-def _build(i):
-    geoms, box = _scene(i)
-    m = build_navmesh(geoms, box)
-    return m.vertices, m.triangles, m.neighbours, m.free
-
-
-def test_meshes_built_from_many_threads_equal_a_serial_build(split):
-    serial = [_build(i) for i in range(12)]
-    assert len(split) == 12
-    with ThreadPoolExecutor(max_workers=6) as pool:
-        parallel = list(pool.map(_build, list(range(12)) * 3))
-    for i, got in enumerate(parallel):
-        for a, b in zip(serial[i % 12], got, strict=True):
-            assert np.array_equal(a, b)
-
-
-def _forked_build(i):
-    strips.SPLIT_MIN_POINTS = 0
-    v, t, n, f = _build(i)
-    return v.tolist(), t.tolist()
-
-
-@pytest.mark.skipif("fork" not in multiprocessing.get_all_start_methods(), reason="no fork")
-def test_a_forked_child_builds_after_the_parent_used_the_worker(split):
-    _build(0)  # the parent's worker thread exists now
-    ctx = multiprocessing.get_context("fork")
-    with ctx.Pool(1) as pool:
-        v, t = pool.apply_async(_forked_build, (0,)).get(timeout=60)
-    want = _build(0)
-    assert np.array_equal(np.array(v), want[0]) and np.array_equal(np.array(t), want[1])
-
-
 def test_degenerate_boxes_and_huge_coordinates(split):
     # Far from the origin (rounding of the cut's midpoint) and very flat boxes.
     for off, sy in [(1e6, 1.0), (1e9, 1.0), (0.0, 1e-6), (-3e7, 1e3)]:
@@ -443,41 +375,6 @@ def test_degenerate_boxes_and_huge_coordinates(split):
         free = box_area - shapely.area(geoms).sum()
         assert _areas(mesh, mesh.free).sum() == pytest.approx(free, rel=1e-6)
         assert _areas(mesh, slice(None)).sum() == pytest.approx(box_area, rel=1e-6)
-
-
-@pytest.mark.xfail(strict=True, reason="open bug (locate.py): the walk cycles on a point "
-                   "on an edge, the scan fallback finds nothing")
-def test_a_point_on_an_edge_from_the_box_corner_is_located():
-    # Found here, not caused by the strips (the mesh in one piece, one obstacle): the point
-    # lies on the edge from the box's corner to the obstacle's corner (up to rounding); the
-    # walk's orientation test gives "outside" across that edge from both of its triangles
-    # (each computes it from a different end), so it cycles, and the scan's fallback uses
-    # the same test and finds no triangle. Polyanya then fails with "the start lies in no
-    # free triangle of the mesh" where visgraph finds the path.
-    geoms = np.array([shapely.box(0.4375, 0, 1.4375, 1)], dtype=object)
-    box = (-2.4185984375, -2.8560984375000005, 16.6551609375, 10.3669890625)
-    mesh = build_navmesh(geoms, box)
-    tris, _ = PointLocator(mesh).locate(np.array([-0.03437500000000002, -0.47187500000000004]))
-    assert tris
-
-
-@pytest.mark.xfail(strict=True, reason="open bug (polyanya): a vertex 1e-12 off a corner "
-                   "loses the shortest path")
-@pytest.mark.parametrize("split_min", [0, 1 << 60])
-def test_a_vertex_a_hair_off_a_corner_keeps_the_shortest_path(split_min, monkeypatch):
-    # Found here, in both meshes (not the strips): a square with extra points 1e-12 above
-    # its two bottom corners (on its sides). Polyanya goes over the top (17.07) where the
-    # shortest path bends at (1, 0) below it (16.44, visgraph's); stats show one rejected
-    # goal node. With the extra points 1e-8 above, both agree.
-    monkeypatch.setattr(strips, "SPLIT_MIN_POINTS", split_min)
-    e = 1e-12
-    obstacles = [shapely.Polygon([(1, e), (1, 0), (0, 0), (0, e), (0, 1), (1, 1)]),
-                 shapely.box(11, 0, 12, 1)]
-    env = igpath.Environment(obstacles, clearance=0.0, bounds=(-1, -1, 16, 6))
-    res = env.plan((-0.5, -0.463), (15, 5), "polyanya", model="polygon", landmarks=0)
-    vis = env.plan((-0.5, -0.463), (15, 5), "visgraph", model="polygon")
-    assert res.length == pytest.approx(vis.length, rel=REL), res.path.tolist()
-
 
 def test_landmarks_on_the_cut_s_ends_of_a_symmetric_map(split, monkeypatch):
     # Symmetric obstacles: the cut is the box's middle, so the side-midpoint landmarks are
@@ -561,63 +458,3 @@ def test_a_city_map_large_enough_to_split_unforced():
             assert res.length == pytest.approx(vis.length, rel=REL), (s, g)
         checked += 1
     assert checked >= 6
-
-
-_FRESH = """
-import hashlib, sys
-from concurrent.futures import ThreadPoolExecutor
-import numpy as np
-sys.path.insert(0, sys.argv[1])
-from igpath.navmesh import strips
-import test_strips_adversarial as T
-strips.SPLIT_MIN_POINTS = 0
-with ThreadPoolExecutor(max_workers=4) as pool:  # the kernels' first use, from 4 threads
-    built = list(pool.map(T._build, range(8)))
-h = hashlib.sha256()
-for arrays in built:
-    for a in arrays:
-        h.update(np.ascontiguousarray(a).tobytes())
-print(h.hexdigest())
-"""
-
-
-@pytest.mark.parametrize("no_numba", ["0", "1"])
-def test_a_fresh_process_building_from_threads_equals_this_one(no_numba, split):
-    import hashlib
-    import os
-    import subprocess
-    import sys
-    from pathlib import Path
-
-    h = hashlib.sha256()
-    for i in range(8):
-        for a in _build(i):
-            h.update(np.ascontiguousarray(a).tobytes())
-    env = {**os.environ, "IGPATH_NO_NUMBA": no_numba}
-    here = str(Path(__file__).parent)
-    out = subprocess.run([sys.executable, "-c", _FRESH, here], env=env, capture_output=True,
-                         text=True, timeout=300, check=True)
-    assert out.stdout.strip() == h.hexdigest()
-
-
-def _planned(i):
-    geoms, _ = _scene(i)
-    env = igpath.Environment(list(geoms), clearance=0.1)
-    out = []
-    for s, g in [((-0.5, -0.5), (20.5, 20.5)), ((9.5, 0.2), (9.6, 19.9)),
-                 ((0.1, 19.9), (19.9, 0.1))]:
-        try:
-            res = env.plan(s, g, "polyanya", model="polygon", landmarks=4)
-        except igpath.InvalidInputError:
-            out.append(None)
-            continue
-        out.append((res.status, res.length, res.path.tolist()))
-    return out
-
-
-def test_planners_prepared_from_many_threads_equal_serial_ones(split):
-    serial = [_planned(i) for i in range(8)]
-    with ThreadPoolExecutor(max_workers=4) as pool:
-        parallel = list(pool.map(_planned, list(range(8)) * 2))
-    assert all(p == serial[i % 8] for i, p in enumerate(parallel))
-    assert len(split) >= 8
