@@ -206,3 +206,15 @@ def test_the_curve_order_changes_no_path_and_no_counter():
     assert curve[0][2]["expanded"] > 100  # a real search, not a straight line
     assert [w + 4, 4] in curve[2][1] and len(curve[2][1]) == 3
     assert curve == mesh_order
+
+
+def test_only_large_meshes_are_put_in_curve_order(monkeypatch):
+    obstacles, w, h = building_obstacles(30, 1, shape="lshape")
+    mesh = igpath.Environment(obstacles, clearance=0.5).planner(
+        "polyanya", model="polygon").mesh
+    kept = search.SearchMesh.from_mesh(mesh)  # a few hundred triangles: the CDT's order
+    assert np.array_equal(kept.vertex_rank, np.arange(len(mesh.vertices)))
+    assert np.array_equal(kept.tri_rank[mesh.free], np.arange(mesh.free_count))
+    monkeypatch.setattr(search, "CURVE_ORDER_MIN", mesh.free_count)
+    curve = search.SearchMesh.from_mesh(mesh)
+    assert np.array_equal(curve.vertex_rank, search.morton_order(mesh.vertices).argsort())

@@ -5,7 +5,9 @@ Free space is a box (the flight area) minus the obstacles. Every ring of every o
 (``pythoncdt``); a triangle is free when it lies inside an odd number of rings (inside the
 box, outside the obstacles, or inside an obstacle's hole). The triangulation keeps every
 triangle, free or not, so point location can walk across obstacles; the search sees only
-free triangles (``adjacent`` is -1 across an obstacle edge).
+free triangles (``adjacent`` is -1 across an obstacle edge). A large map with a street
+across its middle is triangulated as two strips at once and stitched
+(:mod:`igpath.navmesh.strips`): then only the triangles inside the box are kept.
 
 What the search needs per vertex is precomputed: ``corner`` (the free space turns there by
 more than a straight angle, so a shortest path may bend there) and the *pinch* vertices,
@@ -292,6 +294,8 @@ def build_navmesh(geoms: np.ndarray, box: tuple[float, float, float, float]) -> 
     Returns
     -------
     NavMesh
+        One CDT, or two strips' CDTs stitched along a vertical line between the obstacles
+        when the map is large enough (:func:`igpath.navmesh.strips.in_two_strips`).
 
     Raises
     ------
