@@ -107,15 +107,18 @@ class PointLocator:
         t = int(self._seeds[int(cy[0]) * self._side + int(cx[0])])
         tri, nb, xy = self._tri, self._nb, self._xy
         limit = min(4 * len(tri), 1 << 20) + 16
-        offset = 0
+        offset, came_from = 0, -1
         for _ in range(limit):
             moved = False
             corners = xy[tri[t]].tolist()
             for j in range(3):
                 k = (j + offset) % 3
                 a, b = corners[k], corners[(k + 1) % 3]
-                if (b[0] - a[0]) * (py - a[1]) - (b[1] - a[1]) * (px - a[0]) < 0:
-                    t = int(nb[t, k])
+                # Never straight back: the triangle behind said the point lies on this
+                # side of their edge, so "outside" here is rounding (the point is on it).
+                if (b[0] - a[0]) * (py - a[1]) - (b[1] - a[1]) * (px - a[0]) < 0 \
+                        and int(nb[t, k]) != came_from:
+                    came_from, t = t, int(nb[t, k])
                     if t < 0:
                         return -1
                     moved = True
@@ -127,7 +130,12 @@ class PointLocator:
 
     def _scan(self, px: float, py: float) -> int:  # pragma: no cover - a walk that cycled
         p = self.mesh.vertices[self.mesh.triangles]
-        o = [(p[:, (k + 1) % 3, 0] - p[:, k, 0]) * (py - p[:, k, 1])
-             - (p[:, (k + 1) % 3, 1] - p[:, k, 1]) * (px - p[:, k, 0]) for k in range(3)]
-        hit = np.flatnonzero((o[0] >= 0) & (o[1] >= 0) & (o[2] >= 0))
+        # Each side's signed distance, with the on-edge tolerance of locate: within it the
+        # point is held (rounding decides nothing here).
+        side = []
+        for k in range(3):
+            d = p[:, (k + 1) % 3] - p[:, k]
+            cross = d[:, 0] * (py - p[:, k, 1]) - d[:, 1] * (px - p[:, k, 0])
+            side.append(cross / np.maximum(np.hypot(d[:, 0], d[:, 1]), 1e-300))
+        hit = np.flatnonzero(np.min(side, axis=0) >= -_ON_EDGE * self._scale)
         return int(hit[0]) if len(hit) else -1

@@ -100,7 +100,10 @@ def split_at_vertices(obstacles: ObstacleSet, a: np.ndarray, b: np.ndarray
     rel = pts - a
     along = rel @ unit  # the distance along the leg from a, and off it
     off = np.abs(cross_xy(unit[0], unit[1], rel[:, 0], rel[:, 1]))
-    inside = (off <= tol) & (along > tol) & (length - along > tol)
+    # Between the ends, however near one: a vertex a hair from the leg's end (a footprint's
+    # near-duplicate corner) is where the path really bends.
+    ends = (pts == a).all(axis=1) | (pts == b).all(axis=1)
+    inside = (off <= tol) & (along > 0) & (along < length) & ~ends
     if not inside.any():
         return None
     bends = pts[inside][np.argsort(along[inside], kind="stable")]
