@@ -92,7 +92,7 @@ def test_a_split_mesh_tiles_the_box_and_its_neighbours_agree():
     _, planner, geoms, box = _city(200)
     mesh = planner.mesh
     points, edges = M.constraints(geoms, box)
-    assert strips.in_two_strips(geoms, box, points, edges, M._triangulate) is not None
+    assert strips.in_two_strips(geoms, box, points, edges, M.inserted, M._triangulate) is not None
     xy, tri, nb = mesh.vertices, mesh.triangles, mesh.neighbours
     area = _area(xy, tri)
     assert (area > 0).all()  # counter-clockwise, none degenerate
@@ -120,7 +120,7 @@ def test_a_map_without_a_street_across_is_one_piece(monkeypatch):
                      shapely.box(4, 4, 6, 5)], dtype=object)  # the first spans every x
     box = (-1.0, -1.0, 11.0, 6.0)
     points, edges = M.constraints(long, box)
-    assert strips.in_two_strips(long, box, points, edges, M._triangulate) is None
+    assert strips.in_two_strips(long, box, points, edges, M.inserted, M._triangulate) is None
 
 
 def _two_groups(draw_boxes):

@@ -328,7 +328,8 @@ def test_the_cut_is_one_edge_on_either_side(split):
     box = (-1.0, -1.0, 9.0, 11.0)
     geoms = np.array(west + east, dtype=object)
     points, edges = constraints(geoms, box)
-    assert strips.in_two_strips(geoms, box, points, edges, navmesh_mod._triangulate) is not None
+    assert strips.in_two_strips(geoms, box, points, edges, navmesh_mod.inserted,
+                               navmesh_mod._triangulate) is not None
     mesh = build_navmesh(geoms, box)
     _check_cut_location(mesh, split[-1])
 
@@ -408,7 +409,8 @@ def test_the_narrowest_gap_that_splits(split):
             for y in ys]
     geoms = np.array(west + east, dtype=object)
     points, edges = constraints(geoms, box)
-    assert strips.in_two_strips(geoms, box, points, edges, navmesh_mod._triangulate) is not None
+    assert strips.in_two_strips(geoms, box, points, edges, navmesh_mod.inserted,
+                               navmesh_mod._triangulate) is not None
     mesh = build_navmesh(geoms, box)
     whole_split = list(split)
     strips.SPLIT_MIN_POINTS = 1 << 60  # restored by the fixture's monkeypatch

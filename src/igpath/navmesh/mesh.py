@@ -31,7 +31,8 @@ from .distinct import distinct_points, first_ids
 from .jit import kernel as _kernel
 from .strips import in_two_strips
 
-__all__ = ["NavMesh", "build_navmesh", "cdt", "constraints", "obstacle_rings", "free_box"]
+__all__ = ["NavMesh", "build_navmesh", "cdt", "constraints", "inserted", "obstacle_rings",
+           "free_box"]
 
 #: Relative slack on "more than a straight angle": a nearly flat vertex counts as a corner
 #: (bending there is harmless; missing a bend would lose the shortest path).
@@ -230,9 +231,31 @@ def constraints(geoms: np.ndarray, box: tuple[float, float, float, float]
     return points, edges[first_ids(edges)[1]]
 
 
-def cdt(points: np.ndarray, edges: np.ndarray) -> tuple[object, np.ndarray, np.ndarray,
-                                                         np.ndarray]:
+def inserted(points: np.ndarray, edges: np.ndarray) -> object:
+    """Return pythoncdt's triangulation of the points and constraint edges.
+
+    The part of a mesh's build that lets go of the GIL (the insertions): the strips'
+    worker runs only this (see :mod:`igpath.navmesh.strips`).
+    """
+    import pythoncdt
+
+    t = pythoncdt.Triangulation(pythoncdt.VertexInsertionOrder.AUTO,
+                                pythoncdt.IntersectingConstraintEdges.TRY_RESOLVE, 0.0)
+    t.insert_vertices(np.ascontiguousarray(points, dtype=np.float64))
+    t.insert_edges(np.ascontiguousarray(edges, dtype=np.uintc))
+    return t
+
+
+def cdt(points: np.ndarray, edges: np.ndarray, t: object = None
+        ) -> tuple[object, np.ndarray, np.ndarray, np.ndarray]:
     """Run pythoncdt on the points and constraint edges (see :func:`constraints`).
+
+    Parameters
+    ----------
+    points, edges : numpy.ndarray
+        The CDT's input.
+    t : pythoncdt.Triangulation, optional
+        Their triangulation (:func:`inserted`) when it was made already.
 
     Returns
     -------
@@ -243,15 +266,20 @@ def cdt(points: np.ndarray, edges: np.ndarray) -> tuple[object, np.ndarray, np.n
     """
     import pythoncdt
 
-    t = pythoncdt.Triangulation(pythoncdt.VertexInsertionOrder.AUTO,
-                                pythoncdt.IntersectingConstraintEdges.TRY_RESOLVE, 0.0)
-    t.insert_vertices(np.ascontiguousarray(points, dtype=np.float64))
-    t.insert_edges(np.ascontiguousarray(edges, dtype=np.uintc))
+    t = inserted(points, edges) if t is None else t
     vv = t.vertices_array()
     tt = t.triangles_array()
-    xy = np.column_stack([vv["x"], vv["y"]])
+    # Packed records (two doubles; three vertices then three neighbours, uint32) are viewed
+    # as plain arrays, not copied field by field.
+    if vv.dtype.itemsize == 16 and vv.dtype.names == ("x", "y"):
+        xy = vv.view(np.float64).reshape(-1, 2)
+    else:  # pragma: no cover - another pythoncdt layout
+        xy = np.column_stack([vv["x"], vv["y"]])
+    if tt.dtype.itemsize == 24 and tt.dtype.names == ("vertices", "neighbors"):
+        raw = tt.view(np.uint32).reshape(-1, 6)
+    else:  # pragma: no cover - another pythoncdt layout
+        raw = np.column_stack([tt["vertices"], tt["neighbors"]])
     # The triangles' six uint32 fields (vertices, then neighbours) widened in one pass.
-    raw = np.column_stack([tt["vertices"], tt["neighbors"]])
     tri = np.empty((len(raw), 3), dtype=np.int64)
     nb = np.empty((len(raw), 3), dtype=np.int64)
     _widen(raw, int(pythoncdt.NO_NEIGHBOR), tri, nb)
@@ -266,12 +294,15 @@ def _widen(raw: np.ndarray, none: int, tri: np.ndarray, nb: np.ndarray) -> None:
             nb[t, k] = -1 if raw[t, 3 + k] == none else raw[t, 3 + k]
 
 
-def _triangulate(points: np.ndarray, edges: np.ndarray
+def _triangulate(points: np.ndarray, edges: np.ndarray, t: object = None
                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Run the CDT; return vertices, triangles, neighbours (-1 for none) and free flags."""
+    """Return the CDT's vertices, triangles, neighbours (-1 for none) and free flags.
+
+    ``t`` is the points' triangulation when it was made already (:func:`inserted`).
+    """
     from .parity import free_by_parity  # imports numba: only when a mesh is built
 
-    t, xy, tri, nb = cdt(points, edges)
+    t, xy, tri, nb = cdt(points, edges, t)
     free = None
     # The CDT numbers its super-triangle's three vertices first, then ours in order.
     if len(xy) >= len(points) + 3 and np.array_equal(xy[3:3 + len(points)], points):
@@ -307,7 +338,7 @@ def build_navmesh(geoms: np.ndarray, box: tuple[float, float, float, float]) -> 
     geoms = np.asarray(geoms, dtype=object)
     points, edges = constraints(geoms, box)
     try:
-        strips = in_two_strips(geoms, box, points, edges, _triangulate)
+        strips = in_two_strips(geoms, box, points, edges, inserted, _triangulate)
         xy, tri, nb, free = strips if strips is not None else _triangulate(points, edges)
     except RuntimeError as exc:  # crossing rings the CDT could not split
         raise PlanningFailure(f"the navigation mesh could not be triangulated: {exc}") from None

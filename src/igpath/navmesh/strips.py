@@ -229,8 +229,8 @@ def halves(points: np.ndarray, edges: np.ndarray, cut: float,
 
 
 def in_two_strips(geoms: np.ndarray, box: tuple[float, float, float, float],
-                  points: np.ndarray, edges: np.ndarray,
-                  triangulate: Callable[[np.ndarray, np.ndarray], tuple]) -> tuple | None:
+                  points: np.ndarray, edges: np.ndarray, insert: Callable[..., object],
+                  finish: Callable[..., tuple]) -> tuple | None:
     """Triangulate the box minus ``geoms`` in two strips when a cut is found, else None.
 
     Parameters
@@ -241,8 +241,11 @@ def in_two_strips(geoms: np.ndarray, box: tuple[float, float, float, float],
         ``(xmin, ymin, xmax, ymax)``.
     points, edges : numpy.ndarray
         The whole map's CDT input (``mesh.constraints(geoms, box)``).
-    triangulate : callable
-        ``triangulate(points, edges) -> (xy, tri, nb, free)`` for one strip.
+    insert : callable
+        ``insert(points, edges) -> triangulation``: the CDT itself, which lets go of the
+        GIL (the worker thread runs only this).
+    finish : callable
+        ``finish(points, edges, triangulation) -> (xy, tri, nb, free)``: its arrays.
 
     Returns
     -------
@@ -259,12 +262,14 @@ def in_two_strips(geoms: np.ndarray, box: tuple[float, float, float, float],
     if cut is None:
         return None
     west, east = halves(points, edges, cut, box)
-    # The worker takes the smaller strip: it starts ~0.1-0.2 ms late (a thread woken on a
-    # VM). The CDT lets go of the GIL, so the two run at once.
+    # The worker only inserts (Python work in both threads would take turns on the GIL);
+    # it takes the smaller strip, as it starts ~0.1 ms late (a thread woken on a VM).
     small_east = len(east[0]) <= len(west[0])
-    future = _worker().submit(triangulate, *(east if small_east else west))
-    mine = triangulate(*(west if small_east else east))
-    left, right = (mine, future.result()) if small_east else (future.result(), mine)
+    theirs, mine = (east, west) if small_east else (west, east)
+    future = _worker().submit(insert, *theirs)
+    mine_done = finish(*mine, insert(*mine))
+    theirs_done = finish(*theirs, future.result())
+    left, right = (mine_done, theirs_done) if small_east else (theirs_done, mine_done)
     xmin, ymin, xmax, ymax = box
     try:
         return stitch(left, right, np.array([cut, ymin]), np.array([cut, ymax]))
