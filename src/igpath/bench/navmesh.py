@@ -32,7 +32,9 @@ runs in a fresh child process (``spawn``), so its peak resident memory is its ow
 
 In the same child, at the small sizes: ``visgraph`` on the same polygon model (its prepare,
 queries and lengths) and extremitypathfinder (the ``[bench]`` extra) on the same grown
-polygons. The run writes ``navmesh.csv`` (provenance header), ``summary-navmesh.md`` and
+polygons. At :data:`RATIO_SIZE`, ``ratio_mesh_s`` and ``ratio_visgraph_s`` are the medians
+of :data:`RATIO_REPEATS` fresh constructors of each, built in turns (the ratio's bar).
+The run writes ``navmesh.csv`` (provenance header), ``summary-navmesh.md`` and
 ``navmesh.png``, and fails (exit 1) when a bar is missed.
 """
 
