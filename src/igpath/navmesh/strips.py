@@ -3,9 +3,11 @@
 The CDT is most of a mesh's build (3.7 ms of ~5.5 at 200 buildings, ~3.5 s of ~8 at
 100,000), and ``pythoncdt`` releases the GIL while it triangulates. When a vertical line
 crosses the box between the obstacles near the middle (a street, on a city map), the two
-sides are triangulated separately, one in a worker thread, each with the line as its box's
-side. The line is one constraint edge in each: exactly one triangle on either side holds it,
-and those two become neighbours. Each strip's triangles outside its box (those touching its
+sides are triangulated separately, each with the line as its box's side: a worker thread
+inserts one strip's points and edges while the calling thread inserts the other's (then
+makes both strips' arrays: Python in both threads would take turns on the GIL). The line
+is one constraint edge in each: exactly one triangle on either side holds it, and those two
+become neighbours. Each strip's triangles outside its box (those touching its
 super-triangle) are dropped; the first strip's super-triangle vertices stay as vertices 0–2
 of the mesh, with no triangles.
 
@@ -17,6 +19,7 @@ the obstacles alone, and on one core the strips are simply triangulated one afte
 from __future__ import annotations
 
 import os
+import threading
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 
@@ -36,14 +39,17 @@ _BALANCE = 0.25
 _MIN_GAP = 1e-6
 
 _POOL: tuple[int, ThreadPoolExecutor] | None = None
+_POOL_LOCK = threading.Lock()
 
 
 def _worker() -> ThreadPoolExecutor:
     """Return this process's worker thread (a fresh one after a fork: threads don't survive)."""
     global _POOL
-    if _POOL is None or _POOL[0] != os.getpid():
-        _POOL = (os.getpid(), ThreadPoolExecutor(max_workers=1, thread_name_prefix="igpath-cdt"))
-    return _POOL[1]
+    with _POOL_LOCK:
+        if _POOL is None or _POOL[0] != os.getpid():
+            _POOL = (os.getpid(),
+                     ThreadPoolExecutor(max_workers=1, thread_name_prefix="igpath-cdt"))
+        return _POOL[1]
 
 
 @_kernel
