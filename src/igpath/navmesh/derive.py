@@ -17,7 +17,7 @@ import numpy as np
 from .jit import inlined as _inlined
 from .jit import kernel as _kernel
 
-__all__ = ["derive_mesh", "components", "seed_cells", "renumbered"]
+__all__ = ["derive_mesh", "components", "seed_cells", "cell_index", "cell_size", "renumbered"]
 
 
 # The kernels read a triangle's vertices into local names first: the output arrays have the
@@ -258,17 +258,34 @@ def components(n: int, u: np.ndarray, v: np.ndarray) -> np.ndarray:
 
 
 @_inlined
-def _centroid(xy: np.ndarray, tri: np.ndarray, t: int) -> tuple[float, float]:
+def _centroid_in(xy: np.ndarray, tri: np.ndarray, t: int, box: np.ndarray
+                 ) -> tuple[bool, float, float]:
+    # Whether triangle t's centroid lies in the box (closed), and the centroid.
     a, b, c = tri[t, 0], tri[t, 1], tri[t, 2]
-    return (xy[a, 0] + xy[b, 0] + xy[c, 0]) / 3.0, (xy[a, 1] + xy[b, 1] + xy[c, 1]) / 3.0
+    x = (xy[a, 0] + xy[b, 0] + xy[c, 0]) / 3.0
+    y = (xy[a, 1] + xy[b, 1] + xy[c, 1]) / 3.0
+    return box[0] <= x <= box[2] and box[1] <= y <= box[3], x, y
+
+
+@_inlined
+def cell_index(x: float, y: float, box: np.ndarray, cell: np.ndarray, side: int) -> int:
+    """Return the row-major index of the grid cell (clipped to the grid) holding (x, y)."""
+    cx = min(max(int(math.floor((x - box[0]) / cell[0])), 0), side - 1)
+    cy = min(max(int(math.floor((y - box[1]) / cell[1])), 0), side - 1)
+    return cy * side + cx
+
+
+def cell_size(box: tuple[float, float, float, float], side: int) -> np.ndarray:
+    """Return the width and height of a cell of a ``side`` × ``side`` grid over ``box``."""
+    xmin, ymin, xmax, ymax = box
+    return np.array([(xmax - xmin) / side, (ymax - ymin) / side])
 
 
 @_kernel
 def _count_in_box(xy: np.ndarray, tri: np.ndarray, box: np.ndarray) -> int:
     count = 0
     for t in range(len(tri)):
-        x, y = _centroid(xy, tri, t)
-        count += box[0] <= x <= box[2] and box[1] <= y <= box[3]
+        count += _centroid_in(xy, tri, t, box)[0]
     return count
 
 
@@ -276,12 +293,9 @@ def _count_in_box(xy: np.ndarray, tri: np.ndarray, box: np.ndarray) -> int:
 def _seed_cells(xy: np.ndarray, tri: np.ndarray, box: np.ndarray, cell: np.ndarray,
                 side: int, seeds: np.ndarray) -> None:
     for t in range(len(tri)):
-        x, y = _centroid(xy, tri, t)
-        if not (box[0] <= x <= box[2] and box[1] <= y <= box[3]):
-            continue
-        cx = min(max(int(math.floor((x - box[0]) / cell[0])), 0), side - 1)
-        cy = min(max(int(math.floor((y - box[1]) / cell[1])), 0), side - 1)
-        seeds[cy * side + cx] = t
+        inside, x, y = _centroid_in(xy, tri, t, box)
+        if inside:
+            seeds[cell_index(x, y, box, cell, side)] = t
     after = -1  # an empty cell borrows the next filled cell's seed (the last one's at the end)
     for i in range(len(seeds) - 1, -1, -1):
         if seeds[i] >= 0:
@@ -309,12 +323,10 @@ def seed_cells(xy: np.ndarray, tri: np.ndarray, box: tuple[float, float, float, 
     seeds : numpy.ndarray
         Shape (side * side,), triangle indices (-1 only when no centroid lies in the box).
     """
-    xmin, ymin, xmax, ymax = box
     bounds = np.array(box, dtype=np.float64)
     side = max(1, int(math.sqrt(max(_count_in_box(xy, tri, bounds), 1) / 2)))
     seeds = np.full(side * side, -1, dtype=np.int64)
-    cell = np.array([(xmax - xmin) / side, (ymax - ymin) / side])
-    _seed_cells(xy, tri, bounds, cell, side, seeds)
+    _seed_cells(xy, tri, bounds, cell_size(box, side), side, seeds)
     return side, seeds
 
 

@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from .derive import seed_cells
+from .derive import cell_index, cell_size, seed_cells
 from .mesh import NavMesh
 
 __all__ = ["PointLocator"]
@@ -34,20 +34,14 @@ class PointLocator:
 
     def __init__(self, mesh: NavMesh) -> None:
         self.mesh = mesh
-        xmin, ymin, xmax, ymax = mesh.box
         # Walks cross obstacles too: every triangle may seed a cell.
-        side, self._seeds = seed_cells(mesh.vertices, mesh.triangles, mesh.box)
-        self._side = side
-        self._lo = np.array([xmin, ymin])
-        self._cell = np.array([(xmax - xmin) / side, (ymax - ymin) / side])
+        self._side, self._seeds = seed_cells(mesh.vertices, mesh.triangles, mesh.box)
+        self._box = np.array(mesh.box, dtype=np.float64)
+        self._cell = cell_size(mesh.box, self._side)
         self._xy = mesh.vertices
         self._tri = mesh.triangles
         self._nb = mesh.neighbours
         self._scale = float(np.abs(np.asarray(mesh.box)).max()) + 1e-300
-
-    def _cell_of(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        c = np.floor((xy - self._lo) / self._cell).astype(np.int64).clip(0, self._side - 1)
-        return c[:, 0], c[:, 1]
 
     def containing(self, point: np.ndarray) -> list[int]:
         """Return the free triangles whose closure holds ``point`` (empty outside free space).
@@ -103,8 +97,7 @@ class PointLocator:
 
     def _walk(self, px: float, py: float) -> int:
         """Return a triangle whose closure holds (px, py), walking from the cell's seed."""
-        cx, cy = self._cell_of(np.array([[px, py]]))
-        t = int(self._seeds[int(cy[0]) * self._side + int(cx[0])])
+        t = int(self._seeds[cell_index(px, py, self._box, self._cell, self._side)])
         tri, nb, xy = self._tri, self._nb, self._xy
         limit = min(4 * len(tri), 1 << 20) + 16
         offset, came_from = 0, -1

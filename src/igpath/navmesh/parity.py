@@ -20,6 +20,7 @@ from __future__ import annotations
 import numpy as np
 
 from .jit import JIT
+from .jit import inlined as _inlined
 from .jit import kernel as _kernel
 
 __all__ = ["free_by_parity"]
@@ -59,6 +60,12 @@ def _mark_fixed(tri: np.ndarray, nb: np.ndarray, edges: np.ndarray, ptr: np.ndar
     return found
 
 
+@_inlined
+def touches_outside(tri: np.ndarray, t: int, outside_vertices: int) -> bool:
+    """Return whether triangle t has one of the vertices 0 .. outside_vertices - 1."""
+    return min(tri[t, 0], tri[t, 1], tri[t, 2]) < outside_vertices
+
+
 @_kernel
 def _walk(tri: np.ndarray, nb: np.ndarray, fixed: np.ndarray, outside_vertices: int,
           parity: np.ndarray, queue: np.ndarray) -> bool:
@@ -70,7 +77,7 @@ def _walk(tri: np.ndarray, nb: np.ndarray, fixed: np.ndarray, outside_vertices: 
     parity[:] = -1
     tail = 0
     for t in range(len(tri)):
-        if min(tri[t, 0], tri[t, 1], tri[t, 2]) < outside_vertices:
+        if touches_outside(tri, t, outside_vertices):
             parity[t] = 0
             queue[tail] = t
             tail += 1

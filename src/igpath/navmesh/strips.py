@@ -27,6 +27,7 @@ import numpy as np
 import shapely
 
 from .jit import kernel as _kernel
+from .parity import touches_outside
 
 __all__ = ["SPLIT_MIN_POINTS", "find_cut", "halves", "stitch", "in_two_strips"]
 
@@ -101,7 +102,7 @@ def _inside(tri: np.ndarray, rank: np.ndarray, first: int) -> int:
     # Number the triangles without a super-triangle vertex from ``first``; -1 the others.
     count = 0
     for t in range(len(tri)):
-        if min(tri[t, 0], tri[t, 1], tri[t, 2]) < 3:
+        if touches_outside(tri, t, 3):  # the super-triangle's
             rank[t] = -1
         else:
             rank[t] = first + count
@@ -276,8 +277,7 @@ def in_two_strips(geoms: np.ndarray, box: tuple[float, float, float, float],
     mine_done = finish(*mine, insert(*mine))
     theirs_done = finish(*theirs, future.result())
     left, right = (mine_done, theirs_done) if small_east else (theirs_done, mine_done)
-    xmin, ymin, xmax, ymax = box
     try:
-        return stitch(left, right, np.array([cut, ymin]), np.array([cut, ymax]))
+        return stitch(left, right, np.array([cut, box[1]]), np.array([cut, box[3]]))
     except ValueError:  # pragma: no cover - the CDT split the side: one piece instead
         return None
